@@ -1,0 +1,10 @@
+# Benchmarks: built, never run by the test suite.  See bench/README.md.
+file(GLOB SANDSWIM_CPP_BENCH CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${SANDSWIM_CPP_BENCH})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE sandswim_model)
+  if(name MATCHES "^bench_edmd" AND TARGET sandswim_edmd)
+    target_link_libraries(${name} PRIVATE sandswim_edmd)
+  endif()
+endforeach()

@@ -1,0 +1,92 @@
+/* ----------------------------------------------------------------------
+   sandswim - registration of the sandswim styles
+
+   Styles are found the LAMMPS way: each src/lammps/fix_*.h declares
+   FixStyle(name,Class) under FIX_CLASS, and CMake lists those headers in
+   style_sandswim_fix.h.  Registration inserts creators into
+   lmp->modify->fix_map, as LAMMPS' own PLUGIN package does.
+------------------------------------------------------------------------- */
+
+#include "sandswim.h"
+
+#include "lammps.h"
+#include "lammpsplugin.h"
+#include "modify.h"
+
+#include "style_sandswim_fix.h"    // IWYU pragma: keep
+
+#include <string>
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+template <typename T> Fix *fix_creator(LAMMPS *lmp, int narg, char **arg)
+{
+  return new T(lmp, narg, arg);
+}
+
+struct StyleEntry {
+  const char *name;
+  Fix *(*creator)(LAMMPS *, int, char **);
+};
+
+const StyleEntry FIX_STYLES[] = {
+#define FIX_CLASS
+#define FixStyle(key, Class) {#key, &fix_creator<Class>},
+#include "style_sandswim_fix.h"
+#undef FixStyle
+#undef FIX_CLASS
+};
+
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+void sandswim::register_styles(LAMMPS *lmp)
+{
+  for (const auto &style : FIX_STYLES) (*lmp->modify->fix_map)[style.name] = style.creator;
+}
+
+/* ---------------------------------------------------------------------- */
+
+extern "C" int sandswim_register(void *lmp)
+{
+  if (!lmp) return 1;
+  sandswim::register_styles(static_cast<LAMMPS *>(lmp));
+  return 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+extern "C" const char *sandswim_styles()
+{
+  static std::string list;
+  if (list.empty()) {
+    for (const auto &style : FIX_STYLES) {
+      list += "fix ";
+      list += style.name;
+      list.push_back('\0');
+    }
+    list.push_back('\0');
+  }
+  return list.c_str();
+}
+
+/* ---------------------------------------------------------------------- */
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  auto register_plugin = reinterpret_cast<lammpsplugin_regfunc>(regfunc);
+  for (const auto &style : FIX_STYLES) {
+    lammpsplugin_t plugin;
+    plugin.version = static_cast<LAMMPS *>(lmp)->version;
+    plugin.style = "fix";
+    plugin.name = style.name;
+    plugin.info = "sandswim fix style: swimmers in granular media";
+    plugin.author = "sandswim developers";
+    plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(style.creator);
+    plugin.handle = handle;
+    (*register_plugin)(&plugin, lmp);
+  }
+}
