@@ -49,25 +49,31 @@ if ! apt-get source --print-uris -q "lammps=$srcver" >/dev/null 2>&1; then
   $SUDO apt-get update -q >&2
 fi
 
+# the downloaded source package stays in the cache (tools/build-plugin-host.sh
+# builds a PLUGIN-enabled LAMMPS from it)
+dl="$cache_root/dl-$srcver"
+mkdir -p "$dl"
+chmod 755 "$dl"  # apt drops privileges to _apt for the download
+if ! ls "$dl"/lammps_*.dsc >/dev/null 2>&1; then
+  ( cd "$dl" && apt-get source --download-only -q "lammps=$srcver" >&2 ) ||
+    die "apt-get source lammps=$srcver failed (is deb-src enabled for this archive?)"
+fi
 work=$(mktemp -d)
-chmod 755 "$work"  # apt drops privileges to _apt for the download
 trap 'rm -rf "$work"' EXIT
-( cd "$work" && apt-get source --download-only -q "lammps=$srcver" >&2 ) ||
-  die "apt-get source lammps=$srcver failed (is deb-src enabled for this archive?)"
 
-dsc=$(ls "$work"/lammps_*.dsc)
+dsc=$(ls "$dl"/lammps_*.dsc)
 dscver=$(sed -n 's/^Version: //p' "$dsc")
 [ "$dscver" = "$srcver" ] ||
   die "source version $dscver does not match installed liblammps0 $installed (expected $srcver)"
 
-orig=$(ls "$work"/lammps_*.orig.tar.*)
+orig=$(ls "$dl"/lammps_*.orig.tar.*)
 mkdir -p "$work/x"
 tar -xf "$orig" -C "$work/x" --no-wildcards-match-slash --wildcards \
   '*/src/*.h' '*/src/fmt/*' '*/src/GRANULAR/*.h' '*/src/PLUGIN/*.h' '*/src/main.cpp'
 top=$(ls "$work/x")
 
 # Debian's patches must not change what we extracted; say so loudly if they do.
-debtar=$(ls "$work"/lammps_*.debian.tar.*)
+debtar=$(ls "$dl"/lammps_*.debian.tar.*)
 tar -xf "$debtar" -C "$work" debian/patches
 if [ -f "$work/debian/patches/series" ]; then
   while read -r p; do
