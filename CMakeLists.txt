@@ -12,8 +12,7 @@ option(SANDSWIM_BUILD_TESTS "Build the GoogleTest unit tests" ON)
 option(SANDSWIM_BUILD_LAMMPS "Build the LAMMPS plugin and launcher" ON)
 option(SANDSWIM_BUILD_PYTHON "Build the Python package (pybind11 EDMD binding)" ON)
 set(LAMMPS_SOURCE_DIR "" CACHE PATH
-    "A LAMMPS source tree (its src/ folder, or the tree above it) of the installed LAMMPS version; "
-    "empty: fetch the headers from Debian's source package")
+    "LAMMPS source tree (or its src/) of the installed version; empty: headers from Debian's source package")
 
 set(SANDSWIM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
