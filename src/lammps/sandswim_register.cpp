@@ -16,6 +16,7 @@
 #include "style_sandswim_fix.h"    // IWYU pragma: keep
 
 #include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
@@ -31,13 +32,21 @@ struct StyleEntry {
   Fix *(*creator)(LAMMPS *, int, char **);
 };
 
-const StyleEntry FIX_STYLES[] = {
+// the styles, from the FixStyle() lines of the headers (each ends with ';'
+// in LAMMPS convention, so they expand to statements)
+const std::vector<StyleEntry> &fix_styles()
+{
+  static const std::vector<StyleEntry> styles = [] {
+    std::vector<StyleEntry> list;
 #define FIX_CLASS
-#define FixStyle(key, Class) {#key, &fix_creator<Class>},
+#define FixStyle(key, Class) list.push_back({#key, &fix_creator<Class>})
 #include "style_sandswim_fix.h"
 #undef FixStyle
 #undef FIX_CLASS
-};
+    return list;
+  }();
+  return styles;
+}
 
 }    // namespace
 
@@ -45,7 +54,7 @@ const StyleEntry FIX_STYLES[] = {
 
 void sandswim::register_styles(LAMMPS *lmp)
 {
-  for (const auto &style : FIX_STYLES) (*lmp->modify->fix_map)[style.name] = style.creator;
+  for (const auto &style : fix_styles()) (*lmp->modify->fix_map)[style.name] = style.creator;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -63,7 +72,7 @@ extern "C" const char *sandswim_styles()
 {
   static std::string list;
   if (list.empty()) {
-    for (const auto &style : FIX_STYLES) {
+    for (const auto &style : fix_styles()) {
       list += "fix ";
       list += style.name;
       list.push_back('\0');
@@ -78,7 +87,7 @@ extern "C" const char *sandswim_styles()
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto register_plugin = reinterpret_cast<lammpsplugin_regfunc>(regfunc);
-  for (const auto &style : FIX_STYLES) {
+  for (const auto &style : fix_styles()) {
     lammpsplugin_t plugin;
     plugin.version = static_cast<LAMMPS *>(lmp)->version;
     plugin.style = "fix";
