@@ -50,7 +50,7 @@ add_library(sandswim SHARED sandswim_register.cpp ${SANDSWIM_STYLE_SOURCES})
 target_include_directories(sandswim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_BINARY_DIR}/generated
                            ${_lmp_src} ${_lmp_src}/GRANULAR)
-target_compile_definitions(sandswim PUBLIC LAMMPS_SMALLBIG)
+target_compile_definitions(sandswim PUBLIC LAMMPS_SMALLBIG OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 target_link_libraries(sandswim PUBLIC sandswim_model MPI::MPI_C)
 set_target_properties(sandswim PROPERTIES CXX_VISIBILITY_PRESET default)
 
