@@ -1,0 +1,139 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   sandswim - swimmers in granular media
+   fix swimmer: the Pushme-Pullyou swimmer of Shimada, Kadau, Shinbrot
+   and Herrmann, "Swimming in granular media" (Eq. 1), with its bond and
+   its contacts with the bed owned by the fix and exact work accounting.
+   See docs/fix_swimmer.rst.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(swimmer,FixSwimmer);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_SWIMMER_H
+#define LMP_FIX_SWIMMER_H
+
+#include "fix.h"
+
+namespace sandswim {
+class Stroke;
+}
+
+namespace LAMMPS_NS {
+
+class FixSwimmer : public Fix {
+ public:
+  static constexpr int NDISK = 2;    // 0 = anterior, 1 = posterior
+  static constexpr int NPHASE = 4;
+  static constexpr double DEFAULT_KN = 1.0e5;    // swimmer-grain stiffness if kn is not given
+
+  // one disk as every rank sees it after pre_force (read by other swimmers)
+  struct DiskState {
+    double x[3];           // position (wrapped as the owner holds it)
+    double v[3];           // velocity at the time of the force evaluation
+    double radius;         // R(t)
+    double radius_rate;    // dR/dt
+    double mass;
+  };
+
+  FixSwimmer(class LAMMPS *, int, char **);
+  ~FixSwimmer() override;
+  int setmask() override;
+  void init() override;
+  void setup_pre_force(int) override;
+  void setup(int) override;
+  void pre_force(int) override;
+  void post_force(int) override;
+  void end_of_step() override;
+  void reset_dt() override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  void *extract(const char *, int &) override;
+  double memory_usage() override;
+
+  const DiskState &disk_state(int d) const { return disk[d]; }
+  double contact_kn() const { return kn; }
+  double contact_eta() const { return eta; }
+
+ private:
+  sandswim::Stroke *stroke;
+  double dplus, dminus, lminus, lplus, period, deflate;
+  double bond_k, density, kn, restitution, eta;
+  int mass_fixed;
+  double start_time;    // simulation time at which the stroke clock is zero
+  int start_set;        // 1 once start_time is known (keyword, first setup, restart)
+  tagint tags[NDISK];   // atom IDs of the anterior and posterior disk
+  tagint anterior_tag;  // from the anterior keyword, 0 if not given
+  char *filename;
+  FILE *fp;
+
+  // disk state shared by all ranks, and the local index on the owner (-1 elsewhere)
+  DiskState disk[NDISK];
+  int ilocal[NDISK];
+  double mass_fixed_value[NDISK];
+
+  // other swimmers in this bed, their disks handled through their shared state
+  int nother;
+  FixSwimmer **other;
+  int *other_law_mine;    // 1 if this fix's contact law governs the disk-disk contacts
+  int skipbits;           // group bits of every swimmer: never treated as grains
+  int exclusion_added;
+
+  // the swimmer's shape now and its evaluation time
+  double clock_now, clock_prev;
+  double l0_now, l0_prev, diam_now[NDISK], radius_prev[NDISK];
+  int phase_now;
+  long stroke_now;
+  double mass_prev[NDISK];
+  double mass_change_step;    // 0.5 dm v^2 of this step (owner part before the reduction)
+
+  // forces and accounting at the current and previous evaluation
+  double fdisk[NDISK][3], fdisk_prev[NDISK][3];    // force each disk exerts on the bed
+  double fnsum[NDISK], fnsum_prev[NDISK];          // sum of normal force magnitudes
+  double xprev[NDISK][3];
+  double dxstep[NDISK][3];    // minimum-image displacement of each disk over the step
+  double tension, tension_prev, length;
+  double energy_contact, energy_bond;
+  int ncontact;
+  double vend[NDISK][3], power[NDISK];    // end-of-step velocity and instantaneous power
+
+  // cumulative accounting (stored in restart files)
+  int origin_set;
+  int unwrap_set;
+  double direction[3];       // unit vector posterior -> anterior at the clock start
+  double xunwrap[NDISK][3];
+  double mid_start[3];       // bond midpoint at the start of the open stroke
+  long stroke_open;          // 0-based index of the stroke being accumulated
+  double work_phase[NDISK][NPHASE];      // since the clock start
+  double work_stroke[NDISK][NPHASE];     // of the open stroke
+  double work_translate[NDISK], work_inflate[NDISK];
+  double work_bond_actuate;
+  double work_actuator, work_actuator_stroke;
+  double energy_mass;
+  // the last completed stroke
+  long last_stroke;
+  double last_dx, last_work, last_work_actuator, last_work_phase[NDISK][NPHASE];
+
+  void parse_args(int, char **);
+  double simulation_time() const;
+  void set_shape(double, int);
+  void find_local();
+  void share_state();
+  void compute_forces(int);
+  void account_step();
+  void close_stroke(double);
+  void midpoint(double *) const;
+  void check_timestep();
+  void add_exclusion();
+  void remove_exclusion();
+  void minimum_image(double *) const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
