@@ -1,0 +1,268 @@
+"""Contact presets: stock ``pair_style granular`` parameters for the bed, soft to hard.
+
+Each preset is a LAMMPS include file ``potentials/<name>.lmp`` that defines the
+variables the decks use::
+
+    include ${potentials}/medium.lmp
+    pair_style granular
+    pair_coeff * * hooke ${kn_grain} ${tsuji_grain} damping tsuji tangential linear_nohistory 0 0
+    fix bottom all wall/gran granular hooke ${kn_wall} 0.0 damping velocity &
+        tangential linear_nohistory 0 0 yplane 0 NULL
+    fix lid all wall/lid kn ${kn_wall}
+    fix sw swimmer swimmer dplus 8 period 16 kn ${kn_swimmer}
+    timestep ${dt_preset}
+
+Grain-grain contacts are Hooke springs with Tsuji's damping
+eta sqrt(meff kn) vn, so the restitution (0.7, the paper's epsilon_sand) does
+not depend on the two grains' masses; they are frictionless and keep no
+history.  Swimmer-grain and wall-grain contacts are elastic (the paper's
+swimmer and walls) with the same stiffness: the force a contact carries is
+the local stress times a grain size wherever it sits, so equal stiffness
+gives equal overlaps.
+
+Every number comes from ``src/model/contact.h`` (the one home of the contact
+law): this module compiles a ten-line probe against that header with the
+system C++ compiler and reads its output, so presets, ``fix swimmer`` and
+``fix wall/lid`` can never disagree about the law.
+
+Regenerate the files (they are committed) with::
+
+    PYTHONPATH=build/python /usr/bin/python3 -m sandswim.presets write
+
+and check them with ``... -m sandswim.presets check`` (the tests do this).
+"""
+
+import argparse
+import hashlib
+import json
+import math
+import os
+import pathlib
+import subprocess
+import sys
+
+# name -> grain-grain normal stiffness kn (force per overlap, LJ units with
+# grain diameter 1, area density 1, g = 1): three decades
+STIFFNESS = {"soft": 1.0e3, "medium": 1.0e4, "stiff": 1.0e5, "hard": 1.0e6}
+ORDER = ("soft", "medium", "stiff", "hard")
+# timestep = contact time of the lightest pair / STEPS_PER_CONTACT.  At 30
+# steps per contact the measured restitution spreads over [0.695, 0.713]
+# with the contact's phase against the step grid (the dashpot acts on a
+# half-step velocity); at 100 its extremes reach 0.6952 and 0.7037, at 150
+# it stays inside 0.70 +- 0.0025 for every pair
+# and impact speed (tests/python/test_presets.py).
+STEPS_PER_CONTACT = 150
+# the lightest pair: two grains of the smallest diameter, 1.0 - 0.15
+SMALLEST_DIAMETER = 0.85
+LARGEST_DIAMETER = 1.15
+
+_PROBE = r"""
+#include "contact.h"
+#include "stroke.h"
+#include <cstdio>
+#include <cstdlib>
+int main(int argc, char **argv)
+{
+  using namespace sandswim;
+  const double e = PaperDefaults::SAND_RESTITUTION;
+  const double d = std::atof(argv[1]);
+  const double m = disk_mass(PaperDefaults::SAND_DENSITY, d, 2);
+  const double meff = effective_mass(m, m);
+  std::printf("{\"restitution\": %.17g, \"eta\": %.17g, \"tsuji_input\": %.17g,"
+              " \"tsuji_eta\": %.17g, \"restitution_of_eta\": %.17g,"
+              " \"grain_diameter\": %.17g, \"polydispersity\": %.17g,"
+              " \"lid_line_density\": %.17g, \"gravity\": %.17g, \"meff\": %.17g,"
+              " \"contact_time\": {",
+              e, hooke_eta_for_restitution(e), tsuji_input_for_restitution(e),
+              tsuji_polynomial(tsuji_input_for_restitution(e)),
+              hooke_restitution_for_eta(hooke_eta_for_restitution(e)),
+              PaperDefaults::GRAIN_DIAMETER, PaperDefaults::GRAIN_POLYDISPERSITY,
+              PaperDefaults::LID_LINE_DENSITY, PaperDefaults::GRAVITY, meff);
+  for (int i = 2; i < argc; i++) {
+    const double kn = std::atof(argv[i]);
+    const HookeContact c = HookeContact::with_restitution(kn, e);
+    std::printf("%s\"%s\": %.17g", i > 2 ? ", " : "", argv[i], c.contact_time(meff));
+  }
+  std::printf("}}\n");
+  return 0;
+}
+"""
+
+
+def source_dir():
+    """The sandswim source tree (for src/model and potentials/)."""
+    env = os.environ.get("SANDSWIM_SOURCE")
+    if env:
+        return pathlib.Path(env)
+    try:
+        from . import _paths
+        return pathlib.Path(_paths.SOURCE_DIR)
+    except ImportError:  # running from src/python without a build
+        return pathlib.Path(__file__).resolve().parents[3]
+
+
+def potentials_dir():
+    """Where the preset include files live: ``<source>/potentials``."""
+    return source_dir() / "potentials"
+
+
+def preset_path(name):
+    """Path of ``potentials/<name>.lmp``.
+
+    Example:
+        >>> preset_path("medium").name
+        'medium.lmp'
+    """
+    if name not in STIFFNESS:
+        raise KeyError(f"unknown preset {name!r}; one of {', '.join(ORDER)}")
+    return potentials_dir() / f"{name}.lmp"
+
+
+def contact_model(stiffnesses=None, diameter=SMALLEST_DIAMETER):
+    """The contact-law numbers of src/model/contact.h for the given stiffnesses.
+
+    Compiles (once, cached in ~/.cache/sandswim/presets) a probe that includes
+    contact.h and stroke.h, and returns its JSON: restitution, eta, the
+    Tsuji input, and the contact time of a pair of grains of ``diameter``
+    for each stiffness.
+    """
+    if stiffnesses is None:
+        stiffnesses = [STIFFNESS[n] for n in ORDER]
+    model = source_dir() / "src" / "model"
+    headers = b"".join((model / h).read_bytes() for h in ("contact.h", "stroke.h"))
+    key = hashlib.sha256(headers + _PROBE.encode()).hexdigest()[:16]
+    cache = pathlib.Path(os.environ.get("XDG_CACHE_HOME", pathlib.Path.home() / ".cache"))
+    cache = cache / "sandswim" / "presets" / key
+    exe = cache / "probe"
+    if not exe.exists():
+        cache.mkdir(parents=True, exist_ok=True)
+        src = cache / "probe.cpp"
+        src.write_text(_PROBE)
+        cxx = os.environ.get("CXX", "c++")
+        tmp = cache / f"probe.{os.getpid()}"
+        subprocess.run([cxx, "-std=c++17", "-O1", f"-I{model}", str(src), "-o", str(tmp)],
+                       check=True)
+        os.replace(tmp, exe)
+    args = [str(exe), repr(diameter)] + [repr(float(k)) for k in stiffnesses]
+    out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
+    return json.loads(out)
+
+
+def _round_down(x, digits=2):
+    """x rounded down to ``digits`` significant digits."""
+    scale = 10.0 ** (math.floor(math.log10(x)) - digits + 1)
+    return math.floor(x / scale) * scale
+
+
+def presets():
+    """Every preset as a dict of the variables its include file defines."""
+    model = contact_model()
+    out = {}
+    for name in ORDER:
+        kn = STIFFNESS[name]
+        tc = model["contact_time"][repr(kn)]
+        out[name] = {
+            "preset": name,
+            "kn_grain": kn,
+            "tsuji_grain": model["tsuji_input"],
+            "restitution_grain": model["restitution"],
+            "kn_swimmer": kn,
+            "kn_wall": kn,
+            "tc_grain": tc,
+            "dt_preset": float(f"{_round_down(tc / STEPS_PER_CONTACT):.2g}"),
+        }
+    return out, model
+
+
+def render(name, values, model):
+    """Text of the include file of one preset."""
+    v = values
+    lines = [
+        f"# sandswim contact preset '{name}': grain-grain kn = {v['kn_grain']:g}",
+        "# Generated by `python -m sandswim.presets write` from src/model/contact.h;",
+        "# do not edit by hand (tests/python/test_presets.py checks it).",
+        "#",
+        "# Grain-grain, stock pair_style granular, frictionless and history-free:",
+        "#   pair_coeff * * hooke ${kn_grain} ${tsuji_grain} damping tsuji "
+        "tangential linear_nohistory 0 0",
+        "# F = kn delta + eta sqrt(meff kn) vn: the restitution does not depend on the",
+        f"# masses.  LAMMPS maps tsuji_grain through Tsuji's polynomial to eta = "
+        f"{model['tsuji_eta']:.6f},",
+        f"# which gives e = {model['restitution']:g} for a Hooke spring "
+        "(contact.h: tsuji_input_for_restitution).",
+        "# Swimmer-grain (fix swimmer kn) and wall-grain (fix wall/gran, fix wall/lid kn):",
+        "# elastic, same stiffness, so the same stress gives the same overlap everywhere.",
+        f"# tc_grain: contact time of the lightest pair (d = {SMALLEST_DIAMETER}, "
+        f"meff = {model['meff']:.6f});",
+        f"# dt_preset <= tc_grain / {STEPS_PER_CONTACT} (restitution 0.70 +- 0.005 at this "
+        "step, see potentials/README.md).",
+        f"variable preset string {name}",
+    ]
+    for key in ("kn_grain", "tsuji_grain", "restitution_grain", "kn_swimmer", "kn_wall",
+                "tc_grain", "dt_preset"):
+        lines.append(f"variable {key} equal {v[key]!r}")
+    return "\n".join(lines) + "\n"
+
+
+def read_preset(path):
+    """The ``variable NAME equal VALUE`` definitions of an include file, as floats."""
+    out = {}
+    for line in pathlib.Path(path).read_text().splitlines():
+        parts = line.split()
+        if len(parts) == 4 and parts[0] == "variable":
+            if parts[2] == "equal":
+                out[parts[1]] = float(parts[3])
+            elif parts[2] == "string":
+                out[parts[1]] = parts[3]
+    return out
+
+
+def write(directory=None):
+    """Write every preset's include file; returns the paths."""
+    directory = pathlib.Path(directory) if directory else potentials_dir()
+    directory.mkdir(parents=True, exist_ok=True)
+    values, model = presets()
+    paths = []
+    for name in ORDER:
+        path = directory / f"{name}.lmp"
+        path.write_text(render(name, values[name], model))
+        paths.append(path)
+    return paths
+
+
+def check(directory=None):
+    """Names of the committed presets that differ from what contact.h gives."""
+    directory = pathlib.Path(directory) if directory else potentials_dir()
+    values, model = presets()
+    stale = []
+    for name in ORDER:
+        path = directory / f"{name}.lmp"
+        if not path.exists() or path.read_text() != render(name, values[name], model):
+            stale.append(name)
+    return stale
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m sandswim.presets",
+                                     description=__doc__.split("\n\n")[0])
+    parser.add_argument("action", choices=["write", "check", "show"])
+    parser.add_argument("--dir", default=None, help="potentials directory (default: source tree)")
+    args = parser.parse_args(argv)
+    if args.action == "write":
+        for p in write(args.dir):
+            print(p)
+        return 0
+    if args.action == "check":
+        stale = check(args.dir)
+        if stale:
+            print("stale presets: " + ", ".join(stale) + " (run: python -m sandswim.presets write)")
+            return 1
+        print("presets match src/model/contact.h")
+        return 0
+    values, _ = presets()
+    print(json.dumps(values, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
