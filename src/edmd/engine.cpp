@@ -1,0 +1,1262 @@
+/* ----------------------------------------------------------------------
+   sandswim - event-driven engine: setup, public API, the swimmer's
+   schedule, checkpoints, dumps
+------------------------------------------------------------------------- */
+
+#include "edmd.h"
+
+#include "core.h"
+
+#include <cinttypes>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace sandswim {
+namespace edmd {
+
+using FullFlat = Features<false, true>;
+using FullGravity = Features<true, true>;
+using Minimal = Features<false, false>;
+
+namespace {
+
+std::string num(double v)
+{
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.10g", v);
+  return buf;
+}
+
+const char *kind_name(uint8_t k)
+{
+  return k == GRAIN ? "grain" : (k == ANTERIOR ? "anterior swimmer disk" : "posterior swimmer disk");
+}
+
+/* ----------------------------------------------------------------------
+   standard normal deviates that do not depend on the C++ library
+   (Box-Muller on a 64-bit Mersenne twister)
+------------------------------------------------------------------------- */
+
+struct Normal {
+  std::mt19937_64 rng;
+  bool have = false;
+  double spare = 0.0;
+  explicit Normal(uint64_t seed) : rng(seed) {}
+  double uniform() { return (static_cast<double>(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); }
+  double operator()()
+  {
+    if (have) {
+      have = false;
+      return spare;
+    }
+    const double u1 = uniform(), u2 = uniform();
+    const double rad = std::sqrt(-2.0 * std::log(u1));
+    spare = rad * std::sin(2.0 * M_PI * u2);
+    have = true;
+    return rad * std::cos(2.0 * M_PI * u2);
+  }
+};
+
+}    // namespace
+
+/* ----------------------------------------------------------------------
+   every pair of disks that may touch at the current stored positions
+   (grains through a cell grid of size 2 rmax, swimmer disks against all):
+   f(i, j, distance)
+------------------------------------------------------------------------- */
+
+template <class Fn>
+static void for_each_near_pair(const State &s, Fn f)
+{
+  const int n = s.n;
+  std::vector<double> x(n), y(n);
+  for (int i = 0; i < n; ++i) {
+    double vx, vy;
+    s.state_at(i, s.now, x[i], y[i], vx, vy);
+    if (x[i] >= s.Lx) x[i] -= s.Lx;
+    if (x[i] < 0.0) x[i] += s.Lx;
+    if (s.periodic_y) {
+      if (y[i] >= s.Ly) y[i] -= s.Ly;
+      if (y[i] < 0.0) y[i] += s.Ly;
+    }
+  }
+  auto dist = [&](int i, int j) {
+    const double dx = s.min_image_x(x[j] - x[i]), dy = s.min_image_y(y[j] - y[i]);
+    return std::sqrt(dx * dx + dy * dy);
+  };
+  const double cmin = std::max(2.0 * s.rmax, 1e-300);
+  const int ncx = std::max(1, static_cast<int>(s.Lx / cmin));
+  double ymin = 0.0, ymax = 0.0;
+  for (int i = 0; i < n; ++i) {
+    ymin = std::min(ymin, y[i]);
+    ymax = std::max(ymax, y[i]);
+  }
+  const double H = s.periodic_y ? s.Ly : ymax - ymin + cmin;
+  const double y0 = s.periodic_y ? 0.0 : ymin;
+  const int ncy = std::max(1, std::min(static_cast<int>(H / cmin), 1 << 20));
+  std::vector<std::vector<int>> cells(static_cast<std::size_t>(ncx) * ncy);
+  for (int i = 0; i < n; ++i) {
+    if (s.kind[i] != GRAIN) continue;
+    const int cx = std::min(ncx - 1, std::max(0, static_cast<int>(x[i] / (s.Lx / ncx))));
+    const int cy = std::min(ncy - 1, std::max(0, static_cast<int>((y[i] - y0) / (H / ncy))));
+    cells[static_cast<std::size_t>(cy) * ncx + cx].push_back(i);
+  }
+  for (int cy = 0; cy < ncy; ++cy)
+    for (int cx = 0; cx < ncx; ++cx) {
+      int near[9], m = 0;
+      for (int oy = -1; oy <= 1; ++oy)
+        for (int ox = -1; ox <= 1; ++ox) {
+          int ry = cy + oy;
+          if (s.periodic_y) ry = (ry % ncy + ncy) % ncy;
+          if (ry < 0 || ry >= ncy) continue;
+          const int c = ry * ncx + ((cx + ox) % ncx + ncx) % ncx;
+          if (std::find(near, near + m, c) == near + m) near[m++] = c;
+        }
+      for (int i : cells[static_cast<std::size_t>(cy) * ncx + cx])
+        for (int a = 0; a < m; ++a)
+          for (int j : cells[near[a]])
+            if (j > i) f(i, j, dist(i, j));
+    }
+  for (int i = 0; i < n; ++i)
+    if (s.kind[i] != GRAIN)
+      for (int j = 0; j < n; ++j)
+        if (j != i && (s.kind[j] == GRAIN || j > i)) f(i, j, dist(i, j));
+}
+
+/* ----------------------------------------------------------------------
+   watchdog message: who, when, with whom
+------------------------------------------------------------------------- */
+
+std::string watchdog_message(const State &s, int i)
+{
+  std::string partner;
+  const Event &e = s.ev[i];
+  if (e.type == EV_PAIR && e.partner >= 0 && e.partner < s.n)
+    partner = "atom " + std::to_string(s.id[e.partner]) + " (" + kind_name(s.kind[e.partner]) + ")";
+  else if (e.type == EV_WALL)
+    partner = "the floor";
+  else if (e.type == EV_LID)
+    partner = "the lid";
+  else
+    partner = "no partner";
+  std::string hint = s.tc > 0.0 ? "a disk squeezed between growing disks, the floor or the lid"
+                                : "inelastic collapse (tc is 0: the TC model is off) or a squeezed disk";
+  return "collapse watchdog: atom " + std::to_string(s.id[i]) + " (" + kind_name(s.kind[i]) +
+         ") had " + std::to_string(s.wd_max) + " events within " + num(s.wd_window) +
+         " time units, at t = " + num(s.now) + " near y = " + num(s.disk[i].y + s.ylo) +
+         "; its current partner is " + partner + ". Likely " + hint +
+         ". Raise watchdog_events or watchdog_window if this event rate is real.";
+}
+
+/* ----------------------------------------------------------------------
+   swimmer: bond energy and the stroke's rate segments
+------------------------------------------------------------------------- */
+
+double bond_energy(const State &s)
+{
+  if (!s.sw.on) return 0.0;
+  double xa, ya, vxa, vya, xp, yp, vxp, vyp;
+  s.state_at(s.sw.disk[0], s.now, xa, ya, vxa, vya);
+  s.state_at(s.sw.disk[1], s.now, xp, yp, vxp, vyp);
+  const double dx = s.min_image_x(xa - xp), dy = s.min_image_y(ya - yp);
+  const double ext = std::sqrt(dx * dx + dy * dy) - s.l0_at(s.now);
+  return 0.5 * s.sw.K * ext * ext;
+}
+
+void swimmer_set_segment(State &s, long index, int sub)
+{
+  SwimmerState &w = s.sw;
+  const StrokeParams &p = w.params;
+  w.seg_index = index;
+  w.seg_sub = sub;
+  if (index < 0) {
+    w.phase = -1;
+    w.seg_end = w.start;
+    w.base_t = 0.0;
+    w.base_r[0] = 0.5 * p.dminus;
+    w.base_r[1] = 0.5 * p.dplus;
+    w.rate_r[0] = w.rate_r[1] = 0.0;
+    return;
+  }
+  w.phase = static_cast<int>(index % 4);
+  const double T = p.period;
+  const double t0 = w.start + static_cast<double>(index) * T;
+  double begin = t0, end = t0 + T;
+  if (p.deflate < 1.0 && (w.phase == 1 || w.phase == 3)) {
+    if (sub == 0) end = t0 + p.deflate * T;
+    else begin = t0 + p.deflate * T;
+  }
+  w.seg_end = end;
+  const double tmid = 0.5 * (begin + end);
+  const StrokeState st = Stroke(p).at(tmid - w.start);
+  w.base_t = tmid;
+  w.base_r[0] = 0.5 * st.da;
+  w.base_r[1] = 0.5 * st.dp;
+  w.rate_r[0] = 0.5 * st.da_rate;
+  w.rate_r[1] = 0.5 * st.dp_rate;
+}
+
+static void swimmer_midpoint(const State &s, double &mx, double &my)
+{
+  const int a = s.sw.disk[0], p = s.sw.disk[1];
+  double xa, ya, vxa, vya, xp, yp, vxp, vyp;
+  s.state_at(a, s.now, xa, ya, vxa, vya);
+  s.state_at(p, s.now, xp, yp, vxp, vyp);
+  xa += s.imgx[a] * s.Lx;
+  xp += s.imgx[p] * s.Lx;
+  ya += s.imgy[a] * s.Ly;
+  yp += s.imgy[p] * s.Ly;
+  mx = 0.5 * (xa + xp);
+  my = 0.5 * (ya + yp);
+}
+
+void swimmer_stroke_boundary(State &s)
+{
+  SwimmerState &w = s.sw;
+  double mx, my;
+  swimmer_midpoint(s, mx, my);
+  const double U = bond_energy(s);
+  if (w.seg_index >= 0) {
+    StrokeRecord r;
+    r.stroke = ++w.strokes_done;
+    r.time = s.now;
+    r.dx = (mx - w.stroke_mid_x) * w.ex + (my - w.stroke_mid_y) * w.ey;
+    std::memcpy(r.work_disk, w.work_disk, sizeof(r.work_disk));
+    r.work_actuator = w.stroke_inflation + w.stroke_kicks + U - w.stroke_U0;
+    w.records.push_back(r);
+    if (s.strokes_fp) stroke_file_write(s.strokes_fp, stroke_file_row(w.params, r));
+  }
+  std::memset(w.work_disk, 0, sizeof(w.work_disk));
+  w.stroke_inflation = 0.0;
+  w.stroke_kicks = 0.0;
+  w.stroke_U0 = U;
+  w.stroke_mid_x = mx;
+  w.stroke_mid_y = my;
+}
+
+/* ----------------------------------------------------------------------
+   kernels by features
+------------------------------------------------------------------------- */
+
+template <class F>
+static void init_events(State &s)
+{
+  s.heap.reset(s.nslot, NEVER);
+  for (int slot = 0; slot < s.nslot; ++slot) {
+    s.ev[slot] = Event{NEVER, EV_NONE, -1, 0u, 0u};
+  }
+  for (int i = 0; i < s.n; ++i) predict<F>(s, i);
+  if (F::FULL && s.lid) predict_lid<F>(s);
+  if (F::FULL && s.sw.on) predict_clock(s);
+}
+
+static void dispatch_run(State &s, double t)
+{
+  if (s.use_minimal) run_until<Minimal>(s, t);
+  else if (s.g > 0.0) run_until<FullGravity>(s, t);
+  else run_until<FullFlat>(s, t);
+}
+
+/* ---------------------------------------------------------------------- */
+
+Engine::Engine() : s_(new State) {}
+Engine::~Engine()
+{
+  if (s_ && s_->strokes_fp) std::fclose(s_->strokes_fp);
+}
+Engine::Engine(Engine &&) noexcept = default;
+Engine &Engine::operator=(Engine &&) noexcept = default;
+
+Engine::Engine(const Scene &scene, const DataFile &data) : s_(new State)
+{
+  s_->scene = scene;
+  setup(data);
+  open_outputs(false);
+}
+
+Engine Engine::from_scene_file(const std::string &path)
+{
+  Scene sc = Scene::from_file(path);
+  if (sc.data_file.empty()) throw InputError(path + ": no data file: set 'data FILE'");
+  const DataFile d = DataFile::read(sc.resolve(sc.data_file));
+  return Engine(sc, d);
+}
+
+/* ----------------------------------------------------------------------
+   everything from a scene and the disks of a data file
+------------------------------------------------------------------------- */
+
+void Engine::setup(const DataFile &data)
+{
+  State &s = *s_;
+  const Scene &sc = s.scene;
+  const std::string why = sc.problem();
+  if (!why.empty()) throw InputError("scene: " + why);
+  const int n = static_cast<int>(data.size());
+  if (n == 0) throw InputError("the data file has no atoms");
+  s.n = n;
+  s.LID = n;
+  s.CLOCK = n + 1;
+  s.nslot = n + 2;
+  s.xlo = data.xlo;
+  s.ylo = data.ylo;
+  s.zlo = data.zlo;
+  s.zhi = data.zhi;
+  s.Lx = data.xhi - data.xlo;
+  s.hLx = 0.5 * s.Lx;
+  s.periodic_y = sc.periodic_y;
+  s.Ly = data.yhi - data.ylo;
+  s.hLy = 0.5 * s.Ly;
+  s.ywall = (sc.wall_bottom_set ? sc.wall_bottom : data.ylo) - data.ylo;
+  s.g = sc.gravity;
+  s.e_gg = sc.restitution_grain;
+  s.e_sg = sc.restitution_swimmer;
+  s.e_wall = sc.restitution_wall;
+  s.e_lid = sc.restitution_lid;
+  s.tc = sc.tc;
+  s.wd_window = sc.watchdog_window;
+  s.wd_max = static_cast<uint32_t>(sc.watchdog_events);
+
+  s.disk.assign(n, Disk{});
+  s.id = data.id;
+  s.type.assign(data.type.begin(), data.type.end());
+  s.kind.assign(n, GRAIN);
+  s.flags.assign(n, 0);
+  s.imgx.assign(n, 0);
+  s.imgy.assign(n, 0);
+  s.count.assign(s.nslot, 0u);
+  s.ev.assign(s.nslot, Event{NEVER, EV_NONE, -1, 0u, 0u});
+  s.wd_start.assign(n, -1.0e300);
+  s.wd_count.assign(n, 0u);
+
+  // swimmer atoms
+  SwimmerState &w = s.sw;
+  w.on = sc.swimmer;
+  if (w.on) {
+    for (int k = 0; k < 2; ++k) {
+      const long want = k == 0 ? sc.anterior : sc.posterior;
+      for (int i = 0; i < n; ++i)
+        if (s.id[i] == want) w.disk[k] = i;
+      if (w.disk[k] < 0)
+        throw InputError(std::string("swimmer: ") + (k == 0 ? "anterior" : "posterior") +
+                         " atom ID " + std::to_string(want) + " is not in the data file");
+      s.kind[w.disk[k]] = k == 0 ? ANTERIOR : POSTERIOR;
+    }
+    w.params = sc.stroke_params();
+    if (sc.swimmer_start < 0.0)
+      throw InputError("swimmer_start " + num(sc.swimmer_start) + " must not be negative");
+    w.start = sc.swimmer_start;
+    w.K = sc.bond_k;
+    w.density = sc.swimmer_density;
+    w.mass_area = sc.swimmer_mass_area;
+    const double want_d[2] = {w.params.dminus, w.params.dplus};
+    for (int k = 0; k < 2; ++k) {
+      const int i = w.disk[k];
+      if (std::fabs(data.diameter[i] - want_d[k]) > 1e-9 * want_d[k])
+        throw InputError(std::string("swimmer: ") + (k == 0 ? "anterior" : "posterior") +
+                         " atom " + std::to_string(s.id[i]) + " has diameter " +
+                         num(data.diameter[i]) + " in the data file, but the stroke starts at " +
+                         (k == 0 ? "D- = " : "D+ = ") + num(want_d[k]) +
+                         " (anterior D-, posterior D+)");
+    }
+  }
+
+  // positions, radii, masses
+  const double tol_x = 1e-9 * s.Lx;
+  for (int i = 0; i < n; ++i) {
+    Disk &d = s.disk[i];
+    d.r = 0.5 * data.diameter[i];
+    const double dia = data.diameter[i];
+    d.m = sc.mass_rule == "area" ? data.density[i] * M_PI * dia * dia / 4.0
+                                 : data.density[i] * M_PI * dia * dia * dia / 6.0;
+    if (s.kind[i] != GRAIN && w.mass_area) d.m = disk_mass(w.density, dia, 2);
+    double x = data.x[i] - s.xlo;
+    if (x < -tol_x || x > s.Lx + tol_x)
+      throw InputError("atom " + std::to_string(s.id[i]) + " at x = " + num(data.x[i]) +
+                       " is outside the periodic box [" + num(data.xlo) + ", " + num(data.xhi) +
+                       ")");
+    if (x >= s.Lx) x -= s.Lx;
+    if (x < 0.0) x += s.Lx;
+    if (x >= s.Lx) x = 0.0;
+    double y = data.y[i] - s.ylo;
+    if (s.periodic_y) {
+      const double tol_y = 1e-9 * s.Ly;
+      if (y < -tol_y || y > s.Ly + tol_y)
+        throw InputError("atom " + std::to_string(s.id[i]) + " at y = " + num(data.y[i]) +
+                         " is outside the periodic box [" + num(data.ylo) + ", " +
+                         num(data.yhi) + ")");
+      if (y >= s.Ly) y -= s.Ly;
+      if (y < 0.0) y += s.Ly;
+      if (y >= s.Ly) y = 0.0;
+    }
+    d.x = x;
+    d.y = y;
+    d.vx = data.vx[i];
+    d.vy = data.vy[i];
+    d.t = 0.0;
+    d.tlast = -1.0e300;
+    if (i < static_cast<int>(data.ix.size())) s.imgx[i] = data.ix[i];
+    if (i < static_cast<int>(data.iy.size()) && s.periodic_y) s.imgy[i] = data.iy[i];
+  }
+
+  // lid
+  s.lid = sc.lid;
+  if (s.lid) {
+    double top = -1.0e300;
+    for (const Disk &d : s.disk) top = std::max(top, d.y + d.r);
+    s.lid_y = sc.lid_height_set ? sc.lid_height - s.ylo : top;
+    s.lid_vy = sc.lid_velocity;
+    s.lid_t = 0.0;
+    s.lid_mass = sc.lid_density * s.Lx;
+    if (s.lid_y <= s.ywall)
+      throw InputError("lid_height " + num(s.lid_y + s.ylo) + " must be above the floor at " +
+                       num(s.ywall + s.ylo));
+  }
+
+  // grain radii range and the shells
+  double rsum = 0.0;
+  int ngrain = 0;
+  s.rmax = 0.0;
+  s.rmin = 1.0e300;
+  for (int i = 0; i < n; ++i)
+    if (s.kind[i] == GRAIN) {
+      s.rmax = std::max(s.rmax, s.disk[i].r);
+      s.rmin = std::min(s.rmin, s.disk[i].r);
+      rsum += s.disk[i].r;
+      ++ngrain;
+    }
+  if (ngrain == 0) {
+    s.rmax = s.rmin = 0.5 * (w.on ? w.params.dminus : 1.0);
+    rsum = s.rmax;
+    ngrain = 1;
+  }
+  const double dmean = 2.0 * rsum / ngrain;
+
+  // initial overlaps: name the worst, or shrink the grains uniformly
+  for (int pass = 0; pass < 2; ++pass) {
+    OverlapReport rep;
+    double factor = 1.0;
+    for_each_near_pair(s, [&](int i, int j, double dist) {
+      const double sig = s.disk[i].r + s.disk[j].r;
+      const double ov = (sig - dist) / sig;
+      if (ov > rep.worst) {
+        rep.worst = ov;
+        rep.id_a = s.id[i];
+        rep.id_b = s.id[j];
+      }
+      if (!(ov > sc.overlap_tolerance)) return;
+      ++rep.pairs;
+      if (s.kind[i] != GRAIN && s.kind[j] != GRAIN)
+        throw InputError("the two swimmer disks overlap: atoms " + std::to_string(s.id[i]) +
+                         " and " + std::to_string(s.id[j]));
+      if (s.kind[i] == GRAIN && s.kind[j] == GRAIN) {
+        factor = std::min(factor, dist / sig);
+      } else {
+        const int gi = s.kind[i] == GRAIN ? i : j;
+        factor = std::min(factor, (dist - (sig - s.disk[gi].r)) / s.disk[gi].r);
+      }
+    });
+    for (int i = 0; i < n; ++i) {
+      const Disk &d = s.disk[i];
+      const bool below = !s.periodic_y && d.y - d.r < s.ywall - sc.overlap_tolerance * d.r;
+      const bool above = s.lid && d.y + d.r > s.lid_y + sc.overlap_tolerance * d.r;
+      if (!below && !above) continue;
+      if (s.kind[i] != GRAIN || sc.initial_overlap == "error")
+        throw InputError("atom " + std::to_string(s.id[i]) + " at y = " + num(d.y + s.ylo) +
+                         " with radius " + num(d.r) +
+                         (below ? " reaches below the floor at y = " + num(s.ywall + s.ylo)
+                                : " reaches above the lid at y = " + num(s.lid_y + s.ylo)));
+      ++rep.pairs;
+      factor = std::min(factor, below ? (d.y - s.ywall) / d.r : (s.lid_y - d.y) / d.r);
+    }
+    if (rep.pairs == 0) break;
+    if (sc.initial_overlap == "error" || pass == 1) {
+      std::ostringstream o;
+      o << "initial overlap: atoms " << rep.id_a << " and " << rep.id_b << " overlap by "
+        << num(rep.worst) << " of their contact distance (" << rep.pairs
+        << " overlapping pairs in all, tolerance " << num(sc.overlap_tolerance)
+        << "); fix the data file or set 'initial_overlap shrink'";
+      throw InputError(o.str());
+    }
+    if (!(factor > 0.5))
+      throw InputError("initial_overlap shrink would scale grain diameters by " + num(factor) +
+                       " (worst pair: atoms " + std::to_string(rep.id_a) + " and " +
+                       std::to_string(rep.id_b) + "); the data file is not a hard-disk packing");
+    factor *= 1.0 - 1e-9;
+    for (int i = 0; i < n; ++i)
+      if (s.kind[i] == GRAIN) {
+        Disk &d = s.disk[i];
+        d.r *= factor;
+        const double dia = 2.0 * d.r;
+        d.m = sc.mass_rule == "area" ? data.density[i] * M_PI * dia * dia / 4.0
+                                     : data.density[i] * M_PI * dia * dia * dia / 6.0;
+      }
+    s.rmax *= factor;
+    s.rmin *= factor;
+    s.log += "initial_overlap shrink: grain diameters scaled by " + num(factor) +
+             " (worst overlap " + num(rep.worst) + ", atoms " + std::to_string(rep.id_a) +
+             " and " + std::to_string(rep.id_b) + ")\n";
+  }
+
+  // initial velocities
+  if (sc.temperature >= 0.0) {
+    Normal gauss(sc.seed);
+    double px = 0.0, py = 0.0, mt = 0.0;
+    for (Disk &d : s.disk) {
+      const double sd = std::sqrt(sc.temperature / d.m);
+      d.vx = sd * gauss();
+      d.vy = sd * gauss();
+      px += d.m * d.vx;
+      py += d.m * d.vy;
+      mt += d.m;
+    }
+    double ke = 0.0;
+    for (Disk &d : s.disk) {
+      d.vx -= px / mt;
+      d.vy -= py / mt;
+      ke += 0.5 * d.m * (d.vx * d.vx + d.vy * d.vy);
+    }
+    if (ke > 0.0) {
+      const double scale = std::sqrt(sc.temperature * n / ke);
+      for (Disk &d : s.disk) {
+        d.vx *= scale;
+        d.vy *= scale;
+      }
+    }
+  }
+
+  // shells
+  s.shell = sc.shell > 0.0 ? sc.shell : 0.1 * dmean;
+  const double reach = 2.0 * s.rmax + 2.0 * s.shell;
+  if (!(reach < s.hLx))
+    throw InputError("box width " + num(s.Lx) + " is too small for grains of diameter " +
+                     num(2.0 * s.rmax) + " with shell " + num(s.shell) + ": need more than " +
+                     num(2.0 * reach));
+  if (s.periodic_y && !(reach < s.hLy))
+    throw InputError("box height " + num(s.Ly) + " is too small for periodic y: need more than " +
+                     num(2.0 * reach));
+  if (w.on) {
+    w.shell = sc.swimmer_shell > 0.0 ? sc.swimmer_shell : dmean;
+    const double sreach = 0.5 * w.params.dplus + w.shell + s.rmax + s.shell;
+    if (!(sreach < s.hLx))
+      throw InputError("box width " + num(s.Lx) + " is too small for a swimmer disk of D+ = " +
+                       num(w.params.dplus) + ": need more than " + num(2.0 * sreach));
+  }
+  s.lid_shell = sc.lid_shell > 0.0 ? sc.lid_shell : 0.5 * dmean;
+
+  // swimmer schedule, bond and direction
+  if (w.on) {
+    const int a = w.disk[0], p = w.disk[1];
+    swimmer_set_segment(s, -1, 0);
+    const double mmin = w.mass_area ? disk_mass(w.density, w.params.dminus, 2)
+                                    : std::min(s.disk[a].m, s.disk[p].m);
+    const double omega = std::sqrt(2.0 * w.K / mmin);
+    w.h = sc.bond_dt > 0.0 ? sc.bond_dt : 2.0 * M_PI / omega / 64.0;
+    if (omega * w.h >= 2.0)
+      throw InputError("bond_dt " + num(w.h) + " is unstable for bond_k " + num(w.K) +
+                       ": omega dt = " + num(omega * w.h) + " >= 2 (omega = " + num(omega) +
+                       "); use bond_dt below " + num(2.0 / omega));
+    if (omega * w.h > 0.5)
+      s.log += "warning: bond_dt " + num(w.h) + " gives omega dt = " + num(omega * w.h) +
+               " > 0.5; the bond's kick scheme is inaccurate there\n";
+    w.kick_t0 = 0.0;
+    w.kick_k = 0;
+    const double dx = s.min_image_x(s.disk[a].x - s.disk[p].x);
+    const double dy = s.min_image_y(s.disk[a].y - s.disk[p].y);
+    const double L = std::sqrt(dx * dx + dy * dy);
+    w.ex = dx / L;
+    w.ey = dy / L;
+    for (int k = 0; k < 2; ++k) {
+      const Disk &d = s.disk[w.disk[k]];
+      w.bx[k] = d.x;
+      w.by[k] = d.y;
+      w.bR[k] = d.r + w.shell;
+    }
+    w.U_initial = bond_energy(s);
+    swimmer_stroke_boundary(s);    // seg_index < 0: only sets the stroke's start values
+  }
+  s.lid_Y = s.lid_y;
+
+  // cell grid of build positions
+  {
+    const double cmin = 2.0 * (s.rmax + s.shell);
+    s.ncx = std::max(1, static_cast<int>(s.Lx / cmin));
+    s.csx = s.Lx / s.ncx;
+    double H;
+    if (s.periodic_y) H = s.Ly;
+    else {
+      H = 0.0;
+      for (const Disk &d : s.disk) H = std::max(H, d.y + d.r);
+      if (s.lid) H = std::max(H, s.lid_y);
+      H += cmin;
+    }
+    s.ncy = std::max(1, static_cast<int>(H / cmin));
+    s.csy = H / s.ncy;
+    s.head.assign(static_cast<std::size_t>(s.ncx) * s.ncy, -1);
+    s.cnext.assign(n, -1);
+    s.cprev.assign(n, -1);
+    s.cell.assign(n, -1);
+  }
+
+  // neighbour lists: bound from core exclusion (docs/edmd.md)
+  {
+    const double rout = 2.0 * s.rmax + 4.0 * s.shell + s.rmin;
+    const double bound = (rout * rout - s.rmin * s.rmin) / (s.rmin * s.rmin);
+    s.cap = static_cast<int>(std::ceil(bound)) + 4;
+    s.nb.assign(static_cast<std::size_t>(n) * s.cap, -1);
+    s.nnb.assign(n, 0);
+    s.bx.assign(n, 0.0);
+    s.by.assign(n, 0.0);
+  }
+  s.lidlist.init(n, NEAR_LID);
+  s.swimlist[0].init(n, NEAR_A);
+  s.swimlist[1].init(n, NEAR_P);
+  for (int i = 0; i < n; ++i) {
+    if (s.kind[i] != GRAIN) continue;
+    if (s.g > 0.0) build_list<FullGravity>(s, i);
+    else build_list<FullFlat>(s, i);
+  }
+  if (w.on) {
+    // the swimmer disks gather their grains
+    for (int k = 0; k < 2; ++k) {
+      for (int i = 0; i < n; ++i) {
+        if (s.kind[i] != GRAIN) continue;
+        const double dx = s.min_image_x(s.bx[i] - w.bx[k]);
+        const double dy = s.min_image_y(s.by[i] - w.by[k]);
+        const double lim = s.disk[i].r + s.shell + w.bR[k];
+        if (dx * dx + dy * dy < lim * lim) s.swimlist[k].add(i, s.flags);
+      }
+    }
+  }
+
+  s.now = 0.0;
+  if (s.g > 0.0) init_events<FullGravity>(s);
+  else init_events<FullFlat>(s);
+  s.energy0 = 0.0;
+  s.energy0 = energy().total();
+}
+
+/* ----------------------------------------------------------------------
+   output files named by the scene
+------------------------------------------------------------------------- */
+
+void Engine::open_outputs(bool append)
+{
+  State &s = *s_;
+  const Scene &sc = s.scene;
+  if (s.strokes_fp) {
+    std::fclose(s.strokes_fp);
+    s.strokes_fp = nullptr;
+  }
+  if (s.sw.on && !sc.strokes_file.empty()) {
+    const std::string path = sc.resolve(sc.strokes_file);
+    s.strokes_fp = std::fopen(path.c_str(), append ? "a" : "w");
+    if (!s.strokes_fp) throw InputError("cannot write strokes file '" + path + "'");
+    if (!append) stroke_file_write(s.strokes_fp, stroke_file_header("edmd", s.sw.params));
+  }
+  if (!append && !sc.dump_file.empty() && sc.dump_every > 0.0) {
+    const std::string path = sc.resolve(sc.dump_file);
+    std::FILE *fp = std::fopen(path.c_str(), "w");
+    if (!fp) throw InputError("cannot write dump file '" + path + "'");
+    std::fclose(fp);
+  }
+  if (!append && !sc.thermo_file.empty() && sc.thermo_every > 0.0) {
+    const std::string path = sc.resolve(sc.thermo_file);
+    std::FILE *fp = std::fopen(path.c_str(), "w");
+    if (!fp) throw InputError("cannot write thermo file '" + path + "'");
+    std::fclose(fp);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void Engine::run_until(double t)
+{
+  if (!(t >= s_->now)) return;
+  dispatch_run(*s_, t);
+}
+
+void Engine::run(double duration)
+{
+  State &s = *s_;
+  const Scene &sc = s.scene;
+  if (!(duration >= 0.0)) throw InputError("run: duration " + num(duration) + " must not be negative");
+  const double tend = s.now + duration;
+  if (sc.thermo_every > 0.0 && s.next_thermo == 1 && s.now == 0.0) thermo_line(true);
+  while (true) {
+    double tnext = tend;
+    const double td = sc.dump_every > 0.0 ? s.next_dump * sc.dump_every : NEVER;
+    const double tt = sc.thermo_every > 0.0 ? s.next_thermo * sc.thermo_every : NEVER;
+    const double tk = sc.checkpoint_every > 0.0 ? s.next_checkpoint * sc.checkpoint_every : NEVER;
+    tnext = std::min(std::min(tnext, td), std::min(tt, tk));
+    dispatch_run(s, tnext);
+    if (td <= tnext) {
+      write_dump(sc.resolve(sc.dump_file), true);
+      ++s.next_dump;
+    }
+    if (tt <= tnext) {
+      thermo_line(false);
+      ++s.next_thermo;
+    }
+    if (tk <= tnext) {
+      ++s.next_checkpoint;
+      save_checkpoint(sc.resolve(sc.checkpoint_file));
+    }
+    if (tnext >= tend) break;
+  }
+}
+
+void Engine::run_scene()
+{
+  if (s_->scene.run_time > s_->now) run(s_->scene.run_time - s_->now);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void Engine::thermo_line(bool header)
+{
+  State &s = *s_;
+  std::FILE *fp = stdout;
+  bool close = false;
+  if (!s.scene.thermo_file.empty()) {
+    fp = std::fopen(s.scene.resolve(s.scene.thermo_file).c_str(), "a");
+    if (!fp) return;
+    close = true;
+  }
+  if (header) {
+    std::fprintf(fp, "# time events collisions kinetic potential lid_y bond dissipated "
+                     "swimmer_work residual\n");
+  } else {
+    const EnergyTerms E = energy();
+    std::fprintf(fp, "%.10g %" PRIu64 " %" PRIu64 " %.10g %.10g %.10g %.10g %.10g %.10g %.3e\n",
+                 s.now, s.n_events, s.n_pair, E.kinetic, E.potential, lid_height(), E.bond,
+                 E.dissipated, E.swimmer_work(), E.residual);
+  }
+  if (close) std::fclose(fp);
+  else std::fflush(fp);
+}
+
+/* ----------------------------------------------------------------------
+   accessors (all evaluate at "now" without touching the lazy state)
+------------------------------------------------------------------------- */
+
+double Engine::time() const { return s_->now; }
+int Engine::size() const { return s_->n; }
+const Scene &Engine::scene() const { return s_->scene; }
+double Engine::box_width() const { return s_->Lx; }
+std::string Engine::log() const { return s_->log; }
+
+std::vector<long> Engine::ids() const { return s_->id; }
+std::vector<int> Engine::types() const { return std::vector<int>(s_->type.begin(), s_->type.end()); }
+
+std::vector<double> Engine::positions() const
+{
+  const State &s = *s_;
+  std::vector<double> out(2 * static_cast<std::size_t>(s.n));
+  for (int i = 0; i < s.n; ++i) {
+    double x, y, vx, vy;
+    s.state_at(i, s.now, x, y, vx, vy);
+    if (x >= s.Lx) x -= s.Lx;
+    if (x < 0.0) x += s.Lx;
+    if (s.periodic_y) {
+      if (y >= s.Ly) y -= s.Ly;
+      if (y < 0.0) y += s.Ly;
+    }
+    out[2 * i] = x + s.xlo;
+    out[2 * i + 1] = y + s.ylo;
+  }
+  return out;
+}
+
+std::vector<double> Engine::unwrapped() const
+{
+  const State &s = *s_;
+  std::vector<double> out(2 * static_cast<std::size_t>(s.n));
+  for (int i = 0; i < s.n; ++i) {
+    double x, y, vx, vy;
+    s.state_at(i, s.now, x, y, vx, vy);
+    out[2 * i] = x + s.imgx[i] * s.Lx + s.xlo;
+    out[2 * i + 1] = y + (s.periodic_y ? s.imgy[i] * s.Ly : 0.0) + s.ylo;
+  }
+  return out;
+}
+
+std::vector<double> Engine::velocities() const
+{
+  const State &s = *s_;
+  std::vector<double> out(2 * static_cast<std::size_t>(s.n));
+  for (int i = 0; i < s.n; ++i) {
+    double x, y, vx, vy;
+    s.state_at(i, s.now, x, y, vx, vy);
+    out[2 * i] = vx;
+    out[2 * i + 1] = vy;
+  }
+  return out;
+}
+
+std::vector<double> Engine::radii() const
+{
+  const State &s = *s_;
+  std::vector<double> out(s.n);
+  for (int i = 0; i < s.n; ++i) out[i] = s.radius_at(i, s.now);
+  return out;
+}
+
+std::vector<double> Engine::masses() const
+{
+  const State &s = *s_;
+  std::vector<double> out(s.n);
+  for (int i = 0; i < s.n; ++i) out[i] = s.mass_at(i, s.now);
+  return out;
+}
+
+/* ---------------------------------------------------------------------- */
+
+EnergyTerms Engine::energy() const
+{
+  const State &s = *s_;
+  EnergyTerms E;
+  double pending_mass = 0.0;
+  for (int i = 0; i < s.n; ++i) {
+    double x, y, vx, vy;
+    s.state_at(i, s.now, x, y, vx, vy);
+    const double m = s.mass_at(i, s.now);
+    const double v2 = vx * vx + vy * vy;
+    E.kinetic += 0.5 * m * v2;
+    E.potential += m * s.g * y;
+    if (s.kind[i] != GRAIN) pending_mass += (m - s.disk[i].m) * (0.5 * v2 + s.g * y);
+  }
+  if (s.lid) {
+    double yl, vl;
+    s.lid_at(s.now, yl, vl);
+    E.lid_kinetic = 0.5 * s.lid_mass * vl * vl;
+    E.lid_potential = s.lid_mass * s.g * yl;
+  }
+  E.bond = bond_energy(s);
+  E.dissipated = s.dissipated;
+  E.work_inflation = s.sw.total_inflation;
+  E.work_bond = s.sw.on ? s.sw.total_kicks + E.bond - s.sw.U_initial : 0.0;
+  E.mass_change = s.sw.total_mass + pending_mass;
+  E.initial = s.energy0;
+  E.residual = (E.total() + E.dissipated) - (E.initial + E.swimmer_work());
+  return E;
+}
+
+Counters Engine::counters() const
+{
+  const State &s = *s_;
+  Counters c;
+  c.events = s.n_events;
+  c.collisions = s.n_pair;
+  c.wall = s.n_wall;
+  c.lid = s.n_lidc;
+  c.rebuilds = s.n_rebuild;
+  c.stale = s.n_invalid;
+  c.clock = s.n_clock;
+  c.kicks = s.n_kick;
+  c.tc_elastic = s.n_tc;
+  c.null = s.n_null;
+  c.swimmer = s.n_swimmer;
+  c.max_contact_overlap = s.max_contact_overlap;
+  return c;
+}
+
+SwimmerInfo Engine::swimmer() const
+{
+  const State &s = *s_;
+  SwimmerInfo info;
+  info.on = s.sw.on;
+  if (!info.on) return info;
+  info.phase = s.sw.phase;
+  info.strokes = s.sw.strokes_done;
+  info.bond_dt = s.sw.h;
+  double xa, ya, vxa, vya, xp, yp, vxp, vyp;
+  s.state_at(s.sw.disk[0], s.now, xa, ya, vxa, vya);
+  s.state_at(s.sw.disk[1], s.now, xp, yp, vxp, vyp);
+  const double dx = s.min_image_x(xa - xp), dy = s.min_image_y(ya - yp);
+  info.length = std::sqrt(dx * dx + dy * dy);
+  info.l0 = s.l0_at(s.now);
+  info.da = 2.0 * s.sw_radius(0, s.now);
+  info.dp = 2.0 * s.sw_radius(1, s.now);
+  for (int k = 0; k < 2; ++k) {
+    info.work[k] = s.sw.total_work[k];
+    info.translation[k] = s.sw.total_translation[k];
+    info.inflation[k] = s.sw.total_disk_inflation[k];
+  }
+  return info;
+}
+
+const std::vector<StrokeRecord> &Engine::strokes() const { return s_->sw.records; }
+StrokeParams Engine::stroke_params() const { return s_->sw.params; }
+
+double Engine::lid_height() const
+{
+  if (!s_->lid) return 0.0;
+  double y, v;
+  s_->lid_at(s_->now, y, v);
+  return y + s_->ylo;
+}
+
+double Engine::lid_velocity() const
+{
+  if (!s_->lid) return 0.0;
+  double y, v;
+  s_->lid_at(s_->now, y, v);
+  return v;
+}
+
+double Engine::virial_sum() const { return s_->virial; }
+double Engine::virial_window() const { return s_->now - s_->virial_t0; }
+void Engine::reset_virial()
+{
+  s_->virial = 0.0;
+  s_->virial_t0 = s_->now;
+}
+
+double Engine::compressibility() const
+{
+  const double ke = energy().kinetic;
+  const double dt = virial_window();
+  if (!(dt > 0.0) || !(ke > 0.0)) return 0.0;
+  // P A = N T + sum(sigma J) / (2 dt), N T = KE in 2D
+  return 1.0 + s_->virial / (2.0 * dt * ke);
+}
+
+/* ----------------------------------------------------------------------
+   brute-force overlap check at the current time (floor and lid included)
+------------------------------------------------------------------------- */
+
+OverlapReport Engine::check_overlaps(double tolerance) const
+{
+  const State &s = *s_;
+  OverlapReport rep;
+  rep.worst = -1.0e300;
+  auto note = [&](double ov, long a, long b) {
+    if (ov > tolerance) ++rep.pairs;
+    if (ov > rep.worst) {
+      rep.worst = ov;
+      rep.id_a = a;
+      rep.id_b = b;
+    }
+  };
+  for_each_near_pair(s, [&](int i, int j, double dist) {
+    const double sig = s.radius_at(i, s.now) + s.radius_at(j, s.now);
+    note((sig - dist) / sig, s.id[i], s.id[j]);
+  });
+  double ylid = 0.0, vlid = 0.0;
+  if (s.lid) s.lid_at(s.now, ylid, vlid);
+  for (int i = 0; i < s.n; ++i) {
+    double x, y, vx, vy;
+    s.state_at(i, s.now, x, y, vx, vy);
+    const double r = s.radius_at(i, s.now);
+    if (!s.periodic_y) note((s.ywall - (y - r)) / r, s.id[i], -1);    // -1: the floor
+    if (s.lid) note((y + r - ylid) / r, s.id[i], -2);                   // -2: the lid
+  }
+  return rep;
+}
+
+/* ---------------------------------------------------------------------- */
+
+std::string Engine::check_invariants() const
+{
+  const State &s = *s_;
+  if (!s.heap.valid()) return "event heap order broken";
+  for (int i = 0; i < s.n; ++i) {
+    if (s.ev[i].t < s.now - 1e-9) return "event of atom " + std::to_string(s.id[i]) + " in the past";
+    if (s.kind[i] != GRAIN) continue;
+    const int32_t *l = &s.nb[static_cast<std::size_t>(i) * s.cap];
+    for (int k = 0; k < s.nnb[i]; ++k) {
+      const int j = l[k];
+      const int32_t *lj = &s.nb[static_cast<std::size_t>(j) * s.cap];
+      if (std::find(lj, lj + s.nnb[j], i) == lj + s.nnb[j])
+        return "neighbour lists not symmetric: " + std::to_string(s.id[i]) + " " +
+               std::to_string(s.id[j]);
+    }
+    // a disk stays inside its shell
+    double x, y, vx, vy;
+    s.state_at(i, s.now, x, y, vx, vy);
+    const double dx = s.min_image_x(x - s.bx[i]), dy = s.min_image_y(y - s.by[i]);
+    if (std::sqrt(dx * dx + dy * dy) > s.shell * (1.0 + 1e-9) + 1e-12)
+      return "atom " + std::to_string(s.id[i]) + " left its neighbour shell";
+  }
+  return {};
+}
+
+/* ----------------------------------------------------------------------
+   LAMMPS-style text dump (OVITO reads it; ITEM: TIME as dump_modify time)
+------------------------------------------------------------------------- */
+
+void Engine::write_dump(const std::string &path, bool append) const
+{
+  const State &s = *s_;
+  std::FILE *fp = std::fopen(path.c_str(), append ? "a" : "w");
+  if (!fp) throw InputError("cannot write dump file '" + path + "'");
+  const std::vector<double> xy = positions(), v = velocities(), r = radii();
+  const double ytop = s.periodic_y ? s.ylo + s.Ly : (s.lid ? lid_height() : s.ylo + s.Ly);
+  std::fprintf(fp, "ITEM: TIME\n%.16g\nITEM: TIMESTEP\n%ld\nITEM: NUMBER OF ATOMS\n%d\n", s.now,
+               s.dump_frames, s.n);
+  std::fprintf(fp, "ITEM: BOX BOUNDS pp %s pp\n%.16g %.16g\n%.16g %.16g\n%.16g %.16g\n",
+               s.periodic_y ? "pp" : "ff", s.xlo, s.xlo + s.Lx, s.ylo, ytop, s.zlo, s.zhi);
+  std::fprintf(fp, "ITEM: ATOMS id type radius x y z vx vy vz\n");
+  for (int i = 0; i < s.n; ++i)
+    std::fprintf(fp, "%ld %d %.10g %.12g %.12g 0 %.10g %.10g 0\n", s.id[i], s.type[i], r[i],
+                 xy[2 * i], xy[2 * i + 1], v[2 * i], v[2 * i + 1]);
+  std::fclose(fp);
+  ++const_cast<State &>(s).dump_frames;
+}
+
+/* ----------------------------------------------------------------------
+   checkpoints: every field of the state, bit for bit, so that a resumed
+   run pops the same events in the same order as an uninterrupted one
+------------------------------------------------------------------------- */
+
+namespace {
+
+static constexpr const char *CHECKPOINT_MAGIC = "sandswim-edmd-checkpoint v1";
+
+struct Writer {
+  std::ofstream out;
+  template <class T>
+  void pod(T &v)
+  {
+    out.write(reinterpret_cast<const char *>(&v), sizeof(T));
+  }
+  template <class T>
+  void vec(std::vector<T> &v)
+  {
+    uint64_t k = v.size();
+    pod(k);
+    if (k) out.write(reinterpret_cast<const char *>(v.data()), sizeof(T) * k);
+  }
+  void str(std::string &v)
+  {
+    uint64_t k = v.size();
+    pod(k);
+    out.write(v.data(), static_cast<std::streamsize>(k));
+  }
+};
+
+struct Reader {
+  std::ifstream in;
+  std::string name;
+  void check()
+  {
+    if (!in) throw InputError("checkpoint '" + name + "' is truncated or unreadable");
+  }
+  template <class T>
+  void pod(T &v)
+  {
+    in.read(reinterpret_cast<char *>(&v), sizeof(T));
+    check();
+  }
+  template <class T>
+  void vec(std::vector<T> &v)
+  {
+    uint64_t k = 0;
+    pod(k);
+    if (k > (uint64_t(1) << 40)) throw InputError("checkpoint '" + name + "' is corrupt");
+    v.resize(k);
+    if (k) in.read(reinterpret_cast<char *>(v.data()), sizeof(T) * k);
+    check();
+  }
+  void str(std::string &v)
+  {
+    uint64_t k = 0;
+    pod(k);
+    if (k > (uint64_t(1) << 32)) throw InputError("checkpoint '" + name + "' is corrupt");
+    v.resize(k);
+    in.read(&v[0], static_cast<std::streamsize>(k));
+    check();
+  }
+};
+
+template <class Ar>
+void serialize(Ar &ar, State &s)
+{
+  ar.pod(s.n);
+  ar.pod(s.LID);
+  ar.pod(s.CLOCK);
+  ar.pod(s.nslot);
+  ar.pod(s.xlo);
+  ar.pod(s.ylo);
+  ar.pod(s.Lx);
+  ar.pod(s.hLx);
+  ar.pod(s.Ly);
+  ar.pod(s.hLy);
+  ar.pod(s.periodic_y);
+  ar.pod(s.ywall);
+  ar.pod(s.g);
+  ar.pod(s.e_gg);
+  ar.pod(s.e_sg);
+  ar.pod(s.e_wall);
+  ar.pod(s.e_lid);
+  ar.pod(s.tc);
+  ar.pod(s.zlo);
+  ar.pod(s.zhi);
+  ar.pod(s.use_minimal);
+  ar.vec(s.disk);
+  ar.vec(s.id);
+  ar.vec(s.type);
+  ar.vec(s.kind);
+  ar.vec(s.flags);
+  ar.vec(s.imgx);
+  ar.vec(s.imgy);
+  ar.vec(s.count);
+  ar.vec(s.ev);
+  ar.vec(s.heap.nodes());
+  ar.vec(s.heap.positions());
+  ar.pod(s.now);
+  ar.pod(s.shell);
+  ar.pod(s.rmax);
+  ar.pod(s.rmin);
+  ar.pod(s.cap);
+  ar.vec(s.nb);
+  ar.vec(s.nnb);
+  ar.vec(s.bx);
+  ar.vec(s.by);
+  ar.pod(s.ncx);
+  ar.pod(s.ncy);
+  ar.pod(s.csx);
+  ar.pod(s.csy);
+  ar.vec(s.head);
+  ar.vec(s.cnext);
+  ar.vec(s.cprev);
+  ar.vec(s.cell);
+  for (Special *sp : {&s.lidlist, &s.swimlist[0], &s.swimlist[1]}) {
+    ar.vec(sp->members);
+    ar.vec(sp->slot);
+    ar.pod(sp->bit);
+  }
+  ar.pod(s.lid);
+  ar.pod(s.lid_y);
+  ar.pod(s.lid_vy);
+  ar.pod(s.lid_t);
+  ar.pod(s.lid_mass);
+  ar.pod(s.lid_Y);
+  ar.pod(s.lid_shell);
+  // swimmer: everything but the record vector is plain data
+  SwimmerState &w = s.sw;
+  ar.pod(w.on);
+  ar.pod(w.disk);
+  ar.pod(w.params);
+  ar.pod(w.start);
+  ar.pod(w.K);
+  ar.pod(w.density);
+  ar.pod(w.mass_area);
+  ar.pod(w.h);
+  ar.pod(w.seg_index);
+  ar.pod(w.seg_sub);
+  ar.pod(w.phase);
+  ar.pod(w.seg_end);
+  ar.pod(w.base_t);
+  ar.pod(w.base_r);
+  ar.pod(w.rate_r);
+  ar.pod(w.kick_k);
+  ar.pod(w.kick_t0);
+  ar.pod(w.bx);
+  ar.pod(w.by);
+  ar.pod(w.bR);
+  ar.pod(w.shell);
+  ar.pod(w.ex);
+  ar.pod(w.ey);
+  ar.pod(w.work_disk);
+  ar.pod(w.stroke_inflation);
+  ar.pod(w.stroke_kicks);
+  ar.pod(w.stroke_U0);
+  ar.pod(w.stroke_mid_x);
+  ar.pod(w.stroke_mid_y);
+  ar.pod(w.strokes_done);
+  ar.pod(w.total_inflation);
+  ar.pod(w.total_kicks);
+  ar.pod(w.total_mass);
+  ar.pod(w.total_work);
+  ar.pod(w.total_translation);
+  ar.pod(w.total_disk_inflation);
+  ar.pod(w.U_initial);
+  ar.vec(w.records);
+  ar.pod(s.dissipated);
+  ar.pod(s.virial);
+  ar.pod(s.virial_t0);
+  ar.pod(s.wall_impulse);
+  ar.pod(s.lid_impulse);
+  ar.pod(s.energy0);
+  ar.pod(s.max_contact_overlap);
+  for (uint64_t *c : {&s.n_events, &s.n_pair, &s.n_wall, &s.n_lidc, &s.n_rebuild, &s.n_invalid,
+                      &s.n_clock, &s.n_kick, &s.n_tc, &s.n_null, &s.n_swimmer})
+    ar.pod(*c);
+  ar.vec(s.wd_start);
+  ar.vec(s.wd_count);
+  ar.pod(s.wd_window);
+  ar.pod(s.wd_max);
+  ar.pod(s.next_dump);
+  ar.pod(s.next_thermo);
+  ar.pod(s.next_checkpoint);
+  ar.pod(s.dump_frames);
+  ar.str(s.log);
+}
+
+}    // namespace
+
+void Engine::save_checkpoint(const std::string &path) const
+{
+  const std::string tmp = path + ".tmp";
+  {
+    Writer w;
+    w.out.open(tmp, std::ios::binary | std::ios::trunc);
+    if (!w.out) throw InputError("cannot write checkpoint '" + path + "'");
+    std::string magic = CHECKPOINT_MAGIC;
+    w.str(magic);
+    std::string scene = s_->scene.to_text();
+    std::string base = s_->scene.base_dir;
+    w.str(scene);
+    w.str(base);
+    serialize(w, *s_);
+    w.out.flush();
+    if (!w.out) throw InputError("writing checkpoint '" + path + "' failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw InputError("cannot move checkpoint into place at '" + path + "'");
+}
+
+Engine Engine::load_checkpoint(const std::string &path)
+{
+  Reader r;
+  r.name = path;
+  r.in.open(path, std::ios::binary);
+  if (!r.in) throw InputError("cannot open checkpoint '" + path + "'");
+  std::string magic, scene_text, base;
+  r.str(magic);
+  if (magic != CHECKPOINT_MAGIC)
+    throw InputError("'" + path + "' is not a sandswim-edmd checkpoint");
+  r.str(scene_text);
+  r.str(base);
+  Engine e;
+  e.s_->scene = Scene::from_text(scene_text, path + " (scene)");
+  e.s_->scene.base_dir = base;
+  serialize(r, *e.s_);
+  e.open_outputs(true);
+  return e;
+}
+
+/* ---------------------------------------------------------------------- */
+
+bool Engine::minimal_kernel_allowed() const
+{
+  const State &s = *s_;
+  return s.periodic_y && s.g == 0.0 && !s.lid && !s.sw.on && s.e_gg == 1.0;
+}
+
+void Engine::use_minimal_kernel(bool on)
+{
+  if (on && !minimal_kernel_allowed())
+    throw InputError("the minimal kernel needs a periodic, gravity-free, elastic scene with no "
+                     "lid and no swimmer");
+  s_->use_minimal = on;
+}
+
+bool Engine::using_minimal_kernel() const { return s_->use_minimal; }
+
+}    // namespace edmd
+}    // namespace sandswim

@@ -1,0 +1,316 @@
+/* ----------------------------------------------------------------------
+   sandswim - the pybind11 binding of the event-driven engine: sandswim._edmd
+
+   Thin, HOOMD-style: one export_X(pybind11::module &) per exported type,
+   no logic beyond converting arrays and dictionaries.  The friendly layer
+   is src/python/sandswim/edmd.py.
+------------------------------------------------------------------------- */
+
+#include "edmd.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <string>
+
+namespace py = pybind11;
+using namespace sandswim;
+using namespace sandswim::edmd;
+
+namespace {
+
+/* ---------------------------------------------------------------------- */
+
+std::string as_scene_value(const py::handle &v)
+{
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "on" : "off";
+  if (py::isinstance<py::float_>(v)) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.17g", v.cast<double>());
+    return buf;
+  }
+  return py::str(v).cast<std::string>();
+}
+
+Scene scene_from_dict(const py::dict &d)
+{
+  Scene sc;
+  for (const auto &kv : d) sc.set(py::str(kv.first).cast<std::string>(), as_scene_value(kv.second));
+  return sc;
+}
+
+py::array_t<double> pairs(const std::vector<double> &v)
+{
+  const py::ssize_t n = static_cast<py::ssize_t>(v.size() / 2);
+  py::array_t<double> a({n, py::ssize_t(2)});
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+template <class T>
+py::array_t<T> flat(const std::vector<T> &v)
+{
+  py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+/* ----------------------------------------------------------------------
+   a system from arrays: positions (N, 2), diameters (N), densities (N)
+------------------------------------------------------------------------- */
+
+Engine engine_from_arrays(py::array_t<double, py::array::c_style | py::array::forcecast> positions,
+                          py::array_t<double, py::array::c_style | py::array::forcecast> diameters,
+                          py::array_t<double, py::array::c_style | py::array::forcecast> densities,
+                          std::vector<double> box, py::object velocities, py::object ids,
+                          py::object types, const py::dict &scene)
+{
+  if (positions.ndim() != 2 || positions.shape(1) != 2)
+    throw InputError("positions must have shape (N, 2)");
+  const py::ssize_t n = positions.shape(0);
+  if (diameters.ndim() != 1 || diameters.shape(0) != n)
+    throw InputError("diameters must have shape (N,)");
+  if (densities.ndim() != 1 || densities.shape(0) != n)
+    throw InputError("densities must have shape (N,)");
+  if (box.size() != 4) throw InputError("box is (xlo, xhi, ylo, yhi)");
+  DataFile d;
+  d.xlo = box[0];
+  d.xhi = box[1];
+  d.ylo = box[2];
+  d.yhi = box[3];
+  if (!(d.xhi > d.xlo) || !(d.yhi > d.ylo)) throw InputError("box: need xhi > xlo and yhi > ylo");
+  const double *p = positions.data();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    d.id.push_back(static_cast<long>(i + 1));
+    d.type.push_back(1);
+    d.x.push_back(p[2 * i]);
+    d.y.push_back(p[2 * i + 1]);
+    d.diameter.push_back(diameters.data()[i]);
+    d.density.push_back(densities.data()[i]);
+    if (!(d.diameter.back() > 0.0)) throw InputError("diameters must be positive");
+    if (!(d.density.back() > 0.0)) throw InputError("densities must be positive");
+  }
+  d.vx.assign(n, 0.0);
+  d.vy.assign(n, 0.0);
+  if (!velocities.is_none()) {
+    auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(velocities);
+    if (!v || v.ndim() != 2 || v.shape(0) != n || v.shape(1) != 2)
+      throw InputError("velocities must have shape (N, 2)");
+    for (py::ssize_t i = 0; i < n; ++i) {
+      d.vx[i] = v.data()[2 * i];
+      d.vy[i] = v.data()[2 * i + 1];
+    }
+    d.has_velocities = true;
+  }
+  if (!ids.is_none()) {
+    auto v = ids.cast<std::vector<long>>();
+    if (static_cast<py::ssize_t>(v.size()) != n) throw InputError("ids must have length N");
+    d.id = v;
+  }
+  if (!types.is_none()) {
+    auto v = types.cast<std::vector<int>>();
+    if (static_cast<py::ssize_t>(v.size()) != n) throw InputError("types must have length N");
+    d.type = v;
+  }
+  return Engine(scene_from_dict(scene), d);
+}
+
+Engine engine_from_data(const std::string &data_path, const py::dict &scene)
+{
+  Scene sc = scene_from_dict(scene);
+  sc.data_file = data_path;
+  return Engine(sc, DataFile::read(data_path));
+}
+
+Engine engine_from_scene(const std::string &scene_path, const py::dict &overrides)
+{
+  Scene sc = Scene::from_file(scene_path);
+  for (const auto &kv : overrides)
+    sc.set(py::str(kv.first).cast<std::string>(), as_scene_value(kv.second));
+  if (sc.data_file.empty()) throw InputError(scene_path + ": no data file: set 'data FILE'");
+  return Engine(sc, DataFile::read(sc.resolve(sc.data_file)));
+}
+
+py::dict energy_dict(const Engine &e)
+{
+  const EnergyTerms E = e.energy();
+  py::dict d;
+  d["kinetic"] = E.kinetic;
+  d["potential"] = E.potential;
+  d["lid_kinetic"] = E.lid_kinetic;
+  d["lid_potential"] = E.lid_potential;
+  d["bond"] = E.bond;
+  d["dissipated"] = E.dissipated;
+  d["work_inflation"] = E.work_inflation;
+  d["work_bond"] = E.work_bond;
+  d["mass_change"] = E.mass_change;
+  d["initial"] = E.initial;
+  d["total"] = E.total();
+  d["swimmer_work"] = E.swimmer_work();
+  d["residual"] = E.residual;
+  return d;
+}
+
+py::dict counters_dict(const Engine &e)
+{
+  const Counters c = e.counters();
+  py::dict d;
+  d["events"] = c.events;
+  d["collisions"] = c.collisions;
+  d["wall"] = c.wall;
+  d["lid"] = c.lid;
+  d["rebuilds"] = c.rebuilds;
+  d["stale"] = c.stale;
+  d["clock"] = c.clock;
+  d["kicks"] = c.kicks;
+  d["tc_elastic"] = c.tc_elastic;
+  d["null"] = c.null;
+  d["swimmer"] = c.swimmer;
+  d["max_contact_overlap"] = c.max_contact_overlap;
+  return d;
+}
+
+py::dict swimmer_dict(const Engine &e)
+{
+  const SwimmerInfo s = e.swimmer();
+  py::dict d;
+  d["on"] = s.on;
+  d["phase"] = s.phase;
+  d["strokes"] = s.strokes;
+  d["bond_dt"] = s.bond_dt;
+  d["length"] = s.length;
+  d["l0"] = s.l0;
+  d["da"] = s.da;
+  d["dp"] = s.dp;
+  d["work"] = py::make_tuple(s.work[0], s.work[1]);
+  d["translation"] = py::make_tuple(s.translation[0], s.translation[1]);
+  d["inflation"] = py::make_tuple(s.inflation[0], s.inflation[1]);
+  return d;
+}
+
+// the per-stroke rows, column by column, named as in the stroke file
+py::dict strokes_dict(const Engine &e)
+{
+  const auto &rows = e.strokes();
+  const StrokeParams p = e.stroke_params();
+  const std::size_t n = rows.size();
+  std::vector<double> stroke(n), time(n), dx(n), W(n), V(n), E(n), F(n), WA(n);
+  std::vector<double> wd[2][4];
+  for (auto &disk : wd)
+    for (auto &c : disk) c.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const StrokeObservables o = stroke_observables(p, rows[i].dx, rows[i].work());
+    stroke[i] = static_cast<double>(rows[i].stroke);
+    time[i] = rows[i].time;
+    dx[i] = o.dx;
+    W[i] = o.work;
+    V[i] = o.velocity;
+    E[i] = o.efficiency;
+    F[i] = o.frequency;
+    WA[i] = rows[i].work_actuator;
+    for (int k = 0; k < 2; ++k)
+      for (int ph = 0; ph < 4; ++ph) wd[k][ph][i] = rows[i].work_disk[k][ph];
+  }
+  py::dict d;
+  d["stroke"] = flat(stroke);
+  d["time"] = flat(time);
+  d["dx"] = flat(dx);
+  d["W"] = flat(W);
+  d["V"] = flat(V);
+  d["E"] = flat(E);
+  d["F"] = flat(F);
+  const char *names[2][4] = {{"WA_A", "WA_B", "WA_C", "WA_D"}, {"WP_A", "WP_B", "WP_C", "WP_D"}};
+  for (int k = 0; k < 2; ++k)
+    for (int ph = 0; ph < 4; ++ph) d[names[k][ph]] = flat(wd[k][ph]);
+  d["W_actuator"] = flat(WA);
+  return d;
+}
+
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+void export_Scene(py::module &m)
+{
+  m.def("scene_keys", &Scene::keys, "All keys a scene file (or scene dict) may set.");
+  m.def(
+      "scene_text",
+      [](const py::dict &d) { return scene_from_dict(d).to_text(); },
+      "The full scene (defaults filled in) that a dict of keys describes, as scene-file text.");
+}
+
+void export_Engine(py::module &m)
+{
+  py::class_<Engine>(m, "Engine", "The event-driven hard-disk engine (docs/edmd.md).")
+      .def_static("from_arrays", &engine_from_arrays, py::arg("positions"), py::arg("diameters"),
+                  py::arg("densities"), py::arg("box"), py::arg("velocities") = py::none(),
+                  py::arg("ids") = py::none(), py::arg("types") = py::none(),
+                  py::arg("scene") = py::dict())
+      .def_static("from_data_file", &engine_from_data, py::arg("path"),
+                  py::arg("scene") = py::dict())
+      .def_static("from_scene_file", &engine_from_scene, py::arg("path"),
+                  py::arg("overrides") = py::dict())
+      .def_static("load_checkpoint", &Engine::load_checkpoint, py::arg("path"))
+      .def("run", &Engine::run, py::arg("duration"), py::call_guard<py::gil_scoped_release>())
+      .def("run_until", &Engine::run_until, py::arg("time"),
+           py::call_guard<py::gil_scoped_release>())
+      .def("run_scene", &Engine::run_scene, py::call_guard<py::gil_scoped_release>())
+      .def_property_readonly("time", &Engine::time)
+      .def_property_readonly("size", &Engine::size)
+      .def_property_readonly("box_width", &Engine::box_width)
+      .def_property_readonly("lid_height", &Engine::lid_height)
+      .def_property_readonly("lid_velocity", &Engine::lid_velocity)
+      .def_property_readonly("log", &Engine::log)
+      .def("positions", [](const Engine &e) { return pairs(e.positions()); })
+      .def("unwrapped", [](const Engine &e) { return pairs(e.unwrapped()); })
+      .def("velocities", [](const Engine &e) { return pairs(e.velocities()); })
+      .def("radii", [](const Engine &e) { return flat(e.radii()); })
+      .def("masses", [](const Engine &e) { return flat(e.masses()); })
+      .def("ids", [](const Engine &e) { return flat(e.ids()); })
+      .def("types", [](const Engine &e) { return flat(e.types()); })
+      .def("energy", &energy_dict)
+      .def("counters", &counters_dict)
+      .def("swimmer", &swimmer_dict)
+      .def("strokes", &strokes_dict)
+      .def("compressibility", &Engine::compressibility)
+      .def("reset_virial", &Engine::reset_virial)
+      .def_property_readonly("virial_sum", &Engine::virial_sum)
+      .def_property_readonly("virial_window", &Engine::virial_window)
+      .def(
+          "check_overlaps",
+          [](const Engine &e, double tol) {
+            const OverlapReport r = e.check_overlaps(tol);
+            py::dict d;
+            d["worst"] = r.worst;
+            d["id_a"] = r.id_a;
+            d["id_b"] = r.id_b;
+            d["pairs"] = r.pairs;
+            return d;
+          },
+          py::arg("tolerance") = 0.0)
+      .def("check_invariants", &Engine::check_invariants)
+      .def("write_dump", &Engine::write_dump, py::arg("path"), py::arg("append") = false)
+      .def("save_checkpoint", &Engine::save_checkpoint, py::arg("path"))
+      .def("use_minimal_kernel", &Engine::use_minimal_kernel, py::arg("on"))
+      .def_property_readonly("scene_text", [](const Engine &e) { return e.scene().to_text(); });
+}
+
+PYBIND11_MODULE(_edmd, m)
+{
+  m.doc() = "sandswim's event-driven hard-disk engine (C++ core; see sandswim.edmd)";
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  static py::exception<WatchdogError> watchdog_error(m, "WatchdogError", PyExc_RuntimeError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError &e) {
+      input_error(e.what());
+    } catch (const WatchdogError &e) {
+      watchdog_error(e.what());
+    }
+  });
+  export_Scene(m);
+  export_Engine(m);
+}
