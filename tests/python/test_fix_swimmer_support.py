@@ -25,7 +25,7 @@ SIZE_VECTOR = len(V)
 
 def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dplus=4.0,
                period=0.5, swimmer="", kn=1.0e4, grain_damp=0.0, dt=1.0e-3, centre=None,
-               axis=0, fixid="sw", swimmers=None, hole=0.6, grains=True):
+               axis=0, fixid="sw", swimmers=None, hole=0.6, grains=True, commands=""):
     """LAMMPS input for a periodic bed of grains around one (or more) swimmers.
 
     The grains sit on a square (2D) or simple cubic (3D) lattice of the given
@@ -36,7 +36,8 @@ def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dpl
     frictionless, ``grain_damp`` = 0 is elastic.
 
     ``swimmers`` is a list of (fixid, centre, axis, extra keywords); by default
-    one swimmer ``fixid`` at ``centre`` along ``axis``.
+    one swimmer ``fixid`` at ``centre`` along ``axis``.  ``commands`` are
+    appended last (e.g. a velocity command).
     """
     if centre is None:
         centre = [0.5 * box] * 3
@@ -56,6 +57,8 @@ def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dpl
         "create_box 2 box",
     ]
     if grains:
+        # commensurate with the periodic box, so no grain overlaps its neighbour's image
+        spacing = box / round(box / spacing)
         if dim == 2:
             lines.append(f"lattice sq {1.0 / spacing ** 2:.17g}")
         else:
@@ -108,7 +111,7 @@ def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dpl
     ]
     if dim == 2:
         lines.append("fix twod all enforce2d")
-    lines += [f"timestep {dt}", "thermo 0"]
+    lines += [f"timestep {dt}", "thermo 0", commands]
     return "\n".join(lines) + "\n"
 
 
