@@ -25,7 +25,8 @@ SIZE_VECTOR = len(V)
 
 def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dplus=4.0,
                period=0.5, swimmer="", kn=1.0e4, grain_damp=0.0, dt=1.0e-3, centre=None,
-               axis=0, fixid="sw", swimmers=None, hole=0.6, grains=True, commands=""):
+               axis=0, fixid="sw", swimmers=None, hole=0.6, grains=True, commands="",
+               separation=None):
     """LAMMPS input for a periodic bed of grains around one (or more) swimmers.
 
     The grains sit on a square (2D) or simple cubic (3D) lattice of the given
@@ -37,14 +38,15 @@ def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dpl
 
     ``swimmers`` is a list of (fixid, centre, axis, extra keywords); by default
     one swimmer ``fixid`` at ``centre`` along ``axis``.  ``commands`` are
-    appended last (e.g. a velocity command).
+    appended last (e.g. a velocity command).  The disks start ``separation``
+    apart (default L0- = 2.5 D-), the anterior towards +axis.
     """
     if centre is None:
         centre = [0.5 * box] * 3
     if swimmers is None:
         swimmers = [(fixid, centre, axis, swimmer)]
     dminus = dplus / 2.0
-    lminus = 2.5 * dminus
+    lminus = 2.5 * dminus if separation is None else separation
     zlo, zhi = (-0.5, 0.5) if dim == 2 else (0.0, box)
     lines = [
         "units lj",
@@ -80,20 +82,33 @@ def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dpl
         xp = [c[i] - 0.5 * lminus * e[i] for i in range(3)]
         if dim == 2:
             xa[2] = xp[2] = 0.0
-        lines.append(f"create_atoms 2 single {xa[0]} {xa[1]} {xa[2]} units box")
-        lines.append(f"create_atoms 2 single {xp[0]} {xp[1]} {xp[2]} units box")
+        lines.append(f"create_atoms 2 single {xa[0]} {xa[1]} {xa[2]} units box remap yes")
+        lines.append(f"create_atoms 2 single {xp[0]} {xp[1]} {xp[2]} units box remap yes")
         lines.append(f"group g_{fid} id $(v_ngrain+{2 * k + 1}) $(v_ngrain+{2 * k + 2})")
         holes += [(xa, dminus), (xp, dplus)]
     if grains:
-        for n, (pos, d) in enumerate(holes):
-            if dim == 2:
-                lines.append(f"region hole{n} cylinder z {pos[0]} {pos[1]} {0.5 * d + hole} "
-                             f"{zlo} {zhi} units box")
-            else:
-                lines.append(f"region hole{n} sphere {pos[0]} {pos[1]} {pos[2]} "
-                             f"{0.5 * d + hole} units box")
-            lines += [f"group inhole region hole{n}", "group delg intersect inhole grains",
-                      "delete_atoms group delg", "group inhole delete", "group delg delete"]
+        # every periodic image of a hole that reaches into the box
+        n = 0
+        shifts = [-box, 0.0, box]
+        for pos, d in holes:
+            rh = 0.5 * d + hole
+            for sx in shifts:
+                for sy in shifts:
+                    for sz in (shifts if dim == 3 else [0.0]):
+                        c = [pos[0] + sx, pos[1] + sy, pos[2] + sz]
+                        if any(c[k] + rh < 0.0 or c[k] - rh > box for k in range(dim)):
+                            continue
+                        if dim == 2:
+                            lines.append(f"region hole{n} cylinder z {c[0]} {c[1]} {rh} "
+                                         f"{zlo} {zhi} units box")
+                        else:
+                            lines.append(f"region hole{n} sphere {c[0]} {c[1]} {c[2]} {rh} "
+                                         "units box")
+                        lines += [f"group inhole region hole{n}",
+                                  "group delg intersect inhole grains",
+                                  "delete_atoms group delg", "group inhole delete",
+                                  "group delg delete"]
+                        n += 1
     lines += [
         "set type 2 diameter 1.0",
         "set type 2 density/disc 0.68" if dim == 2 else "set type 2 density 0.68",
