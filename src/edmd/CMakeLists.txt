@@ -1,7 +1,7 @@
 # The event-driven engine (issue 4): library sandswim_edmd, CLI sandswim-edmd,
 # Python module sandswim._edmd.  No LAMMPS dependency.
 
-add_library(sandswim_edmd STATIC engine.cpp scene.cpp data_file.cpp)
+add_library(sandswim_edmd STATIC engine.cpp scene.cpp data_file.cpp builders.cpp)
 target_include_directories(sandswim_edmd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sandswim_edmd PUBLIC sandswim_model)
 # sqrt without errno lets the compiler keep it inline in the prediction loops;

@@ -59,14 +59,23 @@ struct Features {
   static constexpr bool FULL = F;
 };
 
-// one cache line per disk: all a prediction or a collision reads
+// one cache line per disk: what a neighbour's prediction reads, and the
+// disk's own event (its time lives in the heap) and collision counter
 struct alignas(64) Disk {
-  double x, y;      // position at time t (x in [0, Lx))
-  double vx, vy;    // velocity at time t
-  double t;         // time of this state
-  double r;         // radius at time t
-  double m;         // mass
-  double tlast;     // time of the last collision (TC model)
+  double x, y;        // position at time t (x in [0, Lx))
+  double vx, vy;      // velocity at time t
+  double t;           // time of this state
+  double r;           // radius at time t
+  uint32_t count;     // collision counter: bumped at every change of trajectory
+  int32_t partner;    // event partner: particle, LID slot, or -1
+  uint32_t pcount;    // partner's counter when the event was predicted
+  int32_t type;       // EventType
+};
+
+// what only collisions read
+struct Cold {
+  double m;        // mass
+  double tlast;    // time of the last collision (TC model)
 };
 
 enum EventType : int32_t { EV_NONE = 0, EV_PAIR, EV_WALL, EV_LID, EV_REBUILD, EV_CLOCK };
@@ -187,8 +196,9 @@ struct State {
   std::vector<int32_t> type;
   std::vector<uint8_t> kind, flags;
   std::vector<int32_t> imgx, imgy;
-  std::vector<uint32_t> count;    // nslot entries
-  std::vector<Event> ev;          // nslot entries
+  std::vector<Cold> cold;
+  std::vector<Event> sev;          // events of the lid and clock slots
+  std::vector<uint32_t> scount;    // counters of the lid and clock slots
   EventHeap heap;
   double now = 0.0;
 
@@ -196,6 +206,7 @@ struct State {
   double shell = 0.0;
   double rmax = 0.0, rmin = 0.0;    // grain radii
   int cap = 0;
+  int cap_bound = 0;    // geometric bound from core exclusion
   std::vector<int32_t> nb, nnb;
   std::vector<double> bx, by;
 
@@ -319,11 +330,23 @@ struct State {
 
   void nb_add(int i, int j)
   {
-    int &k = nnb[i];
-    if (k >= cap)
-      throw std::logic_error("edmd: neighbour list of atom " + std::to_string(id[i]) +
-                             " exceeds its bound " + std::to_string(cap));
-    nb[static_cast<std::size_t>(i) * cap + k++] = j;
+    if (nnb[i] >= cap) grow_lists(cap + cap / 2 + 2);
+    nb[static_cast<std::size_t>(i) * cap + nnb[i]++] = j;
+  }
+  // a wider stride for every list (rare: the stride starts at the largest
+  // list of the start configuration plus a margin)
+  void grow_lists(int newcap)
+  {
+    if (newcap > cap_bound)
+      throw std::logic_error("edmd: neighbour list beyond its geometric bound " +
+                             std::to_string(cap_bound));
+    std::vector<int32_t> wider(static_cast<std::size_t>(n) * newcap, -1);
+    for (int i = 0; i < n; ++i)
+      std::copy(&nb[static_cast<std::size_t>(i) * cap],
+                &nb[static_cast<std::size_t>(i) * cap] + nnb[i],
+                &wider[static_cast<std::size_t>(i) * newcap]);
+    nb.swap(wider);
+    cap = newcap;
   }
   void nb_remove(int i, int j)
   {
@@ -367,7 +390,7 @@ struct State {
   }
   double mass_at(int i, double t) const
   {
-    if (kind[i] == GRAIN || !sw.mass_area) return disk[i].m;
+    if (kind[i] == GRAIN || !sw.mass_area) return cold[i].m;
     const double r = radius_at(i, t);
     return sw.density * M_PI * r * r;
   }
@@ -421,8 +444,9 @@ inline void advance(State &s, int i)
     if (s.sw.mass_area) {
       const double m = s.sw.density * M_PI * d.r * d.r;
       const double v2 = d.vx * d.vx + d.vy * d.vy;
-      s.sw.total_mass += (m - d.m) * (0.5 * v2 + s.g * d.y);
-      d.m = m;
+      Cold &c = s.cold[i];
+      s.sw.total_mass += (m - c.m) * (0.5 * v2 + s.g * d.y);
+      c.m = m;
     }
   }
 }
@@ -442,14 +466,38 @@ inline void advance_lid(State &s)
 
 /* ---------------------------------------------------------------------- */
 
-inline void set_event(State &s, int slot, double tau, int type, int partner)
+inline uint32_t count_of(const State &s, int slot)
 {
-  Event &e = s.ev[slot];
+  return slot < s.n ? s.disk[slot].count : s.scount[slot - s.n];
+}
+
+// event of disk i (a particle partner, or the lid, or none)
+inline void set_event(State &s, int i, double tau, int type, int partner)
+{
+  Disk &d = s.disk[i];
+  d.type = type;
+  d.partner = partner;
+  d.pcount = partner >= 0 ? count_of(s, partner) : 0u;
+  s.heap.update(i, s.now + tau);
+}
+
+// event of the lid or the clock slot
+inline void set_special_event(State &s, int slot, double tau, int type, int partner)
+{
+  Event &e = s.sev[slot - s.n];
   e.t = s.now + tau;
   e.type = type;
   e.partner = partner;
-  e.pcount = partner >= 0 ? s.count[partner] : 0u;
+  e.pcount = partner >= 0 ? count_of(s, partner) : 0u;
   s.heap.update(slot, e.t);
+}
+
+// any slot's event, with its time from the heap
+inline Event event_of(const State &s, int slot)
+{
+  if (slot >= s.n) return s.sev[slot - s.n];
+  const Disk &d = s.disk[slot];
+  return Event{s.heap.time_of(slot), d.type, d.partner, d.pcount, 0u};
 }
 
 /* ----------------------------------------------------------------------
@@ -489,6 +537,8 @@ void predict(State &s, int i)
 
   const int32_t *list = &s.nb[static_cast<std::size_t>(i) * s.cap];
   const int nn = s.nnb[i];
+  // start every neighbour's cache line on its way before the first is used
+  for (int k = 0; k < nn; ++k) __builtin_prefetch(&s.disk[list[k]]);
   for (int k = 0; k < nn; ++k) {
     const int j = list[k];
     const Disk &dj = s.disk[j];
@@ -503,14 +553,15 @@ void predict(State &s, int i)
     dx = s.min_image_x(dx);
     dy = s.min_image_y(dy);
     const double dvx = dj.vx - di.vx;
+    // branch-free: approach (b < 0) and a real root (disc >= 0) select the
+    // root, anything else NEVER; an overlap left by round-off collides now
     const double b = dx * dvx + dy * dvy;
-    if (b >= 0.0) continue;
     const double sig = di.r + dj.r;
     const double c = dx * dx + dy * dy - sig * sig;
     const double v2 = dvx * dvx + dvy * dvy;
     const double disc = b * b - v2 * c;
-    if (disc < 0.0) continue;
-    const double tau = c <= 0.0 ? 0.0 : c / (std::sqrt(disc) - b);
+    const double root = std::max(c, 0.0) / (std::sqrt(std::max(disc, 0.0)) - b);
+    const double tau = (b < 0.0 && disc >= 0.0) ? root : NEVER;
     if (tau < best) {
       best = tau;
       type = EV_PAIR;
@@ -661,7 +712,7 @@ void predict_lid(State &s)
       }
     }
   }
-  set_event(s, s.LID, best, type, partner);
+  set_special_event(s, s.LID, best, type, partner);
 }
 
 /* ----------------------------------------------------------------------
@@ -676,7 +727,7 @@ inline double next_kick_time(const State &s)
 inline void predict_clock(State &s)
 {
   const double t = std::min(s.sw.seg_end, next_kick_time(s));
-  Event &e = s.ev[s.CLOCK];
+  Event &e = s.sev[s.CLOCK - s.n];
   e.t = t;
   e.type = EV_CLOCK;
   e.partner = -1;
@@ -724,6 +775,8 @@ void collide_pair(State &s, int i, int j)
   advance<F>(s, j);
   Disk &a = s.disk[i];
   Disk &b = s.disk[j];
+  Cold &ca = s.cold[i];
+  Cold &cb = s.cold[j];
   const double dx = s.min_image_x(b.x - a.x);
   const double dy = s.min_image_y(b.y - a.y);
   const double dist = std::sqrt(dx * dx + dy * dy);
@@ -754,27 +807,27 @@ void collide_pair(State &s, int i, int j)
   double e = 1.0;
   if (F::FULL) {
     e = swim ? (s.kind[j] != GRAIN ? 1.0 : s.e_sg) : s.e_gg;
-    if (e < 1.0 && (s.now - a.tlast < s.tc || s.now - b.tlast < s.tc)) {
+    if (e < 1.0 && (s.now - ca.tlast < s.tc || s.now - cb.tlast < s.tc)) {
       e = 1.0;
       ++s.n_tc;
     }
   }
-  const double mu = a.m * b.m / (a.m + b.m);
+  const double mu = ca.m * cb.m / (ca.m + cb.m);
   const double J = -(1.0 + e) * mu * u;
   const double van = a.vx * nx + a.vy * ny;
   const double vbn = b.vx * nx + b.vy * ny;
-  a.vx -= J / a.m * nx;
-  a.vy -= J / a.m * ny;
-  b.vx += J / b.m * nx;
-  b.vy += J / b.m * ny;
+  a.vx -= J / ca.m * nx;
+  a.vy -= J / ca.m * ny;
+  b.vx += J / cb.m * nx;
+  b.vy += J / cb.m * ny;
   s.virial += J * dist;
   ++s.n_pair;
-  ++s.count[i];
-  ++s.count[j];
+  ++a.count;
+  ++b.count;
   if (F::FULL) {
     s.dissipated += 0.5 * mu * (1.0 - e * e) * u * u;
-    a.tlast = s.now;
-    b.tlast = s.now;
+    ca.tlast = s.now;
+    cb.tlast = s.now;
     if (swim) {
       ++s.n_swimmer;
       s.sw.total_inflation += J * sdot;
@@ -802,6 +855,7 @@ void collide_wall(State &s, int i)
 {
   advance<F>(s, i);
   Disk &a = s.disk[i];
+  Cold &ca = s.cold[i];
   const double rate = s.rate_of(i);
   const double w = a.vy - rate;
   if (w >= 0.0) {
@@ -811,23 +865,23 @@ void collide_wall(State &s, int i)
     return;
   }
   double e = s.e_wall;
-  if (e < 1.0 && s.now - a.tlast < s.tc) {
+  if (e < 1.0 && s.now - ca.tlast < s.tc) {
     e = 1.0;
     ++s.n_tc;
   }
   const double vy_new = rate - e * w;
-  const double J = a.m * (vy_new - a.vy);
+  const double J = ca.m * (vy_new - a.vy);
   a.vy = vy_new;
-  s.dissipated += 0.5 * a.m * (1.0 - e * e) * w * w;
+  s.dissipated += 0.5 * ca.m * (1.0 - e * e) * w * w;
   s.wall_impulse += J;
-  a.tlast = s.now;
+  ca.tlast = s.now;
   if (s.kind[i] != GRAIN) {
     s.sw.total_inflation += J * rate;
     s.sw.stroke_inflation += J * rate;
     ++s.n_swimmer;
   }
   ++s.n_wall;
-  ++s.count[i];
+  ++a.count;
   watchdog(s, i);
   predict<F>(s, i);
 }
@@ -840,6 +894,7 @@ void collide_lid(State &s, int i)
   advance_lid<F>(s);
   advance<F>(s, i);
   Disk &a = s.disk[i];
+  Cold &ca = s.cold[i];
   const double rate = s.rate_of(i);
   const double w = s.lid_vy - a.vy - rate;
   if (w >= 0.0) {
@@ -850,18 +905,18 @@ void collide_lid(State &s, int i)
     return;
   }
   double e = s.e_lid;
-  if (e < 1.0 && s.now - a.tlast < s.tc) {
+  if (e < 1.0 && s.now - ca.tlast < s.tc) {
     e = 1.0;
     ++s.n_tc;
   }
-  const double mu = a.m * s.lid_mass / (a.m + s.lid_mass);
+  const double mu = ca.m * s.lid_mass / (ca.m + s.lid_mass);
   const double J = -(1.0 + e) * mu * w;
   const double vl0 = s.lid_vy, va0 = a.vy;
   s.lid_vy += J / s.lid_mass;
-  a.vy -= J / a.m;
+  a.vy -= J / ca.m;
   s.dissipated += 0.5 * mu * (1.0 - e * e) * w * w;
   s.lid_impulse += J;
-  a.tlast = s.now;
+  ca.tlast = s.now;
   if (s.kind[i] != GRAIN) {
     s.sw.total_inflation += J * rate;
     s.sw.stroke_inflation += J * rate;
@@ -870,8 +925,8 @@ void collide_lid(State &s, int i)
     ++s.n_swimmer;
   }
   ++s.n_lidc;
-  ++s.count[i];
-  ++s.count[s.LID];
+  ++a.count;
+  ++s.scount[0];
   watchdog(s, i);
   predict<F>(s, i);
   predict_lid<F>(s);
@@ -1039,21 +1094,21 @@ void clock_event(State &s)
     const double L = std::sqrt(dx * dx + dy * dy);
     const double nx = dx / L, ny = dy / L;
     const double imp = -w.K * (L - s.l0_at(s.now)) * w.h;
-    const double ke0 = 0.5 * da.m * (da.vx * da.vx + da.vy * da.vy) +
-                       0.5 * dp.m * (dp.vx * dp.vx + dp.vy * dp.vy);
-    da.vx += imp / da.m * nx;
-    da.vy += imp / da.m * ny;
-    dp.vx -= imp / dp.m * nx;
-    dp.vy -= imp / dp.m * ny;
-    const double ke1 = 0.5 * da.m * (da.vx * da.vx + da.vy * da.vy) +
-                       0.5 * dp.m * (dp.vx * dp.vx + dp.vy * dp.vy);
+    const double ke0 = 0.5 * s.cold[a].m * (da.vx * da.vx + da.vy * da.vy) +
+                       0.5 * s.cold[p].m * (dp.vx * dp.vx + dp.vy * dp.vy);
+    da.vx += imp / s.cold[a].m * nx;
+    da.vy += imp / s.cold[a].m * ny;
+    dp.vx -= imp / s.cold[p].m * nx;
+    dp.vy -= imp / s.cold[p].m * ny;
+    const double ke1 = 0.5 * s.cold[a].m * (da.vx * da.vx + da.vy * da.vy) +
+                       0.5 * s.cold[p].m * (dp.vx * dp.vx + dp.vy * dp.vy);
     w.total_kicks += ke1 - ke0;
     w.stroke_kicks += ke1 - ke0;
     ++w.kick_k;
     ++s.n_kick;
   }
-  ++s.count[a];
-  ++s.count[p];
+  ++s.disk[a].count;
+  ++s.disk[p].count;
   predict<F>(s, a);
   predict<F>(s, p);
   predict_clock(s);
@@ -1074,11 +1129,13 @@ void run_until(State &s, double tend)
                               "edmd: event in the past");
     s.now = t;
     ++s.n_events;
-    const Event e = s.ev[slot];
+    // own event: disk line for a disk, the small table for lid and clock
+    const Disk &own = s.disk[slot < s.n ? slot : 0];
+    const Event e = slot < s.n ? Event{t, own.type, own.partner, own.pcount, 0u} : s.sev[slot - s.n];
     if (F::FULL && slot >= s.n) {
       if (slot == s.LID) {
         if (e.type == EV_LID) {
-          if (s.count[e.partner] != e.pcount) {
+          if (s.disk[e.partner].count != e.pcount) {
             ++s.n_invalid;
             advance_lid<F>(s);
             predict_lid<F>(s);
@@ -1095,7 +1152,7 @@ void run_until(State &s, double tend)
     }
     switch (e.type) {
       case EV_PAIR:
-        if (s.count[e.partner] != e.pcount) {
+        if (s.disk[e.partner].count != e.pcount) {
           ++s.n_invalid;
           advance<F>(s, slot);
           if (F::FULL) watchdog(s, slot);
@@ -1112,7 +1169,7 @@ void run_until(State &s, double tend)
         break;
       case EV_LID:
         if (F::FULL) {
-          if (s.count[s.LID] != e.pcount) {
+          if (s.scount[0] != e.pcount) {
             ++s.n_invalid;
             advance<F>(s, slot);
             watchdog(s, slot);

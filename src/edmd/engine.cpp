@@ -132,7 +132,7 @@ static void for_each_near_pair(const State &s, Fn f)
 std::string watchdog_message(const State &s, int i)
 {
   std::string partner;
-  const Event &e = s.ev[i];
+  const Event e = event_of(s, i);
   if (e.type == EV_PAIR && e.partner >= 0 && e.partner < s.n)
     partner = "atom " + std::to_string(s.id[e.partner]) + " (" + kind_name(s.kind[e.partner]) + ")";
   else if (e.type == EV_WALL)
@@ -244,9 +244,12 @@ template <class F>
 static void init_events(State &s)
 {
   s.heap.reset(s.nslot, NEVER);
-  for (int slot = 0; slot < s.nslot; ++slot) {
-    s.ev[slot] = Event{NEVER, EV_NONE, -1, 0u, 0u};
+  for (int i = 0; i < s.n; ++i) {
+    s.disk[i].type = EV_NONE;
+    s.disk[i].partner = -1;
+    s.disk[i].pcount = 0u;
   }
+  s.sev.assign(2, Event{NEVER, EV_NONE, -1, 0u, 0u});
   for (int i = 0; i < s.n; ++i) predict<F>(s, i);
   if (F::FULL && s.lid) predict_lid<F>(s);
   if (F::FULL && s.sw.on) predict_clock(s);
@@ -326,8 +329,9 @@ void Engine::setup(const DataFile &data)
   s.flags.assign(n, 0);
   s.imgx.assign(n, 0);
   s.imgy.assign(n, 0);
-  s.count.assign(s.nslot, 0u);
-  s.ev.assign(s.nslot, Event{NEVER, EV_NONE, -1, 0u, 0u});
+  s.cold.assign(n, Cold{0.0, -1.0e300});
+  s.sev.assign(2, Event{NEVER, EV_NONE, -1, 0u, 0u});
+  s.scount.assign(2, 0u);
   s.wd_start.assign(n, -1.0e300);
   s.wd_count.assign(n, 0u);
 
@@ -367,11 +371,16 @@ void Engine::setup(const DataFile &data)
   const double tol_x = 1e-9 * s.Lx;
   for (int i = 0; i < n; ++i) {
     Disk &d = s.disk[i];
+    Cold &c = s.cold[i];
     d.r = 0.5 * data.diameter[i];
+    d.count = 0u;
+    d.partner = -1;
+    d.pcount = 0u;
+    d.type = EV_NONE;
     const double dia = data.diameter[i];
-    d.m = sc.mass_rule == "area" ? data.density[i] * M_PI * dia * dia / 4.0
+    c.m = sc.mass_rule == "area" ? data.density[i] * M_PI * dia * dia / 4.0
                                  : data.density[i] * M_PI * dia * dia * dia / 6.0;
-    if (s.kind[i] != GRAIN && w.mass_area) d.m = disk_mass(w.density, dia, 2);
+    if (s.kind[i] != GRAIN && w.mass_area) c.m = disk_mass(w.density, dia, 2);
     double x = data.x[i] - s.xlo;
     if (x < -tol_x || x > s.Lx + tol_x)
       throw InputError("atom " + std::to_string(s.id[i]) + " at x = " + num(data.x[i]) +
@@ -396,7 +405,7 @@ void Engine::setup(const DataFile &data)
     d.vx = data.vx[i];
     d.vy = data.vy[i];
     d.t = 0.0;
-    d.tlast = -1.0e300;
+    c.tlast = -1.0e300;
     if (i < static_cast<int>(data.ix.size())) s.imgx[i] = data.ix[i];
     if (i < static_cast<int>(data.iy.size()) && s.periodic_y) s.imgy[i] = data.iy[i];
   }
@@ -490,7 +499,7 @@ void Engine::setup(const DataFile &data)
         Disk &d = s.disk[i];
         d.r *= factor;
         const double dia = 2.0 * d.r;
-        d.m = sc.mass_rule == "area" ? data.density[i] * M_PI * dia * dia / 4.0
+        s.cold[i].m = sc.mass_rule == "area" ? data.density[i] * M_PI * dia * dia / 4.0
                                      : data.density[i] * M_PI * dia * dia * dia / 6.0;
       }
     s.rmax *= factor;
@@ -504,19 +513,22 @@ void Engine::setup(const DataFile &data)
   if (sc.temperature >= 0.0) {
     Normal gauss(sc.seed);
     double px = 0.0, py = 0.0, mt = 0.0;
-    for (Disk &d : s.disk) {
-      const double sd = std::sqrt(sc.temperature / d.m);
+    for (int i = 0; i < n; ++i) {
+      Disk &d = s.disk[i];
+      const double m = s.cold[i].m;
+      const double sd = std::sqrt(sc.temperature / m);
       d.vx = sd * gauss();
       d.vy = sd * gauss();
-      px += d.m * d.vx;
-      py += d.m * d.vy;
-      mt += d.m;
+      px += m * d.vx;
+      py += m * d.vy;
+      mt += m;
     }
     double ke = 0.0;
-    for (Disk &d : s.disk) {
+    for (int i = 0; i < n; ++i) {
+      Disk &d = s.disk[i];
       d.vx -= px / mt;
       d.vy -= py / mt;
-      ke += 0.5 * d.m * (d.vx * d.vx + d.vy * d.vy);
+      ke += 0.5 * s.cold[i].m * (d.vx * d.vx + d.vy * d.vy);
     }
     if (ke > 0.0) {
       const double scale = std::sqrt(sc.temperature * n / ke);
@@ -551,7 +563,7 @@ void Engine::setup(const DataFile &data)
     const int a = w.disk[0], p = w.disk[1];
     swimmer_set_segment(s, -1, 0);
     const double mmin = w.mass_area ? disk_mass(w.density, w.params.dminus, 2)
-                                    : std::min(s.disk[a].m, s.disk[p].m);
+                                    : std::min(s.cold[a].m, s.cold[p].m);
     const double omega = std::sqrt(2.0 * w.K / mmin);
     w.h = sc.bond_dt > 0.0 ? sc.bond_dt : 2.0 * M_PI / omega / 64.0;
     if (omega * w.h >= 2.0)
@@ -604,7 +616,8 @@ void Engine::setup(const DataFile &data)
   {
     const double rout = 2.0 * s.rmax + 4.0 * s.shell + s.rmin;
     const double bound = (rout * rout - s.rmin * s.rmin) / (s.rmin * s.rmin);
-    s.cap = static_cast<int>(std::ceil(bound)) + 4;
+    s.cap_bound = static_cast<int>(std::ceil(bound)) + 4;
+    s.cap = std::min(s.cap_bound, 8);    // grows to fit the start, then rarely
     s.nb.assign(static_cast<std::size_t>(n) * s.cap, -1);
     s.nnb.assign(n, 0);
     s.bx.assign(n, 0.0);
@@ -826,7 +839,7 @@ EnergyTerms Engine::energy() const
     const double v2 = vx * vx + vy * vy;
     E.kinetic += 0.5 * m * v2;
     E.potential += m * s.g * y;
-    if (s.kind[i] != GRAIN) pending_mass += (m - s.disk[i].m) * (0.5 * v2 + s.g * y);
+    if (s.kind[i] != GRAIN) pending_mass += (m - s.cold[i].m) * (0.5 * v2 + s.g * y);
   }
   if (s.lid) {
     double yl, vl;
@@ -964,7 +977,7 @@ std::string Engine::check_invariants() const
   const State &s = *s_;
   if (!s.heap.valid()) return "event heap order broken";
   for (int i = 0; i < s.n; ++i) {
-    if (s.ev[i].t < s.now - 1e-9) return "event of atom " + std::to_string(s.id[i]) + " in the past";
+    if (s.heap.time_of(i) < s.now - 1e-9) return "event of atom " + std::to_string(s.id[i]) + " in the past";
     if (s.kind[i] != GRAIN) continue;
     const int32_t *l = &s.nb[static_cast<std::size_t>(i) * s.cap];
     for (int k = 0; k < s.nnb[i]; ++k) {
@@ -1023,8 +1036,8 @@ struct Writer {
   {
     out.write(reinterpret_cast<const char *>(&v), sizeof(T));
   }
-  template <class T>
-  void vec(std::vector<T> &v)
+  template <class T, class A>
+  void vec(std::vector<T, A> &v)
   {
     uint64_t k = v.size();
     pod(k);
@@ -1051,8 +1064,8 @@ struct Reader {
     in.read(reinterpret_cast<char *>(&v), sizeof(T));
     check();
   }
-  template <class T>
-  void vec(std::vector<T> &v)
+  template <class T, class A>
+  void vec(std::vector<T, A> &v)
   {
     uint64_t k = 0;
     pod(k);
@@ -1103,15 +1116,18 @@ void serialize(Ar &ar, State &s)
   ar.vec(s.flags);
   ar.vec(s.imgx);
   ar.vec(s.imgy);
-  ar.vec(s.count);
-  ar.vec(s.ev);
+  ar.vec(s.cold);
+  ar.vec(s.sev);
+  ar.vec(s.scount);
   ar.vec(s.heap.nodes());
   ar.vec(s.heap.positions());
+  s.heap.restore_size();
   ar.pod(s.now);
   ar.pod(s.shell);
   ar.pod(s.rmax);
   ar.pod(s.rmin);
   ar.pod(s.cap);
+  ar.pod(s.cap_bound);
   ar.vec(s.nb);
   ar.vec(s.nnb);
   ar.vec(s.bx);

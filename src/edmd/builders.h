@@ -1,0 +1,56 @@
+/* ----------------------------------------------------------------------
+   sandswim - event-driven engine: seeded starting configurations
+
+   Hard-disk packings without overlaps, for tests, benchmarks and demos.
+   (Settled beds for production come from the bed tool; these are for
+   the engine's own checks.)
+------------------------------------------------------------------------- */
+
+#ifndef SANDSWIM_EDMD_BUILDERS_H
+#define SANDSWIM_EDMD_BUILDERS_H
+
+#include "data_file.h"
+
+#include <cstdint>
+
+namespace sandswim {
+namespace edmd {
+
+/* ----------------------------------------------------------------------
+   nx x ny triangular lattice (ny even) filling a box periodic in x and y
+   at area fraction phi.  Diameters are uniform on 1 +- polydispersity
+   (mean 1); where two lattice neighbours would overlap, a large disk
+   trades places with a small one elsewhere.  Area density `density`.
+------------------------------------------------------------------------- */
+
+DataFile hex_lattice(int nx, int ny, double phi, double polydispersity, uint64_t seed,
+                     double density = 1.0);
+
+/* ----------------------------------------------------------------------
+   a bed: `layers` rows of a triangular lattice of spacing `spacing`
+   (>= largest diameter) on a floor at y = 0, box periodic in x with
+   `columns` sites a row; optional swimmer disks (IDs 1 = anterior,
+   2 = posterior, type 2) in the initial shape (L0-, D-, D+) along +x
+   centred at (x, y), grains overlapping them removed.
+------------------------------------------------------------------------- */
+
+struct BedSpec {
+  int columns = 40;
+  int layers = 20;
+  double spacing = 1.2;
+  double polydispersity = 0.15;
+  double density = 1.0;
+  uint64_t seed = 1;
+  bool swimmer = false;
+  double dplus = 6.0;
+  double swimmer_x = -1.0;    // default: the box centre
+  double swimmer_y = -1.0;    // default: the bed's half height
+  double clearance = 0.05;    // extra gap between the swimmer and the grains
+};
+
+DataFile lattice_bed(const BedSpec &spec);
+
+}    // namespace edmd
+}    // namespace sandswim
+
+#endif
