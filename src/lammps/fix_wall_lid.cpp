@@ -76,6 +76,7 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
   gravity_source = GRAVITY_AUTO;
   gravity_value = 0.0;
   force_contact = force_applied = energy_contact = energy_dissipated = ncontact = 0.0;
+  drag = force_drag = 0.0;
   dtv = dtf = 0.0;
 
   // parse keywords
@@ -102,6 +103,10 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
     } else if (key == "height") {
       height = utils::numeric(FLERR, value, false, lmp);
       height_set = 1;
+      iarg += 2;
+    } else if (key == "damp") {
+      drag = utils::numeric(FLERR, value, false, lmp);
+      if (drag < 0.0) error->all(FLERR, "Fix wall/lid: damp {} must not be negative", drag);
       iarg += 2;
     } else if (key == "velocity") {
       velocity = utils::numeric(FLERR, value, false, lmp);
@@ -277,7 +282,7 @@ void FixWallLid::min_setup(int vflag)
 void FixWallLid::initial_integrate(int /*vflag*/)
 {
   if (mode == FIXED) return;
-  velocity += dtf * (force_contact + force_applied) / mass;
+  velocity += dtf * (force_contact + force_applied + force_drag) / mass;
   height += dtv * velocity;
 }
 
@@ -285,8 +290,16 @@ void FixWallLid::initial_integrate(int /*vflag*/)
 
 void FixWallLid::post_force(int /*vflag*/)
 {
-  lid_contacts(update->setupflag ? 0 : 1);
+  const int accumulate = update->setupflag ? 0 : 1;
+  lid_contacts(accumulate);
   force_applied = applied_force();
+
+  // optional drag on the lid (bed preparation): -damp M v at the half-step velocity
+  force_drag = 0.0;
+  if (drag > 0.0 && mode != FIXED) {
+    force_drag = -drag * mass * velocity;
+    if (accumulate) energy_dissipated -= update->dt * force_drag * velocity;
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -297,6 +310,7 @@ void FixWallLid::min_post_force(int /*vflag*/)
 {
   lid_contacts(0);
   force_applied = applied_force();
+  force_drag = 0.0;
 }
 
 /* ----------------------------------------------------------------------
@@ -306,7 +320,7 @@ void FixWallLid::min_post_force(int /*vflag*/)
 void FixWallLid::final_integrate()
 {
   if (mode == FIXED) return;
-  velocity += dtf * (force_contact + force_applied) / mass;
+  velocity += dtf * (force_contact + force_applied + force_drag) / mass;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -82,6 +82,8 @@ class FixWallLid : public Fix {
 
   double force_contact;    // force of the atoms on the lid, upward positive
   double force_applied;    // weight or pressure load, upward positive
+  double drag;             // damp keyword: drag rate on the lid (1/time), 0 = none
+  double force_drag;       // -drag * mass * velocity
   double energy_contact;   // sum of kn delta^2 / 2 over lid contacts
   double energy_dissipated;    // cumulative work of the lid's dashpots
   double ncontact;

@@ -90,6 +90,19 @@ def test_gravity_keyword_needs_no_fix_gravity():
     lmp.close()
 
 
+def test_damp_gives_the_terminal_velocity_and_tallies_its_work():
+    lmp = new_lammps()
+    scene_2d(lmp, atoms=[(4.0, 0.5, 1.0)], gravity=0.0)
+    lmp.command("fix lid all wall/lid kn 1e4 height 19 gravity 1 damp 2")
+    lmp.command("timestep 0.001")
+    lmp.command("run 10000")
+    # m dv/dt = -m g - 2 m v: v -> -g/2, after 20 relaxation times
+    assert lid_vector(lmp, 2) == pytest.approx(-0.5, rel=1e-6)
+    # the drag took all the work gravity did beyond the kinetic energy
+    assert lid_vector(lmp, 8) + lid_vector(lmp, 9) == pytest.approx(100 * 10 * 19.0, rel=1e-5)
+    lmp.close()
+
+
 def test_mass_is_area_density_times_area_in_3d():
     lmp = new_lammps()
     lmp.commands_string("""
@@ -437,6 +450,7 @@ ERRORS = [
     ("fix lid all wall/lid kn 1e4 colour red\n", r"unknown keyword colour"),
     ("fix lid all wall/lid kn\n", r"keyword kn needs a value"),
     ("fix lid all wall/lid kn 1e4 gravity -1\n", r"gravity -1 must be positive"),
+    ("fix lid all wall/lid kn 1e4 damp -1\n", r"damp -1 must not be negative"),
     ("fix lid all wall/lid kn 1e4 height 4.0 gravity 1\nrun 1\n",
      r"lid at height 4 is below the grains: an atom centre is at y 5"),
     ("fix lid all wall/lid kn 1e4 height -1\n", r"height -1 is below the box bottom 0"),
