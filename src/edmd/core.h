@@ -25,7 +25,7 @@
 #ifndef SANDSWIM_EDMD_CORE_H
 #define SANDSWIM_EDMD_CORE_H
 
-#include "event_heap.h"
+#include "event_calendar.h"
 #include "predict.h"
 #include "scene.h"
 #include "stroke.h"
@@ -199,7 +199,7 @@ struct State {
   std::vector<Cold> cold;
   std::vector<Event> sev;          // events of the lid and clock slots
   std::vector<uint32_t> scount;    // counters of the lid and clock slots
-  EventHeap heap;
+  EventCalendar heap;
   double now = 0.0;
 
   // neighbour lists

@@ -1119,9 +1119,7 @@ void serialize(Ar &ar, State &s)
   ar.vec(s.cold);
   ar.vec(s.sev);
   ar.vec(s.scount);
-  ar.vec(s.heap.nodes());
-  ar.vec(s.heap.positions());
-  s.heap.restore_size();
+  s.heap.serialize(ar);
   ar.pod(s.now);
   ar.pod(s.shell);
   ar.pod(s.rmax);

@@ -68,14 +68,19 @@ inline double growing_pair_time(double dx, double dy, double dvx, double dvy, do
     // the later root of f (both roots positive here)
     const double disc = B * B - A * c;
     if (disc < 0.0) return 0.0;    // never separates: treat as contact
-    return (-B - std::sqrt(disc)) / A;
+    const double tau = (-B - std::sqrt(disc)) / A;
+    return sigma0 + sdot * tau > 0.0 ? tau : NEVER;
   }
   if (A >= 0.0 && B >= 0.0) return NEVER;
   const double disc = B * B - A * c;
   if (disc < 0.0) return NEVER;
   const double den = -B + std::sqrt(disc);
   if (!(den > 0.0)) return NEVER;
-  return c / den;
+  const double tau = c / den;
+  // a root of the squared equation where the extrapolated contact distance
+  // is negative is no contact (a shrinking disk): then none follows either
+  if (!(sigma0 + sdot * tau > 0.0)) return NEVER;
+  return tau;
 }
 
 /* ----------------------------------------------------------------------
