@@ -1,0 +1,223 @@
+// Physics checks of the EDMD engine against references nobody here wrote:
+// the hard-disk equation of state, Haff's cooling law with the Enskog
+// collision frequency, and exact energy conservation when e = 1.
+
+#include "builders.h"
+#include "edmd.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace sandswim::edmd;
+
+namespace {
+
+// run until at least `collisions` more collisions happened (in chunks of dt)
+void run_collisions(Engine &e, uint64_t collisions, double dt)
+{
+  const uint64_t target = e.counters().collisions + collisions;
+  while (e.counters().collisions < target) e.run_until(e.time() + dt);
+}
+
+Scene periodic_gas()
+{
+  Scene sc;
+  sc.periodic_y = true;
+  sc.restitution_grain = 1.0;
+  sc.temperature = 1.0;
+  sc.seed = 5;
+  return sc;
+}
+
+/* ----------------------------------------------------------------------
+   Reference equation of state of the hard-disk fluid: the virial series
+   with the exact B2..B10, resummed as Z (1 - eta)^2 = 1 + sum d_k eta^k.
+   Reduced virial coefficients B_n / B_2^(n-1):
+     B3: 4/3 - sqrt(3)/pi (exact); B4: 2 - 9 sqrt(3)/(2 pi) + 10/pi^2 (exact);
+     B5..B10: 0.33355604, 0.1988425, 0.11486728, 0.0649930, 0.0362193,
+     0.0199537 (N. Clisby and B. M. McCoy, J. Stat. Phys. 122, 15 (2006),
+     Table 2).  With B2 rho = 2 eta the series is Z = 1 + sum c_k eta^k,
+     c_k = 2^k B_(k+1)/B_2^k.  The first coefficients of Z (1-eta)^2 from
+     these, 0.128016 and 0.001816, match the Tejero-Cuesta fit (0.128018,
+     0.0018188).  The neglected tail (B11 on) is below 1e-4 relative at
+     eta = 0.6.  Henderson's Z = (1 + eta^2/8)/(1 - eta)^2 (Mol. Phys. 30,
+     971 (1975)) agrees to 0.1% at 0.3, 0.5% at 0.5 and is 1.2% high at 0.6.
+------------------------------------------------------------------------- */
+
+double hard_disk_z(double eta)
+{
+  const double b[10] = {0.0,
+                        1.0,    // B2/B2
+                        4.0 / 3.0 - std::sqrt(3.0) / M_PI,
+                        2.0 - 9.0 * std::sqrt(3.0) / (2.0 * M_PI) + 10.0 / (M_PI * M_PI),
+                        0.33355604,
+                        0.1988425,
+                        0.11486728,
+                        0.0649930,
+                        0.0362193,
+                        0.0199537};
+  // c_k for k = 0..9 (coefficient of eta^k in Z)
+  double c[10];
+  c[0] = 1.0;
+  for (int k = 1; k < 10; ++k) c[k] = std::pow(2.0, k) * b[k];
+  // d_k of Z (1 - eta)^2, summed to eta^9
+  double z = 0.0;
+  for (int k = 0; k < 10; ++k) {
+    double d = c[k];
+    if (k >= 1) d -= 2.0 * c[k - 1];
+    if (k >= 2) d += c[k - 2];
+    z += d * std::pow(eta, k);
+  }
+  return z / ((1.0 - eta) * (1.0 - eta));
+}
+
+double henderson_z(double eta) { return (1.0 + eta * eta / 8.0) / ((1.0 - eta) * (1.0 - eta)); }
+
+}    // namespace
+
+/* ----------------------------------------------------------------------
+   e = 1 everywhere: energy conserved to 1e-10 relative over 1e6 collisions
+------------------------------------------------------------------------- */
+
+TEST(EdmdPhysics, ElasticGasConservesEnergy)
+{
+  Engine e(periodic_gas(), hex_lattice(40, 40, 0.6, 0.15, 3));
+  const double e0 = e.energy().total();
+  run_collisions(e, 1000000, 0.5);
+  const EnergyTerms E = e.energy();
+  EXPECT_LT(std::fabs(E.total() - e0) / e0, 1e-10) << "drift " << (E.total() - e0) / e0;
+  EXPECT_EQ(E.dissipated, 0.0);
+  EXPECT_EQ(e.check_invariants(), "");
+  EXPECT_LT(e.check_overlaps().worst, 1e-12);
+}
+
+TEST(EdmdPhysics, ElasticBedWithGravityAndLidConservesEnergy)
+{
+  BedSpec spec;
+  spec.columns = 30;
+  spec.layers = 16;
+  spec.seed = 2;
+  Scene sc;
+  sc.gravity = 1.0;
+  sc.lid = true;
+  sc.lid_density = 5.0;
+  sc.restitution_grain = 1.0;
+  sc.temperature = 2.0;
+  Engine e(sc, lattice_bed(spec));
+  const EnergyTerms E0 = e.energy();
+  run_collisions(e, 1000000, 0.2);
+  const EnergyTerms E = e.energy();
+  EXPECT_GT(e.counters().wall, 1000u);
+  EXPECT_GT(e.counters().lid, 1000u);
+  EXPECT_GT(E.potential, 0.0);
+  const double scale = E0.total();
+  EXPECT_LT(std::fabs(E.total() - E0.total()) / scale, 1e-10)
+      << "drift " << (E.total() - E0.total()) / scale;
+  EXPECT_EQ(e.check_invariants(), "");
+  EXPECT_LT(e.check_overlaps().worst, 1e-12);
+}
+
+/* ----------------------------------------------------------------------
+   the stripped kernel and the full one with every feature off take
+   bit-for-bit the same trajectory (the full one adds no arithmetic)
+------------------------------------------------------------------------- */
+
+TEST(EdmdPhysics, FullKernelWithFeaturesOffEqualsMinimal)
+{
+  const DataFile d = hex_lattice(20, 20, 0.5, 0.15, 8);
+  Engine a(periodic_gas(), d), b(periodic_gas(), d);
+  b.use_minimal_kernel(true);
+  a.run_until(40.0);
+  b.run_until(40.0);
+  EXPECT_GT(a.counters().collisions, 50000u);
+  EXPECT_EQ(a.counters().collisions, b.counters().collisions);
+  EXPECT_EQ(a.positions(), b.positions());
+  EXPECT_EQ(a.velocities(), b.velocities());
+  // features that are on refuse the stripped kernel
+  Scene sc = periodic_gas();
+  sc.restitution_grain = 0.7;
+  Engine c(sc, d);
+  EXPECT_THROW(c.use_minimal_kernel(true), InputError);
+}
+
+/* ----------------------------------------------------------------------
+   Equation of state from the collision virial, within 1% of the
+   reference (statistical error at 1.5e6 collisions is about 0.2%)
+------------------------------------------------------------------------- */
+
+TEST(EdmdPhysics, HardDiskEquationOfState)
+{
+  for (double phi : {0.3, 0.5, 0.6}) {
+    Engine e(periodic_gas(), hex_lattice(40, 40, phi, 0.0, 17));
+    run_collisions(e, 400000, 0.5);    // melt the lattice, equilibrate
+    e.reset_virial();
+    run_collisions(e, 1500000, 0.5);
+    const double z = e.compressibility();
+    const double ref = hard_disk_z(phi);
+    std::printf("phi %.2f: Z = %.4f, virial-series EOS %.4f (%.2f%%), Henderson %.4f\n", phi, z,
+                ref, 100.0 * (z / ref - 1.0), henderson_z(phi));
+    EXPECT_NEAR(z / ref, 1.0, 0.01) << "phi " << phi;
+  }
+  // the reference itself against Henderson where Henderson is good
+  EXPECT_NEAR(hard_disk_z(0.3) / henderson_z(0.3), 1.0, 0.002);
+  EXPECT_NEAR(hard_disk_z(0.5) / henderson_z(0.5), 1.0, 0.006);
+}
+
+/* ----------------------------------------------------------------------
+   Haff's law: T(t) = T0 / (1 + t/tau)^2, 1/tau = (1 - e^2) omega_E / 4,
+   omega_E = 2 n sigma g(sigma) sqrt(pi T0 / m) (2D Enskog collision
+   frequency), g(sigma) = (1 - 7 eta/16)/(1 - eta)^2 (Henderson).
+   P. K. Haff, J. Fluid Mech. 134, 401 (1983); the 2D form as in
+   S. Luding et al., Phys. Rev. E 58, 3416 (1998).  Early times only:
+   t <= tau, before shear and clustering modes grow (measured: the decay
+   slows by 4% at t = tau and 6% at 1.5 tau in a box of 2500 disks).
+   Tolerance 5%; the initial collision rate must match omega_E to 3%.
+------------------------------------------------------------------------- */
+
+TEST(EdmdPhysics, HaffCoolingLaw)
+{
+  const double eta = 0.15, e_n = 0.9;
+  Scene sc = periodic_gas();
+  sc.restitution_grain = e_n;
+  sc.tc = 0.0;
+  const DataFile d = hex_lattice(50, 50, eta, 0.0, 23);
+  // melt the lattice elastically first, then switch dissipation on
+  Scene melt = periodic_gas();
+  Engine warm(melt, d);
+  warm.run_until(10.0);
+  DataFile d2 = d;
+  const auto x = warm.positions(), v = warm.velocities();
+  for (std::size_t i = 0; i < d2.size(); ++i) {
+    d2.x[i] = x[2 * i];
+    d2.y[i] = x[2 * i + 1];
+    d2.vx[i] = v[2 * i];
+    d2.vy[i] = v[2 * i + 1];
+  }
+  sc.temperature = 1.0;    // rescaled to exactly T0 = 1 from these velocities' directions
+  Engine e(sc, d2);
+  const int n = e.size();
+  const double T0 = e.energy().kinetic / n;
+  const double area = (d.xhi - d.xlo) * (d.yhi - d.ylo);
+  const double density = n / area, sigma = 1.0, m = M_PI / 4.0;
+  const double g = (1.0 - 7.0 * eta / 16.0) / ((1.0 - eta) * (1.0 - eta));
+  const double omega = 2.0 * density * sigma * g * std::sqrt(M_PI * T0 / m);
+  const double tau = 4.0 / ((1.0 - e_n * e_n) * omega);
+  const uint64_t c0 = e.counters().collisions;
+  e.run_until(0.02 * tau);
+  const double rate = 2.0 * (e.counters().collisions - c0) / (n * 0.02 * tau);
+  std::printf("collision frequency %.4f, Enskog %.4f\n", rate, omega);
+  EXPECT_NEAR(rate / omega, 1.0, 0.03);
+  for (double f : {0.25, 0.5, 1.0}) {
+    e.run_until(f * tau);
+    const double T = e.energy().kinetic / n;
+    const double haff = T0 / ((1.0 + f) * (1.0 + f));
+    std::printf("t/tau %.2f: T/T0 = %.4f, Haff %.4f (%.2f%%)\n", f, T / T0, haff / T0,
+                100.0 * (T / haff - 1.0));
+    EXPECT_NEAR(T / haff, 1.0, 0.05) << "t/tau " << f;
+  }
+  // the energy balance holds with dissipation: kinetic + dissipated = initial
+  const EnergyTerms E = e.energy();
+  EXPECT_LT(std::fabs(E.residual) / E.initial, 1e-11);
+}
