@@ -1,0 +1,105 @@
+"""Reader for the per-stroke file both engines write (src/model/stroke_file.h).
+
+Example:
+    >>> import io
+    >>> text = ("# sandswim strokes v1\\n# engine edmd\\n"
+    ...         "# dplus 8 dminus 4 lminus 10 lplus 20 period 16 deflate 1\\n"
+    ...         "# columns: stroke time dx W\\n1 64 2.5 10\\n2 128 2.")
+    >>> s = read_strokes(io.StringIO(text))
+    >>> s.engine, s.params["dplus"], list(s["dx"]), s.partial
+    ('edmd', 8.0, [2.5], True)
+"""
+
+import io
+import os
+
+import numpy as np
+
+MAGIC = "# sandswim strokes v1"
+
+
+class Strokes:
+    """Rows of a stroke file as named numpy columns.
+
+    Attributes:
+        engine: "lammps" or "edmd".
+        params: the stroke parameters of the header (dplus, dminus, lminus,
+            lplus, period, deflate).
+        columns: the column names, in file order.
+        partial: True when the file ended in an incomplete row (a killed
+            run); that row is dropped.
+    """
+
+    def __init__(self, engine, params, columns, rows, partial):
+        self.engine = engine
+        self.params = params
+        self.columns = columns
+        self.partial = partial
+        data = np.array(rows, dtype=float).reshape(-1, len(columns))
+        self._data = {name: data[:, i] for i, name in enumerate(columns)}
+
+    def __getitem__(self, name):
+        return self._data[name]
+
+    def __len__(self):
+        return len(next(iter(self._data.values()))) if self._data else 0
+
+    def __contains__(self, name):
+        return name in self._data
+
+    def as_dict(self):
+        return dict(self._data)
+
+
+def read_strokes(source):
+    """Read a stroke file from a path or an open text stream.
+
+    Raises:
+        ValueError: the file is not a sandswim stroke file, or a complete
+            row has the wrong number of fields.
+    """
+    if isinstance(source, (str, os.PathLike)):
+        with open(source, "r", encoding="utf-8") as fh:
+            text = fh.read()
+        name = os.fspath(source)
+    else:
+        text = source.read()
+        name = getattr(source, "name", "<stream>")
+    lines = text.split("\n")
+    # a last line without newline is an incomplete row of a killed run
+    partial = bool(lines and lines[-1].strip())
+    complete = lines[:-1]
+    if not complete or complete[0].strip() != MAGIC:
+        if partial and len(lines) == 1 and lines[0].strip() == MAGIC:
+            complete, partial = lines, False
+        else:
+            raise ValueError(f"{name}: not a sandswim stroke file (first line must be '{MAGIC}')")
+    engine, params, columns, rows = "", {}, None, []
+    for lineno, line in enumerate(complete, start=1):
+        s = line.strip()
+        if not s:
+            continue
+        if s.startswith("#"):
+            body = s[1:].strip()
+            if body.startswith("engine "):
+                engine = body.split()[1]
+            elif body.startswith("columns:"):
+                columns = body[len("columns:"):].split()
+            elif body.startswith("dplus "):
+                words = body.split()
+                params = {k: float(v) for k, v in zip(words[::2], words[1::2])}
+            continue
+        if columns is None:
+            raise ValueError(f"{name}:{lineno}: data row before the '# columns:' line")
+        fields = s.split()
+        if len(fields) != len(columns):
+            raise ValueError(f"{name}:{lineno}: {len(fields)} fields, expected {len(columns)}")
+        rows.append([float(f) for f in fields])
+    if columns is None:
+        raise ValueError(f"{name}: no '# columns:' line")
+    return Strokes(engine, params, columns, rows, partial)
+
+
+def read_strokes_text(text):
+    """Read a stroke file held in a string."""
+    return read_strokes(io.StringIO(text))
