@@ -194,6 +194,10 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   skipbits = groupbit;
   exclusion_added = 0;
   clock_now = clock_prev = 0.0;
+  clock_set = 0;
+  clock_base = 0.0;
+  step_base = 0;
+  dt_base = 0.0;
   l0_now = l0_prev = lminus;
   phase_now = 0;
   stroke_now = 0;
@@ -517,6 +521,15 @@ double FixSwimmer::simulation_time() const
 }
 
 /* ----------------------------------------------------------------------
+   stroke clock at a timestep of the current base
+------------------------------------------------------------------------- */
+
+double FixSwimmer::clock_at(bigint step) const
+{
+  return clock_base + static_cast<double>(step - step_base) * dt_base;
+}
+
+/* ----------------------------------------------------------------------
    orthogonal minimum image, one period at most (all positions are within a
    box length of the box)
 ------------------------------------------------------------------------- */
@@ -623,12 +636,21 @@ void FixSwimmer::share_state()
 void FixSwimmer::setup_pre_force(int /*vflag*/)
 {
   find_local();
-  if (!start_set) {
-    start_time = simulation_time();
-    start_set = 1;
+
+  // the stroke clock: zero at simulation time start (default: now) on the
+  // first run, then counted in timesteps; a changed timestep starts a new base
+  if (!clock_set) {
+    clock_base = start_set ? simulation_time() - start_time : 0.0;
+    step_base = update->ntimestep;
+    dt_base = update->dt;
+    clock_set = 1;
+  } else if (update->dt != dt_base) {
+    clock_base = clock_at(update->ntimestep);
+    step_base = update->ntimestep;
+    dt_base = update->dt;
   }
   mass_change_step = 0.0;
-  set_shape(simulation_time() - start_time, 1);
+  set_shape(clock_at(update->ntimestep), 1);
   share_state();
 
   // unwrapped positions: the bond vector is followed continuously, never by
@@ -694,7 +716,12 @@ void FixSwimmer::pre_force(int /*vflag*/)
         break;
       }
   }
-  set_shape(simulation_time() - start_time, 0);
+  if (update->dt != dt_base) {    // e.g. fix dt/reset: the previous step used the old dt
+    clock_base = clock_at(update->ntimestep - 1);
+    step_base = update->ntimestep - 1;
+    dt_base = update->dt;
+  }
+  set_shape(clock_at(update->ntimestep), 0);
   share_state();
 }
 
@@ -1097,8 +1124,12 @@ void FixSwimmer::write_restart(FILE *fpr)
   std::vector<double> list;
   list.push_back(RESTART_VERSION);
   for (double p : {dplus, dminus, lminus, lplus, period, deflate}) list.push_back(p);
-  list.push_back(start_set);
-  list.push_back(start_time);
+  // the stroke clock by its base, not by simulation time: this LAMMPS restarts
+  // update->atime at read_restart, the timestep number it keeps
+  list.push_back(clock_set);
+  list.push_back(clock_base);
+  list.push_back(static_cast<double>(step_base));
+  list.push_back(dt_base);
   list.push_back(static_cast<double>(tags[0]));
   list.push_back(static_cast<double>(tags[1]));
   list.push_back(origin_set);
@@ -1148,8 +1179,12 @@ void FixSwimmer::restart(char *buf)
     if (stored[p] != now[p] && comm->me == 0)
       error->warning(FLERR, "Fix swimmer: {} {} differs from the restart file's {}", names[p],
                      now[p], stored[p]);
-  start_set = static_cast<int>(list[n++]);
-  start_time = list[n++];
+  clock_set = static_cast<int>(list[n++]);
+  clock_base = list[n++];
+  step_base = static_cast<bigint>(list[n++]);
+  dt_base = list[n++];
+  // the same base (a restarted run counts the clock as the single run did); a
+  // new timestep is picked up at setup
   tags[0] = static_cast<tagint>(list[n++]);
   tags[1] = static_cast<tagint>(list[n++]);
   origin_set = static_cast<int>(list[n++]);

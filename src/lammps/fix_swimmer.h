@@ -64,8 +64,12 @@ class FixSwimmer : public Fix {
   double dplus, dminus, lminus, lplus, period, deflate;
   double bond_k, density, kn, restitution, eta;
   int mass_fixed;
-  double start_time;    // simulation time at which the stroke clock is zero
-  int start_set;        // 1 once start_time is known (keyword, first setup, restart)
+  double start_time;    // simulation time at which the stroke clock is zero (keyword)
+  int start_set;        // 1 if the start keyword was given
+  // stroke clock = clock_base + (step - step_base) * dt_base, rebased when dt changes
+  int clock_set;
+  double clock_base, dt_base;
+  bigint step_base;
   tagint tags[NDISK];   // atom IDs of the anterior and posterior disk
   tagint anterior_tag;  // from the anterior keyword, 0 if not given
   char *filename;
@@ -120,6 +124,7 @@ class FixSwimmer : public Fix {
 
   void parse_args(int, char **);
   double simulation_time() const;
+  double clock_at(bigint) const;
   void set_shape(double, int);
   void find_local();
   void share_state();

@@ -1,0 +1,86 @@
+"""fix swimmer: 2N steps equal N steps + write_restart + read_restart + N steps.
+
+The bed is elastic (no damping anywhere), so the forces at the second run's
+setup equal those of the last step and the two histories agree to round-off.
+The window crosses a stroke end, so the stroke bookkeeping is exercised too.
+The restarted setup builds its neighbor lists afresh, which reorders LAMMPS'
+force sums; in a dense bed chaos amplifies that round-off to ~1e-9 within a
+thousand steps even without a swimmer, so this bed is loose (spacing 1.1, a
+measured deviation of 4e-11 against the 1e-9 tolerance).
+"""
+
+import numpy as np
+import pytest
+
+from test_fix_swimmer_support import V, atoms, bed_script, fix_vector, make_lammps, run_quiet
+
+N = 1100    # steps per half; period 0.25 at dt 5e-4 -> a stroke is 2000 steps
+SCENE = dict(dplus=4.0, period=0.25, dt=5.0e-4, spacing=1.1, dmin=0.9, dmax=1.0, hole=0.5,
+             box=24.0, kn=1.0e4, swimmer="file {path}", commands="atom_modify sort 0 0.0")
+
+# what the restarted input declares again (groups, pair style, box and atoms are in the file);
+# no spatial sorting, which read_restart's first setup would do out of turn and so
+# change the order of force sums (round-off that the dense bed then amplifies).
+# pair granular is declared again: this LAMMPS does not restore its history
+# flags from a restart file (uninitialised; it crashed in FixNeighHistory here)
+REDECLARE = """atom_modify sort 0 0.0
+pair_style granular
+pair_coeff * * hooke 10000.0 0.0 tangential linear_nohistory 0 0
+pair_coeff * 2 hooke 10000.0 0.0 tangential linear_nohistory 0 0 cutoff 1.0
+neighbor 0.3 bin
+neigh_modify every 1 delay 0 check yes
+comm_modify vel yes
+fix sw g_sw swimmer dplus 4.0 period 0.25 kn 10000.0 file {path}
+fix nve all nve/sphere disc
+fix twod all enforce2d
+timestep 0.0005
+"""
+
+
+def deck(path):
+    scene = dict(SCENE)
+    scene["swimmer"] = scene["swimmer"].format(path=path)
+    return bed_script(**scene)
+
+
+def test_restart_continues_exactly(tmp_path):
+    # one run of 2N steps
+    lmp = make_lammps()
+    lmp.commands_string(deck(tmp_path / "ref.txt"))
+    lmp.command(f"run {2 * N}")
+    ref_v, ref_a = fix_vector(lmp), atoms(lmp)
+    lmp.close()
+
+    # N steps, write_restart
+    lmp = make_lammps()
+    lmp.commands_string(deck(tmp_path / "first.txt"))
+    lmp.command(f"run {N}")
+    mid_v = fix_vector(lmp)
+    lmp.command(f"write_restart {tmp_path / 'swim.restart'}")
+    lmp.close()
+
+    # a new LAMMPS: read_restart, declare the fix again, N more steps
+    lmp = make_lammps()
+    lmp.command(f"read_restart {tmp_path / 'swim.restart'}")
+    lmp.commands_string(REDECLARE.format(path=tmp_path / "second.txt"))
+    lmp.command(f"run {N}")
+    new_v, new_a = fix_vector(lmp), atoms(lmp)
+    lmp.close()
+
+    # the window crosses the end of stroke 1 (t = 1.0 at step 2000): a stroke
+    # record made after the restart, with accumulators from before it; its row
+    # is the same as the single run's
+    assert mid_v[V["stroke"]] == 0 and ref_v[V["stroke"]] == 1
+    assert ref_v[V["W"]] != 0.0
+    ref_row = (tmp_path / "ref.txt").read_text().splitlines()[-1].split()
+    new_row = (tmp_path / "second.txt").read_text().splitlines()[-1].split()
+    assert ref_row[0] == new_row[0] == "1"
+    assert np.allclose(np.array(new_row, float), np.array(ref_row, float), rtol=1e-9, atol=1e-9)
+    assert np.all(ref_a["id"] == new_a["id"])
+    scale = np.maximum(np.abs(ref_v), 1.0)
+    bad = np.nonzero(np.abs(new_v - ref_v) > 1.0e-9 * scale)[0]
+    names = {i: n for n, i in V.items()}
+    assert len(bad) == 0, [(names[i], ref_v[i], new_v[i]) for i in bad]
+    assert np.abs(new_a["x"] - ref_a["x"]).max() < 1.0e-9
+    assert np.abs(new_a["v"] - ref_a["v"]).max() < 1.0e-9 * max(1.0, np.abs(ref_a["v"]).max())
+    assert np.abs(new_a["radius"] - ref_a["radius"]).max() < 1.0e-12
