@@ -1,0 +1,333 @@
+// Input, output and bad situations of the EDMD engine: data files, scenes,
+// dumps, checkpoints (a resumed run equals an uninterrupted one, bit for
+// bit), every bad-input message, and the collapse watchdog.
+
+#include "builders.h"
+#include "edmd.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+using namespace sandswim::edmd;
+
+namespace {
+
+std::string tmp_path(const std::string &name)
+{
+  return std::string(SANDSWIM_BUILD_DIR) + "/edmd_test_" + name;
+}
+
+std::string slurp(const std::string &path)
+{
+  std::ifstream in(path);
+  std::stringstream b;
+  b << in.rdbuf();
+  return b.str();
+}
+
+// the message of the InputError that f throws ("" if none)
+template <class F>
+std::string error_of(F f)
+{
+  try {
+    f();
+  } catch (const InputError &e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char *GOOD_DATA = R"(LAMMPS data file for a test
+
+3 atoms
+2 atom types
+
+0 10 xlo xhi
+0 10 ylo yhi
+-0.5 0.5 zlo zhi
+
+Atoms # sphere
+
+1 1 1.0 1.0 2.0 2.0 0.0
+2 1 1.0 1.0 4.0 2.0 0.0 0 0 0
+3 2 1.2 1.0 6.0 6.0 0.0
+
+Velocities
+
+1 0.5 0.0 0.0 0 0 0
+2 -0.5 0.0 0.0
+3 0.0 -1.0 0.0 0 0 0
+)";
+
+Scene bed_scene()
+{
+  Scene sc;
+  sc.gravity = 1.0;
+  sc.lid = true;
+  sc.swimmer = true;
+  sc.anterior = 1;
+  sc.posterior = 2;
+  sc.stroke.dplus = 6.0;
+  sc.stroke.period = 1.0;
+  sc.temperature = 0.3;
+  return sc;
+}
+
+DataFile bed_data()
+{
+  BedSpec b;
+  b.columns = 24;
+  b.layers = 14;
+  b.swimmer = true;
+  b.dplus = 6.0;
+  b.seed = 12;
+  return lattice_bed(b);
+}
+
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+TEST(EdmdData, ParsesAtomsAndVelocities)
+{
+  const DataFile d = DataFile::parse(GOOD_DATA, "data.test");
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_EQ(d.id[2], 3);
+  EXPECT_EQ(d.type[2], 2);
+  EXPECT_DOUBLE_EQ(d.diameter[2], 1.2);
+  EXPECT_DOUBLE_EQ(d.x[1], 4.0);
+  EXPECT_DOUBLE_EQ(d.vx[1], -0.5);
+  EXPECT_DOUBLE_EQ(d.vy[2], -1.0);
+  EXPECT_TRUE(d.has_velocities);
+  // written and read back: the same disks
+  const std::string path = tmp_path("roundtrip.data");
+  d.write(path, "round trip");
+  const DataFile e = DataFile::read(path);
+  EXPECT_EQ(e.x, d.x);
+  EXPECT_EQ(e.vy, d.vy);
+  EXPECT_EQ(e.diameter, d.diameter);
+}
+
+TEST(EdmdData, ErrorsNameFileAndLine)
+{
+  std::string bad = GOOD_DATA;
+  bad.replace(bad.find("1 1 1.0 1.0 2.0"), 15, "1 1 1.0 x.0 2.0");
+  EXPECT_EQ(error_of([&] { DataFile::parse(bad, "data.bad"); }),
+            "data.bad:12: expected a number, got 'x.0'");
+  bad = GOOD_DATA;
+  bad.replace(bad.find("3 atoms"), 7, "4 atoms");
+  EXPECT_NE(error_of([&] { DataFile::parse(bad, "data.bad"); })
+                .find("data.bad:10: the header says 4 atoms but the Atoms section has 3 lines"),
+            std::string::npos);
+  bad = GOOD_DATA;
+  bad.replace(bad.find("Atoms # sphere"), 14, "Atoms # atomic");
+  EXPECT_NE(error_of([&] { DataFile::parse(bad, "data.bad"); }).find("need sphere"),
+            std::string::npos);
+  bad = GOOD_DATA;
+  bad.replace(bad.find("3 2 1.2 1.0 6.0 6.0 0.0"), 23, "3 2 0.0 1.0 6.0 6.0 0.0");
+  EXPECT_NE(error_of([&] { DataFile::parse(bad, "data.bad"); }).find("point particles"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { DataFile::read("/nonexistent/data.x"); }).find("cannot open data file"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { DataFile::parse("title\n\n2 atoms\n", "d"); }).find("xlo xhi"),
+            std::string::npos);
+}
+
+TEST(EdmdScene, KeysAndErrors)
+{
+  const Scene s = Scene::from_text("gravity 1 # g\nlid on\nboundary_y wall\ntc 0.002\n", "s");
+  EXPECT_EQ(s.gravity, 1.0);
+  EXPECT_TRUE(s.lid);
+  EXPECT_EQ(s.tc, 0.002);
+  EXPECT_EQ(error_of([] { Scene::from_text("gravity\n", "s.txt"); }),
+            "s.txt:1: key 'gravity' has no value");
+  EXPECT_EQ(error_of([] { Scene::from_text("\ngravty 1\n", "s.txt"); }),
+            "s.txt:2: unknown key 'gravty' (the keys are listed in docs/edmd.md)");
+  EXPECT_EQ(error_of([] { Scene::from_text("restitution_grain 1.3\n", "s.txt"); }),
+            "s.txt:1: key 'restitution_grain' is a restitution coefficient in [0, 1], got 1.3");
+  EXPECT_EQ(error_of([] { Scene::from_text("period -2\n", "s.txt"); }),
+            "s.txt:1: key 'period' must be positive, got -2");
+  EXPECT_EQ(error_of([] { Scene::from_text("lid maybe\n", "s.txt"); }),
+            "s.txt:1: key 'lid' needs on or off, got 'maybe'");
+  // the text form reproduces the scene
+  Scene t = bed_scene();
+  const Scene u = Scene::from_text(t.to_text(), "again");
+  EXPECT_EQ(u.to_text(), t.to_text());
+}
+
+TEST(EdmdScene, InconsistentScenesAreRejected)
+{
+  const DataFile d = DataFile::parse(GOOD_DATA, "data.test");
+  Scene sc;
+  sc.periodic_y = true;
+  sc.gravity = 1.0;
+  EXPECT_NE(error_of([&] { Engine(sc, d); }).find("gravity 1 needs boundary_y wall"),
+            std::string::npos);
+  sc = Scene();
+  sc.swimmer = true;
+  EXPECT_NE(error_of([&] { Engine(sc, d); }).find("needs 'anterior ID'"), std::string::npos);
+  sc.anterior = 1;
+  sc.posterior = 9;
+  sc.stroke.dplus = 2.0;
+  sc.stroke.period = 1.0;
+  EXPECT_NE(error_of([&] { Engine(sc, d); }).find("posterior atom ID 9 is not in the data file"),
+            std::string::npos);
+  sc.posterior = 2;
+  EXPECT_NE(error_of([&] { Engine(sc, d); })
+                .find("anterior atom 1 has diameter 1 in the data file, but the stroke starts at D- = 1"),
+            std::string::npos - 1);
+  sc.dminus_set = true;
+  sc.stroke.dminus = 3.0;
+  EXPECT_NE(error_of([&] { Engine(sc, d); }).find("dminus 3.000000 must be smaller than dplus"),
+            std::string::npos);
+  // an unstable bond kick interval
+  Engine e0(bed_scene(), bed_data());
+  Scene sb = bed_scene();
+  sb.bond_dt = 0.1;
+  EXPECT_NE(error_of([&] { Engine(sb, bed_data()); }).find("bond_dt 0.1 is unstable"),
+            std::string::npos);
+}
+
+TEST(EdmdScene, BadStartsAreNamed)
+{
+  // overlapping disks: the worst pair named
+  DataFile d = DataFile::parse(GOOD_DATA, "data.test");
+  d.x[1] = 2.9;    // atoms 1 and 2 overlap by 0.1 of their contact distance 1
+  d.x[2] = 2.5;
+  d.y[2] = 3.0;    // atom 3 overlaps atom 2 by 0.021
+  Scene sc;
+  const std::string msg = error_of([&] { Engine(sc, d); });
+  EXPECT_NE(msg.find("initial overlap: atoms 1 and 2 overlap by 0.1 of their contact distance"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("2 overlapping pairs"), std::string::npos) << msg;
+  // ... or shrunk away on request
+  sc.initial_overlap = "shrink";
+  Engine shrunk(sc, d);
+  EXPECT_NE(shrunk.log().find("grain diameters scaled by"), std::string::npos);
+  EXPECT_LE(shrunk.check_overlaps().worst, 0.0);
+  // outside the box, below the floor
+  d = DataFile::parse(GOOD_DATA, "data.test");
+  d.x[0] = 11.0;
+  EXPECT_NE(error_of([&] { Engine(Scene(), d); })
+                .find("atom 1 at x = 11 is outside the periodic box [0, 10)"),
+            std::string::npos);
+  d = DataFile::parse(GOOD_DATA, "data.test");
+  d.y[0] = 0.2;
+  EXPECT_NE(error_of([&] { Engine(Scene(), d); })
+                .find("atom 1 at y = 0.2 with radius 0.5 reaches below the floor at y = 0"),
+            std::string::npos);
+  // a lid set below the top disk
+  Scene sl;
+  sl.lid = true;
+  sl.lid_height_set = true;
+  sl.lid_height = 6.2;
+  EXPECT_NE(error_of([&] { Engine(sl, DataFile::parse(GOOD_DATA, "data.test")); })
+                .find("atom 3 at y = 6 with radius 0.6 reaches above the lid at y = 6.2"),
+            std::string::npos);
+}
+
+/* ----------------------------------------------------------------------
+   dumps in LAMMPS text form
+------------------------------------------------------------------------- */
+
+TEST(EdmdOutput, DumpHasLammpsItems)
+{
+  Engine e(Scene(), DataFile::parse(GOOD_DATA, "data.test"));
+  e.run_until(0.5);
+  const std::string path = tmp_path("dump.txt");
+  e.write_dump(path, false);
+  const std::string t = slurp(path);
+  EXPECT_EQ(t.rfind("ITEM: TIME\n0.5\nITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n3\n"
+                    "ITEM: BOX BOUNDS pp ff pp\n0 10\n0 10\n-0.5 0.5\n"
+                    "ITEM: ATOMS id type radius x y z vx vy vz\n",
+                    0),
+            0u)
+      << t;
+  // atoms 1 and 2 approach at relative speed 1 from gap 1: not met yet
+  EXPECT_NE(t.find("\n1 1 0.5 2.25 2 0 0.5 0 0\n"), std::string::npos) << t;
+  // they meet at t = 1 and rebound with the paper's grain restitution 0.7
+  // (equal masses: each leaves at 0.7 x 0.5 = 0.35)
+  e.run_until(1.5);
+  e.write_dump(path, true);
+  const std::string t2 = slurp(path);
+  EXPECT_NE(t2.find("ITEM: TIME\n1.5\nITEM: TIMESTEP\n1\n"), std::string::npos) << t2;
+  EXPECT_NE(t2.find("\n1 1 0.5 2.325 2 0 -0.35 0 0\n"), std::string::npos) << t2;
+  EXPECT_NEAR(e.energy().dissipated, 0.5 * (M_PI / 4.0 / 2.0) * (1.0 - 0.49) * 1.0, 1e-15);
+  EXPECT_EQ(e.counters().collisions, 1u);
+  EXPECT_NE(t.find("\n3 2 0.6 6 5.5 0 0 -1 0\n"), std::string::npos) << t;
+}
+
+/* ----------------------------------------------------------------------
+   checkpoint and resume: bit for bit, with every feature on
+------------------------------------------------------------------------- */
+
+TEST(EdmdCheckpoint, ResumedRunEqualsUninterrupted)
+{
+  const double t_half = 2.6, t_end = 5.3;
+  Engine straight(bed_scene(), bed_data());
+  straight.run_until(t_end);
+
+  Engine first(bed_scene(), bed_data());
+  first.run_until(t_half);
+  const std::string path = tmp_path("checkpoint.bin");
+  first.save_checkpoint(path);
+  Engine resumed = Engine::load_checkpoint(path);
+  EXPECT_EQ(resumed.time(), first.time());
+  resumed.run_until(t_end);
+
+  EXPECT_GT(straight.counters().events, 100000u);
+  EXPECT_EQ(resumed.counters().events, straight.counters().events);
+  EXPECT_EQ(resumed.positions(), straight.positions());
+  EXPECT_EQ(resumed.velocities(), straight.velocities());
+  EXPECT_EQ(resumed.radii(), straight.radii());
+  EXPECT_EQ(resumed.energy().residual, straight.energy().residual);
+  EXPECT_EQ(resumed.lid_height(), straight.lid_height());
+  ASSERT_EQ(resumed.strokes().size(), straight.strokes().size());
+  ASSERT_GE(straight.strokes().size(), 1u);
+  EXPECT_EQ(resumed.strokes().back().work(), straight.strokes().back().work());
+  EXPECT_EQ(resumed.strokes().back().dx, straight.strokes().back().dx);
+  // a file that is not a checkpoint
+  const std::string junk = tmp_path("junk.bin");
+  std::ofstream(junk) << "hello";
+  EXPECT_NE(error_of([&] { Engine::load_checkpoint(junk); }).find("truncated or unreadable"),
+            std::string::npos);
+}
+
+/* ----------------------------------------------------------------------
+   the collapse watchdog: an inelastic bed without TC collapses; the
+   engine stops with a message naming a particle and the time
+------------------------------------------------------------------------- */
+
+TEST(EdmdWatchdog, InelasticCollapseWithoutTcStops)
+{
+  BedSpec b;
+  b.columns = 20;
+  b.layers = 10;
+  b.seed = 3;
+  Scene sc;
+  sc.gravity = 1.0;
+  sc.restitution_grain = 0.5;
+  sc.restitution_wall = 0.5;
+  sc.tc = 0.0;
+  sc.temperature = 0.5;
+  Engine e(sc, lattice_bed(b));
+  std::string msg;
+  try {
+    e.run_until(200.0);
+  } catch (const WatchdogError &err) {
+    msg = err.what();
+  }
+  EXPECT_NE(msg.find("collapse watchdog: atom "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("events within 1e-06 time units, at t = "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("TC model is off"), std::string::npos) << msg;
+  // with the TC model on, the same bed settles without a watchdog stop
+  sc.tc = 1e-3;
+  Engine f(sc, lattice_bed(b));
+  EXPECT_NO_THROW(f.run_until(5.0));
+  EXPECT_GT(f.counters().tc_elastic, 0u);
+}
