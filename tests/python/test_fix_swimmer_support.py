@@ -30,7 +30,7 @@ def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dpl
     """LAMMPS input for a periodic bed of grains around one (or more) swimmers.
 
     The grains sit on a square (2D) or simple cubic (3D) lattice of the given
-    spacing with diameters uniform on [dmin, dmax] (seeded); grains within
+    spacing with diameters on [dmin, dmax] from a seeded hash of the position; grains within
     ``hole`` of a disk's initial surface are removed.  Swimmer disks are atom
     type 2, excluded from the bed's pair style by the fix; their pair cutoff
     is set small so the bins stay the bed's.  Grain-grain: pair granular hooke,
@@ -67,7 +67,12 @@ def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dpl
             lines.append(f"lattice sc {1.0 / spacing ** 3:.17g}")
         lines += [
             "create_atoms 1 box",
-            f"variable dgrain atom {dmin}+{dmax - dmin}*random(0,1,{seed})",
+            # a hash of the lattice position (not random(), whose stream depends on the
+            # rank count, nor the atom ID, which create_atoms assigns by rank): the same
+            # bed on 1, 2 or 4 ranks; the fractional part of sin(.)*43758.5 is a
+            # deterministic, close to uniform number in [0, 1)
+            f"variable hash atom abs(sin(12.9898*x+78.233*y+37.719*z+{seed}.0)*43758.5453)",
+            f"variable dgrain atom {dmin}+{dmax - dmin}*(v_hash-floor(v_hash))",
             "set type 1 diameter v_dgrain",
             "set type 1 density/disc 1.0" if dim == 2 else "set type 1 density 1.0",
         ]
