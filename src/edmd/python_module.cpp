@@ -6,6 +6,7 @@
    is src/python/sandswim/edmd.py.
 ------------------------------------------------------------------------- */
 
+#include "builders.h"
 #include "edmd.h"
 
 #include <pybind11/numpy.h>
@@ -228,9 +229,105 @@ py::dict strokes_dict(const Engine &e)
   return d;
 }
 
+py::dict data_dict(const DataFile &d)
+{
+  std::vector<double> xy(2 * d.size()), v(2 * d.size());
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    xy[2 * i] = d.x[i];
+    xy[2 * i + 1] = d.y[i];
+    v[2 * i] = d.vx[i];
+    v[2 * i + 1] = d.vy[i];
+  }
+  py::dict out;
+  out["positions"] = pairs(xy);
+  out["velocities"] = pairs(v);
+  out["diameters"] = flat(d.diameter);
+  out["densities"] = flat(d.density);
+  out["ids"] = flat(d.id);
+  out["types"] = flat(d.type);
+  out["box"] = py::make_tuple(d.xlo, d.xhi, d.ylo, d.yhi);
+  return out;
+}
+
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
+
+void export_Builders(py::module &m)
+{
+  m.def(
+      "hex_lattice",
+      [](int nx, int ny, double phi, double polydispersity, uint64_t seed, double density) {
+        return data_dict(hex_lattice(nx, ny, phi, polydispersity, seed, density));
+      },
+      py::arg("nx"), py::arg("ny"), py::arg("phi"), py::arg("polydispersity") = 0.0,
+      py::arg("seed") = 1, py::arg("density") = 1.0,
+      "Triangular lattice in a box periodic in x and y at area fraction phi.");
+  m.def(
+      "lattice_bed",
+      [](int columns, int layers, double spacing, double polydispersity, uint64_t seed,
+         bool swimmer, double dplus) {
+        BedSpec b;
+        b.columns = columns;
+        b.layers = layers;
+        b.spacing = spacing;
+        b.polydispersity = polydispersity;
+        b.seed = seed;
+        b.swimmer = swimmer;
+        b.dplus = dplus;
+        return data_dict(lattice_bed(b));
+      },
+      py::arg("columns") = 40, py::arg("layers") = 20, py::arg("spacing") = 1.2,
+      py::arg("polydispersity") = 0.15, py::arg("seed") = 1, py::arg("swimmer") = false,
+      py::arg("dplus") = 6.0,
+      "A lattice bed on a floor at y = 0 (periodic x); with swimmer=True, atoms 1 and 2 are the "
+      "anterior and posterior disks in the initial shape (L0-, D-, D+).");
+  m.def(
+      "read_data_file", [](const std::string &path) { return data_dict(DataFile::read(path)); },
+      py::arg("path"), "A LAMMPS data file (atom_style sphere) as arrays.");
+  m.def(
+      "write_data_file",
+      [](const std::string &path, py::array_t<double, py::array::c_style | py::array::forcecast> positions,
+         std::vector<double> diameters, std::vector<double> densities, std::vector<double> box,
+         py::object velocities, py::object ids, py::object types, const std::string &title) {
+        const py::ssize_t n = positions.shape(0);
+        if (positions.ndim() != 2 || positions.shape(1) != 2)
+          throw InputError("positions must have shape (N, 2)");
+        if (static_cast<py::ssize_t>(diameters.size()) != n ||
+            static_cast<py::ssize_t>(densities.size()) != n || box.size() != 4)
+          throw InputError("need N diameters, N densities and box (xlo, xhi, ylo, yhi)");
+        DataFile d;
+        d.xlo = box[0];
+        d.xhi = box[1];
+        d.ylo = box[2];
+        d.yhi = box[3];
+        d.diameter = diameters;
+        d.density = densities;
+        for (py::ssize_t i = 0; i < n; ++i) {
+          d.x.push_back(positions.data()[2 * i]);
+          d.y.push_back(positions.data()[2 * i + 1]);
+          d.id.push_back(static_cast<long>(i + 1));
+          d.type.push_back(1);
+        }
+        d.vx.assign(n, 0.0);
+        d.vy.assign(n, 0.0);
+        if (!velocities.is_none()) {
+          auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(velocities);
+          if (!v || v.ndim() != 2 || v.shape(0) != n) throw InputError("velocities must be (N, 2)");
+          for (py::ssize_t i = 0; i < n; ++i) {
+            d.vx[i] = v.data()[2 * i];
+            d.vy[i] = v.data()[2 * i + 1];
+          }
+        }
+        if (!ids.is_none()) d.id = ids.cast<std::vector<long>>();
+        if (!types.is_none()) d.type = types.cast<std::vector<int>>();
+        d.write(path, title);
+      },
+      py::arg("path"), py::arg("positions"), py::arg("diameters"), py::arg("densities"),
+      py::arg("box"), py::arg("velocities") = py::none(), py::arg("ids") = py::none(),
+      py::arg("types") = py::none(), py::arg("title") = "sandswim data file",
+      "Write disks as a LAMMPS data file (atom_style sphere) that both engines read.");
+}
 
 void export_Scene(py::module &m)
 {
@@ -312,5 +409,6 @@ PYBIND11_MODULE(_edmd, m)
     }
   });
   export_Scene(m);
+  export_Builders(m);
   export_Engine(m);
 }

@@ -1,0 +1,202 @@
+"""sandswim.edmd: the event-driven hard-disk engine, from Python.
+
+The C++ core lives in :mod:`sandswim._edmd` (pybind11); this module adds
+keyword-style constructors and readers for the files both engines write.
+``docs/edmd.md`` is the reference for the physics, the scene keys and the
+file formats.
+
+Example::
+
+    >>> from sandswim import edmd
+    >>> bed = edmd.lattice_bed(columns=20, layers=8, swimmer=True, dplus=4.0, seed=3)
+    >>> sim = edmd.from_arrays(bed, gravity=1.0, lid=True, swimmer=True, anterior=1,
+    ...                        posterior=2, dplus=4.0, period=1.0, temperature=0.2)
+    >>> sim.run(4.0)                    # one stroke of four phases
+    >>> rows = sim.strokes()            # columns named as in the stroke file
+    >>> int(rows["stroke"][0])
+    1
+    >>> abs(sim.energy()["residual"]) < 1e-9 * sim.energy()["initial"]
+    True
+"""
+
+import os
+import subprocess
+
+import numpy as np
+
+from . import _edmd
+
+Engine = _edmd.Engine
+InputError = _edmd.InputError
+WatchdogError = _edmd.WatchdogError
+hex_lattice = _edmd.hex_lattice
+lattice_bed = _edmd.lattice_bed
+read_data_file = _edmd.read_data_file
+write_data_file = _edmd.write_data_file
+scene_keys = _edmd.scene_keys
+
+__all__ = ["Engine", "InputError", "WatchdogError", "from_arrays", "from_data_file",
+           "from_scene_file", "load_checkpoint", "hex_lattice", "lattice_bed", "read_data_file",
+           "write_data_file", "read_strokes", "read_dump", "run_cli", "scene_keys"]
+
+
+def from_arrays(system=None, *, positions=None, diameters=None, densities=None, box=None,
+                velocities=None, ids=None, types=None, **scene):
+    """Build an engine from arrays, with scene keys as keyword arguments.
+
+    Args:
+        system: optional dict as returned by :func:`lattice_bed`, :func:`hex_lattice`
+            or :func:`read_data_file` (keys positions, diameters, densities, box,
+            velocities, ids, types); explicit keyword arrays override it.
+        positions: (N, 2) array of disk centres.
+        diameters: (N,) array.
+        densities: (N,) array or a scalar (area density with ``mass_rule area``);
+            default: the system's, else 1.
+        box: (xlo, xhi, ylo, yhi).
+        velocities: (N, 2) array or None (zeros, or ``temperature=``).
+        **scene: scene keys (``docs/edmd.md``), e.g. ``gravity=1.0, lid=True``.
+
+    Returns:
+        Engine
+
+    Example:
+        >>> from sandswim import edmd
+        >>> gas = edmd.hex_lattice(10, 10, 0.3, seed=1)
+        >>> sim = edmd.from_arrays(gas, boundary_y="periodic", temperature=1.0,
+        ...                        restitution_grain=1.0)
+        >>> sim.run(1.0)
+        >>> sim.counters()["collisions"] > 0
+        True
+    """
+    system = dict(system or {})
+    positions = np.asarray(positions if positions is not None else system["positions"], float)
+    n = len(positions)
+    diameters = np.asarray(diameters if diameters is not None else system["diameters"], float)
+    if densities is None:
+        densities = system.get("densities", 1.0)
+    densities = np.broadcast_to(np.asarray(densities, float), (n,)).copy()
+    box = tuple(box if box is not None else system["box"])
+    if velocities is None and "velocities" in system and np.any(system["velocities"]):
+        velocities = system["velocities"]
+    ids = ids if ids is not None else system.get("ids")
+    types = types if types is not None else system.get("types")
+    return Engine.from_arrays(positions, diameters, densities, list(box),
+                              None if velocities is None else np.asarray(velocities, float),
+                              None if ids is None else [int(i) for i in ids],
+                              None if types is None else [int(t) for t in types],
+                              _scene(scene))
+
+
+def from_data_file(path, **scene):
+    """An engine from a LAMMPS data file (atom_style sphere) and scene keys."""
+    return Engine.from_data_file(os.fspath(path), _scene(scene))
+
+
+def from_scene_file(path, **overrides):
+    """An engine from a scene file (which names its data file), keys overridden."""
+    return Engine.from_scene_file(os.fspath(path), _scene(overrides))
+
+
+def load_checkpoint(path):
+    """Resume an engine from a checkpoint written by ``save_checkpoint`` or the CLI."""
+    return Engine.load_checkpoint(os.fspath(path))
+
+
+def _scene(keys):
+    out = {}
+    for key, value in keys.items():
+        if isinstance(value, bool):
+            value = "on" if value else "off"
+        elif isinstance(value, float):
+            value = repr(value)
+        out[key] = str(value)
+    return out
+
+
+def read_strokes(path):
+    """Read a per-stroke file of either engine (``# sandswim strokes v1``).
+
+    Returns:
+        dict with ``engine``, ``params`` (dplus, dminus, lminus, lplus, period,
+        deflate) and one numpy array per column (stroke, time, dx, W, V, E, F,
+        WA_A .. WP_D, W_actuator).  A last line without newline (a run killed
+        while writing) is ignored.
+    """
+    with open(path) as f:
+        text = f.read()
+    lines = text.split("\n")
+    if not text.endswith("\n"):
+        lines = lines[:-1]
+    if not lines or lines[0].strip() != "# sandswim strokes v1":
+        raise ValueError(f"{path}: not a sandswim strokes file")
+    out = {"engine": None, "params": {}}
+    columns = None
+    rows = []
+    for line in lines[1:]:
+        if line.startswith("# engine"):
+            out["engine"] = line.split()[2]
+        elif line.startswith("# columns:"):
+            columns = line.split(":", 1)[1].split()
+        elif line.startswith("#"):
+            words = line[1:].split()
+            for k, v in zip(words[::2], words[1::2]):
+                out["params"][k] = float(v)
+        elif line.strip():
+            rows.append([float(w) for w in line.split()])
+    if columns is None:
+        raise ValueError(f"{path}: no '# columns:' line")
+    data = np.array(rows, float).reshape(-1, len(columns))
+    for k, name in enumerate(columns):
+        out[name] = data[:, k]
+    return out
+
+
+def read_dump(path):
+    """Read a LAMMPS-style text dump (either engine) as a list of frames.
+
+    Each frame is a dict with ``time`` (None if absent), ``step``, ``box``
+    ((xlo, xhi), (ylo, yhi), (zlo, zhi)) and one numpy array per column.
+    """
+    frames = []
+    with open(path) as f:
+        lines = f.read().splitlines()
+    i = 0
+    while i < len(lines):
+        frame = {"time": None}
+        while i < len(lines) and lines[i].startswith("ITEM:"):
+            item = lines[i][5:].strip()
+            if item == "TIME":
+                frame["time"] = float(lines[i + 1])
+                i += 2
+            elif item == "TIMESTEP":
+                frame["step"] = int(lines[i + 1])
+                i += 2
+            elif item == "NUMBER OF ATOMS":
+                n = int(lines[i + 1])
+                i += 2
+            elif item.startswith("BOX BOUNDS"):
+                frame["box"] = tuple(tuple(float(v) for v in lines[i + 1 + k].split()[:2])
+                                     for k in range(3))
+                i += 4
+            elif item.startswith("ATOMS"):
+                names = item.split()[1:]
+                block = np.array([[float(w) for w in lines[i + 1 + k].split()]
+                                  for k in range(n)], float).reshape(n, len(names))
+                for k, name in enumerate(names):
+                    frame[name] = block[:, k]
+                i += 1 + n
+                break
+            else:
+                raise ValueError(f"{path}: unknown dump item '{item}'")
+        frames.append(frame)
+    return frames
+
+
+def run_cli(scene_path, *args, check=True, timeout=600):
+    """Run ``build/sandswim-edmd SCENE ARGS``; returns the CompletedProcess."""
+    from . import _paths
+    proc = subprocess.run([_paths.EDMD_CLI, os.fspath(scene_path), *map(str, args)],
+                          capture_output=True, text=True, timeout=timeout)
+    if check and proc.returncode != 0:
+        raise RuntimeError(f"sandswim-edmd failed ({proc.returncode}): {proc.stderr}")
+    return proc

@@ -1,0 +1,187 @@
+"""The EDMD engine from Python (sandswim._edmd via sandswim.edmd) and its CLI.
+
+Integration tier: each test runs in seconds.  The physics references are
+the C++ tests (tests/cpp/test_edmd_*.cpp); here the binding and the CLI
+are checked for what they return and how they fail.
+"""
+
+import doctest
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import BUILD, EDMD_CLI
+
+edmd = pytest.importorskip("sandswim.edmd")
+
+
+def swimmer_bed(**extra):
+    bed = edmd.lattice_bed(columns=24, layers=12, swimmer=True, dplus=4.0, seed=7)
+    keys = dict(gravity=1.0, lid=True, swimmer=True, anterior=1, posterior=2, dplus=4.0,
+                period=1.0, temperature=0.2)
+    keys.update(extra)
+    return bed, keys
+
+
+def test_arrays_in_and_out():
+    gas = edmd.hex_lattice(12, 12, 0.4, polydispersity=0.1, seed=2)
+    sim = edmd.from_arrays(gas, boundary_y="periodic", temperature=1.0, restitution_grain=1.0)
+    assert sim.size == 144
+    sim.run(2.0)
+    assert sim.time == pytest.approx(2.0)
+    x, v, r, m = sim.positions(), sim.velocities(), sim.radii(), sim.masses()
+    assert x.shape == (144, 2) and v.shape == (144, 2)
+    assert np.allclose(r, 0.5 * gas["diameters"])
+    assert np.allclose(m, np.pi * gas["diameters"] ** 2 / 4)    # area rule, density 1
+    xlo, xhi, ylo, yhi = gas["box"]
+    assert np.all((x[:, 0] >= xlo) & (x[:, 0] < xhi))
+    c = sim.counters()
+    assert c["collisions"] > 300 and c["events"] >= c["collisions"]
+    e = sim.energy()
+    assert abs(e["total"] - e["initial"]) < 1e-11 * e["initial"]
+    assert sim.check_overlaps()["worst"] < 1e-12
+    assert sim.check_invariants() == ""
+    # compressibility from the collision virial is near the hard-disk value (Z ~ 2.8)
+    assert 2.0 < sim.compressibility() < 3.6
+
+
+def test_swimmer_rows_and_energy_terms():
+    bed, keys = swimmer_bed()
+    sim = edmd.from_arrays(bed, **keys)
+    sim.run(8.0)
+    rows = sim.strokes()
+    assert list(rows["stroke"]) == [1.0, 2.0]
+    w = sum(rows[k] for k in ["WA_A", "WA_B", "WA_C", "WA_D", "WP_A", "WP_B", "WP_C", "WP_D"])
+    assert np.allclose(rows["W"], w, rtol=1e-12)
+    assert np.allclose(rows["V"], rows["dx"] / 4.0)
+    assert np.allclose(rows["F"], 4.0 / 4.0)
+    e = sim.energy()
+    scale = abs(e["initial"]) + e["dissipated"] + abs(e["swimmer_work"])
+    assert abs(e["residual"]) < 1e-11 * scale
+    s = sim.swimmer()
+    assert s["on"] and s["strokes"] == 2 and s["phase"] == 0
+    assert s["da"] == pytest.approx(2.0) and s["dp"] == pytest.approx(4.0)
+    assert sim.lid_height > 0
+
+
+def test_checkpoint_resume_equals_straight(tmp_path):
+    bed, keys = swimmer_bed()
+    straight = edmd.from_arrays(bed, **keys)
+    straight.run(3.0)
+    half = edmd.from_arrays(bed, **keys)
+    half.run(1.3)
+    half.save_checkpoint(str(tmp_path / "ck.bin"))
+    resumed = edmd.load_checkpoint(tmp_path / "ck.bin")
+    resumed.run(3.0 - resumed.time)
+    assert resumed.counters()["events"] == straight.counters()["events"]
+    assert np.array_equal(resumed.positions(), straight.positions())
+    assert np.array_equal(resumed.velocities(), straight.velocities())
+
+
+def test_bad_input_raises_input_error():
+    gas = edmd.hex_lattice(6, 6, 0.3, seed=1)
+    with pytest.raises(edmd.InputError, match="unknown key 'gravty'"):
+        edmd.from_arrays(gas, gravty=1.0)
+    with pytest.raises(edmd.InputError, match="needs boundary_y wall"):
+        edmd.from_arrays(gas, boundary_y="periodic", gravity=1.0)
+    x = gas["positions"].copy()
+    x[1] = x[0] + [0.5, 0.0]
+    with pytest.raises(edmd.InputError, match="initial overlap: atoms"):
+        edmd.from_arrays(gas, positions=x, boundary_y="periodic")
+
+
+def test_watchdog_raises():
+    bed = edmd.lattice_bed(columns=16, layers=8, seed=3)
+    sim = edmd.from_arrays(bed, gravity=1.0, restitution_grain=0.5, restitution_wall=0.5, tc=0.0,
+                           temperature=0.5)
+    with pytest.raises(edmd.WatchdogError, match="collapse watchdog: atom"):
+        sim.run(200.0)
+
+
+def test_data_file_round_trip(tmp_path):
+    bed, _ = swimmer_bed()
+    path = tmp_path / "data.bed"
+    edmd.write_data_file(str(path), bed["positions"], list(bed["diameters"]),
+                         list(bed["densities"]), list(bed["box"]), ids=list(bed["ids"]),
+                         types=list(bed["types"]))
+    back = edmd.read_data_file(str(path))
+    assert np.array_equal(back["positions"], bed["positions"])
+    assert list(back["ids"]) == list(bed["ids"])
+
+
+def test_docstring_examples_run():
+    failures, _ = doctest.testmod(edmd, verbose=False)
+    assert failures == 0
+
+
+# ----------------------------------------------------------------------
+# the CLI: a scene file that names a data file; dumps, strokes, checkpoints
+
+
+def write_scene(tmp_path, **extra):
+    bed, keys = swimmer_bed()
+    edmd.write_data_file(str(tmp_path / "data.bed"), bed["positions"], list(bed["diameters"]),
+                         list(bed["densities"]), list(bed["box"]), ids=list(bed["ids"]),
+                         types=list(bed["types"]))
+    keys.update(dict(data="data.bed", run_time=4.0, dump_every=1.0, dump="dump.edmd",
+                     strokes="strokes.txt", checkpoint_every=2.0, checkpoint="ck.bin"))
+    keys.update(extra)
+    text = "# test scene\n" + "".join(
+        f"{k} {('on' if v else 'off') if isinstance(v, bool) else v}\n" for k, v in keys.items())
+    (tmp_path / "scene.txt").write_text(text)
+    return tmp_path / "scene.txt"
+
+
+@pytest.mark.skipif(not EDMD_CLI.exists(), reason="sandswim-edmd not built")
+def test_cli_runs_scene_and_writes_files(tmp_path):
+    scene = write_scene(tmp_path)
+    proc = subprocess.run([str(EDMD_CLI), str(scene)], capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "sandswim-edmd: t = 4" in proc.stdout
+    frames = edmd.read_dump(tmp_path / "dump.edmd")
+    assert [f["time"] for f in frames] == [1.0, 2.0, 3.0, 4.0]
+    bed, _ = swimmer_bed()
+    assert len(frames[0]["id"]) == len(bed["ids"])
+    assert set(["id", "type", "radius", "x", "y", "z", "vx", "vy", "vz"]) <= set(frames[0])
+    rows = edmd.read_strokes(tmp_path / "strokes.txt")
+    assert rows["engine"] == "edmd"
+    assert rows["params"]["dplus"] == 4.0
+    assert list(rows["stroke"]) == [1.0]
+    assert (tmp_path / "ck.bin").exists()
+    # resuming the checkpoint (written at t = 4) to t = 8 equals a straight run to 8
+    resumed = subprocess.run([str(EDMD_CLI), "--resume", str(tmp_path / "ck.bin"),
+                              "--run-time", "8"], capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    rows = edmd.read_strokes(tmp_path / "strokes.txt")
+    assert list(rows["stroke"]) == [1.0, 2.0]
+    straight_dir = tmp_path / "straight"
+    straight_dir.mkdir()
+    scene2 = write_scene(straight_dir, run_time=8.0)
+    proc2 = subprocess.run([str(EDMD_CLI), str(scene2)], capture_output=True, text=True,
+                           timeout=300)
+    assert proc2.returncode == 0, proc2.stderr
+    a = edmd.read_strokes(tmp_path / "strokes.txt")
+    b = edmd.read_strokes(straight_dir / "strokes.txt")
+    for col in ["dx", "W", "W_actuator"]:
+        assert np.array_equal(a[col], b[col]), col
+    assert (tmp_path / "dump.edmd").read_text() == (straight_dir / "dump.edmd").read_text()
+
+
+@pytest.mark.skipif(not EDMD_CLI.exists(), reason="sandswim-edmd not built")
+def test_cli_errors(tmp_path):
+    scene = write_scene(tmp_path, gravity=-1)
+    proc = subprocess.run([str(EDMD_CLI), str(scene)], capture_output=True, text=True)
+    assert proc.returncode == 1
+    assert "ERROR: " in proc.stderr and "key 'gravity' must not be negative, got -1" in proc.stderr
+    scene = write_scene(tmp_path)
+    (tmp_path / "data.bed").write_text("title\n\n1 atoms\n0 5 xlo xhi\n0 5 ylo yhi\n\nAtoms\n\n1 1 1 1 x 2 0\n")
+    proc = subprocess.run([str(EDMD_CLI), str(scene)], capture_output=True, text=True)
+    assert proc.returncode == 1
+    assert "data.bed:9: expected a number, got 'x'" in proc.stderr
+    proc = subprocess.run([str(EDMD_CLI), str(tmp_path / "missing.txt")], capture_output=True,
+                          text=True)
+    assert proc.returncode == 1 and "cannot open scene file" in proc.stderr
