@@ -240,7 +240,8 @@ void FixWallLid::init()
     }
     int dim;
     gvec = static_cast<double *>(modify->fix[ifix]->extract("gvec", dim));
-    if (!gvec) error->all(FLERR, "Fix wall/lid: fix {} gives no gravity vector", modify->fix[ifix]->id);
+    if (!gvec)
+      error->all(FLERR, "Fix wall/lid: fix {} gives no gravity vector", modify->fix[ifix]->id);
   }
 }
 

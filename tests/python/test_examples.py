@@ -8,8 +8,6 @@
   F = 0.125 moves forward, with V below the no-slip line V = 1.25 F.
 """
 
-import math
-import shutil
 
 import numpy as np
 import pytest
@@ -90,3 +88,22 @@ def test_bulk_swimmer_moves_forward_below_no_slip(tmp_path, small_bulk):
     assert np.all(dx > 0.0), dx
     assert np.all(v < 1.25 * frequency), v
     np.testing.assert_allclose(v, dx / (4 * 4.0 / (4 * frequency)), rtol=1e-9)
+
+
+@pytest.mark.validation
+def test_stiff_preset_swimmer_moves_forward_below_no_slip(tmp_path):
+    """The same claim in the stiff preset (kn = 1e5, overlaps ~0.1 % of a grain)."""
+    beds.make_bed(beds.BedSpec(width=24.0, depth=12.0, lid=True, preset="stiff", seed=12),
+                  tmp_path / "bed.data")
+    beds.insert_swimmer(tmp_path / "bed.data", tmp_path / "swim.data", dplus=4.0, depth=6.0,
+                        relax_time=5.0)
+    frequency = 0.125
+    script, args = deck_args("bulk", bed=tmp_path / "swim.data", strokes=2,
+                             frequency=frequency, image="no")
+    run = tmp_path / "run"
+    run.mkdir()
+    run_lammps(script, run, args=args, name="in.bulk", timeout=3000)
+    names, rows = stroke_rows(run / "strokes.txt")
+    col = {n: i for i, n in enumerate(names)}
+    assert np.all(rows[:, col["dx"]] > 0.0)
+    assert np.all(rows[:, col["V"]] < 1.25 * frequency)

@@ -302,7 +302,8 @@ def _settle(lmp, ngrains, max_time, lid, chunk=1.0, quiet_chunks=2):
             return t
     lid_v = abs(lmp.extract_fix("lid", 0, 1, 1)) if lid else 0.0
     raise RuntimeError(f"bed did not settle within {max_time} time units: kinetic energy per "
-                       f"grain {ke / ke_scale:.3g} m g d (limit {SETTLED_KE}), lid speed {lid_v:.3g}")
+                       f"grain {ke / ke_scale:.3g} m g d (limit {SETTLED_KE}), "
+                       f"lid speed {lid_v:.3g}")
 
 
 def make_bed(spec, out):
@@ -370,7 +371,8 @@ def _finish(out, preset, seed, width, tag, typ, x, v, r, lid_height, lid_velocit
     kind = "bulk (settled under the lid)" if lid_height is not None else "free surface"
     comments = [
         f"{kind}: {int(grains.sum())} grains, width {width:g}, preset {preset}, seed {seed}",
-        f"packing fraction {phi:.4f} below height {surface:.6g}; settled for {t_settle:g} time units",
+        f"packing fraction {phi:.4f} below height {surface:.6g}; "
+        f"settled for {t_settle:g} time units",
         f"max overlap: grain-grain {gg:.3g}, bottom wall {bottom:.3g}"
         + (f", lid {lid_ov:.3g}" if lid_ov is not None else ""),
         "made by python -m sandswim.beds (src/python/sandswim/beds.py)",

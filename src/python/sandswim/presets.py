@@ -49,8 +49,8 @@ ORDER = ("soft", "medium", "stiff", "hard")
 # steps per contact the measured restitution spreads over [0.695, 0.713]
 # with the contact's phase against the step grid (the dashpot acts on a
 # half-step velocity); at 100 its extremes reach 0.6952 and 0.7037, at 150
-# it stays inside 0.70 +- 0.0025 for every pair
-# and impact speed (tests/python/test_presets.py).
+# it stays inside 0.70 +- 0.003 for every pair
+# and impact speed (tests/python/test_presets.py, potentials/README.md).
 STEPS_PER_CONTACT = 150
 # the lightest pair: two grains of the smallest diameter, 1.0 - 0.15
 SMALLEST_DIAMETER = 0.85
