@@ -35,6 +35,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -72,10 +73,13 @@ struct alignas(64) Disk {
   int32_t type;       // EventType
 };
 
-// what only collisions read
-struct Cold {
-  double m;        // mass
-  double tlast;    // time of the last collision (TC model)
+// what only collisions read (and the watchdog, which runs at collisions)
+struct alignas(32) Cold {
+  double m;           // mass
+  double tlast;       // time of the last collision (TC model)
+  double wd_start;    // start of the watchdog window
+  uint32_t wd_count;  // events in the watchdog window
+  uint32_t pad;
 };
 
 enum EventType : int32_t { EV_NONE = 0, EV_PAIR, EV_WALL, EV_LID, EV_REBUILD, EV_CLOCK };
@@ -189,6 +193,7 @@ struct State {
   double e_gg = 1.0, e_sg = 1.0, e_wall = 1.0, e_lid = 1.0, tc = 0.0;
   double zlo = -0.5, zhi = 0.5;
   bool use_minimal = false;
+  bool force_gravity_kernel = false;    // benchmarks only: parabolic code with g = 0
 
   // particles
   std::vector<Disk> disk;
@@ -235,8 +240,6 @@ struct State {
   uint64_t n_clock = 0, n_kick = 0, n_tc = 0, n_null = 0, n_swimmer = 0;
 
   // watchdog
-  std::vector<double> wd_start;
-  std::vector<uint32_t> wd_count;
   double wd_window = 1e-6;
   uint32_t wd_max = 1000;
 
@@ -501,6 +504,24 @@ inline Event event_of(const State &s, int slot)
 }
 
 /* ----------------------------------------------------------------------
+   `ok ? t : NEVER` by bit masks: the approach test is a coin flip per
+   neighbour, a branch there would be mispredicted half the time
+------------------------------------------------------------------------- */
+
+inline double select_time(bool ok, double t)
+{
+  uint64_t bt, bn;
+  const double never = NEVER;
+  std::memcpy(&bt, &t, sizeof bt);
+  std::memcpy(&bn, &never, sizeof bn);
+  const uint64_t mask = static_cast<uint64_t>(0) - static_cast<uint64_t>(ok);
+  const uint64_t r = (bt & mask) | (bn & ~mask);
+  double out;
+  std::memcpy(&out, &r, sizeof out);
+  return out;
+}
+
+/* ----------------------------------------------------------------------
    shell exit of a grain
 ------------------------------------------------------------------------- */
 
@@ -561,7 +582,7 @@ void predict(State &s, int i)
     const double v2 = dvx * dvx + dvy * dvy;
     const double disc = b * b - v2 * c;
     const double root = std::max(c, 0.0) / (std::sqrt(std::max(disc, 0.0)) - b);
-    const double tau = (b < 0.0 && disc >= 0.0) ? root : NEVER;
+    const double tau = select_time(b < 0.0 && disc >= 0.0, root);
     if (tau < best) {
       best = tau;
       type = EV_PAIR;
@@ -743,11 +764,12 @@ std::string watchdog_message(const State &s, int i);
 
 inline void watchdog(State &s, int i)
 {
-  if (s.now - s.wd_start[i] > s.wd_window) {
-    s.wd_start[i] = s.now;
-    s.wd_count[i] = 0;
+  Cold &c = s.cold[i];
+  if (s.now - c.wd_start > s.wd_window) {
+    c.wd_start = s.now;
+    c.wd_count = 0;
   }
-  if (++s.wd_count[i] > s.wd_max) throw WatchdogError(watchdog_message(s, i));
+  if (++c.wd_count > s.wd_max) throw WatchdogError(watchdog_message(s, i));
 }
 
 /* ----------------------------------------------------------------------

@@ -141,6 +141,8 @@ class Engine {
   bool minimal_kernel_allowed() const;
   void use_minimal_kernel(bool on);
   bool using_minimal_kernel() const;
+  // the gravity kernel even when g = 0 (benchmarks: what gravity arithmetic costs)
+  void use_gravity_kernel(bool on);
 
  private:
   Engine();

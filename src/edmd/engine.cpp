@@ -258,7 +258,7 @@ static void init_events(State &s)
 static void dispatch_run(State &s, double t)
 {
   if (s.use_minimal) run_until<Minimal>(s, t);
-  else if (s.g > 0.0) run_until<FullGravity>(s, t);
+  else if (s.g > 0.0 || s.force_gravity_kernel) run_until<FullGravity>(s, t);
   else run_until<FullFlat>(s, t);
 }
 
@@ -329,11 +329,9 @@ void Engine::setup(const DataFile &data)
   s.flags.assign(n, 0);
   s.imgx.assign(n, 0);
   s.imgy.assign(n, 0);
-  s.cold.assign(n, Cold{0.0, -1.0e300});
+  s.cold.assign(n, Cold{0.0, -1.0e300, -1.0e300, 0u, 0u});
   s.sev.assign(2, Event{NEVER, EV_NONE, -1, 0u, 0u});
   s.scount.assign(2, 0u);
-  s.wd_start.assign(n, -1.0e300);
-  s.wd_count.assign(n, 0u);
 
   // swimmer atoms
   SwimmerState &w = s.sw;
@@ -540,7 +538,7 @@ void Engine::setup(const DataFile &data)
   }
 
   // shells
-  s.shell = sc.shell > 0.0 ? sc.shell : 0.1 * dmean;
+  s.shell = sc.shell > 0.0 ? sc.shell : 0.25 * dmean;
   const double reach = 2.0 * s.rmax + 2.0 * s.shell;
   if (!(reach < s.hLx))
     throw InputError("box width " + num(s.Lx) + " is too small for grains of diameter " +
@@ -1109,6 +1107,7 @@ void serialize(Ar &ar, State &s)
   ar.pod(s.zlo);
   ar.pod(s.zhi);
   ar.pod(s.use_minimal);
+  ar.pod(s.force_gravity_kernel);
   ar.vec(s.disk);
   ar.vec(s.id);
   ar.vec(s.type);
@@ -1200,8 +1199,6 @@ void serialize(Ar &ar, State &s)
   for (uint64_t *c : {&s.n_events, &s.n_pair, &s.n_wall, &s.n_lidc, &s.n_rebuild, &s.n_invalid,
                       &s.n_clock, &s.n_kick, &s.n_tc, &s.n_null, &s.n_swimmer})
     ar.pod(*c);
-  ar.vec(s.wd_start);
-  ar.vec(s.wd_count);
   ar.pod(s.wd_window);
   ar.pod(s.wd_max);
   ar.pod(s.next_dump);
@@ -1271,6 +1268,8 @@ void Engine::use_minimal_kernel(bool on)
 }
 
 bool Engine::using_minimal_kernel() const { return s_->use_minimal; }
+
+void Engine::use_gravity_kernel(bool on) { s_->force_gravity_kernel = on; }
 
 }    // namespace edmd
 }    // namespace sandswim

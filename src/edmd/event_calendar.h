@@ -31,7 +31,7 @@ namespace edmd {
 
 class EventCalendar {
  public:
-  static constexpr int PER_BIN = 12;    // target events a bin
+  static constexpr int PER_BIN = 32;    // target events a bin
 
   void reset(int nslot, double t)
   {

@@ -1,0 +1,188 @@
+/* ----------------------------------------------------------------------
+   sandswim - benchmark of the event-driven engine (issue 4)
+
+   build/bench_edmd [--quick]
+
+   Collisions per second on one core, printed as a table:
+   1. main case: N = 1e4 elastic monodisperse disks at phi = 0.70, periodic,
+      equilibrated first; the full kernel (every feature compiled in, all
+      off) against the stripped kernel, and against the gravity kernel run
+      with g = 0 (what parabolic-flight arithmetic would cost), measured
+      side by side in interleaved rounds, median of each;
+   2. the same with the paper's polydispersity 1.0 +- 0.15;
+   3. the dense lid-loaded TC-limited bed of the swimmer scenes (g = 1,
+      e = 0.7, t_c = 1e-3, lid line density 100), with and without the
+      swimmer: events/s and wall-clock seconds per simulated time unit.
+   Times are CPU seconds of this process (std::clock), so other jobs on
+   the machine shift them less than wall-clock would; the rounds are
+   interleaved so drifts hit every variant alike.
+------------------------------------------------------------------------- */
+
+#include "builders.h"
+#include "edmd.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <string>
+#include <vector>
+
+using namespace sandswim::edmd;
+
+namespace {
+
+double cpu() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+double median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Rate {
+  double collisions = 0.0, events = 0.0;
+};
+
+// advance by dt; collisions and events per CPU second
+Rate measure(Engine &e, double dt)
+{
+  const Counters a = e.counters();
+  const double t0 = cpu();
+  e.run_until(e.time() + dt);
+  const double w = cpu() - t0;
+  const Counters b = e.counters();
+  Rate r;
+  r.collisions = (b.collisions - a.collisions) / w;
+  r.events = (b.events - a.events) / w;
+  return r;
+}
+
+Scene gas_scene()
+{
+  Scene sc;
+  sc.periodic_y = true;
+  sc.restitution_grain = 1.0;
+  sc.temperature = 1.0;
+  sc.seed = 1;
+  return sc;
+}
+
+void print_row(const char *name, const std::string &value, const std::string &note)
+{
+  std::printf("| %-58s | %14s | %-40s |\n", name, value.c_str(), note.c_str());
+}
+
+std::string fmt(const char *f, double v)
+{
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), f, v);
+  return buf;
+}
+
+}    // namespace
+
+int main(int argc, char **argv)
+{
+  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const int rounds = quick ? 3 : 5;
+  const double seg = quick ? 2.0 : 4.0;
+
+  std::printf("| %-58s | %14s | %-40s |\n", "case", "value", "note");
+  std::printf("|%s|%s|%s|\n", std::string(60, '-').c_str(), std::string(16, '-').c_str(),
+              std::string(42, '-').c_str());
+
+  // 1. main case
+  {
+    Engine e(gas_scene(), hex_lattice(100, 100, 0.70, 0.0, 7));
+    const double t0 = cpu();
+    e.run_until(quick ? 10.0 : 20.0);    // melt the lattice, equilibrate
+    const double eq_coll = static_cast<double>(e.counters().collisions);
+    const double eq_cpu = cpu() - t0;
+    std::vector<double> full, minimal, gravity;
+    for (int r = 0; r < rounds; ++r) {
+      e.use_minimal_kernel(false);
+      e.use_gravity_kernel(false);
+      full.push_back(measure(e, seg).collisions);
+      e.use_minimal_kernel(true);
+      minimal.push_back(measure(e, seg).collisions);
+      e.use_minimal_kernel(false);
+      e.use_gravity_kernel(true);
+      gravity.push_back(measure(e, seg).collisions);
+    }
+    e.use_gravity_kernel(false);
+    const double f = median(full), m = median(minimal), g = median(gravity);
+    print_row("mono phi=0.70 N=1e4: full kernel, features off [coll/s]", fmt("%.3e", f),
+              fmt("median of %.0f rounds", rounds));
+    print_row("mono phi=0.70 N=1e4: stripped kernel [coll/s]", fmt("%.3e", m), "no walls/lid/swimmer/TC code");
+    print_row("  cost of features compiled in but off", fmt("%+.1f%%", 100.0 * (m / f - 1.0)),
+              "stripped/full - 1 (target < 2%)");
+    print_row("mono phi=0.70 N=1e4: gravity kernel with g = 0 [coll/s]", fmt("%.3e", g),
+              "what parabolic flights cost");
+    print_row("  saved by the straight-flight kernel", fmt("%+.1f%%", 100.0 * (f / g - 1.0)),
+              "full/gravity - 1");
+    print_row("  equilibration", fmt("%.3e", eq_coll / eq_cpu), fmt("coll/s over %.0f coll", eq_coll));
+    print_row("  pressure Z = PA/NkT", fmt("%.4f", e.compressibility()), "collision virial, whole run");
+  }
+
+  // 2. polydisperse
+  {
+    Engine e(gas_scene(), hex_lattice(100, 100, 0.70, 0.15, 7));
+    e.run_until(quick ? 10.0 : 20.0);
+    std::vector<double> full;
+    for (int r = 0; r < rounds; ++r) full.push_back(measure(e, seg).collisions);
+    print_row("poly 1+-0.15 phi=0.70 N=1e4: full kernel [coll/s]", fmt("%.3e", median(full)),
+              "the paper's grain sizes");
+  }
+
+  // 3. the swimmer scenes' bed
+  for (int with_swimmer = 1; with_swimmer >= 0; --with_swimmer) {
+    BedSpec b;
+    b.columns = 100;
+    b.layers = 50;
+    b.swimmer = true;
+    b.dplus = 10.0;
+    b.seed = 3;
+    DataFile d = lattice_bed(b);
+    if (!with_swimmer) {
+      // the same bed with the two swimmer atoms removed
+      DataFile g = d;
+      auto keep = [&](std::vector<double> &v) { v.erase(v.begin(), v.begin() + 2); };
+      keep(g.diameter); keep(g.density); keep(g.x); keep(g.y); keep(g.vx); keep(g.vy);
+      g.id.erase(g.id.begin(), g.id.begin() + 2);
+      g.type.erase(g.type.begin(), g.type.begin() + 2);
+      g.ix.erase(g.ix.begin(), g.ix.begin() + 2);
+      g.iy.erase(g.iy.begin(), g.iy.begin() + 2);
+      d = g;
+    }
+    Scene sc;
+    sc.gravity = 1.0;
+    sc.lid = true;
+    sc.temperature = 0.2;
+    if (with_swimmer) {
+      sc.swimmer = true;
+      sc.anterior = 1;
+      sc.posterior = 2;
+      sc.stroke.dplus = 10.0;
+      sc.stroke.period = 2.0;
+    }
+    Engine e(sc, d);
+    e.run_until(quick ? 10.0 : 12.0);    // the lid compacts the bed: TC-limited from t ~ 10
+    const Counters a = e.counters();
+    const double t0 = cpu();
+    const double span = quick ? 1.0 : 2.0;
+    e.run_until(e.time() + span);
+    const double w = cpu() - t0;
+    const Counters c = e.counters();
+    const double ev = (c.events - a.events) / w;
+    const std::string name = std::string("TC-limited lid bed, ") + std::to_string(e.size()) +
+                             (with_swimmer ? " disks, swimmer D+=10" : " grains, no swimmer");
+    print_row((name + " [events/s]").c_str(), fmt("%.3e", ev),
+              fmt("%.0f%% TC-elastic collisions",
+                  100.0 * (c.tc_elastic - a.tc_elastic) / double(c.collisions - a.collisions)));
+    print_row("  wall-clock per simulated time unit [s]", fmt("%.3f", w / span),
+              fmt("%.3e events per time unit", (c.events - a.events) / span));
+  }
+  return 0;
+}
