@@ -5,7 +5,9 @@
    Per step (velocity Verlet):
      pre_force   set D_A, D_P and the masses for t(n+1); share the disks'
                  positions and velocities with every rank (MPI_Allreduce 1)
-     post_force  disk-grain contacts against every local finite-size atom,
+     post_force  disk-grain contacts against every local finite-size atom
+                 that can reach a disk (candidate lists, rebuilt on every
+                 reneighboring and as a disk grows; see build_candidates),
                  reactions and accounting summed (MPI_Allreduce 2), the bond,
                  disk-disk contacts with other swimmers, the step's work
      end_of_step full-step disk velocities for the power output (MPI_Allreduce 3)
@@ -25,6 +27,7 @@
 #include "error.h"
 #include "force.h"
 #include "group.h"
+#include "memory.h"
 #include "modify.h"
 #include "neighbor.h"
 #include "pair.h"
@@ -43,6 +46,7 @@ namespace {
 
 constexpr double RESTART_VERSION = 1.0;
 constexpr double BOND_WARN_FRACTION = 0.1;    // warn above this fraction of 2/omega
+constexpr double CUTOFF_WARN_FACTOR = 1.05;   // warn if disk pair cutoffs exceed the bed's by more
 
 // the global vector, 1-based as f_ID[n]; see docs/fix_swimmer.rst
 enum VectorIndex {
@@ -192,6 +196,14 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   // state
   nother = 0;
   skipbits = groupbit;
+  candidates_step = -1;
+  candidates_nlocal = -1;
+  ncandidate_builds = 0;
+  for (int d = 0; d < NDISK; d++) {
+    candidates[d] = nullptr;
+    ncandidate[d] = maxcandidate[d] = 0;
+    candidate_radius[d] = 0.0;
+  }
   exclusion_added = 0;
   clock_now = clock_prev = 0.0;
   clock_set = 0;
@@ -242,6 +254,7 @@ FixSwimmer::~FixSwimmer()
   delete[] filename;
   delete[] other;
   delete[] other_law_mine;
+  for (auto &c : candidates) memory->destroy(c);
   if (fp) fclose(fp);
 }
 
@@ -446,7 +459,7 @@ void FixSwimmer::init()
       double cut_disk = 0.0;
       for (int j = 1; j <= ntypes; j++) cut_disk = MAX(cut_disk, force->pair->cutsq[t][j]);
       cut_disk = sqrt(cut_disk);
-      if (cut_bed > 0.0 && cut_disk > cut_bed * (1.0 + 1.0e-12))
+      if (cut_bed > 0.0 && cut_disk > CUTOFF_WARN_FACTOR * cut_bed)
         error->warning(FLERR, "Fix swimmer: pair cutoff {} of disk atom type {} exceeds the "
                        "bed's largest cutoff {} and inflates the neighbor bins; set e.g. "
                        "pair_coeff * {} ... cutoff {} (the fix owns these contacts)", cut_disk,
@@ -676,6 +689,7 @@ void FixSwimmer::setup_pre_force(int /*vflag*/)
 void FixSwimmer::setup(int vflag)
 {
   v_init(vflag);
+  candidates_step = -1;    // a new run: other atoms, other settings
   compute_forces(vflag);
   mass_change_step = 0.0;
   if (!origin_set && clock_now >= 0.0) {
@@ -726,6 +740,69 @@ void FixSwimmer::pre_force(int /*vflag*/)
 }
 
 /* ----------------------------------------------------------------------
+   candidate grains of each disk: every local finite-size atom of no swimmer
+   within R + GROW + r_j + skin.  Between two reneighborings no atom moves
+   more than skin/2 (LAMMPS' own displacement check with neigh_modify every 1
+   delay 0 check yes), so a grain outside that range cannot reach a disk that
+   has not grown by more than GROW = skin; the list is rebuilt on every
+   reneighboring (atoms migrate, local indices change) and whenever a disk has
+   grown by GROW.  Other neighbor settings give no such bound: then every
+   local grain is a candidate on every step.
+------------------------------------------------------------------------- */
+
+void FixSwimmer::build_candidates()
+{
+  const int safe = neighbor->every == 1 && neighbor->delay == 0 && neighbor->dist_check;
+  const double skin = safe ? neighbor->skin : 0.0;
+  const double grow = skin;
+  int rebuild = !safe || neighbor->ago == 0 || candidates_step < 0 ||
+      atom->nlocal != candidates_nlocal;
+  for (int d = 0; d < NDISK; d++)
+    if (disk[d].radius > candidate_radius[d] + grow) rebuild = 1;
+  if (!rebuild) return;
+
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const int skip = skipbits;
+  const double *prd = domain->prd;
+  const double *half = domain->prd_half;
+  const int per[3] = {domain->xperiodic, domain->yperiodic,
+                      domain->dimension == 3 ? domain->zperiodic : 0};
+  for (int d = 0; d < NDISK; d++) {
+    ncandidate[d] = 0;
+    candidate_radius[d] = disk[d].radius;
+    const double reach = disk[d].radius + grow + skin;
+    const double *xd = disk[d].x;
+    for (int j = 0; j < nlocal; j++) {
+      if (mask[j] & skip) continue;
+      const double rj = radius[j];
+      if (rj <= 0.0) continue;
+      const double cut = reach + rj;
+      double dx = x[j][0] - xd[0];
+      if (per[0]) dx = dx > half[0] ? dx - prd[0] : (dx < -half[0] ? dx + prd[0] : dx);
+      if (dx >= cut || dx <= -cut) continue;
+      double dy = x[j][1] - xd[1];
+      if (per[1]) dy = dy > half[1] ? dy - prd[1] : (dy < -half[1] ? dy + prd[1] : dy);
+      if (dy >= cut || dy <= -cut) continue;
+      double dz = x[j][2] - xd[2];
+      if (per[2]) dz = dz > half[2] ? dz - prd[2] : (dz < -half[2] ? dz + prd[2] : dz);
+      if (dz >= cut || dz <= -cut) continue;
+      if (dx * dx + dy * dy + dz * dz >= cut * cut) continue;
+      if (ncandidate[d] == maxcandidate[d]) {
+        maxcandidate[d] += 256;
+        memory->grow(candidates[d], maxcandidate[d], "swimmer:candidates");
+      }
+      candidates[d][ncandidate[d]++] = j;
+    }
+  }
+  candidates_step = update->ntimestep;
+  candidates_nlocal = nlocal;
+  ncandidate_builds++;
+}
+
+/* ----------------------------------------------------------------------
    disk-grain contacts, disk-disk contacts with other swimmers, the bond
 ------------------------------------------------------------------------- */
 
@@ -736,9 +813,6 @@ void FixSwimmer::compute_forces(int /*vflag*/)
   double **f = atom->f;
   const double *radius = atom->radius;
   const double *rmass = atom->rmass;
-  const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  const int skip = skipbits;
   const int vglobal = vflag_global;
 
   const double *prd = domain->prd;
@@ -751,17 +825,20 @@ void FixSwimmer::compute_forces(int /*vflag*/)
   double buf[NDISK * NR + 1] = {0.0}, all[NDISK * NR + 1];
 
   const sandswim::HookeContact law{kn, eta};
+  build_candidates();
   for (int d = 0; d < NDISK; d++) {
     const double xd0 = disk[d].x[0], xd1 = disk[d].x[1], xd2 = disk[d].x[2];
     const double rd = disk[d].radius, rdot = disk[d].radius_rate, md = disk[d].mass;
     const double *vd = disk[d].v;
     double fx = 0.0, fy = 0.0, fz = 0.0, fsum = 0.0, esum = 0.0, nsum = 0.0;
 
-    // every local finite-size atom that is no swimmer's disk; bounding box first
-    for (int j = 0; j < nlocal; j++) {
-      if (mask[j] & skip) continue;
+    // every local grain that can touch the disk before the next rebuild of the
+    // candidates (all local finite-size atoms of no swimmer); bounding box first
+    const int ncand = ncandidate[d];
+    const int *cand = candidates[d];
+    for (int jj = 0; jj < ncand; jj++) {
+      const int j = cand[jj];
       const double rj = radius[j];
-      if (rj <= 0.0) continue;
       const double cut = rd + rj;
       double dx = x[j][0] - xd0;
       if (per[0]) dx = dx > half[0] ? dx - prd[0] : (dx < -half[0] ? dx + prd[0] : dx);
@@ -1229,6 +1306,7 @@ void *FixSwimmer::extract(const char *name, int &dim)
   if (strcmp(name, "energy_contact") == 0) return &energy_contact;
   if (strcmp(name, "clock") == 0) return &clock_now;
   if (strcmp(name, "kn") == 0) return &kn;
+  if (strcmp(name, "candidate_builds") == 0) return &ncandidate_builds;
   if (strcmp(name, "direction") == 0) {
     dim = 1;
     return direction;
@@ -1240,5 +1318,6 @@ void *FixSwimmer::extract(const char *name, int &dim)
 
 double FixSwimmer::memory_usage()
 {
-  return static_cast<double>(sizeof(FixSwimmer));
+  return static_cast<double>(sizeof(FixSwimmer)) +
+      static_cast<double>(maxcandidate[0] + maxcandidate[1]) * sizeof(int);
 }

@@ -87,6 +87,14 @@ class FixSwimmer : public Fix {
   int skipbits;           // group bits of every swimmer: never treated as grains
   int exclusion_added;
 
+  // grains that may touch each disk before the next rebuild of this list
+  int *candidates[NDISK];
+  int ncandidate[NDISK], maxcandidate[NDISK];
+  double candidate_radius[NDISK];    // disk radius at the last rebuild
+  bigint candidates_step;            // -1: rebuild at the next evaluation
+  int candidates_nlocal;
+  double ncandidate_builds;          // how often the lists were built (extract)
+
   // the swimmer's shape now and its evaluation time
   double clock_now, clock_prev;
   double l0_now, l0_prev, diam_now[NDISK], radius_prev[NDISK];
@@ -128,6 +136,7 @@ class FixSwimmer : public Fix {
   void set_shape(double, int);
   void find_local();
   void share_state();
+  void build_candidates();
   void compute_forces(int);
   void account_step();
   void close_stroke(double);

@@ -59,7 +59,7 @@ def brute_force(cols, prd, dim, disk_ids):
     return count, energy, touched
 
 
-def growing_disk_deck(dim, centre, box, nprocs_grid=""):
+def growing_disk_deck(dim, centre, box, nprocs_grid="", neigh=""):
     # period T = 0.4; start = -T puts the clock at the start of phase B, where the
     # anterior inflates from D- = 2 to D+ = 4 while the posterior deflates; the
     # disks start at the phase's bond length L0+ = 10
@@ -70,6 +70,7 @@ def growing_disk_deck(dim, centre, box, nprocs_grid=""):
     if nprocs_grid:
         deck = deck.replace("create_box 2 box", f"processors {nprocs_grid}\ncreate_box 2 box")
     deck += (
+        f"{neigh}\n"
         f"dump d all custom {EVERY} dump.bed id type x y z radius\n"
         "dump_modify d sort id format float %.17g\n"
         f'fix pr all print {EVERY} "$(step) $(f_sw[32]) $(f_sw[31]:%.17g)" '
@@ -79,8 +80,8 @@ def growing_disk_deck(dim, centre, box, nprocs_grid=""):
     return deck
 
 
-def check_no_contact_lost(tmp_path, dim, centre, box, nprocs=1, grid=""):
-    run_lammps(growing_disk_deck(dim, centre, box, grid), tmp_path, nprocs=nprocs)
+def check_no_contact_lost(tmp_path, dim, centre, box, nprocs=1, grid="", neigh=""):
+    run_lammps(growing_disk_deck(dim, centre, box, grid, neigh), tmp_path, nprocs=nprocs)
     frames = read_dump(tmp_path / "dump.bed")
     fixrows = read_print(tmp_path / "contacts.txt")
     step0, prd0, cols0 = frames[0]
@@ -124,6 +125,19 @@ def check_no_contact_lost(tmp_path, dim, centre, box, nprocs=1, grid=""):
 
 def test_growing_disk_every_contact_found_2d(tmp_path):
     check_no_contact_lost(tmp_path, 2, [12.0, 12.0, 0.0], 24.0)
+
+
+def test_growing_disk_without_the_displacement_bound(tmp_path):
+    # neighbor settings that give no bound on how far atoms move between
+    # reneighborings: the fix then searches every local grain on every step
+    check_no_contact_lost(tmp_path, 2, [12.0, 12.0, 0.0], 24.0,
+                          neigh="neigh_modify every 4 delay 0 check no")
+
+
+def test_growing_disk_in_a_frozen_bed(tmp_path):
+    # nothing moves (no integrator), so LAMMPS never reneighbors: only the fix's
+    # own rebuild of its candidates as the disk grows keeps the contacts complete
+    check_no_contact_lost(tmp_path, 2, [12.0, 12.0, 0.0], 24.0, neigh="unfix nve")
 
 
 def test_growing_disk_across_periodic_boundary_2d(tmp_path):
