@@ -17,7 +17,9 @@ fix's cost (its contact search, bond, accounting, three small reductions, and
 the neighbor exclusion).  The variants alternate (bare, swimmer, [no-cutoff],
 bare, ...) and the best of --repeat timings of each is compared, so load from
 other jobs on a shared machine hits them alike; wall and CPU time are both
-reported.  Usage:
+reported.  The fix also times its own per-step methods in the same run
+(f_sw[45]); that share of the run's wall time does not depend on the load
+from other jobs the way a side-by-side ratio does.  Usage:
 
     SANDSWIM_BUILD=build /usr/bin/python3 bench/bench_swimmer_overhead.py [--steps N]
 """
@@ -92,11 +94,22 @@ def timed(variant, steps):
     lmp = sandswim.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
     lmp.commands_string(deck(variant))
     natoms = lmp.get_natoms()
+    own0 = fix_time(lmp, variant)
     t0, c0 = time.perf_counter(), time.process_time()
     lmp.command(f"run {steps} pre no post no")
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    own = fix_time(lmp, variant) - own0
     lmp.close()
-    return wall, cpu, natoms
+    return wall, cpu, natoms, own
+
+
+def fix_time(lmp, variant):
+    """Wall time fix swimmer spent in its per-step methods so far (its last vector
+    element, f_sw[45]; 0 for the bare bed)."""
+    if variant == "bare":
+        return 0.0
+    from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
+    return lmp.extract_fix("sw", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, 44)
 
 
 def main():
@@ -108,18 +121,21 @@ def main():
     variants = ["bare", "swimmer"] + (["no-cutoff"] if args.no_cutoff else [])
     best = {v: float("inf") for v in variants}
     best_cpu = {v: float("inf") for v in variants}
+    share = {v: float("inf") for v in variants}
     natoms = {}
     for _ in range(args.repeat):
         for v in variants:
-            wall, cpu, natoms[v] = timed(v, args.steps)
+            wall, cpu, natoms[v], own = timed(v, args.steps)
             best[v] = min(best[v], wall)
             best_cpu[v] = min(best_cpu[v], cpu)
+            share[v] = min(share[v], own / wall)
     print(f"# fix swimmer overhead: {args.steps} steps, best of {args.repeat}, "
           f"D+ = {DPLUS}, T = {PERIOD}, dt = {DT}")
     for v in variants:
         print(f"{v:10s} atoms {natoms[v]:6d}  wall {best[v]:7.3f} s "
               f"({1.0e3 * best[v] / args.steps:6.3f} ms/step)  wall ratio "
-              f"{best[v] / best['bare']:.4f}  cpu ratio {best_cpu[v] / best_cpu['bare']:.4f}")
+              f"{best[v] / best['bare']:.4f}  cpu ratio {best_cpu[v] / best_cpu['bare']:.4f}  "
+              f"fix's own share {100.0 * share[v]:.2f}%")
 
 
 if __name__ == "__main__":

@@ -78,7 +78,8 @@ enum VectorIndex {
   V_TENSION,
   V_LAST_WORK_A,                  // 4: last stroke, anterior
   V_LAST_WORK_P = V_LAST_WORK_A + 4,
-  V_SIZE = V_LAST_WORK_P + 4
+  V_TIME = V_LAST_WORK_P + 4,     // diagnostic: wall time spent in the fix, this rank
+  V_SIZE
 };
 
 double dot3(const double *a, const double *b)
@@ -199,6 +200,7 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   candidates_step = -1;
   candidates_nlocal = -1;
   ncandidate_builds = 0;
+  time_spent = 0.0;
   for (int d = 0; d < NDISK; d++) {
     candidates[d] = nullptr;
     ncandidate[d] = maxcandidate[d] = 0;
@@ -719,6 +721,7 @@ void FixSwimmer::setup(int vflag)
 
 void FixSwimmer::pre_force(int /*vflag*/)
 {
+  const double t0 = MPI_Wtime();
   // atoms migrate and get reordered only on reneighboring steps
   if (neighbor->ago == 0) {
     find_local();
@@ -737,6 +740,7 @@ void FixSwimmer::pre_force(int /*vflag*/)
   }
   set_shape(clock_at(update->ntimestep), 0);
   share_state();
+  time_spent += MPI_Wtime() - t0;
 }
 
 /* ----------------------------------------------------------------------
@@ -978,6 +982,7 @@ void FixSwimmer::compute_forces(int /*vflag*/)
 
 void FixSwimmer::post_force(int vflag)
 {
+  const double t0 = MPI_Wtime();
   v_init(vflag);
   compute_forces(vflag);
   account_step();
@@ -993,6 +998,7 @@ void FixSwimmer::post_force(int vflag)
       xprev[d][k] = disk[d].x[k];
     }
   }
+  time_spent += MPI_Wtime() - t0;
 }
 
 /* ----------------------------------------------------------------------
@@ -1106,6 +1112,7 @@ void FixSwimmer::close_stroke(double t)
 
 void FixSwimmer::end_of_step()
 {
+  const double t0 = MPI_Wtime();
   double buf[NDISK * 3] = {0.0};
   double **v = atom->v;
   for (int d = 0; d < NDISK; d++) {
@@ -1116,6 +1123,7 @@ void FixSwimmer::end_of_step()
   MPI_Allreduce(buf, &vend[0][0], NDISK * 3, MPI_DOUBLE, MPI_SUM, world);
   for (int d = 0; d < NDISK; d++)
     power[d] = dot3(fdisk[d], vend[d]) + fnsum[d] * disk[d].radius_rate;
+  time_spent += MPI_Wtime() - t0;
 }
 
 /* ----------------------------------------------------------------------
@@ -1187,6 +1195,8 @@ double FixSwimmer::compute_vector(int n)
       return last_work_actuator;
     case V_TENSION:
       return tension;
+    case V_TIME:
+      return time_spent;
     default:
       return 0.0;
   }
@@ -1307,6 +1317,7 @@ void *FixSwimmer::extract(const char *name, int &dim)
   if (strcmp(name, "clock") == 0) return &clock_now;
   if (strcmp(name, "kn") == 0) return &kn;
   if (strcmp(name, "candidate_builds") == 0) return &ncandidate_builds;
+  if (strcmp(name, "time_spent") == 0) return &time_spent;
   if (strcmp(name, "direction") == 0) {
     dim = 1;
     return direction;

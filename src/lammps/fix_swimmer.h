@@ -94,6 +94,7 @@ class FixSwimmer : public Fix {
   bigint candidates_step;            // -1: rebuild at the next evaluation
   int candidates_nlocal;
   double ncandidate_builds;          // how often the lists were built (extract)
+  double time_spent;                 // wall time in this fix's per-step methods (extract)
 
   // the swimmer's shape now and its evaluation time
   double clock_now, clock_prev;

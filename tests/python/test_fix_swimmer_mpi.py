@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from conftest import run_lammps
-from test_fix_swimmer_support import SIZE_VECTOR, V, bed_script
+from test_fix_swimmer_support import PHYSICS, SIZE_VECTOR, V, bed_script
 
 NSTEP = 400
 
@@ -49,9 +49,10 @@ def test_one_two_four_ranks_agree(tmp_path):
     for nprocs in (2, 4):
         out, strokes = outputs(tmp_path, nprocs)
         assert out.shape == ref.shape
-        dev = np.abs(out - ref) / scale
+        cols = [0] + [1 + i for i in PHYSICS]    # step and every physics output
+        dev = np.abs(out - ref)[:, cols] / scale[cols]
         worst = np.unravel_index(np.argmax(dev), dev.shape)
-        assert dev.max() < 1.0e-9, (nprocs, worst, ref[worst], out[worst])
+        assert dev.max() < 1.0e-9, (nprocs, worst, dev.max())
         a = np.array(strokes[0].split(), float)
         b = np.array(ref_strokes[0].split(), float)
         assert np.allclose(a, b, rtol=1.0e-9, atol=1.0e-12), (nprocs, a, b)

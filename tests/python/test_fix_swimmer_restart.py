@@ -12,7 +12,7 @@ measured deviation of 4e-11 against the 1e-9 tolerance).
 import numpy as np
 import pytest
 
-from test_fix_swimmer_support import V, atoms, bed_script, fix_vector, make_lammps, run_quiet
+from test_fix_swimmer_support import PHYSICS, V, atoms, bed_script, fix_vector, make_lammps, run_quiet
 
 N = 1100    # steps per half; period 0.25 at dt 5e-4 -> a stroke is 2000 steps
 SCENE = dict(dplus=4.0, period=0.25, dt=5.0e-4, spacing=1.1, dmin=0.9, dmax=1.0, hole=0.5,
@@ -78,7 +78,7 @@ def test_restart_continues_exactly(tmp_path):
     assert np.allclose(np.array(new_row, float), np.array(ref_row, float), rtol=1e-9, atol=1e-9)
     assert np.all(ref_a["id"] == new_a["id"])
     scale = np.maximum(np.abs(ref_v), 1.0)
-    bad = np.nonzero(np.abs(new_v - ref_v) > 1.0e-9 * scale)[0]
+    bad = [i for i in PHYSICS if abs(new_v[i] - ref_v[i]) > 1.0e-9 * scale[i]]
     names = {i: n for n, i in V.items()}
     assert len(bad) == 0, [(names[i], ref_v[i], new_v[i]) for i in bad]
     assert np.abs(new_a["x"] - ref_a["x"]).max() < 1.0e-9

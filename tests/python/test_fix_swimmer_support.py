@@ -19,8 +19,10 @@ V = {name: i for i, name in enumerate(
      "dx", "W", "V", "E", "F", "W_actuator", "E_mass", "E_bond", "E_contact", "n_contact",
      "W_translate", "W_inflate", "W_actuator_last", "tension",
      "last_WA_A", "last_WA_B", "last_WA_C", "last_WA_D",
-     "last_WP_A", "last_WP_B", "last_WP_C", "last_WP_D"])}
+     "last_WP_A", "last_WP_B", "last_WP_C", "last_WP_D", "time_spent"])}
 SIZE_VECTOR = len(V)
+# outputs that are physics (the last element, the fix's wall time, is a diagnostic)
+PHYSICS = [i for name, i in V.items() if name != "time_spent"]
 
 
 def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dplus=4.0,
@@ -225,6 +227,6 @@ def piecewise_linear_response(t, jumps, omega):
     return e
 
 
-__all__ = ["V", "SIZE_VECTOR", "bed_script", "make_lammps", "fix_vector", "atoms",
+__all__ = ["V", "SIZE_VECTOR", "PHYSICS", "bed_script", "make_lammps", "fix_vector", "atoms",
            "box_lengths", "min_image", "grain_pair_energy", "disk_contacts", "kinetic_energy",
            "run_quiet", "piecewise_linear_response", "conftest"]
