@@ -45,8 +45,8 @@ using namespace FixConst;
 namespace {
 
 constexpr double RESTART_VERSION = 1.0;
-constexpr double BOND_WARN_FRACTION = 0.1;    // warn above this fraction of 2/omega
-constexpr double CUTOFF_WARN_FACTOR = 1.05;   // warn if disk pair cutoffs exceed the bed's by more
+constexpr double BOND_WARN_FRACTION = 0.1;     // warn above this fraction of 2/omega
+constexpr double CUTOFF_WARN_FACTOR = 1.05;    // warn if disk pair cutoffs exceed the bed's by more
 
 // the global vector, 1-based as f_ID[n]; see docs/fix_swimmer.rst
 enum VectorIndex {
@@ -56,18 +56,18 @@ enum VectorIndex {
   V_L0,
   V_DA,
   V_DP,
-  V_VA,                           // 3
-  V_VP = V_VA + 3,                // 3
+  V_VA,               // 3
+  V_VP = V_VA + 3,    // 3
   V_PA = V_VP + 3,
   V_PP,
-  V_WORK_A,                       // 4: anterior in phases A..D, cumulative
-  V_WORK_P = V_WORK_A + 4,        // 4: posterior
-  V_DX = V_WORK_P + 4,            // last completed stroke from here ...
+  V_WORK_A,                   // 4: anterior in phases A..D, cumulative
+  V_WORK_P = V_WORK_A + 4,    // 4: posterior
+  V_DX = V_WORK_P + 4,        // last completed stroke from here ...
   V_W,
   V_V,
   V_E,
   V_F,
-  V_WACT,                         // cumulative
+  V_WACT,    // cumulative
   V_EMASS,
   V_EBOND,
   V_ECONTACT,
@@ -76,9 +76,9 @@ enum VectorIndex {
   V_WINFL,
   V_WACT_LAST,
   V_TENSION,
-  V_LAST_WORK_A,                  // 4: last stroke, anterior
+  V_LAST_WORK_A,    // 4: last stroke, anterior
   V_LAST_WORK_P = V_LAST_WORK_A + 4,
-  V_TIME = V_LAST_WORK_P + 4,     // diagnostic: wall time spent in the fix, this rank
+  V_TIME = V_LAST_WORK_P + 4,    // diagnostic: wall time spent in the fix, this rank
   V_SIZE
 };
 
@@ -130,8 +130,10 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   // the two disks: exactly two atoms, both of finite size
   const bigint count = group->count(igroup);
   if (count != NDISK)
-    error->all(FLERR, "Fix swimmer: group {} holds {} atoms, needs exactly 2 (the anterior and "
-               "posterior disk)", group->names[igroup], count);
+    error->all(FLERR,
+               "Fix swimmer: group {} holds {} atoms, needs exactly 2 (the anterior and "
+               "posterior disk)",
+               group->names[igroup], count);
 
   const int nlocal = atom->nlocal;
   tagint tmin = MAXTAGINT, tmax = 0;
@@ -157,9 +159,10 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   MPI_Allreduce(local, all, 8, MPI_DOUBLE, MPI_SUM, world);
   for (int d = 0; d < NDISK; d++)
     if (!(all[4 * d + 3] > 0.0))
-      error->all(FLERR, "Fix swimmer: atom {} in group {} is a point particle (radius {}); "
-                 "the disks need a positive diameter", tags[d], group->names[igroup],
-                 all[4 * d + 3]);
+      error->all(FLERR,
+                 "Fix swimmer: atom {} in group {} is a point particle (radius {}); "
+                 "the disks need a positive diameter",
+                 tags[d], group->names[igroup], all[4 * d + 3]);
 
   // anterior: the keyword, else the disk further along +x (then +y, +z)
   if (anterior_tag != 0) {
@@ -174,8 +177,7 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
     int k = 0;
     while (k < 3 && del[k] == 0.0) k++;
     if (k == 3)
-      error->all(FLERR, "Fix swimmer: disks {} and {} are at the same position", tags[0],
-                 tags[1]);
+      error->all(FLERR, "Fix swimmer: disks {} and {} are at the same position", tags[0], tags[1]);
     ahead = del[k] > 0.0 ? 1 : 0;
     if (ahead) std::swap(tags[0], tags[1]);
   }
@@ -306,8 +308,7 @@ void FixSwimmer::parse_args(int narg, char **arg)
       if (!(bond_k > 0.0)) error->all(FLERR, "Fix swimmer: K {} must be positive", bond_k);
     } else if (key == "density") {
       density = utils::numeric(FLERR, val, false, lmp);
-      if (!(density > 0.0))
-        error->all(FLERR, "Fix swimmer: density {} must be positive", density);
+      if (!(density > 0.0)) error->all(FLERR, "Fix swimmer: density {} must be positive", density);
     } else if (key == "mass") {
       if (strcmp(val, "area") == 0)
         mass_fixed = 0;
@@ -377,8 +378,10 @@ void FixSwimmer::init()
   // the group still holds our two disks
   const bigint count = group->count(igroup);
   if (count != NDISK)
-    error->all(FLERR, "Fix swimmer: group {} holds {} atoms, needs exactly 2 (the anterior and "
-               "posterior disk)", group->names[igroup], count);
+    error->all(FLERR,
+               "Fix swimmer: group {} holds {} atoms, needs exactly 2 (the anterior and "
+               "posterior disk)",
+               group->names[igroup], count);
   find_local();
   int found[NDISK] = {ilocal[0] >= 0 ? 1 : 0, ilocal[1] >= 0 ? 1 : 0}, found_all[NDISK];
   MPI_Allreduce(found, found_all, NDISK, MPI_INT, MPI_SUM, world);
@@ -401,7 +404,9 @@ void FixSwimmer::init()
   for (int i = 0; i < modify->nfix; i++) {
     if (modify->fix[i] == this || strcmp(modify->fix[i]->style, "swimmer") != 0) continue;
     auto fs = dynamic_cast<FixSwimmer *>(modify->fix[i]);
-    if (!fs) error->all(FLERR, "Fix swimmer: fix {} has style swimmer but another class", modify->fix[i]->id);
+    if (!fs)
+      error->all(FLERR, "Fix swimmer: fix {} has style swimmer but another class",
+                 modify->fix[i]->id);
     if (fs->igroup == igroup)
       error->all(FLERR, "Fix swimmer: group {} is already driven by fix {}", group->names[igroup],
                  fs->id);
@@ -439,8 +444,10 @@ void FixSwimmer::init()
     if (!domain->periodicity[k]) continue;
     const double need = dplus + 2.0 * rmax_all;
     if (domain->prd[k] <= need)
-      error->all(FLERR, "Fix swimmer: periodic box length {} along {} must exceed {} (dplus plus "
-                 "the largest grain diameter)", domain->prd[k], axis[k], need);
+      error->all(FLERR,
+                 "Fix swimmer: periodic box length {} along {} must exceed {} (dplus plus "
+                 "the largest grain diameter)",
+                 domain->prd[k], axis[k], need);
   }
 
   // the disks must not size the bed's neighbor bins (warnings only)
@@ -453,19 +460,22 @@ void FixSwimmer::init()
     for (int t = 1; t <= ntypes; t++) {
       if (!all_disk[t]) continue;
       if (all_shared[t]) {
-        error->warning(FLERR, "Fix swimmer: disk atom type {} is shared with atoms that are not "
+        error->warning(FLERR,
+                       "Fix swimmer: disk atom type {} is shared with atoms that are not "
                        "swimmer disks; the pair style sizes its neighbor bins from the disk "
-                       "radius: give the disks their own atom type", t);
+                       "radius: give the disks their own atom type",
+                       t);
         continue;
       }
       double cut_disk = 0.0;
       for (int j = 1; j <= ntypes; j++) cut_disk = MAX(cut_disk, force->pair->cutsq[t][j]);
       cut_disk = sqrt(cut_disk);
       if (cut_bed > 0.0 && cut_disk > CUTOFF_WARN_FACTOR * cut_bed)
-        error->warning(FLERR, "Fix swimmer: pair cutoff {} of disk atom type {} exceeds the "
+        error->warning(FLERR,
+                       "Fix swimmer: pair cutoff {} of disk atom type {} exceeds the "
                        "bed's largest cutoff {} and inflates the neighbor bins; set e.g. "
-                       "pair_coeff * {} ... cutoff {} (the fix owns these contacts)", cut_disk,
-                       t, cut_bed, t, cut_bed);
+                       "pair_coeff * {} ... cutoff {} (the fix owns these contacts)",
+                       cut_disk, t, cut_bed, t, cut_bed);
     }
   }
 }
@@ -511,12 +521,15 @@ void FixSwimmer::check_timestep()
   const double limit = 2.0 / omega;
   const double dt = update->dt;
   if (dt >= limit)
-    error->all(FLERR, "Fix swimmer: timestep {} exceeds the bond's stability limit {} "
-               "(2/omega, omega = sqrt(K/mu), K = {}, mu = {})", dt, limit, bond_k, mu);
+    error->all(FLERR,
+               "Fix swimmer: timestep {} exceeds the bond's stability limit {} "
+               "(2/omega, omega = sqrt(K/mu), K = {}, mu = {})",
+               dt, limit, bond_k, mu);
   if (dt > BOND_WARN_FRACTION * limit && comm->me == 0)
-    error->warning(FLERR, "Fix swimmer: timestep {} is more than {}% of the bond's stability "
-                   "limit {} (2/omega, omega = sqrt(K/mu), K = {}, mu = {})", dt,
-                   100.0 * BOND_WARN_FRACTION, limit, bond_k, mu);
+    error->warning(FLERR,
+                   "Fix swimmer: timestep {} is more than {}% of the bond's stability "
+                   "limit {} (2/omega, omega = sqrt(K/mu), K = {}, mu = {})",
+                   dt, 100.0 * BOND_WARN_FRACTION, limit, bond_k, mu);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -604,12 +617,11 @@ void FixSwimmer::set_shape(double t, int setup_flag)
   for (int d = 0; d < NDISK; d++) {
     disk[d].radius = 0.5 * diam_now[d];
     disk[d].radius_rate = 0.5 * rate[d];
-    disk[d].mass =
-        mass_fixed ? mass_fixed_value[d] : sandswim::disk_mass(density, diam_now[d], dim);
+    disk[d].mass = mass_fixed ? mass_fixed_value[d]
+                              : sandswim::disk_mass(density, diam_now[d], dim);
     const int i = ilocal[d];
     if (i < 0) continue;
-    if (!setup_flag)
-      mass_change_step += 0.5 * (disk[d].mass - rmass[i]) * dot3(v[i], v[i]);
+    if (!setup_flag) mass_change_step += 0.5 * (disk[d].mass - rmass[i]) * dot3(v[i], v[i]);
     radius[i] = disk[d].radius;
     rmass[i] = disk[d].mass;
   }
@@ -1007,7 +1019,7 @@ void FixSwimmer::post_force(int vflag)
 
 void FixSwimmer::account_step()
 {
-  double (*dxs)[3] = dxstep;
+  double(*dxs)[3] = dxstep;
   double wdisk[NDISK];
   double wact = 0.0;
   for (int d = 0; d < NDISK; d++) {

@@ -70,8 +70,8 @@ class FixSwimmer : public Fix {
   int clock_set;
   double clock_base, dt_base;
   bigint step_base;
-  tagint tags[NDISK];   // atom IDs of the anterior and posterior disk
-  tagint anterior_tag;  // from the anterior keyword, 0 if not given
+  tagint tags[NDISK];     // atom IDs of the anterior and posterior disk
+  tagint anterior_tag;    // from the anterior keyword, 0 if not given
   char *filename;
   FILE *fp;
 
@@ -93,8 +93,8 @@ class FixSwimmer : public Fix {
   double candidate_radius[NDISK];    // disk radius at the last rebuild
   bigint candidates_step;            // -1: rebuild at the next evaluation
   int candidates_nlocal;
-  double ncandidate_builds;          // how often the lists were built (extract)
-  double time_spent;                 // wall time in this fix's per-step methods (extract)
+  double ncandidate_builds;    // how often the lists were built (extract)
+  double time_spent;           // wall time in this fix's per-step methods (extract)
 
   // the swimmer's shape now and its evaluation time
   double clock_now, clock_prev;
@@ -117,12 +117,12 @@ class FixSwimmer : public Fix {
   // cumulative accounting (stored in restart files)
   int origin_set;
   int unwrap_set;
-  double direction[3];       // unit vector posterior -> anterior at the clock start
+  double direction[3];    // unit vector posterior -> anterior at the clock start
   double xunwrap[NDISK][3];
-  double mid_start[3];       // bond midpoint at the start of the open stroke
-  long stroke_open;          // 0-based index of the stroke being accumulated
-  double work_phase[NDISK][NPHASE];      // since the clock start
-  double work_stroke[NDISK][NPHASE];     // of the open stroke
+  double mid_start[3];                  // bond midpoint at the start of the open stroke
+  long stroke_open;                     // 0-based index of the stroke being accumulated
+  double work_phase[NDISK][NPHASE];     // since the clock start
+  double work_stroke[NDISK][NPHASE];    // of the open stroke
   double work_translate[NDISK], work_inflate[NDISK];
   double work_bond_actuate;
   double work_actuator, work_actuator_stroke;

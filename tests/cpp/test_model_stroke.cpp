@@ -57,9 +57,9 @@ Expected eq1(const StrokeParams &p, double t)
 TEST(Stroke, PaperProportions)
 {
   const StrokeParams p = StrokeParams::paper(20.0, 40.0);
-  EXPECT_DOUBLE_EQ(p.dminus, 10.0);    // D+/D- = 2
-  EXPECT_DOUBLE_EQ(p.lminus, 25.0);    // L0- = 2.5 D-
-  EXPECT_DOUBLE_EQ(p.lplus, 50.0);     // L0+/L0- = 2
+  EXPECT_DOUBLE_EQ(p.dminus, 10.0);          // D+/D- = 2
+  EXPECT_DOUBLE_EQ(p.lminus, 25.0);          // L0- = 2.5 D-
+  EXPECT_DOUBLE_EQ(p.lplus, 50.0);           // L0+/L0- = 2
   EXPECT_DOUBLE_EQ(p.frequency(), 0.125);    // the paper's F = D+/4T for Fig. 3
   EXPECT_DOUBLE_EQ(p.max_area(), M_PI * 100.0);
   EXPECT_DOUBLE_EQ(p.stroke_time(), 160.0);
