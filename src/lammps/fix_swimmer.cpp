@@ -418,6 +418,12 @@ void FixSwimmer::init()
 
   add_exclusion();
   check_timestep();
+  if (comm->me == 0 && !(neighbor->every == 1 && neighbor->delay == 0 && neighbor->dist_check))
+    error->warning(FLERR,
+                   "Fix swimmer: neigh_modify every {} delay {} check {} bounds no atom's "
+                   "displacement between reneighborings, so every local grain is searched "
+                   "every step; neigh_modify every 1 delay 0 check yes makes it cheap",
+                   neighbor->every, neighbor->delay, neighbor->dist_check ? "yes" : "no");
 
   // geometry: one image per contact and per bond in periodic directions
   const int nlocal = atom->nlocal;

@@ -27,7 +27,7 @@ class FixSwimmer : public Fix {
  public:
   static constexpr int NDISK = 2;    // 0 = anterior, 1 = posterior
   static constexpr int NPHASE = 4;
-  static constexpr double DEFAULT_KN = 1.0e5;    // swimmer-grain stiffness if kn is not given
+  static constexpr double DEFAULT_KN = 1.0e4;    // swimmer-grain stiffness: potentials/medium.lmp
 
   // one disk as every rank sees it after pre_force (read by other swimmers)
   struct DiskState {

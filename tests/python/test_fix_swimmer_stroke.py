@@ -236,3 +236,28 @@ def test_power_is_force_times_velocity_plus_inflation():
     expect = fn * float(n @ a["v"][ant]) + fn * 1.0
     assert v[V["PA"]] == pytest.approx(expect, rel=1e-9)
     assert v[V["vAx"]] == pytest.approx(a["v"][ant][0], rel=1e-12, abs=1e-15)
+
+
+def test_virial_of_bond_and_contacts():
+    # a stretched bond (L = 5.5, L0 = 5: tension 5000) and one grain at overlap 0.1
+    # against the anterior: trace of the virial = fn r - T L (pair style: none left)
+    from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
+    deck = bed_script(grains=False, box=40.0, dplus=4.0, period=1.0, kn=1.0e4,
+                      swimmer="mass fixed", separation=5.5)
+    deck += ("create_atoms 1 single 24.15 20.0 0.0 units box\n"
+             "set atom 3 diameter 1.0\nset atom 3 density/disc 1.0\n"
+             "compute pv all pressure NULL virial\n"
+             "thermo_style custom step c_pv[1] c_pv[2]\nthermo 1\n"
+             "run 0 post no\n")
+    lmp = make_lammps()
+    lmp.commands_string(deck)
+    ptr = lmp.extract_compute("pv", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)
+    p = [ptr[0], ptr[1]]
+    v = fix_vector(lmp)
+    lmp.close()
+    area = 40.0 * 40.0
+    r = 24.15 - 22.75
+    fn = 1.0e4 * (1.5 - r)
+    assert v[V["tension"]] == pytest.approx(5000.0, rel=1e-12)
+    assert (p[0] + p[1]) * area == pytest.approx(fn * r - 5000.0 * 5.5, rel=1e-9)
+    assert p[1] == pytest.approx(0.0, abs=1e-9)
