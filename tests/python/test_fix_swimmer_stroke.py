@@ -261,3 +261,29 @@ def test_virial_of_bond_and_contacts():
     assert v[V["tension"]] == pytest.approx(5000.0, rel=1e-12)
     assert (p[0] + p[1]) * area == pytest.approx(fn * r - 5000.0 * 5.5, rel=1e-9)
     assert p[1] == pytest.approx(0.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("e", [1.0, 0.7])
+def test_restitution_of_a_grain_disk_collision(e):
+    # a grain hits the resting anterior head-on at speed 1; the bond is made
+    # negligible (K = 1e-6) and the stroke frozen (period 1e6), so the pair
+    # collides freely.  Hooke with eta from contact.h gives e for any masses;
+    # the contact time pi sqrt(meff/kn) = 0.024 is resolved by 240 steps.
+    deck = bed_script(grains=False, box=40.0, dplus=4.0, period=1.0e6, kn=1.0e4, dt=1.0e-4,
+                      swimmer=f"mass fixed K 1e-6 restitution {e}")
+    deck += ("create_atoms 1 single 24.0 20.0 0.0 units box\n"
+             "set atom 3 diameter 1.0\nset atom 3 density/disc 1.0\n"
+             "velocity all set 0 0 0\n"
+             "group grain id 3\nvelocity grain set -1.0 0 0\n")
+    lmp = make_lammps()
+    lmp.commands_string(deck)
+    lmp.command("run 0 post no")
+    run_quiet(lmp, 3000)    # the grain starts at contact distance; 0.024 in contact, then apart
+    a = atoms(lmp)
+    v = fix_vector(lmp)
+    lmp.close()
+    grain = int(np.nonzero(a["id"] == 3)[0][0])
+    ant = int(np.nonzero(a["id"] == 1)[0][0])
+    assert v[V["n_contact"]] == 0
+    vrel = a["v"][grain][0] - a["v"][ant][0]
+    assert vrel == pytest.approx(e, abs=0.005)
