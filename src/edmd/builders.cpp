@@ -94,7 +94,7 @@ DataFile hex_lattice(int nx, int ny, double phi, double polydispersity, uint64_t
     d.id.push_back(k + 1);
     d.type.push_back(1);
     d.diameter.push_back(dia[k]);
-    d.density.push_back(density);
+    d.density.push_back(sphere_density(density, dia[k]));
     d.x.push_back(std::fmod(x, d.xhi));
     d.y.push_back(y);
     d.ix.push_back(0);
@@ -132,7 +132,8 @@ DataFile lattice_bed(const BedSpec &spec)
     d.id = {1, 2};
     d.type = {2, 2};
     d.diameter = {p.dminus, p.dplus};
-    d.density = {PaperDefaults::SWIMMER_DENSITY, PaperDefaults::SWIMMER_DENSITY};
+    d.density = {sphere_density(PaperDefaults::SWIMMER_DENSITY, p.dminus),
+                 sphere_density(PaperDefaults::SWIMMER_DENSITY, p.dplus)};
     d.x = {std::fmod(ax + d.xhi, d.xhi), std::fmod(px + d.xhi, d.xhi)};
     d.y = {ay, py};
   }
@@ -157,7 +158,7 @@ DataFile lattice_bed(const BedSpec &spec)
       d.id.push_back(next++);
       d.type.push_back(1);
       d.diameter.push_back(dia);
-      d.density.push_back(spec.density);
+      d.density.push_back(sphere_density(spec.density, dia));
       d.x.push_back(std::fmod(x, d.xhi));
       d.y.push_back(y);
     }

@@ -17,10 +17,23 @@ namespace sandswim {
 namespace edmd {
 
 /* ----------------------------------------------------------------------
+   the data file's density column for a disk of area density rho: LAMMPS'
+   read_data takes m = density pi d^3/6 (its sphere rule, even in 2D), so
+   the column 1.5 rho/d gives m = rho pi d^2/4 (the bed tool's convention,
+   and what the default `mass_rule volume` reads back)
+------------------------------------------------------------------------- */
+
+inline double sphere_density(double area_density, double diameter)
+{
+  return 1.5 * area_density / diameter;
+}
+
+/* ----------------------------------------------------------------------
    nx x ny triangular lattice (ny even) filling a box periodic in x and y
    at area fraction phi.  Diameters are uniform on 1 +- polydispersity
    (mean 1); where two lattice neighbours would overlap, a large disk
-   trades places with a small one elsewhere.  Area density `density`.
+   trades places with a small one elsewhere.  Area density `density`,
+   written as the column sphere_density(density, d).
 ------------------------------------------------------------------------- */
 
 DataFile hex_lattice(int nx, int ny, double phi, double polydispersity, uint64_t seed,
@@ -31,7 +44,8 @@ DataFile hex_lattice(int nx, int ny, double phi, double polydispersity, uint64_t
    (>= largest diameter) on a floor at y = 0, box periodic in x with
    `columns` sites a row; optional swimmer disks (IDs 1 = anterior,
    2 = posterior, type 2) in the initial shape (L0-, D-, D+) along +x
-   centred at (x, y), grains overlapping them removed.
+   centred at (x, y), grains overlapping them removed.  Area densities
+   (`density`, 0.68 for the swimmer) written as sphere_density() columns.
 ------------------------------------------------------------------------- */
 
 struct BedSpec {

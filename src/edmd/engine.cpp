@@ -496,9 +496,10 @@ void Engine::setup(const DataFile &data)
       if (s.kind[i] == GRAIN) {
         Disk &d = s.disk[i];
         d.r *= factor;
+        // the disk keeps its area density: its mass follows its area
         const double dia = 2.0 * d.r;
         s.cold[i].m = sc.mass_rule == "area" ? data.density[i] * M_PI * dia * dia / 4.0
-                                     : data.density[i] * M_PI * dia * dia * dia / 6.0;
+                                             : s.cold[i].m * factor * factor;
       }
     s.rmax *= factor;
     s.rmin *= factor;

@@ -35,7 +35,7 @@ class WatchdogError : public std::runtime_error {
 struct Scene {
   // input
   std::string data_file;           // LAMMPS data file (atom_style sphere), relative to the scene
-  std::string mass_rule = "area";  // area: m = rho pi d^2/4 (2D area density); volume: rho pi d^3/6
+  std::string mass_rule = "volume";    // volume: m = rho pi d^3/6 (LAMMPS read_data); area: rho pi d^2/4
 
   // box: periodic in x always; in y periodic or a floor (optionally a lid)
   bool periodic_y = false;

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -110,6 +111,63 @@ TEST(EdmdData, ParsesAtomsAndVelocities)
   EXPECT_EQ(e.x, d.x);
   EXPECT_EQ(e.vy, d.vy);
   EXPECT_EQ(e.diameter, d.diameter);
+}
+
+/* ----------------------------------------------------------------------
+   one data file, one set of masses: the bed tool (beds.py) writes the
+   density column 1.5 rho/d so that LAMMPS' read_data (m = density pi d^3/6,
+   its sphere rule even in 2D) gives the disk mass rho pi d^2/4 (header of
+   examples/bulk/data.bulk); the default mass_rule volume reads the same
+------------------------------------------------------------------------- */
+
+TEST(EdmdData, CommittedBedGivesLammpsMasses)
+{
+  const std::string dir = std::string(SANDSWIM_SOURCE_DIR) + "/examples/bulk/";
+  const DataFile d = DataFile::read(dir + "data.bulk");
+  // the swimmer disks' IDs from the bed's variables file
+  long anterior = -1, posterior = -1;
+  std::ifstream lmp(dir + "data.bulk.lmp");
+  std::string line;
+  while (std::getline(lmp, line)) {
+    std::istringstream in(line);
+    std::string word, name, style;
+    double value = 0.0;
+    if (!(in >> word >> name >> style >> value) || word != "variable") continue;
+    if (name == "swimmer_anterior") anterior = static_cast<long>(value);
+    if (name == "swimmer_posterior") posterior = static_cast<long>(value);
+  }
+  ASSERT_GT(anterior, 0);
+  ASSERT_GT(posterior, 0);
+  // a settled soft-disk bed overlaps by up to 3.5%: accept it as is, masses only
+  Scene sc;
+  EXPECT_EQ(sc.mass_rule, "volume");
+  sc.overlap_tolerance = 0.05;
+  sc.wall_bottom = -1.0;
+  sc.wall_bottom_set = true;
+  const Engine e(sc, d);
+  const std::vector<double> m = e.masses();
+  const std::vector<long> ids = e.ids();
+  ASSERT_EQ(m.size(), d.size());
+  int swimmer_disks = 0;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const bool swimmer = ids[i] == anterior || ids[i] == posterior;
+    swimmer_disks += swimmer;
+    // what LAMMPS' read_data computes from the same columns (4/3 pi r^3 rho)
+    const double r = 0.5 * d.diameter[i];
+    const double lammps = 4.0 / 3.0 * M_PI * r * r * r * d.density[i];
+    EXPECT_NEAR(m[i], lammps, 1e-14 * lammps) << "atom " << ids[i];
+    // and the bed tool's disk mass; the file prints 12 significant digits
+    // (relative rounding <= 5e-12 per column, measured worst 3.7e-12), so
+    // the round trip through the text holds to 1e-11, not to 1e-12
+    const double rho = swimmer ? 0.68 : 1.0;    // area densities: swimmer disks, grains
+    const double want = rho * M_PI * d.diameter[i] * d.diameter[i] / 4.0;
+    EXPECT_NEAR(m[i], want, 1e-11 * want) << "atom " << ids[i];
+  }
+  EXPECT_EQ(swimmer_disks, 2);
+  // the other rule reads the column as an area density: different masses
+  sc.mass_rule = "area";
+  const Engine a(sc, d);
+  EXPECT_NEAR(a.masses()[0], d.density[0] * M_PI * d.diameter[0] * d.diameter[0] / 4.0, 1e-15);
 }
 
 TEST(EdmdData, ErrorsNameFileAndLine)
@@ -257,7 +315,8 @@ TEST(EdmdOutput, DumpHasLammpsItems)
   const std::string t2 = slurp(path);
   EXPECT_NE(t2.find("ITEM: TIME\n1.5\nITEM: TIMESTEP\n1\n"), std::string::npos) << t2;
   EXPECT_NE(t2.find("\n1 1 0.5 2.325 2 0 -0.35 0 0\n"), std::string::npos) << t2;
-  EXPECT_NEAR(e.energy().dissipated, 0.5 * (M_PI / 4.0 / 2.0) * (1.0 - 0.49) * 1.0, 1e-15);
+  // masses by the default mass_rule volume: density 1, d = 1 gives m = pi/6
+  EXPECT_NEAR(e.energy().dissipated, 0.5 * (M_PI / 6.0 / 2.0) * (1.0 - 0.49) * 1.0, 1e-15);
   EXPECT_EQ(e.counters().collisions, 1u);
   EXPECT_NE(t.find("\n3 2 0.6 6 5.5 0 0 -1 0\n"), std::string::npos) << t;
 }

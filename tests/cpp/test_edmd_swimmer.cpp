@@ -27,7 +27,7 @@ DataFile lone_swimmer(double dplus)
   d.id = {1, 2};
   d.type = {2, 2};
   d.diameter = {p.dminus, p.dplus};
-  d.density = {0.68, 0.68};
+  d.density = {sphere_density(0.68, p.dminus), sphere_density(0.68, p.dplus)};
   d.x = {0.5 * d.xhi + 0.5 * p.lminus, 0.5 * d.xhi - 0.5 * p.lminus};
   d.y = {0.5 * d.yhi, 0.5 * d.yhi};
   d.vx = {0.0, 0.0};
@@ -213,7 +213,7 @@ TEST(EdmdSwimmer, GrowingDiskHitsRestingGrainOnTime)
   d.id.push_back(3);
   d.type.push_back(1);
   d.diameter.push_back(2.0 * rg);
-  d.density.push_back(1.0);
+  d.density.push_back(sphere_density(1.0, 2.0 * rg));
   d.x.push_back(d.x[0] + shift);
   d.y.push_back(d.y[0] + 0.5 * p.dminus + rg + gap);
   d.vx.push_back(0.0);

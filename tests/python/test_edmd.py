@@ -35,7 +35,7 @@ def test_arrays_in_and_out():
     x, v, r, m = sim.positions(), sim.velocities(), sim.radii(), sim.masses()
     assert x.shape == (144, 2) and v.shape == (144, 2)
     assert np.allclose(r, 0.5 * gas["diameters"])
-    assert np.allclose(m, np.pi * gas["diameters"] ** 2 / 4)    # area rule, density 1
+    assert np.allclose(m, np.pi * gas["diameters"] ** 2 / 4)    # area density 1 (columns 1.5/d, volume rule)
     xlo, xhi, ylo, yhi = gas["box"]
     assert np.all((x[:, 0] >= xlo) & (x[:, 0] < xhi))
     c = sim.counters()

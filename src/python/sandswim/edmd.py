@@ -50,8 +50,11 @@ def from_arrays(system=None, *, positions=None, diameters=None, densities=None, 
             velocities, ids, types); explicit keyword arrays override it.
         positions: (N, 2) array of disk centres.
         diameters: (N,) array.
-        densities: (N,) array or a scalar (area density with ``mass_rule area``);
-            default: the system's, else 1.
+        densities: (N,) array or a scalar: the data file's density column. With the
+            default ``mass_rule volume`` it is LAMMPS' sphere density (m = rho pi d^3/6;
+            the column 1.5 rho_a/d gives area density rho_a, as the bed tool writes),
+            with ``mass_rule="area"`` an area density (m = rho pi d^2/4).
+            Default: the system's, else area density 1 in either rule.
         box: (xlo, xhi, ylo, yhi).
         velocities: (N, 2) array or None (zeros, or ``temperature=``).
         **scene: scene keys (``docs/edmd.md``), e.g. ``gravity=1.0, lid=True``.
@@ -73,7 +76,9 @@ def from_arrays(system=None, *, positions=None, diameters=None, densities=None, 
     n = len(positions)
     diameters = np.asarray(diameters if diameters is not None else system["diameters"], float)
     if densities is None:
-        densities = system.get("densities", 1.0)
+        densities = system.get("densities")
+    if densities is None:
+        densities = 1.0 if scene.get("mass_rule", "volume") == "area" else 1.5 / diameters
     densities = np.broadcast_to(np.asarray(densities, float), (n,)).copy()
     box = tuple(box if box is not None else system["box"])
     if velocities is None and "velocities" in system and np.any(system["velocities"]):
