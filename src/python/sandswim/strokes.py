@@ -1,5 +1,10 @@
 """Reader for the per-stroke file both engines write (src/model/stroke_file.h).
 
+A run continued from a restart appends to the same file after a line
+``# restart after stroke K``: rows of strokes after K written before that
+line (by a run that went on past the restart point) are superseded and
+dropped, so the rows read are those of one continuous history.
+
 Example:
     >>> import io
     >>> text = ("# sandswim strokes v1\\n# engine edmd\\n"
@@ -88,6 +93,9 @@ def read_strokes(source):
             elif body.startswith("dplus "):
                 words = body.split()
                 params = {k: float(v) for k, v in zip(words[::2], words[1::2])}
+            elif body.startswith("restart after stroke "):
+                last = int(body.split()[3])
+                rows = [r for r in rows if r[0] <= last]
             continue
         if columns is None:
             raise ValueError(f"{name}:{lineno}: data row before the '# columns:' line")
