@@ -14,6 +14,11 @@
    change of the swimmer's own kinetic and bond energy over the stroke.
    A row is written with a single call and flushed, so a killed run
    leaves only complete rows; readers ignore a last line with no newline.
+
+   A run continued from a restart or checkpoint appends to the same file,
+   first a line "# restart after stroke K" (K = strokes completed at the
+   restart point): readers drop the rows of strokes after K that stand
+   before it (written by a run that went on past the restart point).
 ------------------------------------------------------------------------- */
 
 #ifndef SANDSWIM_MODEL_STROKE_FILE_H
@@ -73,6 +78,11 @@ inline std::string stroke_file_row(const StrokeParams &p, const StrokeRecord &r)
                 r.work_disk[1][0], r.work_disk[1][1], r.work_disk[1][2], r.work_disk[1][3],
                 r.work_actuator);
   return buf;
+}
+
+inline std::string stroke_file_restart_marker(long strokes_completed)
+{
+  return "# restart after stroke " + std::to_string(strokes_completed) + "\n";
 }
 
 /* ----------------------------------------------------------------------
