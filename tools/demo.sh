@@ -12,6 +12,9 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" -j"$(nproc)"
 cd examples/bulk
 if [ "${NP:-1}" -gt 1 ]; then
-  exec mpirun -np "$NP" "$root/$build/lmp_sandswim" -in in.bulk "$@"
+  if [ "$(id -u)" = "0" ]; then
+    export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+  fi
+  exec mpirun -np "$NP" --oversubscribe "$root/$build/lmp_sandswim" -in in.bulk "$@"
 fi
 exec "$root/$build/lmp_sandswim" -in in.bulk "$@"
