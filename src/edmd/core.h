@@ -574,15 +574,17 @@ void predict(State &s, int i)
     dx = s.min_image_x(dx);
     dy = s.min_image_y(dy);
     const double dvx = dj.vx - di.vx;
-    // branch-free: approach (b < 0) and a real root (disc >= 0) select the
-    // root, anything else NEVER; an overlap left by round-off collides now
     const double b = dx * dvx + dy * dvy;
+    if (b >= 0.0) continue;
     const double sig = di.r + dj.r;
     const double c = dx * dx + dy * dy - sig * sig;
     const double v2 = dvx * dvx + dvy * dvy;
     const double disc = b * b - v2 * c;
-    const double root = std::max(c, 0.0) / (std::sqrt(std::max(disc, 0.0)) - b);
-    const double tau = select_time(b < 0.0 && disc >= 0.0, root);
+    if (disc < 0.0) continue;
+    const double cc = std::max(c, 0.0);
+    const double den = std::sqrt(disc) - b;
+    if (!(cc < best * den)) continue;
+    const double tau = cc / den;
     if (tau < best) {
       best = tau;
       type = EV_PAIR;

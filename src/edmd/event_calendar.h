@@ -36,17 +36,18 @@ class EventCalendar {
   void reset(int nslot, double t)
   {
     n_ = nslot;
-    nbin_ = nslot / PER_BIN + 16;
-    time_.assign(nslot, t);
-    where_.assign(nslot, HEAP);
-    next_.assign(nslot, -1);
-    prev_.assign(nslot, -1);
+    // one bin a slot: the bins span about PER_BIN mean intervals between a
+    // slot's updates, so few events wait in the overflow and a rebase
+    // (which re-places all of them) is rare
+    nbin_ = nslot + 16;
+    slot_.assign(nslot, Slot{t, HEAP, -1, -1, -1});
     head_.assign(static_cast<std::size_t>(nbin_) + 2, -1);
     heap_.assign(static_cast<std::size_t>(nslot) + OFFSET + 4, EventHeap::Node{INF, -1, 0});
-    hpos_.assign(nslot, -1);
     hn_ = 0;
     T0_ = 0.0;
     w_ = 0.0;    // uncalibrated: everything in the heap
+    inv_w_ = 0.0;
+    nbinned_ = 0;
     cur_ = 0;
     updates_ = 0;
     t_mark_ = std::isfinite(t) ? t : 0.0;
@@ -59,7 +60,7 @@ class EventCalendar {
   double bin_width() const { return w_; }
   int bins() const { return nbin_; }
   long current_bin() const { return cur_; }
-  double time_of(int slot) const { return time_[slot]; }
+  double time_of(int slot) const { return slot_[slot].t; }
 
   // the next event (slot and time); pours bins into the heap as needed
   int top()
@@ -76,14 +77,14 @@ class EventCalendar {
   void update(int slot, double t)
   {
     if (++updates_ > 4 * static_cast<uint64_t>(n_) && w_ == 0.0) calibrate();
-    const int w = where_[slot];
+    const int w = slot_[slot].where;
     if (w == HEAP) {
       // stays in the heap when it still belongs there: a sift, no relink
       if (t < INF && bin_of(t) <= cur_) {
-        const int k = hpos_[slot];
+        const int k = slot_[slot].hpos;
         const double old = at(k).t;
         at(k).t = t;
-        time_[slot] = t;
+        slot_[slot].t = t;
         if (t < old) sift_up(k);
         else sift_down(k);
         return;
@@ -92,7 +93,7 @@ class EventCalendar {
     } else {
       unlink(slot);
     }
-    time_[slot] = t;
+    slot_[slot].t = t;
     place(slot);
   }
 
@@ -103,14 +104,14 @@ class EventCalendar {
       if (at((k - 1) / 4).t > at(k).t) return false;
     int counted = 0;
     for (int k = 0; k < hn_; ++k) {
-      if (hpos_[at(k).slot] != k || where_[at(k).slot] != HEAP) return false;
+      if (slot_[at(k).slot].hpos != k || slot_[at(k).slot].where != HEAP) return false;
       ++counted;
     }
     for (int b = 0; b < nbin_ + 2; ++b)
-      for (int i = head_[b]; i >= 0; i = next_[i]) {
-        if (where_[i] != b) return false;
-        if (b < nbin_ && (bin_of(time_[i]) != b || b <= cur_)) return false;
-        if (b == nbin_ && bin_of(time_[i]) < nbin_) return false;
+      for (int i = head_[b]; i >= 0; i = slot_[i].next) {
+        if (slot_[i].where != b) return false;
+        if (b < nbin_ && (bin_of(slot_[i].t) != b || b <= cur_)) return false;
+        if (b == nbin_ && bin_of(slot_[i].t) < nbin_) return false;
         ++counted;
       }
     return counted == n_;
@@ -127,13 +128,31 @@ class EventCalendar {
     ar.pod(cur_);
     ar.pod(updates_);
     ar.pod(t_mark_);
-    ar.vec(time_);
-    ar.vec(where_);
-    ar.vec(next_);
-    ar.vec(prev_);
+    // the slot table in the checkpoint's column layout (same bytes as v1)
+    std::vector<double> time(slot_.size());
+    std::vector<int32_t> where(slot_.size()), next(slot_.size()), prev(slot_.size()),
+        hpos(slot_.size());
+    for (std::size_t i = 0; i < slot_.size(); ++i) {
+      time[i] = slot_[i].t;
+      where[i] = slot_[i].where;
+      next[i] = slot_[i].next;
+      prev[i] = slot_[i].prev;
+      hpos[i] = slot_[i].hpos;
+    }
+    ar.vec(time);
+    ar.vec(where);
+    ar.vec(next);
+    ar.vec(prev);
     ar.vec(head_);
     ar.vec(heap_);
-    ar.vec(hpos_);
+    ar.vec(hpos);
+    slot_.resize(time.size());
+    nbinned_ = 0;
+    for (std::size_t i = 0; i < slot_.size(); ++i) {
+      slot_[i] = Slot{time[i], where[i], next[i], prev[i], hpos[i]};
+      if (where[i] >= 0 && where[i] < nbin_) ++nbinned_;
+    }
+    inv_w_ = w_ > 0.0 ? 1.0 / w_ : 0.0;
   }
 
  private:
@@ -149,15 +168,17 @@ class EventCalendar {
   {
     if (w_ == 0.0) return t < INF ? cur_ : std::numeric_limits<long>::max();
     if (!(t < INF)) return std::numeric_limits<long>::max();
-    const double b = std::floor((t - T0_) / w_);
-    if (b < static_cast<double>(cur_)) return cur_;
+    // times the reciprocal width: still monotone in t, and no floor() call
+    // (b >= cur_ >= 0 here, so truncation is the floor)
+    const double b = (t - T0_) * inv_w_;
+    if (!(b >= static_cast<double>(cur_))) return cur_;
     if (b > 1.0e15) return std::numeric_limits<long>::max() - 1;
     return static_cast<long>(b);
   }
 
   void place(int slot)
   {
-    const double t = time_[slot];
+    const double t = slot_[slot].t;
     if (!(t < INF)) {
       link(slot, never());
       return;
@@ -170,19 +191,21 @@ class EventCalendar {
 
   void link(int slot, int list)
   {
-    where_[slot] = list;
-    prev_[slot] = -1;
-    next_[slot] = head_[list];
-    if (head_[list] >= 0) prev_[head_[list]] = slot;
+    slot_[slot].where = list;
+    if (list < nbin_) ++nbinned_;
+    slot_[slot].prev = -1;
+    slot_[slot].next = head_[list];
+    if (head_[list] >= 0) slot_[head_[list]].prev = slot;
     head_[list] = slot;
   }
   void unlink(int slot)
   {
-    const int list = where_[slot];
-    if (prev_[slot] >= 0) next_[prev_[slot]] = next_[slot];
-    else head_[list] = next_[slot];
-    if (next_[slot] >= 0) prev_[next_[slot]] = prev_[slot];
-    next_[slot] = prev_[slot] = -1;
+    const int list = slot_[slot].where;
+    if (list < nbin_) --nbinned_;
+    if (slot_[slot].prev >= 0) slot_[slot_[slot].prev].next = slot_[slot].next;
+    else head_[list] = slot_[slot].next;
+    if (slot_[slot].next >= 0) slot_[slot_[slot].next].prev = slot_[slot].prev;
+    slot_[slot].next = slot_[slot].prev = -1;
   }
 
   // pour bins into the heap until it holds the next event (or all is never)
@@ -202,17 +225,16 @@ class EventCalendar {
         int i = head_[cur_];
         head_[cur_] = -1;
         while (i >= 0) {
-          const int nx = next_[i];
-          next_[i] = prev_[i] = -1;
+          const int nx = slot_[i].next;
+          slot_[i].next = slot_[i].prev = -1;
+          --nbinned_;
           heap_push(i);
           i = nx;
         }
       }
       if (hn_ == 0 && head_[overflow()] < 0) {
         // nothing in bins ahead either? then only "never" remains
-        bool any = false;
-        for (long b = cur_ + 1; b < nbin_ && !any; ++b) any = head_[b] >= 0;
-        if (!any) return;
+        if (nbinned_ == 0) return;
       }
     }
   }
@@ -221,7 +243,7 @@ class EventCalendar {
   void rebase()
   {
     double tmin = INF;
-    for (int i = head_[overflow()]; i >= 0; i = next_[i]) tmin = std::min(tmin, time_[i]);
+    for (int i = head_[overflow()]; i >= 0; i = slot_[i].next) tmin = std::min(tmin, slot_[i].t);
     if (!(tmin < INF)) {
       cur_ = nbin_;
       return;
@@ -233,8 +255,8 @@ class EventCalendar {
     int i = head_[overflow()];
     head_[overflow()] = -1;
     while (i >= 0) {
-      const int nx = next_[i];
-      next_[i] = prev_[i] = -1;
+      const int nx = slot_[i].next;
+      slot_[i].next = slot_[i].prev = -1;
       place(i);
       i = nx;
     }
@@ -243,7 +265,10 @@ class EventCalendar {
   void adapt_width(double tnow)
   {
     const double span = tnow - t_mark_;
-    if (updates_ > 0 && span > 0.0) w_ = PER_BIN * span / static_cast<double>(updates_);
+    if (updates_ > 0 && span > 0.0) {
+      w_ = PER_BIN * span / static_cast<double>(updates_);
+      inv_w_ = 1.0 / w_;
+    }
     updates_ = 0;
     t_mark_ = tnow;
   }
@@ -257,6 +282,7 @@ class EventCalendar {
     adapt_width(tmin);
     if (!(w_ > 0.0)) {
       w_ = 0.0;
+      inv_w_ = 0.0;
       return;
     }
     T0_ = tmin;
@@ -267,7 +293,7 @@ class EventCalendar {
     for (int k = 0; k < hn_; ++k) all.push_back(at(k).slot);
     hn_ = 0;
     for (int slot : all) {
-      hpos_[slot] = -1;
+      slot_[slot].hpos = -1;
       place(slot);
     }
   }
@@ -277,24 +303,24 @@ class EventCalendar {
 
   void heap_push(int slot)
   {
-    where_[slot] = HEAP;
+    slot_[slot].where = HEAP;
     const int k = hn_++;
-    at(k) = {time_[slot], slot, 0};
-    hpos_[slot] = k;
+    at(k) = {slot_[slot].t, slot, 0};
+    slot_[slot].hpos = k;
     sift_up(k);
   }
   void heap_remove(int slot)
   {
-    const int k = hpos_[slot];
+    const int k = slot_[slot].hpos;
     const int last = --hn_;
-    hpos_[slot] = -1;
+    slot_[slot].hpos = -1;
     if (k != last) {
       const int moved = at(last).slot;
       at(k) = at(last);
-      hpos_[moved] = k;
+      slot_[moved].hpos = k;
       at(last) = {INF, -1, 0};
       sift_up(k);
-      sift_down(hpos_[moved]);
+      sift_down(slot_[moved].hpos);
     } else {
       at(last) = {INF, -1, 0};
     }
@@ -307,11 +333,11 @@ class EventCalendar {
       const int parent = (k - 1) >> 2;
       if (!(node.t < at(parent).t)) break;
       at(k) = at(parent);
-      hpos_[at(k).slot] = k;
+      slot_[at(k).slot].hpos = k;
       k = parent;
     }
     at(k) = node;
-    hpos_[node.slot] = k;
+    slot_[node.slot].hpos = k;
   }
   void sift_down(int k)
   {
@@ -330,22 +356,30 @@ class EventCalendar {
         }
       if (!(tc < node.t)) break;
       at(k) = at(child);
-      hpos_[at(k).slot] = k;
+      slot_[at(k).slot].hpos = k;
       k = child;
     }
     at(k) = node;
-    hpos_[node.slot] = k;
+    slot_[node.slot].hpos = k;
   }
 
   int n_ = 0, nbin_ = 0, hn_ = 0;
-  double T0_ = 0.0, w_ = 0.0;
+  double T0_ = 0.0, w_ = 0.0, inv_w_ = 0.0;
+  long nbinned_ = 0;    // events waiting in bins (not overflow, not never)
   long cur_ = 0;
   uint64_t updates_ = 0;
   double t_mark_ = 0.0;
-  std::vector<double> time_;
-  std::vector<int32_t> where_, next_, prev_, head_;
+  // everything the calendar keeps per slot, in one 32-byte record, so an
+  // update touches one cache line for the slot (and one per list neighbour)
+  struct alignas(32) Slot {
+    double t;
+    int32_t where;    // HEAP, a bin, overflow() or never()
+    int32_t next, prev;    // bin list links
+    int32_t hpos;    // index in the heap, or -1
+  };
+  std::vector<Slot, CacheAligned<Slot>> slot_;
+  std::vector<int32_t> head_;
   std::vector<EventHeap::Node, CacheAligned<EventHeap::Node>> heap_;
-  std::vector<int32_t> hpos_;
 };
 
 }    // namespace edmd
