@@ -34,7 +34,9 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
@@ -47,6 +49,7 @@ namespace {
 constexpr double RESTART_VERSION = 1.0;
 constexpr double BOND_WARN_FRACTION = 0.1;     // warn above this fraction of 2/omega
 constexpr double CUTOFF_WARN_FACTOR = 1.05;    // warn if disk pair cutoffs exceed the bed's by more
+constexpr long TAIL_BYTES = 4096;    // read back from a continued stroke file (a row is < 1 kB)
 
 // the global vector, 1-based as f_ID[n]; see docs/fix_swimmer.rst
 enum VectorIndex {
@@ -187,14 +190,9 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   mass_fixed_value[0] = sandswim::disk_mass(density, dminus, dim);
   mass_fixed_value[1] = sandswim::disk_mass(density, dplus, dim);
 
-  // per-stroke file, header first
-  if (filename && comm->me == 0) {
-    fp = fopen(filename, "w");
-    if (!fp)
-      error->one(FLERR, "Fix swimmer: cannot open file {}: {}", filename, utils::getsyserror());
-    if (!sandswim::stroke_file_write(fp, sandswim::stroke_file_header("lammps", params)))
-      error->one(FLERR, "Fix swimmer: cannot write file {}", filename);
-  }
+  // the per-stroke file is opened at the first init(): only then is it known
+  // whether restart() restored the state (a continued run appends)
+  restored = 0;
 
   // state
   nother = 0;
@@ -418,12 +416,15 @@ void FixSwimmer::init()
 
   add_exclusion();
   check_timestep();
-  if (comm->me == 0 && !(neighbor->every == 1 && neighbor->delay == 0 && neighbor->dist_check))
+  if (comm->me == 0 && !displacement_bounded())
     error->warning(FLERR,
-                   "Fix swimmer: neigh_modify every {} delay {} check {} bounds no atom's "
-                   "displacement between reneighborings, so every local grain is searched "
-                   "every step; neigh_modify every 1 delay 0 check yes makes it cheap",
-                   neighbor->every, neighbor->delay, neighbor->dist_check ? "yes" : "no");
+                   "Fix swimmer: neigh_modify every {} delay {} check {} once {} include {} "
+                   "bounds no atom's displacement between reneighborings, so every local "
+                   "grain is searched every step; neigh_modify every 1 delay 0 check yes "
+                   "once no include all makes it cheap",
+                   neighbor->every, neighbor->delay, neighbor->dist_check ? "yes" : "no",
+                   neighbor->build_once ? "yes" : "no", group->names[neighbor->includegroup]);
+  if (filename && comm->me == 0 && !fp) open_file();
 
   // geometry: one image per contact and per bond in periodic directions
   const int nlocal = atom->nlocal;
@@ -484,6 +485,64 @@ void FixSwimmer::init()
                        cut_disk, t, cut_bed, t, cut_bed);
     }
   }
+}
+
+/* ----------------------------------------------------------------------
+   1 if LAMMPS bounds every atom's displacement between reneighborings by
+   skin/2: it checks every local atom's distance from xhold on every step and
+   reneighbors past skin/2.  Not so with every > 1 or delay > 0 (unchecked
+   steps), check no, once yes (no check at all) or include (only the include
+   group is checked, see Neighbor::check_distance)
+------------------------------------------------------------------------- */
+
+int FixSwimmer::displacement_bounded() const
+{
+  return neighbor->every == 1 && neighbor->delay == 0 && neighbor->dist_check &&
+      !neighbor->build_once && neighbor->includegroup == 0;
+}
+
+/* ----------------------------------------------------------------------
+   open the per-stroke file (rank 0): a fresh run writes it anew with its
+   header; a run continued from a restart appends to it, first the marker
+   "# restart after stroke K" (readers drop rows of later strokes written
+   before it), or writes the header if there is no such file yet
+------------------------------------------------------------------------- */
+
+void FixSwimmer::open_file()
+{
+  std::error_code ec;
+  int append = restored && std::filesystem::exists(filename, ec);
+
+  // a killed run may have left an incomplete last line (a row is one short
+  // write): cut it off, so that the marker starts a line of its own
+  if (append) {
+    const std::uintmax_t size = std::filesystem::file_size(filename, ec);
+    FILE *in = ec ? nullptr : fopen(filename, "rb");
+    if (!in)
+      error->one(FLERR, "Fix swimmer: cannot read file {}: {}", filename, utils::getsyserror());
+    const long tail = static_cast<long>(MIN(size, static_cast<std::uintmax_t>(TAIL_BYTES)));
+    std::string buf(tail, '\0');
+    if (tail > 0 && (fseek(in, -tail, SEEK_END) != 0 || fread(&buf[0], 1, tail, in) != buf.size()))
+      error->one(FLERR, "Fix swimmer: cannot read file {}", filename);
+    fclose(in);
+    if (tail > 0 && buf.back() != '\n') {
+      const size_t last = buf.rfind('\n');
+      const std::uintmax_t keep = size - tail + (last == std::string::npos ? 0 : last + 1);
+      std::filesystem::resize_file(filename, keep, ec);
+      if (ec)
+        error->one(FLERR, "Fix swimmer: cannot cut the incomplete last line of file {}: {}",
+                   filename, ec.message());
+      if (keep == 0) append = 0;    // not even the header was complete
+    }
+  }
+
+  fp = fopen(filename, append ? "a" : "w");
+  if (!fp)
+    error->one(FLERR, "Fix swimmer: cannot open file {}: {}", filename, utils::getsyserror());
+  const std::string text = append ? sandswim::stroke_file_restart_marker(stroke_open)
+                                  : sandswim::stroke_file_header("lammps", stroke->params());
+  if (!sandswim::stroke_file_write(fp, text))
+    error->one(FLERR, "Fix swimmer: cannot write file {}", filename);
 }
 
 /* ----------------------------------------------------------------------
@@ -763,9 +822,14 @@ void FixSwimmer::pre_force(int /*vflag*/)
 
 /* ----------------------------------------------------------------------
    candidate grains of each disk: every local finite-size atom of no swimmer
-   within R + GROW + r_j + skin.  Between two reneighborings no atom moves
-   more than skin/2 (LAMMPS' own displacement check with neigh_modify every 1
-   delay 0 check yes), so a grain outside that range cannot reach a disk that
+   within R + GROW + APPROACH + r_j.  Until the next reneighboring no atom is
+   more than skin/2 from where it was at the last one, xhold (LAMMPS' own
+   displacement check, see displacement_bounded()).  A list built at a
+   reneighboring (positions = xhold) must allow grain and disk to close in
+   by APPROACH = skin; one built in between (a disk has grown; the setup of
+   run ... pre no, which does not reneighbor) sees each up to skin/2 from
+   xhold already and able to move skin/2 past it on the other side:
+   APPROACH = 2 skin.  A grain outside that range cannot reach a disk that
    has not grown by more than GROW = skin; the list is rebuilt on every
    reneighboring (atoms migrate, local indices change) and whenever a disk has
    grown by GROW.  Other neighbor settings give no such bound: then every
@@ -774,7 +838,7 @@ void FixSwimmer::pre_force(int /*vflag*/)
 
 void FixSwimmer::build_candidates()
 {
-  const int safe = neighbor->every == 1 && neighbor->delay == 0 && neighbor->dist_check;
+  const int safe = displacement_bounded();
   const double skin = safe ? neighbor->skin : 0.0;
   const double grow = skin;
   int rebuild = !safe || neighbor->ago == 0 || candidates_step < 0 ||
@@ -792,10 +856,11 @@ void FixSwimmer::build_candidates()
   const double *half = domain->prd_half;
   const int per[3] = {domain->xperiodic, domain->yperiodic,
                       domain->dimension == 3 ? domain->zperiodic : 0};
+  const double approach = neighbor->ago == 0 ? skin : 2.0 * skin;
   for (int d = 0; d < NDISK; d++) {
     ncandidate[d] = 0;
     candidate_radius[d] = disk[d].radius;
-    const double reach = disk[d].radius + grow + skin;
+    const double reach = disk[d].radius + grow + approach;
     const double *xd = disk[d].x;
     for (int j = 0; j < nlocal; j++) {
       if (mask[j] & skip) continue;
@@ -1316,6 +1381,7 @@ void FixSwimmer::restart(char *buf)
   for (auto &wd : last_work_phase)
     for (double &w : wd) w = list[n++];
   find_local();
+  restored = 1;
 }
 
 /* ----------------------------------------------------------------------

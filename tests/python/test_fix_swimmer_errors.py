@@ -143,8 +143,8 @@ def test_neighbor_settings_without_a_displacement_bound_warn(tmp_path):
     # this LAMMPS' default is delay 10: the fix searches every grain every step
     proc = run_lammps(BASE.format(args="dplus 4 period 1", group="sw", pre="", dt=1e-4),
                       tmp_path)
-    assert "WARNING: Fix swimmer: neigh_modify every 1 delay 10 check yes bounds no atom's " \
-           "displacement" in proc.stdout
+    assert "WARNING: Fix swimmer: neigh_modify every 1 delay 10 check yes once no include all " \
+           "bounds no atom's displacement" in proc.stdout
     pre = "neigh_modify every 1 delay 0 check yes"
     proc = run_lammps(BASE.format(args="dplus 4 period 1", group="sw", pre=pre, dt=1e-4),
                       tmp_path)

@@ -1,8 +1,9 @@
 """Review tests of fix swimmer (issue 2): attempts to break its claims.
 
-Each test states the claim it checks.  The ones marked DEFECT fail on the
-code as reviewed and pass once the defect is fixed; the others are
-regression checks of claims that held up.
+Each test states the claim it checks.  Four of them (candidate lists built
+between reneighborings, ``run ... pre no``, ``neigh_modify once``/``include``,
+the stroke file across a restart) found defects that are now fixed; they and
+the checks of claims that held up all guard against regressions.
 """
 
 import math
@@ -11,6 +12,7 @@ import numpy as np
 import pytest
 
 from conftest import run_lammps
+from sandswim.strokes import read_strokes
 from test_fix_swimmer_support import V, atoms, bed_script, fix_vector, make_lammps, run_quiet
 
 KN = 1.0e4
@@ -47,20 +49,21 @@ def _one_grain_scene(tmp_path, neigh, moves, start, nsteps, skin=0.1, d0=1.22, d
     return rows, overlap
 
 
-def test_DEFECT_growth_rebuild_between_reneighborings_misses_a_contact(tmp_path):
-    """DEFECT: a candidate list rebuilt because the disk grew (not on a
-    reneighboring) is centred on positions that are already up to skin/2 from
-    the last reneighboring's.  Until the next reneighboring a grain and the disk
-    can each move a further skin (from +skin/2 to -skin/2 about their xhold), so
-    they can approach by 2 skin, but the list's reach R + 2 skin + r_j only
-    allows skin of approach plus skin of growth.
+def test_growth_rebuild_between_reneighborings_keeps_every_contact(tmp_path):
+    """Regression (was a defect): a candidate list rebuilt because the disk grew
+    (not on a reneighboring) is centred on positions that are already up to
+    skin/2 from the last reneighboring's.  Until the next reneighboring a grain
+    and the disk can each move a further skin (from +skin/2 to -skin/2 about
+    their xhold), so they can approach by 2 skin; such a list must reach
+    R + grow + 2 skin + r_j (it reached R + 2 skin + r_j, which allows only skin
+    of approach plus skin of growth).
 
     Here skin = 0.1; grain and anterior oscillate in antiphase with amplitude
     0.049 < skin/2 (so LAMMPS never reneighbors after setup); the anterior
     inflates in phase B (start -T); its growth past R = 0.6 triggers a rebuild
-    at t = 0.2 exactly when the two are farthest apart (outside the reach by
-    0.018); half a wiggle later they overlap by up to 0.019 (a force of 190 on
-    the grain) and the fix reports no contact for ~300 steps."""
+    at t = 0.2 exactly when the two are farthest apart (outside the old reach
+    by 0.018); half a wiggle later they overlap by up to 0.019 (a force of 190
+    on the grain), which the old list missed for ~300 steps."""
     moves = ("fix mg grain move wiggle 0.049 0 0 0.16\n"
              "fix ma ant move wiggle -0.049 0 0 0.16")
     rows, overlap = _one_grain_scene(tmp_path, "neigh_modify every 1 delay 0 check yes",
@@ -75,13 +78,13 @@ def test_DEFECT_growth_rebuild_between_reneighborings_misses_a_contact(tmp_path)
         f"(first at step {int(rows[missed][0, 0])})")
 
 
-def test_DEFECT_run_pre_no_setup_build_misses_a_contact(tmp_path):
-    """DEFECT, same cause, another trigger: ``run N pre no`` (the usual way to
-    drive LAMMPS in chunks from Python) does not reneighbor at setup, yet
-    setup() rebuilds the candidate lists around the current positions, which
-    are up to skin/2 from the last reneighboring's.  The first run stops at
-    t = 0.2 with the pair farthest apart and R = 0.6; the second run's setup
-    list misses the overlap that follows."""
+def test_run_pre_no_setup_build_keeps_every_contact(tmp_path):
+    """Regression (was a defect), same cause, another trigger: ``run N pre no``
+    (the usual way to drive LAMMPS in chunks from Python) does not reneighbor
+    at setup, yet setup() rebuilds the candidate lists around the current
+    positions, which are up to skin/2 from the last reneighboring's.  The first
+    run stops at t = 0.2 with the pair farthest apart and R = 0.6; the second
+    run's setup list must hold the grain that overlaps the disk soon after."""
     moves = ("fix mg grain move wiggle 0.049 0 0 0.16\n"
              "fix ma ant move wiggle -0.049 0 0 0.16")
     rows, overlap = _one_grain_scene(tmp_path, "neigh_modify every 1 delay 0 check yes",
@@ -104,21 +107,30 @@ def test_control_same_oscillation_without_growth_rebuild_is_exact(tmp_path):
     assert np.all((rows[:, 1] > 0) == (overlap > 0.0))
 
 
-def test_DEFECT_neigh_modify_once_misses_an_approaching_grain(tmp_path):
-    """DEFECT: ``neigh_modify once yes`` keeps every/delay/check at 1/0/yes, so the
-    fix takes the cheap path (candidate lists bounded by the displacement
-    check), but LAMMPS then never calls check_distance and never reneighbors:
-    nothing bounds the displacement.  A grain approaching a disk of constant size
-    (phase A) is never put in the candidate list and passes through the disk
-    without a contact.  The fix neither searches all grains nor warns."""
+@pytest.mark.parametrize("neigh", [
+    "neigh_modify every 1 delay 0 check yes once yes",
+    # only the include group's displacements are checked (Neighbor::check_distance)
+    "atom_modify first g_sw\nneigh_modify every 1 delay 0 check yes include g_sw",
+], ids=["once", "include"])
+def test_unchecked_displacements_search_every_grain(tmp_path, neigh):
+    """Regression (was a defect): ``neigh_modify once yes`` keeps
+    every/delay/check at 1/0/yes, but LAMMPS then never calls check_distance and
+    never reneighbors; with ``neigh_modify include`` it checks only the include
+    group (here the disks).  Either way nothing bounds a grain's displacement,
+    so the fix must search every grain every step (and warn): a grain
+    approaching a disk of constant size (phase A) from outside the setup
+    candidate list is in contact on every step it overlaps the disk."""
     moves = "fix mg grain move linear -1.0 0 0"
-    rows, overlap = _one_grain_scene(tmp_path, "neigh_modify every 1 delay 0 check yes once yes",
-                                     moves, start=0.0, nsteps=1500, skin=0.3, d0=2.0,
-                                     dt=1.0e-3)
+    rows, overlap = _one_grain_scene(tmp_path, neigh, moves, start=0.0, nsteps=1500, skin=0.3,
+                                     d0=2.0, dt=1.0e-3)
     assert (overlap > 0.0).sum() > 100
     missed = (overlap > 0.0) & (rows[:, 1] == 0)
     assert missed.sum() == 0, (f"{int(missed.sum())} steps with an overlap up to "
                                f"{overlap[missed].max():.3f} and no contact")
+    assert np.all((rows[:, 1] > 0) == (overlap > 0.0))
+    said = "once yes include all" if "once" in neigh else "once no include g_sw"
+    assert (f"WARNING: Fix swimmer: neigh_modify every 1 delay 0 check yes {said} bounds no "
+            "atom's displacement") in (tmp_path / "log.lammps").read_text()
 
 
 def test_fast_grain_against_growing_disk_bed_steps(tmp_path):
@@ -155,37 +167,98 @@ timestep 0.001
 """
 
 
-def _rows(path):
-    return [l.split() for l in path.read_text().splitlines() if l and not l.startswith("#")]
-
-
-def test_DEFECT_restart_with_the_same_file_keeps_the_earlier_strokes(tmp_path):
-    """DEFECT (output continuity): the constructor opens the per-stroke file
-    with "w", so a run continued from a restart file with the same ``file``
-    path truncates the rows of the strokes before the restart (no append
-    keyword either).  2N steps give rows 1..4; N + restart + N with one path
-    leaves rows 3..4 only."""
-    path = tmp_path / "strokes.txt"
-    lmp = make_lammps()
-    lmp.commands_string(_empty_swimmer(tmp_path / "ref.txt"))
-    lmp.command("run 800")    # 4 strokes of 200 steps
-    lmp.close()
-    ref = _rows(tmp_path / "ref.txt")
-    assert [r[0] for r in ref] == ["1", "2", "3", "4"]
-
+def _run_with_restart(tmp_path, path, before, past=0, damage=""):
+    """``before`` steps, write_restart, ``past`` more steps (a run that went on
+    past the restart point), ``damage`` appended to the file (a killed run's
+    incomplete row); then a new LAMMPS continues from the restart file with
+    the same ``file`` path for 800 - ``before`` steps."""
     lmp = make_lammps()
     lmp.commands_string(_empty_swimmer(path))
-    lmp.command("run 400")
+    lmp.command(f"run {before}")
     lmp.command(f"write_restart {tmp_path / 'r.restart'}")
+    if past:
+        lmp.command(f"run {past}")
     lmp.close()
-    assert [r[0] for r in _rows(path)] == ["1", "2"]
+    if damage:
+        with open(path, "a") as fh:
+            fh.write(damage)
     lmp = make_lammps()
     lmp.command(f"read_restart {tmp_path / 'r.restart'}")
     lmp.commands_string(REDECLARE.format(path=path))
+    lmp.command(f"run {800 - before}")
+    lmp.close()
+    return read_strokes(path)
+
+
+def _reference_strokes(tmp_path):
+    """2N steps in one run: 4 strokes of 200 steps."""
+    lmp = make_lammps()
+    lmp.commands_string(_empty_swimmer(tmp_path / "ref.txt"))
+    lmp.command("run 800")
+    lmp.close()
+    ref = read_strokes(tmp_path / "ref.txt")
+    assert list(ref["stroke"]) == [1, 2, 3, 4]
+    return ref
+
+
+def _same_rows(got, ref):
+    assert got.columns == ref.columns and not got.partial
+    assert list(got["stroke"]) == [1, 2, 3, 4], list(got["stroke"])
+    for name in ref.columns:
+        # an empty scene: the continued run repeats the single run's arithmetic
+        assert np.array_equal(got[name], ref[name]), (name, got[name], ref[name])
+
+
+def test_restart_with_the_same_file_keeps_the_earlier_strokes(tmp_path):
+    """Regression (was a defect: the constructor opened the file with "w",
+    before restart() had restored the state, and truncated the rows of the
+    strokes before the restart).  A run continued from a restart file with the
+    same ``file`` path appends after a "# restart after stroke K" line: 2N
+    steps and N + restart + N steps give the same rows 1..4."""
+    ref = _reference_strokes(tmp_path)
+    path = tmp_path / "strokes.txt"
+    got = _run_with_restart(tmp_path, path, 400)
+    _same_rows(got, ref)
+    text = path.read_text()
+    assert text.count("# sandswim strokes v1") == 1
+    assert text.count("# restart after stroke 2\n") == 1
+
+
+def test_restart_supersedes_rows_written_past_the_restart_point(tmp_path):
+    """A run that went on past its restart point (rows 3 and part of a row 4, as
+    a killed run leaves them) and is then continued from the restart file: the
+    incomplete line is cut off, the marker says "after stroke 2", and the
+    reader drops the stale row 3, so the rows equal the single run's."""
+    ref = _reference_strokes(tmp_path)
+    path = tmp_path / "strokes.txt"
+    got = _run_with_restart(tmp_path, path, 400, past=250, damage="4 3.9 0.01")
+    _same_rows(got, ref)
+    lines = path.read_text().splitlines()
+    assert lines.count("# restart after stroke 2") == 1
+    assert not any(l.startswith("4 3.9 0.01") for l in lines)
+    assert sum(1 for l in lines if l.startswith("3 ")) == 2    # the stale row stays in the file
+
+
+def test_restart_with_a_new_file_writes_the_header(tmp_path):
+    """A run continued from a restart file with a ``file`` path that does not
+    exist yet starts it with the header (no marker): rows 3..4 only."""
+    ref = _reference_strokes(tmp_path)
+    lmp = make_lammps()
+    lmp.commands_string(_empty_swimmer(tmp_path / "first.txt"))
+    lmp.command("run 400")
+    lmp.command(f"write_restart {tmp_path / 'r.restart'}")
+    lmp.close()
+    lmp = make_lammps()
+    lmp.command(f"read_restart {tmp_path / 'r.restart'}")
+    lmp.commands_string(REDECLARE.format(path=tmp_path / "second.txt"))
     lmp.command("run 400")
     lmp.close()
-    got = _rows(path)
-    assert [r[0] for r in got] == ["1", "2", "3", "4"], [r[0] for r in got]
+    text = (tmp_path / "second.txt").read_text()
+    assert text.startswith("# sandswim strokes v1\n") and "# restart" not in text
+    got = read_strokes(tmp_path / "second.txt")
+    assert list(got["stroke"]) == [3, 4]
+    for name in ref.columns:
+        assert np.array_equal(got[name], ref[name][2:]), name
 
 
 def test_restart_keeps_the_clock_when_the_timestep_changes(tmp_path):
