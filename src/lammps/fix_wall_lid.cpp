@@ -161,8 +161,10 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "Fix wall/lid requires atom attributes radius and rmass (atom_style sphere)");
   if (domain->periodicity[axis])
-    error->all(FLERR, "Fix wall/lid: the box is periodic along {}; the lid needs a non-periodic "
-               "vertical boundary", axis == 1 ? "y" : "z");
+    error->all(FLERR,
+               "Fix wall/lid: the box is periodic along {}; the lid needs a non-periodic "
+               "vertical boundary",
+               axis == 1 ? "y" : "z");
   if (height_set && (height < domain->boxlo[axis]))
     error->all(FLERR, "Fix wall/lid: height {} is below the box bottom {}", height,
                domain->boxlo[axis]);
@@ -232,7 +234,8 @@ void FixWallLid::init()
           nfound++;
         }
       if (nfound == 0)
-        error->all(FLERR, "Fix wall/lid: mode dynamic needs gravity: define a fix gravity or "
+        error->all(FLERR,
+                   "Fix wall/lid: mode dynamic needs gravity: define a fix gravity or "
                    "give the keyword gravity G");
       if (nfound > 1)
         error->all(FLERR, "Fix wall/lid: {} fix gravity found; name one with gravity fix ID",
@@ -260,8 +263,8 @@ void FixWallLid::setup(int vflag)
       if ((mask[i] & groupbit) && radius[i] > 0.0) top = std::max(top, x[i][axis] + radius[i]);
     double top_all;
     MPI_Allreduce(&top, &top_all, 1, MPI_DOUBLE, MPI_MAX, world);
-    if (top_all == -BIG_TOP) error->all(FLERR, "Fix wall/lid: group {} has no finite-size atoms",
-                                        group->names[igroup]);
+    if (top_all == -BIG_TOP)
+      error->all(FLERR, "Fix wall/lid: group {} has no finite-size atoms", group->names[igroup]);
     height = top_all;
     height_set = 1;
   }
@@ -377,7 +380,8 @@ void FixWallLid::lid_contacts(int accumulate)
   double sum[5];
   MPI_Allreduce(local, sum, 5, MPI_DOUBLE, MPI_SUM, world);
   if (sum[4] > 0.0)
-    error->all(FLERR, "Fix wall/lid: {} atoms at or above the lid at height {} on step {} "
+    error->all(FLERR,
+               "Fix wall/lid: {} atoms at or above the lid at height {} on step {} "
                "(timestep too large for kn, or the lid started below the grains)",
                static_cast<bigint>(sum[4]), height, update->ntimestep);
 
@@ -403,8 +407,10 @@ void FixWallLid::check_atoms_below()
   double top_all;
   MPI_Allreduce(&top, &top_all, 1, MPI_DOUBLE, MPI_MAX, world);
   if (top_all >= height)
-    error->all(FLERR, "Fix wall/lid: the lid at height {} is below the grains: an atom centre "
-               "is at {} {}", height, axis == 1 ? "y" : "z", top_all);
+    error->all(FLERR,
+               "Fix wall/lid: the lid at height {} is below the grains: an atom centre "
+               "is at {} {}",
+               height, axis == 1 ? "y" : "z", top_all);
 }
 
 /* ----------------------------------------------------------------------
@@ -508,8 +514,7 @@ void FixWallLid::restart(char *buf)
   energy_dissipated = list[2];
   height_set = static_cast<int>(list[3]);
   if (comm->me == 0)
-    utils::logmesg(lmp, "fix wall/lid {}: restored height {} velocity {}\n", id, height,
-                   velocity);
+    utils::logmesg(lmp, "fix wall/lid {}: restored height {} velocity {}\n", id, height, velocity);
 }
 
 /* ---------------------------------------------------------------------- */

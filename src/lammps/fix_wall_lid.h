@@ -59,20 +59,20 @@ class FixWallLid : public Fix {
   enum GravitySource { GRAVITY_AUTO, GRAVITY_VALUE, GRAVITY_FIX };
 
   int mode;
-  int axis;                // vertical dimension: y in 2D, z in 3D
-  double kn;               // lid-atom normal stiffness
-  double restitution;      // lid-atom restitution (1 = elastic)
-  double eta;              // dimensionless dashpot of that restitution
-  double density;          // line density (2D) or area density (3D)
-  double area;             // box width (2D) or box area (3D)
-  double mass;             // density * area
+  int axis;              // vertical dimension: y in 2D, z in 3D
+  double kn;             // lid-atom normal stiffness
+  double restitution;    // lid-atom restitution (1 = elastic)
+  double eta;            // dimensionless dashpot of that restitution
+  double density;        // line density (2D) or area density (3D)
+  double area;           // box width (2D) or box area (3D)
+  double mass;           // density * area
 
-  double height;           // lid position along the vertical axis
-  double velocity;         // its vertical velocity
-  int height_set;          // 1 once height is known (keyword, restart or first setup)
+  double height;      // lid position along the vertical axis
+  double velocity;    // its vertical velocity
+  int height_set;     // 1 once height is known (keyword, restart or first setup)
 
-  double pressure;         // applied pressure (mode pressure)
-  char *pressure_str;      // v_name of an equal-style variable, or nullptr
+  double pressure;       // applied pressure (mode pressure)
+  char *pressure_str;    // v_name of an equal-style variable, or nullptr
   int pressure_var;
 
   int gravity_source;
@@ -80,11 +80,11 @@ class FixWallLid : public Fix {
   char *gravity_id;        // fix gravity ID (gravity fix ID)
   double *gvec;            // that fix's acceleration vector
 
-  double force_contact;    // force of the atoms on the lid, upward positive
-  double force_applied;    // weight or pressure load, upward positive
-  double drag;             // damp keyword: drag rate on the lid (1/time), 0 = none
-  double force_drag;       // -drag * mass * velocity
-  double energy_contact;   // sum of kn delta^2 / 2 over lid contacts
+  double force_contact;        // force of the atoms on the lid, upward positive
+  double force_applied;        // weight or pressure load, upward positive
+  double drag;                 // damp keyword: drag rate on the lid (1/time), 0 = none
+  double force_drag;           // -drag * mass * velocity
+  double energy_contact;       // sum of kn delta^2 / 2 over lid contacts
   double energy_dissipated;    // cumulative work of the lid's dashpots
   double ncontact;
 
