@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <emmintrin.h>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -521,6 +522,25 @@ inline double select_time(bool ok, double t)
   return out;
 }
 
+// `ok ? a : b` and max(x, 0) without branches (the compiler makes
+// branches of the ternaries, and the tests are coin flips here)
+inline double select_double(bool ok, double a, double b)
+{
+  uint64_t ba, bb;
+  std::memcpy(&ba, &a, sizeof ba);
+  std::memcpy(&bb, &b, sizeof bb);
+  const uint64_t mask = static_cast<uint64_t>(0) - static_cast<uint64_t>(ok);
+  const uint64_t r = (ba & mask) | (bb & ~mask);
+  double out;
+  std::memcpy(&out, &r, sizeof out);
+  return out;
+}
+
+inline double max_zero(double x)
+{
+  return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(x), _mm_setzero_pd()));
+}
+
 /* ----------------------------------------------------------------------
    shell exit of a grain
 ------------------------------------------------------------------------- */
@@ -574,18 +594,21 @@ void predict(State &s, int i)
     dx = s.min_image_x(dx);
     dy = s.min_image_y(dy);
     const double dvx = dj.vx - di.vx;
+    // one rarely taken branch: approach (b < 0), a real root (disc >= 0)
+    // and a root before the best so far, c / den < best without the
+    // division (den > 0 when b < 0); an overlap left by round-off
+    // (c <= 0) collides now.  The approach test alone is a coin flip per
+    // neighbour, so the three are combined without short-circuit.
     const double b = dx * dvx + dy * dvy;
-    if (b >= 0.0) continue;
     const double sig = di.r + dj.r;
     const double c = dx * dx + dy * dy - sig * sig;
     const double v2 = dvx * dvx + dvy * dvy;
     const double disc = b * b - v2 * c;
-    if (disc < 0.0) continue;
-    const double cc = std::max(c, 0.0);
-    const double den = std::sqrt(disc) - b;
-    if (!(cc < best * den)) continue;
-    const double tau = cc / den;
-    if (tau < best) {
+    const double cc = max_zero(c);
+    const double den = std::sqrt(max_zero(disc)) - b;
+    const double lim = select_double((b < 0.0) & (disc >= 0.0), best * den, -1.0);
+    if (cc < lim) {
+      const double tau = cc / den;
       best = tau;
       type = EV_PAIR;
       partner = j;
