@@ -81,6 +81,7 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
 
   // parse keywords
   int kn_given = 0;
+  int velocity_given = 0;
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
@@ -110,6 +111,7 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else if (key == "velocity") {
       velocity = utils::numeric(FLERR, value, false, lmp);
+      velocity_given = 1;
       iarg += 2;
     } else if (key == "mode") {
       const std::string m = value;
@@ -158,6 +160,11 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
 
   // error checks that need no run
   if (!kn_given) error->all(FLERR, "Fix wall/lid: keyword kn is required (the preset's kn_wall)");
+  if (velocity_given && mode == FIXED)
+    error->all(FLERR,
+               "Fix wall/lid: keyword velocity {} cannot be used with mode fixed (a fixed "
+               "lid does not move)",
+               velocity);
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "Fix wall/lid requires atom attributes radius and rmass (atom_style sphere)");
   if (domain->periodicity[axis])
@@ -425,6 +432,12 @@ double FixWallLid::applied_force()
       modify->clearstep_compute();
       pressure = input->variable->compute_equal(pressure_var);
       modify->addstep_compute(update->ntimestep + 1);
+      // zero is no load (a ramp may start there); a negative load would pull the lid up
+      if (pressure < 0.0)
+        error->all(FLERR,
+                   "Fix wall/lid: variable {} for the pressure is {} on step {}; it must "
+                   "not be negative",
+                   pressure_str, pressure, update->ntimestep);
     }
     return -pressure * area;
   }
@@ -443,12 +456,14 @@ double FixWallLid::external_potential() const
 }
 
 /* ----------------------------------------------------------------------
-   the lid's energy: kinetic + applied-load potential + contact
+   the lid's potential energy: applied load + contact (what fix_modify
+   energy yes adds to thermo pe; the kinetic part is vector element 5 and
+   the total element 9)
 ------------------------------------------------------------------------- */
 
 double FixWallLid::compute_scalar()
 {
-  return compute_vector(TOTAL_ENERGY);
+  return external_potential() + energy_contact;
 }
 
 /* ---------------------------------------------------------------------- */

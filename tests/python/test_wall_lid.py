@@ -80,6 +80,26 @@ def test_free_fall_under_fix_gravity_is_exact():
     lmp.close()
 
 
+def test_fix_modify_energy_adds_only_the_potential_energy_to_pe():
+    # a moving lid (kinetic energy > 0) touching a disk held in place (contact energy > 0)
+    lmp = new_lammps()
+    scene_2d(lmp, width=8.0, atoms=[(4.0, 0.5, 1.0)], bottom=False)
+    lmp.command("fix lid all wall/lid kn 1e4 density 100 height 0.98 velocity -0.2")
+    lmp.command("fix_modify lid energy yes")
+    lmp.command("thermo_modify norm no")
+    lmp.command("variable pe equal pe")
+    lmp.command("timestep 0.001")
+    lmp.command("run 20")
+    kinetic, load, contact, total = (lid_vector(lmp, n) for n in (5, 6, 7, 9))
+    assert kinetic > 1.0 and contact > 1e-3
+    # thermo pe = the scalar = applied-load potential + contact energy (the
+    # pair style and fix gravity add nothing here); the kinetic energy is not in it
+    assert lmp.extract_variable("pe") == pytest.approx(load + contact, rel=1e-12)
+    assert lmp.extract_fix("lid", 0, 0) == pytest.approx(load + contact, rel=1e-12)
+    assert total == pytest.approx(kinetic + load + contact, rel=1e-12)
+    lmp.close()
+
+
 def test_gravity_keyword_needs_no_fix_gravity():
     lmp = new_lammps()
     scene_2d(lmp, atoms=[(4.0, 0.5, 1.0)], gravity=0.0)
@@ -366,11 +386,12 @@ def lid_rows(proc_dir):
     return np.array(rows)
 
 
-def test_restart_continues_the_lid(tmp_path):
+@pytest.mark.parametrize("nprocs", [1, pytest.param(2, marks=pytest.mark.mpi)])
+def test_restart_continues_the_lid(tmp_path, nprocs):
     one = tmp_path / "one"
     one.mkdir()
     run_lammps(BED_DECK + "run 7000\nwrite_restart lid.restart\nrun 4000\n"
-               "print \"FINAL $(f_lid[1]:%.15g) $(f_lid[2]:%.15g)\"\n", one)
+               "print \"FINAL $(f_lid[1]:%.15g) $(f_lid[2]:%.15g)\"\n", one, nprocs=nprocs)
     two = tmp_path / "two"
     two.mkdir()
     (two / "lid.restart").write_bytes((one / "lid.restart").read_bytes())
@@ -387,8 +408,10 @@ fix lid all wall/lid kn 1e4 height 13.0 density 5
 timestep 2e-4
 run 4000
 print "FINAL $(f_lid[1]:%.15g) $(f_lid[2]:%.15g)"
-""", two)
-    assert "restored height" in proc.stdout
+""", two, nprocs=nprocs)
+    # rank 0 restores and reports; every rank must hold the restored state, or
+    # the lid's reductions and motion would diverge (checked by the match below)
+    assert proc.stdout.count("restored height") == 1
 
     def final(d):
         log = (d / "log.lammps").read_text()
@@ -398,7 +421,8 @@ print "FINAL $(f_lid[1]:%.15g) $(f_lid[2]:%.15g)"
     h2, v2 = final(two)
     # the lid landed: the restart holds a contact state, not a free flight
     assert h1 < 5.0
-    # same atoms, same lid state; only summation order may differ
+    # same atoms, same lid state; only summation order may differ (on 2
+    # ranks the restarted run also redistributes the atoms)
     assert h2 == pytest.approx(h1, rel=1e-9)
     assert v2 == pytest.approx(v1, rel=1e-6, abs=1e-9)
 
@@ -464,6 +488,13 @@ ERRORS = [
      "fix lid all wall/lid kn 1e4 height 8\nrun 1\n", r"2 fix gravity found"),
     ("fix lid all wall/lid kn 1e4 height 8 mode pressure v_nope\nrun 1\n",
      r"variable nope for the pressure does not exist"),
+    # zero is accepted (no load); P = 1 - step turns negative on step 2
+    ("variable p equal 1-step\nfix lid all wall/lid kn 1e4 height 8 mode pressure v_p\n"
+     "run 5\n", r"variable p for the pressure is -1 on step 2; it must not be negative"),
+    ("fix lid all wall/lid kn 1e4 mode fixed height 8 velocity 0.5\n",
+     r"keyword velocity 0.5 cannot be used with mode fixed"),
+    ("fix lid all wall/lid kn 1e4 velocity -2 height 8 mode fixed\n",
+     r"keyword velocity -2 cannot be used with mode fixed"),
     ("velocity all set 0 50 0\nfix lid all wall/lid kn 10 height 5.6 mode fixed\n"
      "timestep 0.01\nrun 100\n", r"atoms at or above the lid at height 5.6"),
 ]
