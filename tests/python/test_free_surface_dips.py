@@ -114,9 +114,9 @@ def run(tmp_path_factory):
     bed = DECK / "data.free_surface"
     info = beds.read_info(beds.info_path(bed))
     preset = presets.read_preset(presets.preset_path(info["bed_preset"]))
-    # the deck's stroke timing: a whole number of steps per phase
+    # the deck's stroke timing: a whole number of steps per frame (4 x frames per stroke)
     period = info["swimmer_dplus"] / (4.0 * FREQUENCY)
-    phase_steps = math.ceil(4.0 * period / preset["dt_preset"] / 4.0)
+    phase_steps = math.ceil(4.0 * period / preset["dt_preset"] / (4.0 * FRAMES)) * FRAMES
     args = ["-var", "potentials", str(SOURCE / "potentials"), "-var", "bed", str(bed),
             "-var", "steps", str(PHASES * phase_steps), "-var", "frames", str(FRAMES),
             "-var", "image", "no"]

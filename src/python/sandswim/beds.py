@@ -362,7 +362,8 @@ def _finish(out, preset, seed, width, tag, typ, x, v, r, lid_height, lid_velocit
     gg, bottom, lid_ov = overlaps(x[grains], r[grains], width, lid_height)
     surface = lid_height if lid_height is not None else surface_height(x[grains], r[grains],
                                                                        width)
-    phi = float(np.sum(math.pi * r ** 2)) / (width * surface)
+    # the bed's own packing: grains only (a swimmer's disks are not sand)
+    phi = float(np.sum(math.pi * r[grains] ** 2)) / (width * surface)
     ytop = max(float(np.max(x[:, 1] + r)), surface) + (2.0 if lid_height is not None else 10.0)
     box = [[0.0, 0.0], [width, ytop]]
     area_density = np.where(grains, SAND_DENSITY, SWIMMER_DENSITY)
@@ -505,7 +506,10 @@ def insert_swimmer(bed, out, dplus, depth, x=None, relax_time=20.0, max_time=400
     gap = xa[0] - xp[0] - width * round((xa[0] - xp[0]) / width)
     mid_x = (xp[0] + 0.5 * gap) % width
     mid_y = 0.5 * (xa[1] + xp[1])
-    surface = lid_height if lid else info["bed_surface"]
+    # depth below the surface as it is now: the lid, or the free surface
+    # re-measured after carving and relaxing (grains only)
+    grains = typ == GRAIN_TYPE
+    surface = lid_height if lid else surface_height(xs[grains], r[grains], width)
     swimmer = {"anterior": anterior, "posterior": posterior, "dplus": dplus, "dminus": dminus,
                "x": mid_x, "y": mid_y, "depth": surface - mid_y, "relax": t}
     return _finish(out, preset, int(info["bed_seed"]), width, tag, typ, xs, v, r, lid_height,
