@@ -36,7 +36,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -96,6 +98,16 @@ struct Event {
 enum Kind : uint8_t { GRAIN = 0, ANTERIOR = 1, POSTERIOR = 2 };
 enum Flag : uint8_t { NEAR_WALL = 1, NEAR_LID = 2, NEAR_A = 4, NEAR_P = 8 };
 
+// what a prediction and a list rebuild read of a disk besides its Disk
+// line, in one 32-byte record: the build position of its neighbour list
+// and the list's length, its kind and its special-body flags
+struct alignas(32) Aux {
+  double bx = 0.0, by = 0.0;    // build position (cell grid, shell centre)
+  int32_t nnb = 0;              // neighbour-list length
+  uint8_t kind = 0;             // Kind
+  uint8_t flags = 0;            // Flag bits
+};
+
 // member list of a special body with O(1) insert and remove
 struct Special {
   std::vector<int32_t> members;
@@ -109,14 +121,14 @@ struct Special {
     bit = b;
   }
   bool has(int i) const { return slot[i] >= 0; }
-  void add(int i, std::vector<uint8_t> &flags)
+  void add(int i, std::vector<Aux> &aux)
   {
     if (slot[i] >= 0) return;
     slot[i] = static_cast<int32_t>(members.size());
     members.push_back(i);
-    flags[i] |= bit;
+    aux[i].flags |= bit;
   }
-  void remove(int i, std::vector<uint8_t> &flags)
+  void remove(int i, std::vector<Aux> &aux)
   {
     const int k = slot[i];
     if (k < 0) return;
@@ -125,13 +137,13 @@ struct Special {
     slot[last] = k;
     members.pop_back();
     slot[i] = -1;
-    flags[i] &= static_cast<uint8_t>(~bit);
+    aux[i].flags &= static_cast<uint8_t>(~bit);
   }
-  void clear(std::vector<uint8_t> &flags)
+  void clear(std::vector<Aux> &aux)
   {
     for (int i : members) {
       slot[i] = -1;
-      flags[i] &= static_cast<uint8_t>(~bit);
+      aux[i].flags &= static_cast<uint8_t>(~bit);
     }
     members.clear();
   }
@@ -200,7 +212,7 @@ struct State {
   std::vector<Disk> disk;
   std::vector<long> id;
   std::vector<int32_t> type;
-  std::vector<uint8_t> kind, flags;
+  std::vector<Aux> aux;    // kind, flags, build position, list length
   std::vector<int32_t> imgx, imgy;
   std::vector<Cold> cold;
   std::vector<Event> sev;          // events of the lid and clock slots
@@ -213,8 +225,7 @@ struct State {
   double rmax = 0.0, rmin = 0.0;    // grain radii
   int cap = 0;
   int cap_bound = 0;    // geometric bound from core exclusion
-  std::vector<int32_t> nb, nnb;
-  std::vector<double> bx, by;
+  std::vector<int32_t> nb;    // lists, stride cap; lengths and build positions in aux
 
   // cells of build positions
   int ncx = 1, ncy = 1;
@@ -334,8 +345,8 @@ struct State {
 
   void nb_add(int i, int j)
   {
-    if (nnb[i] >= cap) grow_lists(cap + cap / 2 + 2);
-    nb[static_cast<std::size_t>(i) * cap + nnb[i]++] = j;
+    if (aux[i].nnb >= cap) grow_lists(cap + cap / 2 + 2);
+    nb[static_cast<std::size_t>(i) * cap + aux[i].nnb++] = j;
   }
   // a wider stride for every list (rare: the stride starts at the largest
   // list of the start configuration plus a margin)
@@ -347,7 +358,7 @@ struct State {
     std::vector<int32_t> wider(static_cast<std::size_t>(n) * newcap, -1);
     for (int i = 0; i < n; ++i)
       std::copy(&nb[static_cast<std::size_t>(i) * cap],
-                &nb[static_cast<std::size_t>(i) * cap] + nnb[i],
+                &nb[static_cast<std::size_t>(i) * cap] + aux[i].nnb,
                 &wider[static_cast<std::size_t>(i) * newcap]);
     nb.swap(wider);
     cap = newcap;
@@ -355,11 +366,11 @@ struct State {
   void nb_remove(int i, int j)
   {
     int32_t *l = &nb[static_cast<std::size_t>(i) * cap];
-    const int k = nnb[i];
+    const int k = aux[i].nnb;
     for (int a = 0; a < k; ++a)
       if (l[a] == j) {
         l[a] = l[k - 1];
-        --nnb[i];
+        --aux[i].nnb;
         return;
       }
   }
@@ -369,8 +380,8 @@ struct State {
   -------------------------------------------------------------------- */
 
   double sw_radius(int k, double t) const { return sw.base_r[k] + sw.rate_r[k] * (t - sw.base_t); }
-  int sw_index(int i) const { return kind[i] == ANTERIOR ? 0 : 1; }
-  double rate_of(int i) const { return kind[i] == GRAIN ? 0.0 : sw.rate_r[sw_index(i)]; }
+  int sw_index(int i) const { return aux[i].kind == ANTERIOR ? 0 : 1; }
+  double rate_of(int i) const { return aux[i].kind == GRAIN ? 0.0 : sw.rate_r[sw_index(i)]; }
   double l0_at(double t) const
   {
     if (!sw.on) return 0.0;
@@ -390,11 +401,11 @@ struct State {
   }
   double radius_at(int i, double t) const
   {
-    return kind[i] == GRAIN ? disk[i].r : sw_radius(sw_index(i), t);
+    return aux[i].kind == GRAIN ? disk[i].r : sw_radius(sw_index(i), t);
   }
   double mass_at(int i, double t) const
   {
-    if (kind[i] == GRAIN || !sw.mass_area) return cold[i].m;
+    if (aux[i].kind == GRAIN || !sw.mass_area) return cold[i].m;
     const double r = radius_at(i, t);
     return sw.density * M_PI * r * r;
   }
@@ -442,7 +453,7 @@ inline void advance(State &s, int i)
       if (d.y >= s.Ly) d.y = 0.0;
     }
   }
-  if (F::FULL && s.kind[i] != GRAIN) {
+  if (F::FULL && s.aux[i].kind != GRAIN) {
     const int k = s.sw_index(i);
     d.r = s.sw_radius(k, s.now);
     if (s.sw.mass_area) {
@@ -538,7 +549,11 @@ inline double select_double(bool ok, double a, double b)
 
 inline double max_zero(double x)
 {
+#if defined(__SSE2__)
   return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(x), _mm_setzero_pd()));
+#else
+  return x > 0.0 ? x : 0.0;
+#endif
 }
 
 /* ----------------------------------------------------------------------
@@ -549,8 +564,8 @@ template <class F>
 inline double rebuild_tau(const State &s, int i)
 {
   const Disk &d = s.disk[i];
-  const double d0x = s.min_image_x(d.x - s.bx[i]);
-  const double d0y = s.min_image_y(d.y - s.by[i]);
+  const double d0x = s.min_image_x(d.x - s.aux[i].bx);
+  const double d0y = s.min_image_y(d.y - s.aux[i].by);
   if (F::GRAVITY)
     return shell_time_bound(std::sqrt(d0x * d0x + d0y * d0y),
                             std::sqrt(d.vx * d.vx + d.vy * d.vy), s.g, s.shell);
@@ -567,7 +582,7 @@ void predict_swimmer(State &s, int i);
 template <class F>
 void predict(State &s, int i)
 {
-  if (F::FULL && s.kind[i] != GRAIN) {
+  if (F::FULL && s.aux[i].kind != GRAIN) {
     predict_swimmer<F>(s, i);
     return;
   }
@@ -577,7 +592,7 @@ void predict(State &s, int i)
   int type = EV_REBUILD, partner = -1;
 
   const int32_t *list = &s.nb[static_cast<std::size_t>(i) * s.cap];
-  const int nn = s.nnb[i];
+  const int nn = s.aux[i].nnb;
   // start every neighbour's cache line on its way before the first is used
   for (int k = 0; k < nn; ++k) __builtin_prefetch(&s.disk[list[k]]);
   for (int k = 0; k < nn; ++k) {
@@ -616,7 +631,7 @@ void predict(State &s, int i)
   }
 
   if (F::FULL) {
-    const uint8_t f = s.flags[i];
+    const uint8_t f = s.aux[i].flags;
     if (f) {
       if (f & NEAR_WALL) {
         const double h0 = di.y - di.r - s.ywall;
@@ -817,7 +832,7 @@ inline void tally_swimmer_work(State &s, int k, double work, double translation,
 template <class F>
 void collide_pair(State &s, int i, int j)
 {
-  if (F::FULL && s.kind[i] == GRAIN && s.kind[j] != GRAIN) std::swap(i, j);    // i = swimmer
+  if (F::FULL && s.aux[i].kind == GRAIN && s.aux[j].kind != GRAIN) std::swap(i, j);    // i = swimmer
   advance<F>(s, i);
   advance<F>(s, j);
   Disk &a = s.disk[i];
@@ -832,7 +847,7 @@ void collide_pair(State &s, int i, int j)
   double sdot = 0.0;
   bool swim = false;
   if (F::FULL) {
-    swim = s.kind[i] != GRAIN;
+    swim = s.aux[i].kind != GRAIN;
     if (swim) sdot = s.rate_of(i) + s.rate_of(j);
   }
   const double u = (b.vx - a.vx) * nx + (b.vy - a.vy) * ny - sdot;
@@ -853,7 +868,7 @@ void collide_pair(State &s, int i, int j)
   }
   double e = 1.0;
   if (F::FULL) {
-    e = swim ? (s.kind[j] != GRAIN ? 1.0 : s.e_sg) : s.e_gg;
+    e = swim ? (s.aux[j].kind != GRAIN ? 1.0 : s.e_sg) : s.e_gg;
     if (e < 1.0 && (s.now - ca.tlast < s.tc || s.now - cb.tlast < s.tc)) {
       e = 1.0;
       ++s.n_tc;
@@ -879,7 +894,7 @@ void collide_pair(State &s, int i, int j)
       ++s.n_swimmer;
       s.sw.total_inflation += J * sdot;
       s.sw.stroke_inflation += J * sdot;
-      if (s.kind[j] == GRAIN) {
+      if (s.aux[j].kind == GRAIN) {
         const double van2 = a.vx * nx + a.vy * ny;
         const double vbn2 = b.vx * nx + b.vy * ny;
         const double work = 0.5 * J * (vbn + vbn2);
@@ -922,7 +937,7 @@ void collide_wall(State &s, int i)
   s.dissipated += 0.5 * ca.m * (1.0 - e * e) * w * w;
   s.wall_impulse += J;
   ca.tlast = s.now;
-  if (s.kind[i] != GRAIN) {
+  if (s.aux[i].kind != GRAIN) {
     s.sw.total_inflation += J * rate;
     s.sw.stroke_inflation += J * rate;
     ++s.n_swimmer;
@@ -964,7 +979,7 @@ void collide_lid(State &s, int i)
   s.dissipated += 0.5 * mu * (1.0 - e * e) * w * w;
   s.lid_impulse += J;
   ca.tlast = s.now;
-  if (s.kind[i] != GRAIN) {
+  if (s.aux[i].kind != GRAIN) {
     s.sw.total_inflation += J * rate;
     s.sw.stroke_inflation += J * rate;
     tally_swimmer_work(s, s.sw_index(i), 0.5 * J * (vl0 + s.lid_vy), 0.5 * J * (va0 + a.vy),
@@ -987,20 +1002,20 @@ inline void special_membership(State &s, int i)
 {
   const double r = s.disk[i].r;
   if (!s.periodic_y) {
-    if (s.by[i] - r - s.shell <= s.ywall) s.flags[i] |= NEAR_WALL;
-    else s.flags[i] &= static_cast<uint8_t>(~NEAR_WALL);
+    if (s.aux[i].by - r - s.shell <= s.ywall) s.aux[i].flags |= NEAR_WALL;
+    else s.aux[i].flags &= static_cast<uint8_t>(~NEAR_WALL);
   }
   if (s.lid) {
-    if (s.by[i] + r + s.shell >= s.lid_Y - s.lid_shell) s.lidlist.add(i, s.flags);
-    else s.lidlist.remove(i, s.flags);
+    if (s.aux[i].by + r + s.shell >= s.lid_Y - s.lid_shell) s.lidlist.add(i, s.aux);
+    else s.lidlist.remove(i, s.aux);
   }
   if (s.sw.on) {
     for (int k = 0; k < 2; ++k) {
-      const double dx = s.min_image_x(s.bx[i] - s.sw.bx[k]);
-      const double dy = s.min_image_y(s.by[i] - s.sw.by[k]);
+      const double dx = s.min_image_x(s.aux[i].bx - s.sw.bx[k]);
+      const double dy = s.min_image_y(s.aux[i].by - s.sw.by[k]);
       const double lim = r + s.shell + s.sw.bR[k];
-      if (dx * dx + dy * dy < lim * lim) s.swimlist[k].add(i, s.flags);
-      else s.swimlist[k].remove(i, s.flags);
+      if (dx * dx + dy * dy < lim * lim) s.swimlist[k].add(i, s.aux);
+      else s.swimlist[k].remove(i, s.aux);
     }
   }
 }
@@ -1013,12 +1028,12 @@ template <class F>
 void build_list(State &s, int i)
 {
   const int32_t *li = &s.nb[static_cast<std::size_t>(i) * s.cap];
-  for (int k = 0; k < s.nnb[i]; ++k) s.nb_remove(li[k], i);
-  s.nnb[i] = 0;
+  for (int k = 0; k < s.aux[i].nnb; ++k) s.nb_remove(li[k], i);
+  s.aux[i].nnb = 0;
 
   const double x = s.disk[i].x, y = s.disk[i].y;
-  s.bx[i] = x;
-  s.by[i] = y;
+  s.aux[i].bx = x;
+  s.aux[i].by = y;
   const int col = s.cell_col(x), row = s.cell_row(y);
   const int c = row * s.ncx + col;
   if (c != s.cell[i]) {
@@ -1033,8 +1048,8 @@ void build_list(State &s, int i)
     for (int b = 0; b < nc; ++b)
       for (int j = s.head[rows[a] * s.ncx + cols[b]]; j >= 0; j = s.cnext[j]) {
         if (j == i) continue;
-        const double dx = s.min_image_x(s.bx[j] - x);
-        const double dy = s.min_image_y(s.by[j] - y);
+        const double dx = s.min_image_x(s.aux[j].bx - x);
+        const double dy = s.min_image_y(s.aux[j].by - y);
         const double lim = ri + s.disk[j].r;
         if (dx * dx + dy * dy < lim * lim) {
           s.nb_add(i, j);
@@ -1049,11 +1064,11 @@ void rebuild(State &s, int i)
 {
   advance<F>(s, i);
   ++s.n_rebuild;
-  if (F::FULL && s.kind[i] != GRAIN) {
+  if (F::FULL && s.aux[i].kind != GRAIN) {
     // a swimmer disk: gather the grains whose bounding disks meet its own
     const int k = s.sw_index(i);
     Special &list = s.swimlist[k];
-    list.clear(s.flags);
+    list.clear(s.aux);
     const Disk &d = s.disk[i];
     s.sw.bx[k] = d.x;
     s.sw.by[k] = d.y;
@@ -1068,10 +1083,10 @@ void rebuild(State &s, int i)
     for (int a = 0; a < nr; ++a)
       for (int b = 0; b < nc; ++b)
         for (int j = s.head[rows[a] * s.ncx + cols[b]]; j >= 0; j = s.cnext[j]) {
-          const double dx = s.min_image_x(s.bx[j] - d.x);
-          const double dy = s.min_image_y(s.by[j] - d.y);
+          const double dx = s.min_image_x(s.aux[j].bx - d.x);
+          const double dy = s.min_image_y(s.aux[j].by - d.y);
           const double lim = s.disk[j].r + s.shell + s.sw.bR[k];
-          if (dx * dx + dy * dy < lim * lim) list.add(j, s.flags);
+          if (dx * dx + dy * dy < lim * lim) list.add(j, s.aux);
         }
     watchdog(s, i);
     predict<F>(s, i);
@@ -1087,14 +1102,14 @@ void rebuild_lid(State &s)
 {
   advance_lid<F>(s);
   ++s.n_rebuild;
-  s.lidlist.clear(s.flags);
+  s.lidlist.clear(s.aux);
   s.lid_Y = s.lid_y;
   const double low = s.lid_Y - s.lid_shell;
   const int r0 = s.cell_row(low - 2.0 * (s.rmax + s.shell));
   for (int r = r0; r < s.ncy; ++r)
     for (int c = 0; c < s.ncx; ++c)
       for (int j = s.head[r * s.ncx + c]; j >= 0; j = s.cnext[j])
-        if (s.by[j] + s.disk[j].r + s.shell >= low) s.lidlist.add(j, s.flags);
+        if (s.aux[j].by + s.disk[j].r + s.shell >= low) s.lidlist.add(j, s.aux);
   predict_lid<F>(s);
 }
 

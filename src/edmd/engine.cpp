@@ -98,7 +98,7 @@ static void for_each_near_pair(const State &s, Fn f)
   const int ncy = std::max(1, std::min(static_cast<int>(H / cmin), 1 << 20));
   std::vector<std::vector<int>> cells(static_cast<std::size_t>(ncx) * ncy);
   for (int i = 0; i < n; ++i) {
-    if (s.kind[i] != GRAIN) continue;
+    if (s.aux[i].kind != GRAIN) continue;
     const int cx = std::min(ncx - 1, std::max(0, static_cast<int>(x[i] / (s.Lx / ncx))));
     const int cy = std::min(ncy - 1, std::max(0, static_cast<int>((y[i] - y0) / (H / ncy))));
     cells[static_cast<std::size_t>(cy) * ncx + cx].push_back(i);
@@ -120,9 +120,9 @@ static void for_each_near_pair(const State &s, Fn f)
             if (j > i) f(i, j, dist(i, j));
     }
   for (int i = 0; i < n; ++i)
-    if (s.kind[i] != GRAIN)
+    if (s.aux[i].kind != GRAIN)
       for (int j = 0; j < n; ++j)
-        if (j != i && (s.kind[j] == GRAIN || j > i)) f(i, j, dist(i, j));
+        if (j != i && (s.aux[j].kind == GRAIN || j > i)) f(i, j, dist(i, j));
 }
 
 /* ----------------------------------------------------------------------
@@ -134,7 +134,7 @@ std::string watchdog_message(const State &s, int i)
   std::string partner;
   const Event e = event_of(s, i);
   if (e.type == EV_PAIR && e.partner >= 0 && e.partner < s.n)
-    partner = "atom " + std::to_string(s.id[e.partner]) + " (" + kind_name(s.kind[e.partner]) + ")";
+    partner = "atom " + std::to_string(s.id[e.partner]) + " (" + kind_name(s.aux[e.partner].kind) + ")";
   else if (e.type == EV_WALL)
     partner = "the floor";
   else if (e.type == EV_LID)
@@ -143,7 +143,7 @@ std::string watchdog_message(const State &s, int i)
     partner = "no partner";
   std::string hint = s.tc > 0.0 ? "a disk squeezed between growing disks, the floor or the lid"
                                 : "inelastic collapse (tc is 0: the TC model is off) or a squeezed disk";
-  return "collapse watchdog: atom " + std::to_string(s.id[i]) + " (" + kind_name(s.kind[i]) +
+  return "collapse watchdog: atom " + std::to_string(s.id[i]) + " (" + kind_name(s.aux[i].kind) +
          ") had " + std::to_string(s.wd_max) + " events within " + num(s.wd_window) +
          " time units, at t = " + num(s.now) + " near y = " + num(s.disk[i].y + s.ylo) +
          "; its current partner is " + partner + ". Likely " + hint +
@@ -325,8 +325,7 @@ void Engine::setup(const DataFile &data)
   s.disk.assign(n, Disk{});
   s.id = data.id;
   s.type.assign(data.type.begin(), data.type.end());
-  s.kind.assign(n, GRAIN);
-  s.flags.assign(n, 0);
+  s.aux.assign(n, Aux{});    // grains (kind 0), no flags
   s.imgx.assign(n, 0);
   s.imgy.assign(n, 0);
   s.cold.assign(n, Cold{0.0, -1.0e300, -1.0e300, 0u, 0u});
@@ -344,7 +343,7 @@ void Engine::setup(const DataFile &data)
       if (w.disk[k] < 0)
         throw InputError(std::string("swimmer: ") + (k == 0 ? "anterior" : "posterior") +
                          " atom ID " + std::to_string(want) + " is not in the data file");
-      s.kind[w.disk[k]] = k == 0 ? ANTERIOR : POSTERIOR;
+      s.aux[w.disk[k]].kind = k == 0 ? ANTERIOR : POSTERIOR;
     }
     w.params = sc.stroke_params();
     if (sc.swimmer_start < 0.0)
@@ -378,7 +377,7 @@ void Engine::setup(const DataFile &data)
     const double dia = data.diameter[i];
     c.m = sc.mass_rule == "area" ? data.density[i] * M_PI * dia * dia / 4.0
                                  : data.density[i] * M_PI * dia * dia * dia / 6.0;
-    if (s.kind[i] != GRAIN && w.mass_area) c.m = disk_mass(w.density, dia, 2);
+    if (s.aux[i].kind != GRAIN && w.mass_area) c.m = disk_mass(w.density, dia, 2);
     double x = data.x[i] - s.xlo;
     if (x < -tol_x || x > s.Lx + tol_x)
       throw InputError("atom " + std::to_string(s.id[i]) + " at x = " + num(data.x[i]) +
@@ -428,7 +427,7 @@ void Engine::setup(const DataFile &data)
   s.rmax = 0.0;
   s.rmin = 1.0e300;
   for (int i = 0; i < n; ++i)
-    if (s.kind[i] == GRAIN) {
+    if (s.aux[i].kind == GRAIN) {
       s.rmax = std::max(s.rmax, s.disk[i].r);
       s.rmin = std::min(s.rmin, s.disk[i].r);
       rsum += s.disk[i].r;
@@ -455,13 +454,13 @@ void Engine::setup(const DataFile &data)
       }
       if (!(ov > sc.overlap_tolerance)) return;
       ++rep.pairs;
-      if (s.kind[i] != GRAIN && s.kind[j] != GRAIN)
+      if (s.aux[i].kind != GRAIN && s.aux[j].kind != GRAIN)
         throw InputError("the two swimmer disks overlap: atoms " + std::to_string(s.id[i]) +
                          " and " + std::to_string(s.id[j]));
-      if (s.kind[i] == GRAIN && s.kind[j] == GRAIN) {
+      if (s.aux[i].kind == GRAIN && s.aux[j].kind == GRAIN) {
         factor = std::min(factor, dist / sig);
       } else {
-        const int gi = s.kind[i] == GRAIN ? i : j;
+        const int gi = s.aux[i].kind == GRAIN ? i : j;
         factor = std::min(factor, (dist - (sig - s.disk[gi].r)) / s.disk[gi].r);
       }
     });
@@ -470,7 +469,7 @@ void Engine::setup(const DataFile &data)
       const bool below = !s.periodic_y && d.y - d.r < s.ywall - sc.overlap_tolerance * d.r;
       const bool above = s.lid && d.y + d.r > s.lid_y + sc.overlap_tolerance * d.r;
       if (!below && !above) continue;
-      if (s.kind[i] != GRAIN || sc.initial_overlap == "error")
+      if (s.aux[i].kind != GRAIN || sc.initial_overlap == "error")
         throw InputError("atom " + std::to_string(s.id[i]) + " at y = " + num(d.y + s.ylo) +
                          " with radius " + num(d.r) +
                          (below ? " reaches below the floor at y = " + num(s.ywall + s.ylo)
@@ -493,7 +492,7 @@ void Engine::setup(const DataFile &data)
                        std::to_string(rep.id_b) + "); the data file is not a hard-disk packing");
     factor *= 1.0 - 1e-9;
     for (int i = 0; i < n; ++i)
-      if (s.kind[i] == GRAIN) {
+      if (s.aux[i].kind == GRAIN) {
         Disk &d = s.disk[i];
         d.r *= factor;
         // the disk keeps its area density: its mass follows its area
@@ -539,7 +538,7 @@ void Engine::setup(const DataFile &data)
   }
 
   // shells
-  s.shell = sc.shell > 0.0 ? sc.shell : 0.25 * dmean;
+  s.shell = sc.shell > 0.0 ? sc.shell : 0.3 * dmean;
   const double reach = 2.0 * s.rmax + 2.0 * s.shell;
   if (!(reach < s.hLx))
     throw InputError("box width " + num(s.Lx) + " is too small for grains of diameter " +
@@ -618,15 +617,16 @@ void Engine::setup(const DataFile &data)
     s.cap_bound = static_cast<int>(std::ceil(bound)) + 4;
     s.cap = std::min(s.cap_bound, 8);    // grows to fit the start, then rarely
     s.nb.assign(static_cast<std::size_t>(n) * s.cap, -1);
-    s.nnb.assign(n, 0);
-    s.bx.assign(n, 0.0);
-    s.by.assign(n, 0.0);
+    for (Aux &a : s.aux) {
+      a.nnb = 0;
+      a.bx = a.by = 0.0;
+    }
   }
   s.lidlist.init(n, NEAR_LID);
   s.swimlist[0].init(n, NEAR_A);
   s.swimlist[1].init(n, NEAR_P);
   for (int i = 0; i < n; ++i) {
-    if (s.kind[i] != GRAIN) continue;
+    if (s.aux[i].kind != GRAIN) continue;
     if (s.g > 0.0) build_list<FullGravity>(s, i);
     else build_list<FullFlat>(s, i);
   }
@@ -634,11 +634,11 @@ void Engine::setup(const DataFile &data)
     // the swimmer disks gather their grains
     for (int k = 0; k < 2; ++k) {
       for (int i = 0; i < n; ++i) {
-        if (s.kind[i] != GRAIN) continue;
-        const double dx = s.min_image_x(s.bx[i] - w.bx[k]);
-        const double dy = s.min_image_y(s.by[i] - w.by[k]);
+        if (s.aux[i].kind != GRAIN) continue;
+        const double dx = s.min_image_x(s.aux[i].bx - w.bx[k]);
+        const double dy = s.min_image_y(s.aux[i].by - w.by[k]);
         const double lim = s.disk[i].r + s.shell + w.bR[k];
-        if (dx * dx + dy * dy < lim * lim) s.swimlist[k].add(i, s.flags);
+        if (dx * dx + dy * dy < lim * lim) s.swimlist[k].add(i, s.aux);
       }
     }
   }
@@ -838,7 +838,7 @@ EnergyTerms Engine::energy() const
     const double v2 = vx * vx + vy * vy;
     E.kinetic += 0.5 * m * v2;
     E.potential += m * s.g * y;
-    if (s.kind[i] != GRAIN) pending_mass += (m - s.cold[i].m) * (0.5 * v2 + s.g * y);
+    if (s.aux[i].kind != GRAIN) pending_mass += (m - s.cold[i].m) * (0.5 * v2 + s.g * y);
   }
   if (s.lid) {
     double yl, vl;
@@ -977,19 +977,19 @@ std::string Engine::check_invariants() const
   if (!s.heap.valid()) return "event heap order broken";
   for (int i = 0; i < s.n; ++i) {
     if (s.heap.time_of(i) < s.now - 1e-9) return "event of atom " + std::to_string(s.id[i]) + " in the past";
-    if (s.kind[i] != GRAIN) continue;
+    if (s.aux[i].kind != GRAIN) continue;
     const int32_t *l = &s.nb[static_cast<std::size_t>(i) * s.cap];
-    for (int k = 0; k < s.nnb[i]; ++k) {
+    for (int k = 0; k < s.aux[i].nnb; ++k) {
       const int j = l[k];
       const int32_t *lj = &s.nb[static_cast<std::size_t>(j) * s.cap];
-      if (std::find(lj, lj + s.nnb[j], i) == lj + s.nnb[j])
+      if (std::find(lj, lj + s.aux[j].nnb, i) == lj + s.aux[j].nnb)
         return "neighbour lists not symmetric: " + std::to_string(s.id[i]) + " " +
                std::to_string(s.id[j]);
     }
     // a disk stays inside its shell
     double x, y, vx, vy;
     s.state_at(i, s.now, x, y, vx, vy);
-    const double dx = s.min_image_x(x - s.bx[i]), dy = s.min_image_y(y - s.by[i]);
+    const double dx = s.min_image_x(x - s.aux[i].bx), dy = s.min_image_y(y - s.aux[i].by);
     if (std::sqrt(dx * dx + dy * dy) > s.shell * (1.0 + 1e-9) + 1e-12)
       return "atom " + std::to_string(s.id[i]) + " left its neighbour shell";
   }
@@ -1112,8 +1112,19 @@ void serialize(Ar &ar, State &s)
   ar.vec(s.disk);
   ar.vec(s.id);
   ar.vec(s.type);
-  ar.vec(s.kind);
-  ar.vec(s.flags);
+  // the aux table in the checkpoint's column layout (same bytes as before)
+  std::vector<uint8_t> kind(s.aux.size()), flags(s.aux.size());
+  std::vector<int32_t> nnb(s.aux.size());
+  std::vector<double> bx(s.aux.size()), by(s.aux.size());
+  for (std::size_t i = 0; i < s.aux.size(); ++i) {
+    kind[i] = s.aux[i].kind;
+    flags[i] = s.aux[i].flags;
+    nnb[i] = s.aux[i].nnb;
+    bx[i] = s.aux[i].bx;
+    by[i] = s.aux[i].by;
+  }
+  ar.vec(kind);
+  ar.vec(flags);
   ar.vec(s.imgx);
   ar.vec(s.imgy);
   ar.vec(s.cold);
@@ -1127,9 +1138,17 @@ void serialize(Ar &ar, State &s)
   ar.pod(s.cap);
   ar.pod(s.cap_bound);
   ar.vec(s.nb);
-  ar.vec(s.nnb);
-  ar.vec(s.bx);
-  ar.vec(s.by);
+  ar.vec(nnb);
+  ar.vec(bx);
+  ar.vec(by);
+  s.aux.resize(kind.size());
+  for (std::size_t i = 0; i < s.aux.size(); ++i) {
+    s.aux[i].kind = kind[i];
+    s.aux[i].flags = flags[i];
+    s.aux[i].nnb = nnb[i];
+    s.aux[i].bx = bx[i];
+    s.aux[i].by = by[i];
+  }
   ar.pod(s.ncx);
   ar.pod(s.ncy);
   ar.pod(s.csx);
