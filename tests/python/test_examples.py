@@ -9,6 +9,8 @@
 """
 
 
+import re
+
 import numpy as np
 import pytest
 
@@ -30,28 +32,58 @@ def deck_args(name, bed=None, **var):
     return (src / deck).read_text(), args
 
 
-@pytest.mark.parametrize("nprocs", [1, 2])
-@pytest.mark.parametrize("name", sorted(DECKS))
-def test_deck_runs_to_completion(tmp_path, name, nprocs):
-    script, args = deck_args(name, steps=1200, image="yes" if nprocs == 1 else "no")
+RANK_RTOL_W, RANK_RTOL_DX, RANK_ATOL = 0.05, 0.30, 1e-3
+CI_FREQUENCY = 1.0     # F = D+/4T: one stroke of the D+ = 6 swimmer in 4T = 6 (54,548 steps)
+ROW = re.compile(r"^stroke +(\d+) +dx +(\S+) +W +(\S+) +V +(\S+) +E +(\S+)", re.M)
+
+
+def run_ci_deck(tmp_path, name, nprocs):
+    """The deck's CI variant: one fast stroke; returns the log and its stroke rows."""
+    script, args = deck_args(name, strokes=1, frequency=CI_FREQUENCY,
+                             image="yes" if nprocs == 1 else "no")
     proc = run_lammps(script, tmp_path, nprocs=nprocs, args=args, name=DECKS[name][0])
     log = (tmp_path / "log.lammps").read_text()
-    assert "done after" in log
-    assert "1200 steps" in log
-    frames = (tmp_path / f"dump.{name}.lammpstrj").read_text().count("ITEM: TIMESTEP")
-    assert frames >= 1
-    header = (tmp_path / "strokes.txt").read_text()
-    assert header.startswith("#")
-    if nprocs == 1:
-        png = sorted(tmp_path.glob(f"{name}.*.png"))
-        assert png, proc.stdout[-2000:]
-        import matplotlib.image as mpimg
-        img = mpimg.imread(png[0])[:, :, :3]
-        red = (img[:, :, 0] > 0.6) & (img[:, :, 1] < 0.25) & (img[:, :, 2] < 0.25)
-        tan = (img[:, :, 0] > 0.5) & (img[:, :, 1] > 0.4) & (img[:, :, 2] > 0.3) & \
-              (img[:, :, 0] - img[:, :, 2] > 0.1)
-        # the swimmer (red) apart from the grains (tan)
-        assert red.sum() > 1000 and tan.sum() > red.sum()
+    return proc, log, [[float(v) for v in m.groups()] for m in ROW.finditer(log)]
+
+
+@pytest.mark.mpi
+@pytest.mark.parametrize("name", sorted(DECKS))
+def test_deck_completes_a_stroke_on_1_and_2_ranks(tmp_path, name):
+    rows = {}
+    for nprocs in (1, 2):
+        d = tmp_path / f"np{nprocs}"
+        d.mkdir()
+        proc, log, rows[nprocs] = run_ci_deck(d, name, nprocs)
+        assert "done after 1 strokes" in log
+        # the printed row: stroke 1 with dx, W, V = dx/4T, E
+        assert len(rows[nprocs]) == 1, log[-2000:]
+        stroke, dx, work, v, e = rows[nprocs][0]
+        assert stroke == 1 and work > 0.0
+        assert v == pytest.approx(dx / (6.0 / CI_FREQUENCY), rel=1e-3, abs=1e-5)
+        frames = (d / f"dump.{name}.lammpstrj").read_text().count("ITEM: TIMESTEP")
+        assert frames == 5    # t = 0 and each phase end: frames fall on phase ends
+        header = (d / "strokes.txt").read_text()
+        assert header.startswith("#")
+        if nprocs == 1:
+            png = sorted(d.glob(f"{name}.*.png"))
+            assert len(png) == 5, proc.stdout[-2000:]
+            import matplotlib.image as mpimg
+            img = mpimg.imread(png[0])[:, :, :3]
+            red = (img[:, :, 0] > 0.6) & (img[:, :, 1] < 0.25) & (img[:, :, 2] < 0.25)
+            tan = (img[:, :, 0] > 0.5) & (img[:, :, 1] > 0.4) & (img[:, :, 2] > 0.3) & \
+                (img[:, :, 0] - img[:, :, 2] > 0.1)
+            # the swimmer (red) apart from the grains (tan)
+            assert red.sum() > 1000 and tan.sum() > red.sum()
+    # 1 and 2 ranks differ only in the order of force sums (round-off), which
+    # the bed's chaos amplifies over the 54,548 steps of the stroke: measured
+    # bulk dx 4.30 vs 4.08 (5.6 %), W 17521 vs 17297 (1.3 %); free surface
+    # dx 2.32 vs 1.89 (22 %), W 3218 vs 3344 (3.8 %).  The work,
+    # a sum over the whole stroke, agrees to RANK_RTOL_W; dx, V, E to RANK_RTOL_DX.
+    one, two = np.array(rows[1][0]), np.array(rows[2][0])
+    print(name, "1 rank", one, "2 ranks", two)
+    assert two[2] == pytest.approx(one[2], rel=RANK_RTOL_W)
+    for k in (1, 3, 4):
+        assert two[k] == pytest.approx(one[k], rel=RANK_RTOL_DX, abs=RANK_ATOL)
 
 
 @pytest.fixture(scope="module")
