@@ -106,6 +106,7 @@ struct StrokeState {
 class Stroke {
  public:
   static constexpr int NPHASE = 4;
+  static constexpr double PHASE_SNAP = 1.0e-12;
 
   Stroke() = default;
   explicit Stroke(const StrokeParams &params) : p_(params)
@@ -127,9 +128,16 @@ class Stroke {
     StrokeState s;
     const double T = p_.period;
     if (t < 0.0) t = 0.0;
-    const double nphase_total = std::floor(t / T);
+    // a clock counted in timesteps lands on a phase boundary only to
+    // round-off (54548 steps of 6/54548 give 5.9999999999999982): snap
+    // values within PHASE_SNAP (relative) of a boundary onto it, so a run of
+    // whole strokes ends with its last stroke complete
+    double q = t / T;
+    const double qr = std::nearbyint(q);
+    if (std::fabs(q - qr) <= PHASE_SNAP * (qr > 1.0 ? qr : 1.0)) q = qr;
+    const double nphase_total = std::floor(q);
     long iphase = static_cast<long>(nphase_total);
-    double tp = t - nphase_total * T;
+    double tp = (q - nphase_total) * T;
     // guard the boundary against round-off: tp in [0, T)
     if (tp >= T) {
       tp -= T;

@@ -232,3 +232,24 @@ TEST(Stroke, Observables)
   EXPECT_NEAR(o.frequency, 0.125, TOL);
   EXPECT_EQ(sandswim::stroke_observables(p, 1.0, 0.0).efficiency, 0.0);
 }
+
+// a clock counted in timesteps reaches a phase boundary only to round-off:
+// a deck types "timestep ${dt}" with dt = 4T/54548 printed to 15 digits
+// (LAMMPS' %.15g), and 54548 such steps make 5.9999999999999982, which must
+// read as the end of the first stroke (F = 1, D+ = 6: T = 1.5)
+TEST(Stroke, StepCountedClockLandsOnTheBoundary)
+{
+  const sandswim::Stroke stroke(sandswim::StrokeParams::paper(6.0, 1.5));
+  const long nsteps = 54548;
+  const double dt = 0.000109994866906211;    // "%.15g" of 6/54548
+  const double t = static_cast<double>(nsteps) * dt;
+  ASSERT_NE(t, 6.0);    // the round-off this guards against is real here
+  const sandswim::StrokeState s = stroke.at(t);
+  EXPECT_EQ(s.stroke, 1);
+  EXPECT_EQ(s.phase, 0);
+  EXPECT_DOUBLE_EQ(s.l0, stroke.params().lminus);
+  // one step earlier is still inside phase D of the first stroke
+  const sandswim::StrokeState before = stroke.at(static_cast<double>(nsteps - 1) * dt);
+  EXPECT_EQ(before.stroke, 0);
+  EXPECT_EQ(before.phase, 3);
+}
