@@ -255,6 +255,16 @@ struct State {
   double wd_window = 1e-6;
   uint32_t wd_max = 1000;
 
+  // global runaway watchdog (not in checkpoints: it restarts its average
+  // on resume, which changes no trajectory)
+  static constexpr int GW_RING = 256;    // last event slots, to name the culprits
+  uint64_t gw_block = 100000, gw_left = 100000;
+  double gw_rate = 1e4, gw_stall = 1e-9;
+  double gw_t = 0.0;                         // start of the current block
+  double gw_hist_events = 0.0, gw_hist_time = 0.0;    // blocks before it
+  int gw_blocks = 0;
+  int32_t gw_ring[GW_RING] = {0};
+
   // outputs (indices of the next output time)
   long next_dump = 1, next_thermo = 1, next_checkpoint = 1, dump_frames = 0;
 
@@ -801,6 +811,7 @@ inline void predict_clock(State &s)
 ------------------------------------------------------------------------- */
 
 std::string watchdog_message(const State &s, int i);
+void global_watchdog(State &s);    // engine.cpp: a block of events is done
 
 inline void watchdog(State &s, int i)
 {
@@ -1088,12 +1099,10 @@ void rebuild(State &s, int i)
           const double lim = s.disk[j].r + s.shell + s.sw.bR[k];
           if (dx * dx + dy * dy < lim * lim) list.add(j, s.aux);
         }
-    watchdog(s, i);
     predict<F>(s, i);
     return;
   }
   build_list<F>(s, i);
-  if (F::FULL) watchdog(s, i);
   predict<F>(s, i);
 }
 
@@ -1191,6 +1200,10 @@ void run_until(State &s, double tend)
                               "edmd: event in the past");
     s.now = t;
     ++s.n_events;
+    if (F::FULL) {
+      s.gw_ring[s.n_events & (State::GW_RING - 1)] = slot;
+      if (--s.gw_left == 0) global_watchdog(s);
+    }
     // own event: disk line for a disk, the small table for lid and clock
     const Disk &own = s.disk[slot < s.n ? slot : 0];
     const Event e = slot < s.n ? Event{t, own.type, own.partner, own.pcount, 0u} : s.sev[slot - s.n];
@@ -1217,7 +1230,6 @@ void run_until(State &s, double tend)
         if (s.disk[e.partner].count != e.pcount) {
           ++s.n_invalid;
           advance<F>(s, slot);
-          if (F::FULL) watchdog(s, slot);
           predict<F>(s, slot);
         } else {
           collide_pair<F>(s, slot, e.partner);
@@ -1234,7 +1246,6 @@ void run_until(State &s, double tend)
           if (s.scount[0] != e.pcount) {
             ++s.n_invalid;
             advance<F>(s, slot);
-            watchdog(s, slot);
             predict<F>(s, slot);
           } else {
             collide_lid<F>(s, slot);

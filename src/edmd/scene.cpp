@@ -63,7 +63,7 @@ const char *const KEYS[] = {
     "lplus",         "period",           "deflate",         "bond_k",
     "swimmer_density", "swimmer_mass",   "bond_dt",         "swimmer_start",
     "shell",         "swimmer_shell",    "lid_shell",       "watchdog_window",
-    "watchdog_events", "initial_overlap", "overlap_tolerance", "temperature",
+    "watchdog_events", "watchdog_block", "watchdog_rate", "watchdog_stall", "initial_overlap", "overlap_tolerance", "temperature",
     "seed",          "run_time",         "dump_every",      "dump",
     "strokes",       "thermo_every",     "thermo",          "checkpoint_every",
     "checkpoint"};
@@ -155,6 +155,13 @@ void Scene::set(const std::string &key, const std::string &value)
   else if (key == "swimmer_shell") swimmer_shell = nonnegative();
   else if (key == "lid_shell") lid_shell = nonnegative();
   else if (key == "watchdog_window") watchdog_window = positive();
+  else if (key == "watchdog_rate") watchdog_rate = positive();
+  else if (key == "watchdog_stall") watchdog_stall = nonnegative();
+  else if (key == "watchdog_block") {
+    watchdog_block = to_integer(key, value);
+    if (watchdog_block != 0 && watchdog_block < 100)
+      throw InputError("key 'watchdog_block' is 0 (automatic) or at least 100, got " + value);
+  }
   else if (key == "watchdog_events") {
     watchdog_events = to_integer(key, value);
     if (watchdog_events < 2) throw InputError("key 'watchdog_events' must be at least 2, got " + value);
@@ -258,6 +265,9 @@ std::string Scene::to_text() const
   kv("lid_shell", fmt(lid_shell));
   kv("watchdog_window", fmt(watchdog_window));
   kv("watchdog_events", std::to_string(watchdog_events));
+  kv("watchdog_block", std::to_string(watchdog_block));
+  kv("watchdog_rate", fmt(watchdog_rate));
+  kv("watchdog_stall", fmt(watchdog_stall));
   kv("initial_overlap", initial_overlap);
   kv("overlap_tolerance", fmt(overlap_tolerance));
   if (temperature >= 0.0) kv("temperature", fmt(temperature));

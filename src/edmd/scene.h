@@ -75,6 +75,13 @@ struct Scene {
   double lid_shell = 0.0;        // 0 = automatic
   double watchdog_window = 1.0e-6;
   long watchdog_events = 1000;
+  // global runaway watchdog: every watchdog_block events (0 = 20 per slot,
+  // at least 1e5) the block's event rate may exceed the running average
+  // rate by watchdog_rate at most, and the time must advance by more than
+  // watchdog_stall
+  long watchdog_block = 0;
+  double watchdog_rate = 1.0e4;
+  double watchdog_stall = 1.0e-9;
   std::string initial_overlap = "error";    // error | shrink
   double overlap_tolerance = 1.0e-10;       // relative to the contact distance
 

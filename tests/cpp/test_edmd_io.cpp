@@ -390,3 +390,97 @@ TEST(EdmdWatchdog, InelasticCollapseWithoutTcStops)
   EXPECT_NO_THROW(f.run_until(5.0));
   EXPECT_GT(f.counters().tc_elastic, 0u);
 }
+
+/* ----------------------------------------------------------------------
+   the global runaway watchdog: a squeezing scene (a swimmer inflating its
+   disks in a bed of inelastic grains without TC under a lid 1e6 times
+   heavier than a grain row) collapses onto the floor at t ~ 0.43.  The
+   per-disk watchdog stops it; with the per-disk watchdog out of reach the
+   global one must, within one block of events: the engine never hangs
+------------------------------------------------------------------------- */
+
+namespace {
+
+Scene squeeze_scene()
+{
+  Scene sc;
+  sc.gravity = 1.0;
+  sc.lid = true;
+  sc.lid_density = 1e6;
+  sc.swimmer = true;
+  sc.anterior = 1;
+  sc.posterior = 2;
+  sc.stroke.dplus = 4.0;
+  sc.stroke.period = 0.5;
+  sc.restitution_grain = 0.5;
+  sc.restitution_wall = 0.5;
+  sc.tc = 0.0;
+  sc.temperature = 0.2;
+  return sc;
+}
+
+DataFile squeeze_bed()
+{
+  BedSpec b;
+  b.columns = 20;
+  b.layers = 8;
+  b.swimmer = true;
+  b.dplus = 4.0;
+  b.seed = 3;
+  return lattice_bed(b);
+}
+
+std::string watchdog_stop(Engine &e, double t)
+{
+  try {
+    e.run_until(t);
+  } catch (const WatchdogError &err) {
+    return err.what();
+  }
+  return "";
+}
+
+}    // namespace
+
+TEST(EdmdWatchdog, SqueezeStopsWithPerDiskWatchdog)
+{
+  Engine e(squeeze_scene(), squeeze_bed());
+  const std::string msg = watchdog_stop(e, 50.0);
+  EXPECT_NE(msg.find("collapse watchdog: atom "), std::string::npos) << msg;
+  EXPECT_LT(e.time(), 1.0);
+}
+
+TEST(EdmdWatchdog, GlobalWatchdogStopsAStall)
+{
+  Scene sc = squeeze_scene();
+  sc.watchdog_events = 1000000000;    // the per-disk watchdog out of reach
+  Engine e(sc, squeeze_bed());
+  const std::string msg = watchdog_stop(e, 50.0);
+  EXPECT_EQ(msg.rfind("runaway watchdog: 100000 events from t = ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("the time advanced by only "), std::string::npos) << msg;
+  // names the disk that had the events, where it is, and the time
+  EXPECT_NE(msg.find("Of the last 256 events, atom "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(grain, at x = "), std::string::npos) << msg;
+  EXPECT_NE(msg.find(" to t = 0.43"), std::string::npos) << msg;
+  // stopped within two blocks of the automatic size (1e5 events here)
+  EXPECT_LE(e.counters().events, 200000u);
+}
+
+TEST(EdmdWatchdog, GlobalWatchdogStopsARateJump)
+{
+  // a healthy bed settling under the lid, with a bound of 1.2 on the rate
+  // relative to the running average: its rising event rate trips the bound
+  Scene sc = squeeze_scene();
+  sc.tc = 1e-3;
+  sc.watchdog_block = 1000;
+  sc.watchdog_rate = 1.2;
+  Engine e(sc, squeeze_bed());
+  const std::string msg = watchdog_stop(e, 20.0);
+  EXPECT_EQ(msg.rfind("runaway watchdog: 1000 events from t = ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("times the running average"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(watchdog_rate 1.2)"), std::string::npos) << msg;
+  // with the default bound the same bed runs on
+  sc.watchdog_rate = 1e4;
+  Engine f(sc, squeeze_bed());
+  EXPECT_EQ(watchdog_stop(f, 5.0), "");
+}
