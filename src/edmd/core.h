@@ -245,7 +245,9 @@ struct State {
   double dissipated = 0.0;
   double virial = 0.0;           // sum of sigma J over pair collisions
   double virial_t0 = 0.0;        // start of the virial window
-  double wall_impulse = 0.0, lid_impulse = 0.0;
+  double wall_impulse = 0.0, lid_impulse = 0.0;    // since the start
+  double virial_yy = 0.0;    // sum of sigma J n_y^2 (normal part), same window
+  double wall_impulse0 = 0.0, lid_impulse0 = 0.0;    // at the window's start
   double energy0 = 0.0;
   double max_contact_overlap = 0.0;    // max (sigma - |dr|)/sigma seen at a collision
   uint64_t n_events = 0, n_pair = 0, n_wall = 0, n_lidc = 0, n_rebuild = 0, n_invalid = 0;
@@ -894,6 +896,7 @@ void collide_pair(State &s, int i, int j)
   b.vx += J / cb.m * nx;
   b.vy += J / cb.m * ny;
   s.virial += J * dist;
+  s.virial_yy += J * dist * ny * ny;
   ++s.n_pair;
   ++a.count;
   ++b.count;

@@ -19,6 +19,7 @@
 #include "scene.h"
 #include "stroke_file.h"
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -75,6 +76,18 @@ struct SwimmerInfo {
   double inflation[2] = {0.0, 0.0};      // its inflation part
 };
 
+// pressures over the virial window (since reset_virial()); NaN where there
+// is no such wall (floor: periodic y; lid: none; virial: a free surface)
+struct Pressures {
+  double window = 0.0;    // length of the window in time units
+  double floor = NAN;     // momentum given by the floor per unit time and length
+  double lid = NAN;       // momentum given by the lid per unit time and length
+  // normal collision-virial pressure (KE + sum sigma J n_y^2 / dt) / (Lx h),
+  // h = Ly (periodic) or lid - floor - mean diameter (the centres' room):
+  // floor and lid equal it in a steady state at g = 0 (exact for one size)
+  double virial = NAN;
+};
+
 struct OverlapReport {
   double worst = 0.0;    // largest (sigma - |dr|) / sigma, <= 0 when none overlap
   long id_a = -1, id_b = -1;
@@ -127,6 +140,8 @@ class Engine {
   double virial_window() const;
   void reset_virial();
   double compressibility() const;    // Z = P A / (N T)
+  // floor, lid and normal virial pressures over the same window
+  Pressures pressures() const;
 
   OverlapReport check_overlaps(double tolerance = 0.0) const;
   // heap order and neighbour-list symmetry (tests)

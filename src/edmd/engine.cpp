@@ -998,7 +998,43 @@ double Engine::virial_window() const { return s_->now - s_->virial_t0; }
 void Engine::reset_virial()
 {
   s_->virial = 0.0;
+  s_->virial_yy = 0.0;
   s_->virial_t0 = s_->now;
+  s_->wall_impulse0 = s_->wall_impulse;
+  s_->lid_impulse0 = s_->lid_impulse;
+}
+
+/* ----------------------------------------------------------------------
+   floor and lid pressures: momentum given per unit time and unit length
+   over the virial window, and the normal (yy) collision-virial pressure
+   they must equal in a steady state at g = 0
+------------------------------------------------------------------------- */
+
+Pressures Engine::pressures() const
+{
+  const State &s = *s_;
+  Pressures p;
+  p.window = virial_window();
+  if (!(p.window > 0.0)) return p;
+  const double per = 1.0 / (s.Lx * p.window);
+  if (!s.periodic_y) p.floor = (s.wall_impulse - s.wall_impulse0) * per;
+  if (s.lid) p.lid = (s.lid_impulse - s.lid_impulse0) * per;
+  // height the centres can reach: the box, or floor to lid less a mean diameter
+  double height = NAN;
+  if (s.periodic_y) {
+    height = s.Ly;
+  } else if (s.lid) {
+    double rsum = 0.0;
+    for (int i = 0; i < s.n; ++i) rsum += s.radius_at(i, s.now);
+    double yl, vl;
+    s.lid_at(s.now, yl, vl);
+    height = yl - s.ywall - 2.0 * rsum / s.n;
+  }
+  // virial theorem along y: sum m vy^2 (= KE at equipartition in 2D) plus
+  // sum sigma J n_y^2 / dt = P (Lx x height)
+  const double ke = energy().kinetic;
+  p.virial = (ke + s.virial_yy / p.window) / (s.Lx * height);
+  return p;
 }
 
 double Engine::compressibility() const
@@ -1100,7 +1136,7 @@ void Engine::write_dump(const std::string &path, bool append) const
 
 namespace {
 
-static constexpr const char *CHECKPOINT_MAGIC = "sandswim-edmd-checkpoint v1";
+static constexpr const char *CHECKPOINT_MAGIC = "sandswim-edmd-checkpoint v2";
 
 struct Writer {
   std::ofstream out;
@@ -1288,6 +1324,9 @@ void serialize(Ar &ar, State &s)
   ar.pod(s.virial_t0);
   ar.pod(s.wall_impulse);
   ar.pod(s.lid_impulse);
+  ar.pod(s.virial_yy);
+  ar.pod(s.wall_impulse0);
+  ar.pod(s.lid_impulse0);
   ar.pod(s.energy0);
   ar.pod(s.max_contact_overlap);
   for (uint64_t *c : {&s.n_events, &s.n_pair, &s.n_wall, &s.n_lidc, &s.n_rebuild, &s.n_invalid,

@@ -373,6 +373,20 @@ void export_Engine(py::module &m)
       .def("strokes", &strokes_dict)
       .def("compressibility", &Engine::compressibility)
       .def("reset_virial", &Engine::reset_virial)
+      .def(
+          "pressures",
+          [](const Engine &e) {
+            const Pressures p = e.pressures();
+            py::dict d;
+            d["window"] = p.window;
+            d["floor"] = p.floor;
+            d["lid"] = p.lid;
+            d["virial"] = p.virial;
+            return d;
+          },
+          "Floor and lid pressures (momentum per unit time and length) and the normal "
+          "collision-virial pressure over the window since reset_virial(); NaN where there is "
+          "no such wall (docs/edmd.md, Estimators).")
       .def_property_readonly("virial_sum", &Engine::virial_sum)
       .def_property_readonly("virial_window", &Engine::virial_window)
       .def(

@@ -221,3 +221,56 @@ TEST(EdmdPhysics, HaffCoolingLaw)
   const EnergyTerms E = e.energy();
   EXPECT_LT(std::fabs(E.residual) / E.initial, 1e-11);
 }
+
+/* ----------------------------------------------------------------------
+   floor and lid pressures against the collision virial: an elastic gas
+   (N = 400, g = 0) between the floor and a lid 1e9 times heavier than a
+   grain row (it moves by ~1e-4 over the run).  The virial theorem along y,
+   sum m vy^2 + sum sigma J n_y^2 / dt = P Lx (H - d) (floor and lid contact
+   at centre heights d/2 and H - d/2), makes the three equal in a steady
+   state.  Statistics: 5 velocity seeds at phi = 0.3 scatter by 0.2-0.4%;
+   tolerance 1%.  Measured here: floor -0.06%, lid +0.01% (phi = 0.3);
+   floor -0.004%, lid -0.001% (phi = 0.5)
+------------------------------------------------------------------------- */
+
+TEST(EdmdPhysics, FloorAndLidPressuresMatchVirial)
+{
+  for (double phi : {0.3, 0.5}) {
+    const DataFile gas = hex_lattice(20, 20, phi, 0.0, 4);
+    Scene sc;
+    sc.lid = true;
+    sc.lid_density = 1e9;
+    sc.lid_height = gas.yhi;
+    sc.lid_height_set = true;
+    sc.restitution_grain = 1.0;
+    sc.temperature = 1.0;
+    sc.seed = 2;
+    Engine e(sc, gas);
+    e.run_until(20.0);    // melt the lattice
+    e.reset_virial();
+    e.run_until(420.0);
+    const Pressures p = e.pressures();
+    EXPECT_DOUBLE_EQ(p.window, 400.0);
+    EXPECT_GT(e.counters().wall, 4000u);
+    EXPECT_NEAR(p.floor / p.virial, 1.0, 0.01) << "phi " << phi;
+    EXPECT_NEAR(p.lid / p.virial, 1.0, 0.01) << "phi " << phi;
+    // and it is the hard-disk gas pressure: Z = P Lx (H - d) / (N T) against
+    // Henderson's Z = (1 + phi^2/8)/(1 - phi)^2 (Mol. Phys. 30, 971 (1975))
+    // at the nominal phi, 3% (the wall layers shift the density by O(d/H);
+    // measured +0.07% and -0.4%)
+    const double T = e.energy().kinetic / e.size();
+    const double height = e.lid_height() - gas.ylo - 1.0;
+    const double Z = p.virial * e.box_width() * height / (e.size() * T);
+    const double henderson = (1.0 + phi * phi / 8.0) / ((1.0 - phi) * (1.0 - phi));
+    EXPECT_NEAR(Z / henderson, 1.0, 0.03) << "phi " << phi;
+  }
+  // a periodic box has neither wall
+  Scene pg;
+  pg.periodic_y = true;
+  pg.temperature = 1.0;
+  Engine g(pg, hex_lattice(10, 10, 0.3, 0.0, 1));
+  g.run_until(1.0);
+  EXPECT_TRUE(std::isnan(g.pressures().floor));
+  EXPECT_TRUE(std::isnan(g.pressures().lid));
+  EXPECT_GT(g.pressures().virial, 0.0);
+}

@@ -185,3 +185,23 @@ def test_cli_errors(tmp_path):
     proc = subprocess.run([str(EDMD_CLI), str(tmp_path / "missing.txt")], capture_output=True,
                           text=True)
     assert proc.returncode == 1 and "cannot open scene file" in proc.stderr
+
+
+def test_floor_and_lid_pressures():
+    # an elastic gas between the floor and a (practically immovable) lid at g = 0:
+    # floor, lid and normal virial pressure agree (C++ FloorAndLidPressuresMatchVirial
+    # holds them to 1% over 400 time units; here 100, 2%)
+    gas = edmd.hex_lattice(16, 16, 0.4, seed=3)
+    sim = edmd.from_arrays(gas, lid=True, lid_density=1e9, lid_height=gas["box"][3],
+                           temperature=1.0, restitution_grain=1.0, seed=5)
+    sim.run(10.0)
+    sim.reset_virial()
+    sim.run(100.0)
+    p = sim.pressures()
+    assert p["window"] == pytest.approx(100.0)
+    assert p["floor"] == pytest.approx(p["virial"], rel=0.02)
+    assert p["lid"] == pytest.approx(p["virial"], rel=0.02)
+    periodic = edmd.from_arrays(gas, boundary_y="periodic", temperature=1.0)
+    periodic.run(1.0)
+    q = periodic.pressures()
+    assert np.isnan(q["floor"]) and np.isnan(q["lid"]) and q["virial"] > 0
