@@ -1372,8 +1372,12 @@ Engine Engine::load_checkpoint(const std::string &path)
   if (!r.in) throw InputError("cannot open checkpoint '" + path + "'");
   std::string magic, scene_text, base;
   r.str(magic);
-  if (magic != CHECKPOINT_MAGIC)
+  if (magic != CHECKPOINT_MAGIC) {
+    if (magic.rfind("sandswim-edmd-checkpoint ", 0) == 0)
+      throw InputError("checkpoint '" + path + "' has format '" + magic + "'; this build reads '" +
+                       CHECKPOINT_MAGIC + "' only");
     throw InputError("'" + path + "' is not a sandswim-edmd checkpoint");
+  }
   r.str(scene_text);
   r.str(base);
   Engine e;
