@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -99,14 +100,26 @@ enum Kind : uint8_t { GRAIN = 0, ANTERIOR = 1, POSTERIOR = 2 };
 enum Flag : uint8_t { NEAR_WALL = 1, NEAR_LID = 2, NEAR_A = 4, NEAR_P = 8 };
 
 // what a prediction and a list rebuild read of a disk besides its Disk
-// line, in one 32-byte record: the build position of its neighbour list
-// and the list's length, its kind and its special-body flags
+// line, in one 32-byte record: the build position of its neighbour list,
+// the list's length, the next disk in its cell, its radius rounded up to a
+// float (list rebuilds only: a larger radius can only add neighbours), its
+// kind and its special-body flags
 struct alignas(32) Aux {
   double bx = 0.0, by = 0.0;    // build position (cell grid, shell centre)
   int32_t nnb = 0;              // neighbour-list length
+  int32_t cnext = -1;           // next disk in the same cell, or -1
+  float rb = 0.0f;              // radius rounded up (>= the radius)
   uint8_t kind = 0;             // Kind
   uint8_t flags = 0;            // Flag bits
 };
+
+// a float not below r
+inline float float_up(double r)
+{
+  float f = static_cast<float>(r);
+  if (static_cast<double>(f) < r) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
 
 // member list of a special body with O(1) insert and remove
 struct Special {
@@ -230,7 +243,7 @@ struct State {
   // cells of build positions
   int ncx = 1, ncy = 1;
   double csx = 1.0, csy = 1.0;
-  std::vector<int32_t> head, cnext, cprev, cell;
+  std::vector<int32_t> head, cprev, cell;    // cnext lives in aux
 
   // specials
   Special lidlist, swimlist[2];
@@ -315,16 +328,16 @@ struct State {
   {
     cell[i] = c;
     cprev[i] = -1;
-    cnext[i] = head[c];
+    aux[i].cnext = head[c];
     if (head[c] >= 0) cprev[head[c]] = i;
     head[c] = i;
   }
   void cell_remove(int i)
   {
     const int c = cell[i];
-    if (cprev[i] >= 0) cnext[cprev[i]] = cnext[i];
-    else head[c] = cnext[i];
-    if (cnext[i] >= 0) cprev[cnext[i]] = cprev[i];
+    if (cprev[i] >= 0) aux[cprev[i]].cnext = aux[i].cnext;
+    else head[c] = aux[i].cnext;
+    if (aux[i].cnext >= 0) cprev[aux[i].cnext] = cprev[i];
     cell[i] = -1;
   }
 
@@ -1060,11 +1073,11 @@ void build_list(State &s, int i)
   const double ri = s.disk[i].r + 2.0 * s.shell;
   for (int a = 0; a < nr; ++a)
     for (int b = 0; b < nc; ++b)
-      for (int j = s.head[rows[a] * s.ncx + cols[b]]; j >= 0; j = s.cnext[j]) {
+      for (int j = s.head[rows[a] * s.ncx + cols[b]]; j >= 0; j = s.aux[j].cnext) {
         if (j == i) continue;
         const double dx = s.min_image_x(s.aux[j].bx - x);
         const double dy = s.min_image_y(s.aux[j].by - y);
-        const double lim = ri + s.disk[j].r;
+        const double lim = ri + static_cast<double>(s.aux[j].rb);
         if (dx * dx + dy * dy < lim * lim) {
           s.nb_add(i, j);
           s.nb_add(j, i);
@@ -1096,7 +1109,7 @@ void rebuild(State &s, int i)
     const int nr = s.rows_around(s.cell_row(d.y), rr, rows.data());
     for (int a = 0; a < nr; ++a)
       for (int b = 0; b < nc; ++b)
-        for (int j = s.head[rows[a] * s.ncx + cols[b]]; j >= 0; j = s.cnext[j]) {
+        for (int j = s.head[rows[a] * s.ncx + cols[b]]; j >= 0; j = s.aux[j].cnext) {
           const double dx = s.min_image_x(s.aux[j].bx - d.x);
           const double dy = s.min_image_y(s.aux[j].by - d.y);
           const double lim = s.disk[j].r + s.shell + s.sw.bR[k];
@@ -1120,7 +1133,7 @@ void rebuild_lid(State &s)
   const int r0 = s.cell_row(low - 2.0 * (s.rmax + s.shell));
   for (int r = r0; r < s.ncy; ++r)
     for (int c = 0; c < s.ncx; ++c)
-      for (int j = s.head[r * s.ncx + c]; j >= 0; j = s.cnext[j])
+      for (int j = s.head[r * s.ncx + c]; j >= 0; j = s.aux[j].cnext)
         if (s.aux[j].by + s.disk[j].r + s.shell >= low) s.lidlist.add(j, s.aux);
   predict_lid<F>(s);
 }

@@ -678,7 +678,7 @@ void Engine::setup(const DataFile &data)
     s.ncy = std::max(1, static_cast<int>(H / cmin));
     s.csy = H / s.ncy;
     s.head.assign(static_cast<std::size_t>(s.ncx) * s.ncy, -1);
-    s.cnext.assign(n, -1);
+    for (Aux &a : s.aux) a.cnext = -1;
     s.cprev.assign(n, -1);
     s.cell.assign(n, -1);
   }
@@ -698,6 +698,7 @@ void Engine::setup(const DataFile &data)
   s.lidlist.init(n, NEAR_LID);
   s.swimlist[0].init(n, NEAR_A);
   s.swimlist[1].init(n, NEAR_P);
+  for (int i = 0; i < n; ++i) s.aux[i].rb = float_up(s.disk[i].r);
   for (int i = 0; i < n; ++i) {
     if (s.aux[i].kind != GRAIN) continue;
     if (s.g > 0.0) build_list<FullGravity>(s, i);
@@ -1264,7 +1265,13 @@ void serialize(Ar &ar, State &s)
   ar.pod(s.csx);
   ar.pod(s.csy);
   ar.vec(s.head);
-  ar.vec(s.cnext);
+  std::vector<int32_t> cnext(s.aux.size());
+  for (std::size_t i = 0; i < s.aux.size(); ++i) cnext[i] = s.aux[i].cnext;
+  ar.vec(cnext);
+  for (std::size_t i = 0; i < s.aux.size(); ++i) {
+    s.aux[i].cnext = cnext[i];
+    s.aux[i].rb = float_up(s.disk[i].r);
+  }
   ar.vec(s.cprev);
   ar.vec(s.cell);
   for (Special *sp : {&s.lidlist, &s.swimlist[0], &s.swimlist[1]}) {
