@@ -914,7 +914,7 @@ void collide_pair(State &s, int i, int j)
   ++a.count;
   ++b.count;
   if (F::FULL) {
-    s.dissipated += 0.5 * mu * (1.0 - e * e) * u * u;
+    if (e < 1.0) s.dissipated += 0.5 * mu * (1.0 - e * e) * u * u;
     ca.tlast = s.now;
     cb.tlast = s.now;
     if (swim) {
