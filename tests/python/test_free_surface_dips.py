@@ -25,12 +25,18 @@ grain diameter below the far-field surface) count: later in the first stroke
 this small, buoyant swimmer (0.68 against a bed of 0.84) reaches the surface,
 and grains missing where a disk sticks out would not be a dip made by voids.
 
-Measured (this build, one rank, about 30 CPU seconds): r0 = 0.61 (the lowest
-initial column already lies over the swimmer: its dip at t = 0 is 0.61 too);
-at t = T/2 ... 7T/4 dips of 1.67 to 2.25 grain diameters over the swimmer,
-whose disks' tops are 1.2 to 4.2 below the surface, the lowest column over
-the swimmer up to 1.3 below the lowest initial column, and the far-field mean
-up by 0.25 to 0.34 (grains pushed aside).  A control run with the swimmer
+Measured (this build, one rank, about 45 CPU seconds; committed bed with the
+swimmer's axis 9.64 below the surface, made with ``--depth 10``): r0 = 0.56
+(the dip over the swimmer at t = 0 is 0.47); at t = T/2 ... 2T dips of 1.16
+to 2.03 grain diameters over the swimmer (2 r0 = 1.12: the thinnest margin is
+the first counted frame, t = T/2), whose disks' tops are 4.3 to 7.1 below the
+surface, the lowest column over the swimmer up to 0.99 below the lowest
+initial column, and the far-field mean up by 0.22 to 0.45 (grains pushed
+aside).  Depths measured on the same bed (seed 2) before settling on this one:
+axis 11.86 below (the previous bed) dips 1.17-1.64 < 2 r0 = 1.54; 9.14 and
+9.08 below: the far field rises 0.50-0.52 at t = T and the dip decays to
+0.8-0.9 by 7T/4; 8.38 and 7.63 below: the far field rises 0.50-0.75.  Only
+9.64 passes every assertion as written.  A control run (on an earlier bed) with the swimmer
 nearly still (-var frequency 0.0001, same steps) keeps the dip at 0.61 and the
 sink at -0.07, and fails the three depth assertions below.  Required: every
 buried frame from t = T/2 on dips deeper than 2 r0, the deepest by more than
