@@ -35,8 +35,9 @@ initial column, and the far-field mean up by 0.22 to 0.45 (grains pushed
 aside).  Depths measured on the same bed (seed 2) before settling on this one:
 axis 11.86 below (the previous bed) dips 1.17-1.64 < 2 r0 = 1.54; 9.14 and
 9.08 below: the far field rises 0.50-0.52 at t = T and the dip decays to
-0.8-0.9 by 7T/4; 8.38 and 7.63 below: the far field rises 0.50-0.75.  Only
-9.64 passes every assertion as written.  A control run (on an earlier bed) with the swimmer
+0.8-0.9 by 7T/4; 8.38 and 7.63 below: the far field rises 0.50-0.75; 10.24
+below: it rises 0.65-0.77 as the swimmer extends.  Only 9.64 passes every
+assertion as written.  A control run (on an earlier bed) with the swimmer
 nearly still (-var frequency 0.0001, same steps) keeps the dip at 0.61 and the
 sink at -0.07, and fails the three depth assertions below.  Required: every
 buried frame from t = T/2 on dips deeper than 2 r0, the deepest by more than
