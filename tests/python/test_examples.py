@@ -18,6 +18,7 @@ from conftest import SOURCE, run_lammps
 
 sandswim = pytest.importorskip("sandswim")
 from sandswim import beds  # noqa: E402
+from sandswim.strokes import read_strokes  # noqa: E402
 
 DECKS = {"bulk": ("in.bulk", "data.bulk"), "free_surface": ("in.free_surface", "data.free_surface")}
 
@@ -97,14 +98,11 @@ def small_bulk(tmp_path_factory):
 
 
 def stroke_rows(path):
-    """fix swimmer's per-stroke file (src/model/stroke_file.h): '# columns: ...' names them."""
-    names, rows = None, []
-    for line in path.read_text().splitlines():
-        if line.startswith("# columns:"):
-            names = line.split(":", 1)[1].split()
-        elif line.strip() and not line.startswith("#"):
-            rows.append([float(v) for v in line.split()])
-    return names, np.array(rows)
+    """fix swimmer's per-stroke file, through the one reader both engines share."""
+    strokes = read_strokes(path)
+    assert not strokes.partial
+    rows = np.column_stack([strokes[name] for name in strokes.columns])
+    return strokes.columns, rows
 
 
 def test_bulk_swimmer_moves_forward_below_no_slip(tmp_path, small_bulk):
