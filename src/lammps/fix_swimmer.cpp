@@ -284,29 +284,28 @@ void FixSwimmer::parse_args(int narg, char **arg)
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg) error->all(FLERR, "Fix swimmer: keyword {} needs a value", key);
     const char *val = arg[iarg + 1];
+    // a positive number for this keyword, or an error naming it and the value
+    auto positive = [&]() {
+      const double v = utils::numeric(FLERR, val, false, lmp);
+      if (!(v > 0.0)) error->all(FLERR, "Fix swimmer: {} {} must be positive", key, v);
+      return v;
+    };
     if (key == "dplus") {
-      dplus = utils::numeric(FLERR, val, false, lmp);
-      if (!(dplus > 0.0)) error->all(FLERR, "Fix swimmer: dplus {} must be positive", dplus);
+      dplus = positive();
       have_dplus = 1;
     } else if (key == "period") {
-      period = utils::numeric(FLERR, val, false, lmp);
-      if (!(period > 0.0)) error->all(FLERR, "Fix swimmer: period {} must be positive", period);
+      period = positive();
       have_period = 1;
     } else if (key == "dminus") {
-      dminus = utils::numeric(FLERR, val, false, lmp);
-      if (!(dminus > 0.0)) error->all(FLERR, "Fix swimmer: dminus {} must be positive", dminus);
+      dminus = positive();
     } else if (key == "lminus") {
-      lminus = utils::numeric(FLERR, val, false, lmp);
-      if (!(lminus > 0.0)) error->all(FLERR, "Fix swimmer: lminus {} must be positive", lminus);
+      lminus = positive();
     } else if (key == "lplus") {
-      lplus = utils::numeric(FLERR, val, false, lmp);
-      if (!(lplus > 0.0)) error->all(FLERR, "Fix swimmer: lplus {} must be positive", lplus);
+      lplus = positive();
     } else if (key == "K") {
-      bond_k = utils::numeric(FLERR, val, false, lmp);
-      if (!(bond_k > 0.0)) error->all(FLERR, "Fix swimmer: K {} must be positive", bond_k);
+      bond_k = positive();
     } else if (key == "density") {
-      density = utils::numeric(FLERR, val, false, lmp);
-      if (!(density > 0.0)) error->all(FLERR, "Fix swimmer: density {} must be positive", density);
+      density = positive();
     } else if (key == "mass") {
       if (strcmp(val, "area") == 0)
         mass_fixed = 0;
@@ -323,8 +322,7 @@ void FixSwimmer::parse_args(int narg, char **arg)
       if (anterior_tag <= 0)
         error->all(FLERR, "Fix swimmer: anterior {} must be a positive atom ID", anterior_tag);
     } else if (key == "kn") {
-      kn = utils::numeric(FLERR, val, false, lmp);
-      if (!(kn > 0.0)) error->all(FLERR, "Fix swimmer: kn {} must be positive", kn);
+      kn = positive();
     } else if (key == "restitution") {
       restitution = utils::numeric(FLERR, val, false, lmp);
       if (!(restitution > 0.0 && restitution <= 1.0))
