@@ -283,13 +283,6 @@ struct State {
   // outputs (indices of the next output time)
   long next_dump = 1, next_thermo = 1, next_checkpoint = 1, dump_frames = 0;
 
-  // memory order (not part of a checkpoint, invisible outside the event
-  // loop): inside run_until the per-disk arrays are re-sorted in cell order
-  // at intervals, and put back in the canonical (data file) order before it
-  // returns; orig[i] is the canonical index of disk i (empty: canonical)
-  std::vector<int32_t> orig;
-  uint64_t resort_at = std::numeric_limits<uint64_t>::max();    // n_events of the next sort
-
   std::FILE *strokes_fp = nullptr;    // not part of a checkpoint
   std::string log;
 
@@ -1212,15 +1205,10 @@ void clock_event(State &s)
    the event loop: every event up to and including time tend
 ------------------------------------------------------------------------- */
 
-// re-sort the per-disk arrays in cell order of the build positions
-// (engine.cpp); sets the next resort_at
-void resort(State &s);
-
 template <class F>
 void run_until(State &s, double tend)
 {
   while (true) {
-    if (s.n_events >= s.resort_at) resort(s);
     const int slot = s.heap.top();
     const double t = s.heap.top_time();
     if (!(t <= tend)) break;

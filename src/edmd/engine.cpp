@@ -328,114 +328,11 @@ static void init_events(State &s)
   if (F::FULL && s.sw.on) predict_clock(s);
 }
 
-/* ----------------------------------------------------------------------
-   memory order: relabel disk i as to[i] everywhere (arrays, neighbour
-   lists, cell links, event partners, calendar slots, member lists, the
-   swimmer's disks, the watchdog ring). A pure relabelling: every event,
-   list and tie is processed in the same order under the new names, so the
-   trajectory is the same bit for bit.
-------------------------------------------------------------------------- */
-
-static void permute_disks(State &s, const std::vector<int32_t> &to)
-{
-  const int n = s.n;
-  auto map = [&](int32_t k) { return k >= 0 && k < n ? to[k] : k; };
-  auto move = [&](auto &v) {
-    std::remove_reference_t<decltype(v)> w(v.size());
-    for (int i = 0; i < n; ++i) w[to[i]] = v[i];
-    v.swap(w);
-  };
-  for (auto &d : s.disk) d.partner = map(d.partner);
-  for (auto &e : s.sev) e.partner = map(e.partner);
-  for (auto &a : s.aux) a.cnext = map(a.cnext);
-  for (auto &p : s.cprev) p = map(p);
-  for (auto &h : s.head) h = map(h);
-  for (auto &j : s.nb) j = map(j);
-  move(s.disk);
-  move(s.id);
-  move(s.type);
-  move(s.aux);
-  move(s.imgx);
-  move(s.imgy);
-  move(s.cold);
-  move(s.cprev);
-  move(s.cell);
-  {
-    const std::size_t cap = static_cast<std::size_t>(s.cap);
-    std::vector<int32_t> w(s.nb.size());
-    for (int i = 0; i < n; ++i)
-      std::copy(&s.nb[i * cap], &s.nb[i * cap] + cap, &w[static_cast<std::size_t>(to[i]) * cap]);
-    s.nb.swap(w);
-  }
-  for (Special *sp : {&s.lidlist, &s.swimlist[0], &s.swimlist[1]}) {
-    for (auto &m : sp->members) m = map(m);
-    if (static_cast<int>(sp->slot.size()) == n) move(sp->slot);
-  }
-  for (int k = 0; k < 2; ++k) s.sw.disk[k] = map(s.sw.disk[k]);
-  for (auto &r : s.gw_ring) r = map(r);
-  std::vector<int32_t> slots(static_cast<std::size_t>(s.heap.size()));
-  for (int k = 0; k < static_cast<int>(slots.size()); ++k) slots[k] = k < n ? to[k] : k;
-  s.heap.relabel(slots);
-}
-
-// below this many disks the per-disk arrays fit in the caches anyway
-static constexpr int RESORT_MIN_N = 2048;
-// events per disk between sorts
-static constexpr uint64_t RESORT_EVERY = 50;
-
-void resort(State &s)
-{
-  const int n = s.n;
-  if (s.orig.empty()) {
-    s.orig.resize(n);
-    for (int i = 0; i < n; ++i) s.orig[i] = i;
-  }
-  // new order: cells row by row, each cell's list in its link order, then
-  // the disks in no cell (swimmer disks) in their current order
-  std::vector<int32_t> to(n, -1);
-  int next = 0;
-  for (std::size_t c = 0; c < s.head.size(); ++c)
-    for (int i = s.head[c]; i >= 0; i = s.aux[i].cnext)
-      if (to[i] < 0) to[i] = next++;
-  for (int i = 0; i < n; ++i)
-    if (to[i] < 0) to[i] = next++;
-  std::vector<int32_t> orig(n);
-  for (int i = 0; i < n; ++i) orig[to[i]] = s.orig[i];
-  s.orig.swap(orig);
-  permute_disks(s, to);
-  s.resort_at = s.n_events + RESORT_EVERY * static_cast<uint64_t>(n);
-}
-
-// back to the canonical order
-static void unsort(State &s)
-{
-  s.resort_at = std::numeric_limits<uint64_t>::max();
-  if (s.orig.empty()) return;
-  std::vector<int32_t> to(s.orig);
-  s.orig.clear();
-  permute_disks(s, to);
-}
-
-template <class F>
-static void run_sorted(State &s, double t)
-{
-  // the first sort after about one event a disk: short runs never sort
-  s.resort_at = s.n >= RESORT_MIN_N ? s.n_events + static_cast<uint64_t>(s.n)
-                                    : std::numeric_limits<uint64_t>::max();
-  try {
-    run_until<F>(s, t);
-  } catch (...) {
-    unsort(s);
-    throw;
-  }
-  unsort(s);
-}
-
 static void dispatch_run(State &s, double t)
 {
-  if (s.use_minimal) run_sorted<Minimal>(s, t);
-  else if (s.g > 0.0 || s.force_gravity_kernel) run_sorted<FullGravity>(s, t);
-  else run_sorted<FullFlat>(s, t);
+  if (s.use_minimal) run_until<Minimal>(s, t);
+  else if (s.g > 0.0 || s.force_gravity_kernel) run_until<FullGravity>(s, t);
+  else run_until<FullFlat>(s, t);
 }
 
 /* ---------------------------------------------------------------------- */

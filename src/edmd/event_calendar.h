@@ -117,27 +117,6 @@ class EventCalendar {
     return counted == n_;
   }
 
-  // relabel the slots: slot s becomes to[s] (a permutation of 0..size-1);
-  // times, heap shape, bins and list orders are unchanged, so the calendar
-  // pops the same events in the same order under the new names
-  void relabel(const std::vector<int32_t> &to)
-  {
-    std::vector<Slot, CacheAligned<Slot>> moved(slot_.size());
-    auto map = [&](int32_t k) { return k >= 0 ? to[k] : k; };
-    for (std::size_t i = 0; i < slot_.size(); ++i) {
-      Slot sl = slot_[i];
-      sl.next = map(sl.next);
-      sl.prev = map(sl.prev);
-      moved[to[i]] = sl;
-    }
-    slot_.swap(moved);
-    for (auto &h : head_) h = map(h);
-    // unused heap positions too, so a checkpoint's bytes do not depend on
-    // the labels in use when a position was last written
-    for (auto &node : heap_)
-      if (node.slot >= 0 && node.slot < n_) node.slot = to[node.slot];
-  }
-
   template <class Ar>
   void serialize(Ar &ar)
   {
