@@ -778,17 +778,7 @@ void FixSwimmer::setup(int vflag)
     stroke_open = stroke_now;
     origin_set = 1;
   }
-  clock_prev = clock_now;
-  l0_prev = l0_now;
-  tension_prev = tension;
-  for (int d = 0; d < NDISK; d++) {
-    radius_prev[d] = disk[d].radius;
-    fnsum_prev[d] = fnsum[d];
-    for (int k = 0; k < 3; k++) {
-      fdisk_prev[d][k] = fdisk[d][k];
-      xprev[d][k] = disk[d].x[k];
-    }
-  }
+  remember_step();
   end_of_step();
 }
 
@@ -1068,6 +1058,16 @@ void FixSwimmer::post_force(int vflag)
   compute_forces(vflag);
   account_step();
 
+  remember_step();
+  time_spent += MPI_Wtime() - t0;
+}
+
+/* ----------------------------------------------------------------------
+   keep this step's values: the next step's trapezoids start from them
+------------------------------------------------------------------------- */
+
+void FixSwimmer::remember_step()
+{
   clock_prev = clock_now;
   l0_prev = l0_now;
   tension_prev = tension;
@@ -1079,7 +1079,6 @@ void FixSwimmer::post_force(int vflag)
       xprev[d][k] = disk[d].x[k];
     }
   }
-  time_spent += MPI_Wtime() - t0;
 }
 
 /* ----------------------------------------------------------------------

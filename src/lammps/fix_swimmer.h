@@ -141,6 +141,7 @@ class FixSwimmer : public Fix {
   void build_candidates();
   void compute_forces(int);
   void account_step();
+  void remember_step();
   void close_stroke(double);
   void midpoint(double *) const;
   void check_timestep();
