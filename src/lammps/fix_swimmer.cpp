@@ -769,15 +769,7 @@ void FixSwimmer::setup(int vflag)
   candidates_step = -1;    // a new run: other atoms, other settings
   compute_forces(vflag);
   mass_change_step = 0.0;
-  if (!origin_set && clock_now >= 0.0) {
-    double del[3];
-    for (int k = 0; k < 3; k++) del[k] = xunwrap[0][k] - xunwrap[1][k];
-    const double len = sqrt(dot3(del, del));
-    for (int k = 0; k < 3; k++) direction[k] = del[k] / len;
-    midpoint(mid_start);
-    stroke_open = stroke_now;
-    origin_set = 1;
-  }
+  start_origin();
   remember_step();
   end_of_step();
 }
@@ -1063,6 +1055,24 @@ void FixSwimmer::post_force(int vflag)
 }
 
 /* ----------------------------------------------------------------------
+   once the stroke clock has started: the swimming direction (posterior ->
+   anterior) and the first stroke's midpoint
+------------------------------------------------------------------------- */
+
+void FixSwimmer::start_origin()
+{
+  if (!origin_set && clock_now >= 0.0) {
+    double del[3];
+    for (int k = 0; k < 3; k++) del[k] = xunwrap[0][k] - xunwrap[1][k];
+    const double len = sqrt(dot3(del, del));
+    for (int k = 0; k < 3; k++) direction[k] = del[k] / len;
+    midpoint(mid_start);
+    stroke_open = stroke_now;
+    origin_set = 1;
+  }
+}
+
+/* ----------------------------------------------------------------------
    keep this step's values: the next step's trapezoids start from them
 ------------------------------------------------------------------------- */
 
@@ -1130,16 +1140,7 @@ void FixSwimmer::account_step()
     if (stroke->at(clock_now + 0.5 * update->dt).stroke > kmid) close_stroke(clock_now);
   }
 
-  // the stroke clock starts: swimming direction and the first stroke's midpoint
-  if (!origin_set && clock_now >= 0.0) {
-    double del[3];
-    for (int k = 0; k < 3; k++) del[k] = xunwrap[0][k] - xunwrap[1][k];
-    const double len = sqrt(dot3(del, del));
-    for (int k = 0; k < 3; k++) direction[k] = del[k] / len;
-    midpoint(mid_start);
-    stroke_open = stroke_now;
-    origin_set = 1;
-  }
+  start_origin();
 }
 
 /* ----------------------------------------------------------------------

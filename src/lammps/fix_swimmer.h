@@ -142,6 +142,7 @@ class FixSwimmer : public Fix {
   void compute_forces(int);
   void account_step();
   void remember_step();
+  void start_origin();
   void close_stroke(double);
   void midpoint(double *) const;
   void check_timestep();
