@@ -5,10 +5,12 @@
 
    Collisions per second on one core, printed as a table:
    1. main case: N = 1e4 elastic monodisperse disks at phi = 0.70, periodic,
-      equilibrated first; the full kernel (every feature compiled in, all
-      off) against the stripped kernel, and against the gravity kernel run
-      with g = 0 (what parabolic-flight arithmetic would cost), measured
-      side by side in interleaved rounds, median of each;
+      equilibrated first; the engine as it runs (the kernel of the scene's
+      effects: none) against the general kernel (walls, swimmer and
+      dissipation compiled into the loop and switched off at run time) and
+      against the gravity kernel run with g = 0 (what parabolic-flight
+      arithmetic would cost), measured side by side in interleaved rounds,
+      median of each;
    2. the same with the paper's polydispersity 1.0 +- 0.15;
    3. the dense lid-loaded TC-limited bed of the swimmer scenes (g = 1,
       e = 0.7, t_c = 1e-3, lid line density 100), with and without the
@@ -100,28 +102,28 @@ int main(int argc, char **argv)
     e.run_until(quick ? 10.0 : 20.0);    // melt the lattice, equilibrate
     const double eq_coll = static_cast<double>(e.counters().collisions);
     const double eq_cpu = cpu() - t0;
-    std::vector<double> full, minimal, gravity;
+    const std::string chosen = e.kernel();
+    std::vector<double> engine, general, gravity;
     for (int r = 0; r < rounds; ++r) {
-      e.use_minimal_kernel(false);
-      e.use_gravity_kernel(false);
-      full.push_back(measure(e, seg).collisions);
-      e.use_minimal_kernel(true);
-      minimal.push_back(measure(e, seg).collisions);
-      e.use_minimal_kernel(false);
+      engine.push_back(measure(e, seg).collisions);
+      e.use_general_kernel(true);
+      general.push_back(measure(e, seg).collisions);
+      e.use_general_kernel(false);
       e.use_gravity_kernel(true);
       gravity.push_back(measure(e, seg).collisions);
+      e.use_gravity_kernel(false);
     }
-    e.use_gravity_kernel(false);
-    const double f = median(full), m = median(minimal), g = median(gravity);
-    print_row("mono phi=0.70 N=1e4: full kernel, features off [coll/s]", fmt("%.3e", f),
-              fmt("median of %.0f rounds", rounds));
-    print_row("mono phi=0.70 N=1e4: stripped kernel [coll/s]", fmt("%.3e", m), "no walls/lid/swimmer/TC code");
-    print_row("  cost of features compiled in but off", fmt("%+.1f%%", 100.0 * (m / f - 1.0)),
-              "stripped/full - 1 (target < 2%)");
+    const double f = median(engine), m = median(general), g = median(gravity);
+    print_row("mono phi=0.70 N=1e4: the engine, features off [coll/s]", fmt("%.3e", f),
+              "median of " + std::to_string(rounds) + " rounds, kernel \"" + chosen + "\"");
+    print_row("mono phi=0.70 N=1e4: general kernel [coll/s]", fmt("%.3e", m),
+              "walls/swimmer/dissipation tested, all off");
+    print_row("  saved by running the scene's own kernel", fmt("%+.1f%%", 100.0 * (f / m - 1.0)),
+              "engine/general - 1");
     print_row("mono phi=0.70 N=1e4: gravity kernel with g = 0 [coll/s]", fmt("%.3e", g),
               "what parabolic flights cost");
     print_row("  saved by the straight-flight kernel", fmt("%+.1f%%", 100.0 * (f / g - 1.0)),
-              "full/gravity - 1");
+              "engine/gravity - 1");
     print_row("  equilibration", fmt("%.3e", eq_coll / eq_cpu), fmt("coll/s over %.0f coll", eq_coll));
     print_row("  pressure Z = PA/NkT", fmt("%.4f", e.compressibility()), "collision virial, whole run");
   }
@@ -132,7 +134,7 @@ int main(int argc, char **argv)
     e.run_until(quick ? 10.0 : 20.0);
     std::vector<double> full;
     for (int r = 0; r < rounds; ++r) full.push_back(measure(e, seg).collisions);
-    print_row("poly 1+-0.15 phi=0.70 N=1e4: full kernel [coll/s]", fmt("%.3e", median(full)),
+    print_row("poly 1+-0.15 phi=0.70 N=1e4: the engine [coll/s]", fmt("%.3e", median(full)),
               "the paper's grain sizes");
   }
 

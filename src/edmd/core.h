@@ -16,10 +16,15 @@
    - the lid and the two swimmer disks are "special bodies": not in the
      grid, each with its own member list of the grains that can reach it,
      and a flag bit on each member so a grain checks them without a scan
-   - the kernels are templates on Features: GRAVITY (parabolic flights or
-     straight ones with no g arithmetic at all) and FULL (walls, lid,
-     swimmer, restitution, TC, watchdog; FULL = false is the stripped
-     kernel used only to measure what the full one costs when all is off)
+   - the kernels are templates on Features, one flag per optional effect:
+     GRAVITY (parabolic flights, or straight ones with no g arithmetic at
+     all), WALLS (floor and lid), SWIMMER, DISSIPATION (restitution < 1 and
+     the TC model); the engine runs the kernel with exactly the scene's
+     effects (engine.cpp, dispatch_run), so an effect that is off has no
+     code in the event loop.  The general kernel (WALLS, SWIMMER and
+     DISSIPATION compiled in, each switched by the scene at run time) is
+     kept for benchmarks and for a test that every specialised kernel
+     takes its trajectory bit for bit
 ------------------------------------------------------------------------- */
 
 #ifndef SANDSWIM_EDMD_CORE_H
@@ -58,10 +63,17 @@
 namespace sandswim {
 namespace edmd {
 
-template <bool G, bool F>
+template <bool G, bool W, bool S, bool D>
 struct Features {
-  static constexpr bool GRAVITY = G;
-  static constexpr bool FULL = F;
+  static constexpr bool GRAVITY = G;        // parabolic flights
+  static constexpr bool WALLS = W;          // the floor and/or the lid
+  static constexpr bool SWIMMER = S;        // two growing disks, the stroke clock
+  static constexpr bool DISSIPATION = D;    // a restitution < 1 (and the TC model)
+  // the per-disk collapse watchdog: only where events can pile up (an
+  // inelastic collapse, a disk squeezed by the swimmer or resting on the
+  // floor); the global runaway watchdog runs in every kernel
+  static constexpr bool WATCH = G || S || D;
+  static constexpr int INDEX = (G ? 1 : 0) | (W ? 2 : 0) | (S ? 4 : 0) | (D ? 8 : 0);
 };
 
 // one cache line per disk: what a neighbour's prediction reads, and the
@@ -218,7 +230,7 @@ struct State {
   double g = 0.0;
   double e_gg = 1.0, e_sg = 1.0, e_wall = 1.0, e_lid = 1.0, tc = 0.0;
   double zlo = -0.5, zhi = 0.5;
-  bool use_minimal = false;
+  bool force_general_kernel = false;    // benchmarks, tests: every effect's code in the loop
   bool force_gravity_kernel = false;    // benchmarks only: parabolic code with g = 0
 
   // particles
@@ -478,7 +490,7 @@ inline void advance(State &s, int i)
       if (d.y >= s.Ly) d.y = 0.0;
     }
   }
-  if (F::FULL && s.aux[i].kind != GRAIN) {
+  if (F::SWIMMER && s.aux[i].kind != GRAIN) {
     const int k = s.sw_index(i);
     d.r = s.sw_radius(k, s.now);
     if (s.sw.mass_area) {
@@ -607,7 +619,7 @@ void predict_swimmer(State &s, int i);
 template <class F>
 void predict(State &s, int i)
 {
-  if (F::FULL && s.aux[i].kind != GRAIN) {
+  if (F::SWIMMER && s.aux[i].kind != GRAIN) {
     predict_swimmer<F>(s, i);
     return;
   }
@@ -655,10 +667,10 @@ void predict(State &s, int i)
     }
   }
 
-  if (F::FULL) {
+  if (F::WALLS || F::SWIMMER) {
     const uint8_t f = s.aux[i].flags;
     if (f) {
-      if (f & NEAR_WALL) {
+      if (F::WALLS && (f & NEAR_WALL)) {
         const double h0 = di.y - di.r - s.ywall;
         const double tau = F::GRAVITY ? floor_time(h0, di.vy, s.g) : floor_time_flat(h0, di.vy);
         if (tau < best) {
@@ -667,7 +679,7 @@ void predict(State &s, int i)
           partner = -1;
         }
       }
-      if (f & NEAR_LID) {
+      if (F::WALLS && (f & NEAR_LID)) {
         double yl, vl;
         s.lid_at(now, yl, vl);
         const double tau = lid_time(yl - di.y - di.r, vl - di.vy);
@@ -677,7 +689,7 @@ void predict(State &s, int i)
           partner = s.LID;
         }
       }
-      for (int k = 0; k < 2; ++k) {
+      for (int k = 0; F::SWIMMER && k < 2; ++k) {
         if (!(f & (NEAR_A << k))) continue;
         const int j = s.sw.disk[k];
         double xj, yj, vxj, vyj;
@@ -785,7 +797,7 @@ void predict_lid(State &s)
       partner = j;
     }
   }
-  if (s.sw.on) {
+  if (F::SWIMMER && s.sw.on) {
     for (int k = 0; k < 2; ++k) {
       const int j = s.sw.disk[k];
       double xj, yj, vxj, vyj;
@@ -858,7 +870,7 @@ inline void tally_swimmer_work(State &s, int k, double work, double translation,
 template <class F>
 void collide_pair(State &s, int i, int j)
 {
-  if (F::FULL && s.aux[i].kind == GRAIN && s.aux[j].kind != GRAIN) std::swap(i, j);    // i = swimmer
+  if (F::SWIMMER && s.aux[i].kind == GRAIN && s.aux[j].kind != GRAIN) std::swap(i, j);    // i = swimmer
   advance<F>(s, i);
   advance<F>(s, j);
   Disk &a = s.disk[i];
@@ -872,7 +884,7 @@ void collide_pair(State &s, int i, int j)
   const double sig = a.r + b.r;
   double sdot = 0.0;
   bool swim = false;
-  if (F::FULL) {
+  if (F::SWIMMER) {
     swim = s.aux[i].kind != GRAIN;
     if (swim) sdot = s.rate_of(i) + s.rate_of(j);
   }
@@ -884,7 +896,7 @@ void collide_pair(State &s, int i, int j)
                                                       std::to_string(s.id[j]));
   if (u >= 0.0) {
     ++s.n_null;
-    if (F::FULL) {
+    if (F::WATCH) {
       watchdog(s, i);
       watchdog(s, j);
     }
@@ -893,7 +905,7 @@ void collide_pair(State &s, int i, int j)
     return;
   }
   double e = 1.0;
-  if (F::FULL) {
+  if (F::DISSIPATION) {
     e = swim ? (s.aux[j].kind != GRAIN ? 1.0 : s.e_sg) : s.e_gg;
     if (e < 1.0 && (s.now - ca.tlast < s.tc || s.now - cb.tlast < s.tc)) {
       e = 1.0;
@@ -913,10 +925,12 @@ void collide_pair(State &s, int i, int j)
   ++s.n_pair;
   ++a.count;
   ++b.count;
-  if (F::FULL) {
+  if (F::DISSIPATION) {
     if (e < 1.0) s.dissipated += 0.5 * mu * (1.0 - e * e) * u * u;
     ca.tlast = s.now;
     cb.tlast = s.now;
+  }
+  if (F::SWIMMER) {
     if (swim) {
       ++s.n_swimmer;
       s.sw.total_inflation += J * sdot;
@@ -928,6 +942,8 @@ void collide_pair(State &s, int i, int j)
         tally_swimmer_work(s, s.sw_index(i), work, 0.5 * J * (van + van2), J * sdot);
       }
     }
+  }
+  if (F::WATCH) {
     watchdog(s, i);
     watchdog(s, j);
   }
@@ -945,33 +961,38 @@ void collide_wall(State &s, int i)
   advance<F>(s, i);
   Disk &a = s.disk[i];
   Cold &ca = s.cold[i];
-  const double rate = s.rate_of(i);
+  const double rate = F::SWIMMER ? s.rate_of(i) : 0.0;
   const double w = a.vy - rate;
   if (w >= 0.0) {
     ++s.n_null;
-    watchdog(s, i);
+    if (F::WATCH) watchdog(s, i);
     predict<F>(s, i);
     return;
   }
-  double e = s.e_wall;
-  if (e < 1.0 && s.now - ca.tlast < s.tc) {
-    e = 1.0;
-    ++s.n_tc;
+  double e = 1.0;
+  if (F::DISSIPATION) {
+    e = s.e_wall;
+    if (e < 1.0 && s.now - ca.tlast < s.tc) {
+      e = 1.0;
+      ++s.n_tc;
+    }
   }
   const double vy_new = rate - e * w;
   const double J = ca.m * (vy_new - a.vy);
   a.vy = vy_new;
-  s.dissipated += 0.5 * ca.m * (1.0 - e * e) * w * w;
+  if (F::DISSIPATION) {
+    s.dissipated += 0.5 * ca.m * (1.0 - e * e) * w * w;
+    ca.tlast = s.now;
+  }
   s.wall_impulse += J;
-  ca.tlast = s.now;
-  if (s.aux[i].kind != GRAIN) {
+  if (F::SWIMMER && s.aux[i].kind != GRAIN) {
     s.sw.total_inflation += J * rate;
     s.sw.stroke_inflation += J * rate;
     ++s.n_swimmer;
   }
   ++s.n_wall;
   ++a.count;
-  watchdog(s, i);
+  if (F::WATCH) watchdog(s, i);
   predict<F>(s, i);
 }
 
@@ -984,29 +1005,34 @@ void collide_lid(State &s, int i)
   advance<F>(s, i);
   Disk &a = s.disk[i];
   Cold &ca = s.cold[i];
-  const double rate = s.rate_of(i);
+  const double rate = F::SWIMMER ? s.rate_of(i) : 0.0;
   const double w = s.lid_vy - a.vy - rate;
   if (w >= 0.0) {
     ++s.n_null;
-    watchdog(s, i);
+    if (F::WATCH) watchdog(s, i);
     predict<F>(s, i);
     predict_lid<F>(s);
     return;
   }
-  double e = s.e_lid;
-  if (e < 1.0 && s.now - ca.tlast < s.tc) {
-    e = 1.0;
-    ++s.n_tc;
+  double e = 1.0;
+  if (F::DISSIPATION) {
+    e = s.e_lid;
+    if (e < 1.0 && s.now - ca.tlast < s.tc) {
+      e = 1.0;
+      ++s.n_tc;
+    }
   }
   const double mu = ca.m * s.lid_mass / (ca.m + s.lid_mass);
   const double J = -(1.0 + e) * mu * w;
   const double vl0 = s.lid_vy, va0 = a.vy;
   s.lid_vy += J / s.lid_mass;
   a.vy -= J / ca.m;
-  s.dissipated += 0.5 * mu * (1.0 - e * e) * w * w;
+  if (F::DISSIPATION) {
+    s.dissipated += 0.5 * mu * (1.0 - e * e) * w * w;
+    ca.tlast = s.now;
+  }
   s.lid_impulse += J;
-  ca.tlast = s.now;
-  if (s.aux[i].kind != GRAIN) {
+  if (F::SWIMMER && s.aux[i].kind != GRAIN) {
     s.sw.total_inflation += J * rate;
     s.sw.stroke_inflation += J * rate;
     tally_swimmer_work(s, s.sw_index(i), 0.5 * J * (vl0 + s.lid_vy), 0.5 * J * (va0 + a.vy),
@@ -1016,7 +1042,7 @@ void collide_lid(State &s, int i)
   ++s.n_lidc;
   ++a.count;
   ++s.scount[0];
-  watchdog(s, i);
+  if (F::WATCH) watchdog(s, i);
   predict<F>(s, i);
   predict_lid<F>(s);
 }
@@ -1083,7 +1109,7 @@ void build_list(State &s, int i)
           s.nb_add(j, i);
         }
       }
-  if (F::FULL) special_membership(s, i);
+  if (F::WALLS || F::SWIMMER) special_membership(s, i);
 }
 
 template <class F>
@@ -1091,7 +1117,7 @@ void rebuild(State &s, int i)
 {
   advance<F>(s, i);
   ++s.n_rebuild;
-  if (F::FULL && s.aux[i].kind != GRAIN) {
+  if (F::SWIMMER && s.aux[i].kind != GRAIN) {
     // a swimmer disk: gather the grains whose bounding disks meet its own
     const int k = s.sw_index(i);
     Special &list = s.swimlist[k];
@@ -1216,15 +1242,13 @@ void run_until(State &s, double tend)
                               "edmd: event in the past");
     s.now = t;
     ++s.n_events;
-    if (F::FULL) {
-      s.gw_ring[s.n_events & (State::GW_RING - 1)] = slot;
-      if (--s.gw_left == 0) global_watchdog(s);
-    }
+    s.gw_ring[s.n_events & (State::GW_RING - 1)] = slot;
+    if (--s.gw_left == 0) global_watchdog(s);
     // own event: disk line for a disk, the small table for lid and clock
     const Disk &own = s.disk[slot < s.n ? slot : 0];
     const Event e = slot < s.n ? Event{t, own.type, own.partner, own.pcount, 0u} : s.sev[slot - s.n];
-    if (F::FULL && slot >= s.n) {
-      if (slot == s.LID) {
+    if ((F::WALLS || F::SWIMMER) && slot >= s.n) {
+      if (F::WALLS && slot == s.LID) {
         if (e.type == EV_LID) {
           if (s.disk[e.partner].count != e.pcount) {
             ++s.n_invalid;
@@ -1236,7 +1260,7 @@ void run_until(State &s, double tend)
         } else {
           rebuild_lid<F>(s);
         }
-      } else {
+      } else if (F::SWIMMER && slot == s.CLOCK) {
         clock_event<F>(s);
       }
       continue;
@@ -1255,10 +1279,10 @@ void run_until(State &s, double tend)
         rebuild<F>(s, slot);
         break;
       case EV_WALL:
-        if (F::FULL) collide_wall<F>(s, slot);
+        if (F::WALLS) collide_wall<F>(s, slot);
         break;
       case EV_LID:
-        if (F::FULL) {
+        if (F::WALLS) {
           if (s.scount[0] != e.pcount) {
             ++s.n_invalid;
             advance<F>(s, slot);

@@ -151,11 +151,14 @@ class Engine {
   void save_checkpoint(const std::string &path) const;
   std::string log() const;
 
-  // the stripped kernel (no walls, lid, swimmer, dissipation, watchdog):
-  // exists to measure what the full kernel costs with all features off
-  bool minimal_kernel_allowed() const;
-  void use_minimal_kernel(bool on);
-  bool using_minimal_kernel() const;
+  // the event loop has only the effects the scene uses (gravity, walls,
+  // swimmer, dissipation); kernel() names them, e.g. "flat" or
+  // "gravity walls swimmer dissipation".  The general kernel has walls,
+  // swimmer and dissipation compiled in and switched at run time: it takes
+  // the same trajectory bit for bit, and exists for benchmarks (what the
+  // specialisation saves) and tests
+  std::string kernel() const;
+  void use_general_kernel(bool on);
   // the gravity kernel even when g = 0 (benchmarks: what gravity arithmetic costs)
   void use_gravity_kernel(bool on);
 

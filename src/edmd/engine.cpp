@@ -7,18 +7,21 @@
 
 #include "core.h"
 
+#include <array>
 #include <cinttypes>
 #include <cstring>
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <utility>
 
 namespace sandswim {
 namespace edmd {
 
-using FullFlat = Features<false, true>;
-using FullGravity = Features<true, true>;
-using Minimal = Features<false, false>;
+// the general kernels: walls, swimmer and dissipation compiled in, each
+// switched by the scene at run time (setup, and benchmarks and tests)
+using GeneralFlat = Features<false, true, true, true>;
+using GeneralGravity = Features<true, true, true, true>;
 
 namespace {
 
@@ -324,16 +327,40 @@ static void init_events(State &s)
   }
   s.sev.assign(2, Event{NEVER, EV_NONE, -1, 0u, 0u});
   for (int i = 0; i < s.n; ++i) predict<F>(s, i);
-  if (F::FULL && s.lid) predict_lid<F>(s);
-  if (F::FULL && s.sw.on) predict_clock(s);
+  if (F::WALLS && s.lid) predict_lid<F>(s);
+  if (F::SWIMMER && s.sw.on) predict_clock(s);
 }
 
-static void dispatch_run(State &s, double t)
+// the kernel for each combination of effects, by Features::INDEX
+using RunFn = void (*)(State &, double);
+
+template <int K>
+static void run_kernel(State &s, double t)
 {
-  if (s.use_minimal) run_until<Minimal>(s, t);
-  else if (s.g > 0.0 || s.force_gravity_kernel) run_until<FullGravity>(s, t);
-  else run_until<FullFlat>(s, t);
+  run_until<Features<(K & 1) != 0, (K & 2) != 0, (K & 4) != 0, (K & 8) != 0>>(s, t);
 }
+
+template <int... K>
+static constexpr std::array<RunFn, sizeof...(K)> kernel_table(std::integer_sequence<int, K...>)
+{
+  return {{&run_kernel<K>...}};
+}
+
+static constexpr std::array<RunFn, 16> KERNELS = kernel_table(std::make_integer_sequence<int, 16>{});
+
+// the effects the scene has, as a Features::INDEX; the general kernel
+// when a benchmark or test asked for it
+static int kernel_index(const State &s)
+{
+  const bool gravity = s.g > 0.0 || s.force_gravity_kernel;
+  if (s.force_general_kernel) return (gravity ? 1 : 0) | 2 | 4 | 8;
+  const bool walls = !s.periodic_y || s.lid;
+  const bool dissipation = s.e_gg < 1.0 || (s.sw.on && s.e_sg < 1.0) ||
+                           (!s.periodic_y && s.e_wall < 1.0) || (s.lid && s.e_lid < 1.0);
+  return (gravity ? 1 : 0) | (walls ? 2 : 0) | (s.sw.on ? 4 : 0) | (dissipation ? 8 : 0);
+}
+
+static void dispatch_run(State &s, double t) { KERNELS[kernel_index(s)](s, t); }
 
 /* ---------------------------------------------------------------------- */
 
@@ -701,8 +728,8 @@ void Engine::setup(const DataFile &data)
   for (int i = 0; i < n; ++i) s.aux[i].rb = float_up(s.disk[i].r);
   for (int i = 0; i < n; ++i) {
     if (s.aux[i].kind != GRAIN) continue;
-    if (s.g > 0.0) build_list<FullGravity>(s, i);
-    else build_list<FullFlat>(s, i);
+    if (s.g > 0.0) build_list<GeneralGravity>(s, i);
+    else build_list<GeneralFlat>(s, i);
   }
   if (w.on) {
     // the swimmer disks gather their grains
@@ -718,8 +745,8 @@ void Engine::setup(const DataFile &data)
   }
 
   s.now = 0.0;
-  if (s.g > 0.0) init_events<FullGravity>(s);
-  else init_events<FullFlat>(s);
+  if (s.g > 0.0) init_events<GeneralGravity>(s);
+  else init_events<GeneralFlat>(s);
   s.energy0 = 0.0;
   s.energy0 = energy().total();
   global_watchdog_reset(s, sc);
@@ -1218,7 +1245,7 @@ void serialize(Ar &ar, State &s)
   ar.pod(s.tc);
   ar.pod(s.zlo);
   ar.pod(s.zhi);
-  ar.pod(s.use_minimal);
+  ar.pod(s.force_general_kernel);    // (a "minimal kernel" flag before: same trajectories)
   ar.pod(s.force_gravity_kernel);
   ar.vec(s.disk);
   ar.vec(s.id);
@@ -1398,21 +1425,17 @@ Engine Engine::load_checkpoint(const std::string &path)
 
 /* ---------------------------------------------------------------------- */
 
-bool Engine::minimal_kernel_allowed() const
-{
-  const State &s = *s_;
-  return s.periodic_y && s.g == 0.0 && !s.lid && !s.sw.on && s.e_gg == 1.0;
-}
+void Engine::use_general_kernel(bool on) { s_->force_general_kernel = on; }
 
-void Engine::use_minimal_kernel(bool on)
+std::string Engine::kernel() const
 {
-  if (on && !minimal_kernel_allowed())
-    throw InputError("the minimal kernel needs a periodic, gravity-free, elastic scene with no "
-                     "lid and no swimmer");
-  s_->use_minimal = on;
+  const int k = kernel_index(*s_);
+  std::string name = (k & 1) ? "gravity" : "flat";
+  if (k & 2) name += " walls";
+  if (k & 4) name += " swimmer";
+  if (k & 8) name += " dissipation";
+  return name;
 }
-
-bool Engine::using_minimal_kernel() const { return s_->use_minimal; }
 
 void Engine::use_gravity_kernel(bool on) { s_->force_gravity_kernel = on; }
 

@@ -404,7 +404,8 @@ void export_Engine(py::module &m)
       .def("check_invariants", &Engine::check_invariants)
       .def("write_dump", &Engine::write_dump, py::arg("path"), py::arg("append") = false)
       .def("save_checkpoint", &Engine::save_checkpoint, py::arg("path"))
-      .def("use_minimal_kernel", &Engine::use_minimal_kernel, py::arg("on"))
+      .def("use_general_kernel", &Engine::use_general_kernel, py::arg("on"))
+      .def_property_readonly("kernel", &Engine::kernel)
       .def_property_readonly("scene_text", [](const Engine &e) { return e.scene().to_text(); });
 }
 

@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 using namespace sandswim::edmd;
 
@@ -120,26 +122,96 @@ TEST(EdmdPhysics, ElasticBedWithGravityAndLidConservesEnergy)
 }
 
 /* ----------------------------------------------------------------------
-   the stripped kernel and the full one with every feature off take
-   bit-for-bit the same trajectory (the full one adds no arithmetic)
+   the engine runs the kernel of the scene's effects; the general kernel
+   (walls, swimmer and dissipation compiled in, switched at run time)
+   takes the same trajectory bit for bit, for every kind of scene: the
+   specialised kernels only leave out code that would do nothing
 ------------------------------------------------------------------------- */
 
-TEST(EdmdPhysics, FullKernelWithFeaturesOffEqualsMinimal)
+namespace {
+
+struct KernelCase {
+  const char *name;
+  Scene scene;
+  DataFile data;
+  double time;
+  const char *kernel;
+};
+
+std::vector<KernelCase> kernel_cases()
 {
-  const DataFile d = hex_lattice(20, 20, 0.5, 0.15, 8);
-  Engine a(periodic_gas(), d), b(periodic_gas(), d);
-  b.use_minimal_kernel(true);
-  a.run_until(40.0);
-  b.run_until(40.0);
-  EXPECT_GT(a.counters().collisions, 50000u);
-  EXPECT_EQ(a.counters().collisions, b.counters().collisions);
-  EXPECT_EQ(a.positions(), b.positions());
-  EXPECT_EQ(a.velocities(), b.velocities());
-  // features that are on refuse the stripped kernel
-  Scene sc = periodic_gas();
-  sc.restitution_grain = 0.7;
-  Engine c(sc, d);
-  EXPECT_THROW(c.use_minimal_kernel(true), InputError);
+  std::vector<KernelCase> cases;
+  const DataFile gas = hex_lattice(20, 20, 0.5, 0.15, 8);
+  cases.push_back({"elastic gas", periodic_gas(), gas, 40.0, "flat"});
+  Scene cool = periodic_gas();
+  cool.restitution_grain = 0.9;
+  cool.tc = 0.0;
+  cases.push_back({"inelastic gas", cool, gas, 5.0, "flat dissipation"});
+  BedSpec spec;
+  spec.columns = 16;
+  spec.layers = 10;
+  spec.seed = 4;
+  Scene box;    // floor and a very heavy lid, no gravity, elastic
+  box.restitution_grain = 1.0;
+  box.temperature = 1.0;
+  box.lid = true;
+  box.lid_density = 1e4;
+  cases.push_back({"elastic box with a floor", box, lattice_bed(spec), 20.0, "flat walls"});
+  Scene lid = box;
+  lid.gravity = 1.0;
+  lid.lid_density = 5.0;
+  cases.push_back({"elastic bed under a lid", lid, lattice_bed(spec), 20.0, "gravity walls"});
+  Scene tc = lid;
+  tc.restitution_grain = 0.7;
+  tc.lid_density = 100.0;
+  cases.push_back({"TC bed under a lid", tc, lattice_bed(spec), 10.0, "gravity walls dissipation"});
+  BedSpec sspec = spec;
+  sspec.columns = 30;
+  sspec.layers = 16;
+  sspec.swimmer = true;
+  sspec.dplus = 5.0;
+  Scene sw = tc;
+  sw.swimmer = true;
+  sw.anterior = 1;
+  sw.posterior = 2;
+  sw.stroke.dplus = 5.0;
+  sw.stroke.period = 1.0;
+  cases.push_back({"swimmer in a TC bed", sw, lattice_bed(sspec), 3.0,
+                   "gravity walls swimmer dissipation"});
+  Scene esw = sw;
+  esw.restitution_grain = 1.0;
+  esw.restitution_swimmer = 1.0;
+  cases.push_back({"swimmer in an elastic bed", esw, lattice_bed(sspec), 3.0,
+                   "gravity walls swimmer"});
+  return cases;
+}
+
+}    // namespace
+
+TEST(EdmdPhysics, EveryKernelEqualsTheGeneralOne)
+{
+  for (const KernelCase &k : kernel_cases()) {
+    SCOPED_TRACE(k.name);
+    Engine a(k.scene, k.data), b(k.scene, k.data);
+    EXPECT_EQ(a.kernel(), k.kernel);
+    b.use_general_kernel(true);
+    const bool gravity = k.scene.gravity > 0.0;
+    EXPECT_EQ(b.kernel(), std::string(gravity ? "gravity" : "flat") + " walls swimmer dissipation");
+    a.run_until(k.time);
+    b.run_until(k.time);
+    EXPECT_GT(a.counters().collisions, 4000u);
+    EXPECT_EQ(a.counters().events, b.counters().events);
+    EXPECT_EQ(a.counters().collisions, b.counters().collisions);
+    EXPECT_EQ(a.counters().wall, b.counters().wall);
+    EXPECT_EQ(a.counters().lid, b.counters().lid);
+    EXPECT_EQ(a.counters().tc_elastic, b.counters().tc_elastic);
+    EXPECT_EQ(a.positions(), b.positions());
+    EXPECT_EQ(a.velocities(), b.velocities());
+    EXPECT_EQ(a.radii(), b.radii());
+    EXPECT_EQ(a.lid_height(), b.lid_height());
+    EXPECT_EQ(a.energy().dissipated, b.energy().dissipated);
+    EXPECT_EQ(a.energy().work_inflation, b.energy().work_inflation);
+  }
 }
 
 /* ----------------------------------------------------------------------
