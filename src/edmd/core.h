@@ -282,8 +282,8 @@ struct State {
   double wd_window = 1e-6;
   uint32_t wd_max = 1000;
 
-  // global runaway watchdog (not in checkpoints: it restarts its average
-  // on resume, which changes no trajectory)
+  // global runaway watchdog (in checkpoints from v3: a resumed run trips
+  // where the uninterrupted one would)
   static constexpr int GW_RING = 256;    // last event slots, to name the culprits
   uint64_t gw_block = 100000, gw_left = 100000;
   double gw_rate = 1e4, gw_stall = 1e-9;

@@ -1164,7 +1164,10 @@ void Engine::write_dump(const std::string &path, bool append) const
 
 namespace {
 
-static constexpr const char *CHECKPOINT_MAGIC = "sandswim-edmd-checkpoint v2";
+// v3 adds the global watchdog's running average; v2 files still load (the
+// average then restarts on resume, which changes no trajectory)
+static constexpr const char *CHECKPOINT_MAGIC = "sandswim-edmd-checkpoint v3";
+static constexpr const char *CHECKPOINT_MAGIC_V2 = "sandswim-edmd-checkpoint v2";
 
 struct Writer {
   std::ofstream out;
@@ -1223,7 +1226,7 @@ struct Reader {
 };
 
 template <class Ar>
-void serialize(Ar &ar, State &s)
+void serialize(Ar &ar, State &s, int version)
 {
   ar.pod(s.n);
   ar.pod(s.LID);
@@ -1373,6 +1376,16 @@ void serialize(Ar &ar, State &s)
   ar.pod(s.next_checkpoint);
   ar.pod(s.dump_frames);
   ar.str(s.log);
+  if (version >= 3) {
+    // the global watchdog: a resumed run trips exactly where an
+    // uninterrupted one would (block size, rate and stall come from the scene)
+    ar.pod(s.gw_left);
+    ar.pod(s.gw_t);
+    ar.pod(s.gw_hist_events);
+    ar.pod(s.gw_hist_time);
+    ar.pod(s.gw_blocks);
+    ar.pod(s.gw_ring);
+  }
 }
 
 }    // namespace
@@ -1390,7 +1403,7 @@ void Engine::save_checkpoint(const std::string &path) const
     std::string base = s_->scene.base_dir;
     w.str(scene);
     w.str(base);
-    serialize(w, *s_);
+    serialize(w, *s_, 3);
     w.out.flush();
     if (!w.out) throw InputError("writing checkpoint '" + path + "' failed");
   }
@@ -1406,10 +1419,11 @@ Engine Engine::load_checkpoint(const std::string &path)
   if (!r.in) throw InputError("cannot open checkpoint '" + path + "'");
   std::string magic, scene_text, base;
   r.str(magic);
-  if (magic != CHECKPOINT_MAGIC) {
+  const int version = magic == CHECKPOINT_MAGIC ? 3 : magic == CHECKPOINT_MAGIC_V2 ? 2 : 0;
+  if (version == 0) {
     if (magic.rfind("sandswim-edmd-checkpoint ", 0) == 0)
       throw InputError("checkpoint '" + path + "' has format '" + magic + "'; this build reads '" +
-                       CHECKPOINT_MAGIC + "' only");
+                       CHECKPOINT_MAGIC + "' and v2 only");
     throw InputError("'" + path + "' is not a sandswim-edmd checkpoint");
   }
   r.str(scene_text);
@@ -1417,8 +1431,24 @@ Engine Engine::load_checkpoint(const std::string &path)
   Engine e;
   e.s_->scene = Scene::from_text(scene_text, path + " (scene)");
   e.s_->scene.base_dir = base;
-  serialize(r, *e.s_);
-  global_watchdog_reset(*e.s_, e.s_->scene);
+  State &st = *e.s_;
+  serialize(r, st, version);
+  // block size, rate and stall from the scene; the running average from
+  // the file (v3) or started afresh (v2)
+  const uint64_t left = st.gw_left;
+  const double gw_t = st.gw_t, hist_events = st.gw_hist_events, hist_time = st.gw_hist_time;
+  const int blocks = st.gw_blocks;
+  int32_t ring[State::GW_RING];
+  std::copy(st.gw_ring, st.gw_ring + State::GW_RING, ring);
+  global_watchdog_reset(st, st.scene);
+  if (version >= 3) {
+    st.gw_left = std::min(left, st.gw_block);
+    st.gw_t = gw_t;
+    st.gw_hist_events = hist_events;
+    st.gw_hist_time = hist_time;
+    st.gw_blocks = blocks;
+    std::copy(ring, ring + State::GW_RING, st.gw_ring);
+  }
   e.open_outputs(true);
   return e;
 }

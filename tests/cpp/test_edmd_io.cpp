@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -355,6 +356,32 @@ TEST(EdmdCheckpoint, ResumedRunEqualsUninterrupted)
   std::ofstream(junk) << "hello";
   EXPECT_NE(error_of([&] { Engine::load_checkpoint(junk); }).find("truncated or unreadable"),
             std::string::npos);
+
+  // the v2 layout (no global watchdog state at the end) still loads and
+  // resumes the same trajectory; an unknown version is refused by name
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string v3 = "sandswim-edmd-checkpoint v3";
+  const std::size_t at = bytes.find(v3);
+  ASSERT_EQ(at, 8u);    // after its 8-byte length
+  const std::size_t tail = 8 + 8 + 8 + 8 + 4 + 256 * 4;    // the v3 watchdog fields
+  std::string v2 = bytes.substr(0, bytes.size() - tail);
+  v2[at + v3.size() - 1] = '2';
+  const std::string v2path = tmp_path("checkpoint_v2.bin");
+  std::ofstream(v2path, std::ios::binary) << v2;
+  Engine old = Engine::load_checkpoint(v2path);
+  old.run_until(t_end);
+  EXPECT_EQ(old.positions(), straight.positions());
+  EXPECT_EQ(old.counters().events, straight.counters().events);
+  v2[at + v3.size() - 1] = '1';
+  std::ofstream(v2path, std::ios::binary) << v2;
+  EXPECT_NE(error_of([&] { Engine::load_checkpoint(v2path); })
+                .find("has format 'sandswim-edmd-checkpoint v1'; this build reads "
+                      "'sandswim-edmd-checkpoint v3' and v2 only"),
+            std::string::npos);
 }
 
 /* ----------------------------------------------------------------------
@@ -483,4 +510,32 @@ TEST(EdmdWatchdog, GlobalWatchdogStopsARateJump)
   sc.watchdog_rate = 1e4;
   Engine f(sc, squeeze_bed());
   EXPECT_EQ(watchdog_stop(f, 5.0), "");
+}
+
+/* ----------------------------------------------------------------------
+   a resumed run's global watchdog trips exactly where the uninterrupted
+   run's does: its running average travels in the checkpoint (v3)
+------------------------------------------------------------------------- */
+
+TEST(EdmdWatchdog, GlobalWatchdogResumesFromACheckpoint)
+{
+  Scene sc = squeeze_scene();
+  sc.tc = 1e-3;
+  sc.watchdog_block = 1000;
+  sc.watchdog_rate = 1.2;
+  Engine a(sc, squeeze_bed());
+  const std::string trip = watchdog_stop(a, 20.0);
+  ASSERT_EQ(trip.rfind("runaway watchdog: 1000 events from t = ", 0), 0u) << trip;
+  const uint64_t events = a.counters().events;
+  ASSERT_GE(events, 4000u);    // blocks of history before the trip
+
+  // the same run, checkpointed after half of those events and resumed
+  Engine b(sc, squeeze_bed());
+  while (b.counters().events < events / 2) b.run_until(b.time() + 1e-3);
+  const std::string path = ::testing::TempDir() + "edmd_watchdog_resume.chk";
+  b.save_checkpoint(path);
+  Engine c = Engine::load_checkpoint(path);
+  EXPECT_EQ(watchdog_stop(c, 20.0), trip);
+  EXPECT_EQ(c.counters().events, events);
+  std::remove(path.c_str());
 }
