@@ -146,6 +146,13 @@ std::string watchdog_message(const State &s, int i)
     partner = "no partner";
   std::string hint = s.tc > 0.0 ? "a disk squeezed between growing disks, the floor or the lid"
                                 : "inelastic collapse (tc is 0: the TC model is off) or a squeezed disk";
+  if (e.type == EV_WALL && s.g > 0.0) {
+    // bounces on the floor come every 2 w / g: a vanishing rise w is a Zeno state
+    const double w = s.disk[i].vy - s.rate_of(i);
+    hint = "a disk all but resting on the floor (its gap rate is " + num(w) +
+           ", so it bounces every " + num(2.0 * std::fabs(w) / s.g) + " time units)" +
+           (s.tc > 0.0 || s.e_wall >= 1.0 ? std::string() : ", from inelastic collapse (tc is 0: the TC model is off)");
+  }
   return "collapse watchdog: atom " + std::to_string(s.id[i]) + " (" + kind_name(s.aux[i].kind) +
          ") had " + std::to_string(s.wd_max) + " events within " + num(s.wd_window) +
          " time units, at t = " + num(s.now) + " near y = " + num(s.disk[i].y + s.ylo) +
@@ -636,6 +643,20 @@ void Engine::setup(const DataFile &data)
       }
     }
   }
+
+  // a grain at rest on the floor under gravity: no sequence of hard-disk
+  // events can hold it up (it would meet the floor again at once, for ever)
+  if (s.g > 0.0 && !s.periodic_y)
+    for (int i = 0; i < n; ++i) {
+      const Disk &d = s.disk[i];
+      if (s.aux[i].kind == GRAIN && d.y - d.r - s.ywall <= 0.0 && d.vy == 0.0)
+        throw InputError("atom " + std::to_string(s.id[i]) + " at y = " + num(d.y + s.ylo) +
+                         " with radius " + num(d.r) + " rests on the floor at y = " +
+                         num(s.ywall + s.ylo) +
+                         " with vertical velocity 0 under gravity: a hard disk cannot rest on "
+                         "a floor (it would collide with it infinitely often); give the disks "
+                         "velocities ('temperature T') or lift it off the floor");
+    }
 
   // shells
   s.shell = sc.shell > 0.0 ? sc.shell : 0.3 * dmean;

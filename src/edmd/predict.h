@@ -87,6 +87,12 @@ inline double growing_pair_time(double dx, double dy, double dvx, double dvy, do
    disk above a fixed floor under gravity g >= 0:
    h(tau) = h0 + w tau - g tau^2 / 2 = 0 with h0 = y - R - ywall and
    w = vy - dR/dt (gap rate).  Stable forms of the positive root.
+   In contact or a round-off overlap (h0 <= 0) closing collides now.  An
+   overlap deeper than the rise (w >= 0 but w^2 < 2 g |h0|: the parabola
+   never clears the floor) comes back to its height after 2 w / g; "now"
+   would find it opening again, for ever.  w = 0 in contact is a disk at
+   rest on the floor, which a hard disk under gravity cannot be: the setup
+   refuses it (engine.cpp).
 ------------------------------------------------------------------------- */
 
 inline double floor_time(double h0, double w, double g)
@@ -97,7 +103,7 @@ inline double floor_time(double h0, double w, double g)
   }
   if (h0 <= 0.0 && w < 0.0) return 0.0;
   const double disc = w * w + 2.0 * g * h0;
-  if (disc < 0.0) return 0.0;    // deep overlap that gravity will not open
+  if (disc < 0.0) return 2.0 * w / g;    // h0 < 0 and w >= 0 here
   const double sq = std::sqrt(disc);
   if (w >= 0.0) return (w + sq) / g;
   return 2.0 * h0 / (sq - w);

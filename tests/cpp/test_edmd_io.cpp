@@ -280,6 +280,28 @@ TEST(EdmdScene, BadStartsAreNamed)
   EXPECT_NE(error_of([&] { Engine(Scene(), d); })
                 .find("atom 1 at y = 0.2 with radius 0.5 reaches below the floor at y = 0"),
             std::string::npos);
+  // at rest on the floor under gravity: refused, named, with the way out
+  d = DataFile::parse(GOOD_DATA, "data.test");
+  d.y[0] = 0.5;
+  Scene sg;
+  sg.gravity = 1.0;
+  EXPECT_NE(error_of([&] { Engine(sg, d); })
+                .find("atom 1 at y = 0.5 with radius 0.5 rests on the floor at y = 0 with "
+                      "vertical velocity 0 under gravity"),
+            std::string::npos);
+  EXPECT_NO_THROW(Engine(Scene(), d));    // without gravity it just sits there
+  d.vy[0] = 1e-3;    // rising: it bounces, every 2 vy / g
+  Engine bouncing(sg, d);
+  bouncing.run_until(0.5);
+  EXPECT_GE(bouncing.counters().wall, 200u);
+  // from a round-off overlap deeper than its rise (vy^2 < 2 g |h0|): it
+  // bounces every 2 vy / g too, and does not stay stuck at t = 0
+  d.y[0] = 0.5 - 1e-13;
+  d.vy[0] = 1e-7;
+  Engine deep(sg, d);
+  deep.run_until(1e-5);
+  EXPECT_GE(deep.counters().wall, 40u);
+  EXPECT_LT(deep.counters().events, 1000u);
   // a lid set below the top disk
   Scene sl;
   sl.lid = true;

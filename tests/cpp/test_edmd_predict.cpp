@@ -161,6 +161,11 @@ TEST(EdmdPredict, FloorUnderGravity)
   EXPECT_NEAR(floor_time(0.0, 1.5, 1.0), 3.0, 1e-15);
   // round-off overlap, falling: now
   EXPECT_EQ(floor_time(-1e-15, -1.0, 1.0), 0.0);
+  // round-off overlap deeper than the rise (w^2 < 2 g |h0|), opening:
+  // back at this height after 2 w / g, not at once (that would loop)
+  EXPECT_DOUBLE_EQ(floor_time(-1e-12, 1e-9, 1.0), 2e-9);
+  // a shallower one: when it crosses the floor's height on the way down
+  EXPECT_NEAR(floor_time(-1e-15, 0.25, 2.0), 0.25, 1e-13);
   // no gravity
   EXPECT_EQ(floor_time_flat(1.0, 1.0), NEVER);
   EXPECT_DOUBLE_EQ(floor_time_flat(1.0, -4.0), 0.25);
