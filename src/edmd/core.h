@@ -851,6 +851,20 @@ inline void watchdog(State &s, int i)
 }
 
 /* ----------------------------------------------------------------------
+   restitution e0 of a collision, unless the TC model makes it elastic:
+   a partner collided less than tc ago (tlast: the latest partner's time)
+------------------------------------------------------------------------- */
+
+inline double tc_restitution(State &s, double e0, double tlast)
+{
+  if (e0 < 1.0 && s.now - tlast < s.tc) {
+    ++s.n_tc;
+    return 1.0;
+  }
+  return e0;
+}
+
+/* ----------------------------------------------------------------------
    work of a swimmer disk on its surroundings
 ------------------------------------------------------------------------- */
 
@@ -905,13 +919,9 @@ void collide_pair(State &s, int i, int j)
     return;
   }
   double e = 1.0;
-  if (F::DISSIPATION) {
-    e = swim ? (s.aux[j].kind != GRAIN ? 1.0 : s.e_sg) : s.e_gg;
-    if (e < 1.0 && (s.now - ca.tlast < s.tc || s.now - cb.tlast < s.tc)) {
-      e = 1.0;
-      ++s.n_tc;
-    }
-  }
+  if (F::DISSIPATION)
+    e = tc_restitution(s, swim ? (s.aux[j].kind != GRAIN ? 1.0 : s.e_sg) : s.e_gg,
+                       std::max(ca.tlast, cb.tlast));
   const double mu = ca.m * cb.m / (ca.m + cb.m);
   const double J = -(1.0 + e) * mu * u;
   const double van = a.vx * nx + a.vy * ny;
@@ -969,14 +979,7 @@ void collide_wall(State &s, int i)
     predict<F>(s, i);
     return;
   }
-  double e = 1.0;
-  if (F::DISSIPATION) {
-    e = s.e_wall;
-    if (e < 1.0 && s.now - ca.tlast < s.tc) {
-      e = 1.0;
-      ++s.n_tc;
-    }
-  }
+  const double e = F::DISSIPATION ? tc_restitution(s, s.e_wall, ca.tlast) : 1.0;
   const double vy_new = rate - e * w;
   const double J = ca.m * (vy_new - a.vy);
   a.vy = vy_new;
@@ -1014,14 +1017,7 @@ void collide_lid(State &s, int i)
     predict_lid<F>(s);
     return;
   }
-  double e = 1.0;
-  if (F::DISSIPATION) {
-    e = s.e_lid;
-    if (e < 1.0 && s.now - ca.tlast < s.tc) {
-      e = 1.0;
-      ++s.n_tc;
-    }
-  }
+  const double e = F::DISSIPATION ? tc_restitution(s, s.e_lid, ca.tlast) : 1.0;
   const double mu = ca.m * s.lid_mass / (ca.m + s.lid_mass);
   const double J = -(1.0 + e) * mu * w;
   const double vl0 = s.lid_vy, va0 = a.vy;

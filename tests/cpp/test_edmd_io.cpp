@@ -479,6 +479,17 @@ DataFile squeeze_bed()
   return lattice_bed(b);
 }
 
+// a healthy bed settling under the lid, with a bound of 1.2 on the rate
+// relative to the running average: its rising event rate trips the bound
+Scene rate_jump_scene()
+{
+  Scene sc = squeeze_scene();
+  sc.tc = 1e-3;
+  sc.watchdog_block = 1000;
+  sc.watchdog_rate = 1.2;
+  return sc;
+}
+
 std::string watchdog_stop(Engine &e, double t)
 {
   try {
@@ -517,12 +528,7 @@ TEST(EdmdWatchdog, GlobalWatchdogStopsAStall)
 
 TEST(EdmdWatchdog, GlobalWatchdogStopsARateJump)
 {
-  // a healthy bed settling under the lid, with a bound of 1.2 on the rate
-  // relative to the running average: its rising event rate trips the bound
-  Scene sc = squeeze_scene();
-  sc.tc = 1e-3;
-  sc.watchdog_block = 1000;
-  sc.watchdog_rate = 1.2;
+  Scene sc = rate_jump_scene();
   Engine e(sc, squeeze_bed());
   const std::string msg = watchdog_stop(e, 20.0);
   EXPECT_EQ(msg.rfind("runaway watchdog: 1000 events from t = ", 0), 0u) << msg;
@@ -541,10 +547,7 @@ TEST(EdmdWatchdog, GlobalWatchdogStopsARateJump)
 
 TEST(EdmdWatchdog, GlobalWatchdogResumesFromACheckpoint)
 {
-  Scene sc = squeeze_scene();
-  sc.tc = 1e-3;
-  sc.watchdog_block = 1000;
-  sc.watchdog_rate = 1.2;
+  const Scene sc = rate_jump_scene();
   Engine a(sc, squeeze_bed());
   const std::string trip = watchdog_stop(a, 20.0);
   ASSERT_EQ(trip.rfind("runaway watchdog: 1000 events from t = ", 0), 0u) << trip;
