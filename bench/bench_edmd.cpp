@@ -61,16 +61,6 @@ Rate measure(Engine &e, double dt)
   return r;
 }
 
-Scene gas_scene()
-{
-  Scene sc;
-  sc.periodic_y = true;
-  sc.restitution_grain = 1.0;
-  sc.temperature = 1.0;
-  sc.seed = 1;
-  return sc;
-}
-
 void print_row(const char *name, const std::string &value, const std::string &note)
 {
   std::printf("| %-58s | %14s | %-40s |\n", name, value.c_str(), note.c_str());
@@ -97,7 +87,7 @@ int main(int argc, char **argv)
 
   // 1. main case
   {
-    Engine e(gas_scene(), hex_lattice(100, 100, 0.70, 0.0, 7));
+    Engine e(gas_scene(1.0, 1), hex_lattice(100, 100, 0.70, 0.0, 7));
     const double t0 = cpu();
     e.run_until(quick ? 10.0 : 20.0);    // melt the lattice, equilibrate
     const double eq_coll = static_cast<double>(e.counters().collisions);
@@ -130,7 +120,7 @@ int main(int argc, char **argv)
 
   // 2. polydisperse
   {
-    Engine e(gas_scene(), hex_lattice(100, 100, 0.70, 0.15, 7));
+    Engine e(gas_scene(1.0, 1), hex_lattice(100, 100, 0.70, 0.15, 7));
     e.run_until(quick ? 10.0 : 20.0);
     std::vector<double> full;
     for (int r = 0; r < rounds; ++r) full.push_back(measure(e, seg).collisions);
@@ -139,15 +129,9 @@ int main(int argc, char **argv)
   }
 
   // 3. the swimmer scenes' bed
-  for (int with_swimmer = 1; with_swimmer >= 0; --with_swimmer) {
-    BedSpec b;
-    b.columns = 100;
-    b.layers = 50;
-    b.swimmer = true;
-    b.dplus = 10.0;
-    b.seed = 3;
-    DataFile d = lattice_bed(b);
-    if (!with_swimmer) {
+  for (int swimmer = 1; swimmer >= 0; --swimmer) {
+    DataFile d = swimmer_bed(100, 50, 10.0, 3);
+    if (!swimmer) {
       // the same bed with the two swimmer atoms removed
       DataFile g = d;
       auto keep = [&](std::vector<double> &v) { v.erase(v.begin(), v.begin() + 2); };
@@ -158,18 +142,8 @@ int main(int argc, char **argv)
       g.iy.erase(g.iy.begin(), g.iy.begin() + 2);
       d = g;
     }
-    Scene sc;
-    sc.gravity = 1.0;
-    sc.lid = true;
-    sc.temperature = 0.2;
-    if (with_swimmer) {
-      sc.swimmer = true;
-      sc.anterior = 1;
-      sc.posterior = 2;
-      sc.stroke.dplus = 10.0;
-      sc.stroke.period = 2.0;
-    }
-    Engine e(sc, d);
+    const Scene bed = lid_bed_scene(0.2);
+    Engine e(swimmer ? with_swimmer(bed, 10.0, 2.0) : bed, d);
     e.run_until(quick ? 10.0 : 12.0);    // the lid compacts the bed: TC-limited from t ~ 10
     const Counters a = e.counters();
     const double t0 = cpu();
@@ -179,7 +153,7 @@ int main(int argc, char **argv)
     const Counters c = e.counters();
     const double ev = (c.events - a.events) / w;
     const std::string name = std::string("TC-limited lid bed, ") + std::to_string(e.size()) +
-                             (with_swimmer ? " disks, swimmer D+=10" : " grains, no swimmer");
+                             (swimmer ? " disks, swimmer D+=10" : " grains, no swimmer");
     print_row((name + " [events/s]").c_str(), fmt("%.3e", ev),
               fmt("%.0f%% TC-elastic collisions",
                   100.0 * (c.tc_elastic - a.tc_elastic) / double(c.collisions - a.collisions)));

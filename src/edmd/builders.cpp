@@ -169,5 +169,45 @@ DataFile lattice_bed(const BedSpec &spec)
   return d;
 }
 
+DataFile swimmer_bed(int columns, int layers, double dplus, uint64_t seed)
+{
+  BedSpec b;
+  b.columns = columns;
+  b.layers = layers;
+  b.swimmer = true;
+  b.dplus = dplus;
+  b.seed = seed;
+  return lattice_bed(b);
+}
+
+Scene gas_scene(double temperature, uint64_t seed)
+{
+  Scene sc;
+  sc.periodic_y = true;
+  sc.restitution_grain = 1.0;
+  sc.temperature = temperature;
+  sc.seed = seed;
+  return sc;
+}
+
+Scene lid_bed_scene(double temperature)
+{
+  Scene sc;
+  sc.gravity = 1.0;
+  sc.lid = true;
+  sc.temperature = temperature;
+  return sc;
+}
+
+Scene with_swimmer(Scene sc, double dplus, double period)
+{
+  sc.swimmer = true;
+  sc.anterior = 1;
+  sc.posterior = 2;
+  sc.stroke.dplus = dplus;
+  sc.stroke.period = period;
+  return sc;
+}
+
 }    // namespace edmd
 }    // namespace sandswim

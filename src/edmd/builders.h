@@ -10,6 +10,7 @@
 #define SANDSWIM_EDMD_BUILDERS_H
 
 #include "data_file.h"
+#include "scene.h"
 
 #include <cstdint>
 
@@ -63,6 +64,21 @@ struct BedSpec {
 };
 
 DataFile lattice_bed(const BedSpec &spec);
+
+// lattice_bed with a swimmer of diameter dplus (the other fields default)
+DataFile swimmer_bed(int columns, int layers, double dplus, uint64_t seed);
+
+/* ----------------------------------------------------------------------
+   scenes for these configurations (the paper's defaults otherwise)
+------------------------------------------------------------------------- */
+
+// an elastic gas, periodic in x and y, thermalised at `temperature`
+Scene gas_scene(double temperature, uint64_t seed);
+// the swimmer scenes' setting: gravity 1, the heavy lid, grains
+// thermalised at `temperature`
+Scene lid_bed_scene(double temperature);
+// the scene with the swimmer on atoms 1 and 2 (where lattice_bed puts it)
+Scene with_swimmer(Scene sc, double dplus, double period);
 
 }    // namespace edmd
 }    // namespace sandswim

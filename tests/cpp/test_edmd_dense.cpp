@@ -17,22 +17,8 @@ using namespace sandswim::edmd;
 
 TEST(EdmdDense, TenMillionEventsWithoutOverlap)
 {
-  BedSpec b;
-  b.columns = 40;
-  b.layers = 24;
-  b.swimmer = true;
-  b.dplus = 6.0;
-  b.seed = 31;
-  Scene sc;
-  sc.gravity = 1.0;
-  sc.lid = true;
-  sc.swimmer = true;
-  sc.anterior = 1;
-  sc.posterior = 2;
-  sc.stroke.dplus = 6.0;
-  sc.stroke.period = 1.0;    // fast strokes: many growing-disk contacts
-  sc.temperature = 0.5;
-  Engine e(sc, lattice_bed(b));
+  // fast strokes: many growing-disk contacts
+  Engine e(with_swimmer(lid_bed_scene(0.5), 6.0, 1.0), swimmer_bed(40, 24, 6.0, 31));
   double worst = -1.0;
   int checks = 0;
   while (e.counters().events < 10000000u) {

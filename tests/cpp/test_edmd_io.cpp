@@ -65,30 +65,9 @@ Velocities
 3 0.0 -1.0 0.0 0 0 0
 )";
 
-Scene bed_scene()
-{
-  Scene sc;
-  sc.gravity = 1.0;
-  sc.lid = true;
-  sc.swimmer = true;
-  sc.anterior = 1;
-  sc.posterior = 2;
-  sc.stroke.dplus = 6.0;
-  sc.stroke.period = 1.0;
-  sc.temperature = 0.3;
-  return sc;
-}
+Scene bed_scene() { return with_swimmer(lid_bed_scene(0.3), 6.0, 1.0); }
 
-DataFile bed_data()
-{
-  BedSpec b;
-  b.columns = 24;
-  b.layers = 14;
-  b.swimmer = true;
-  b.dplus = 6.0;
-  b.seed = 12;
-  return lattice_bed(b);
-}
+DataFile bed_data() { return swimmer_bed(24, 14, 6.0, 12); }
 
 }    // namespace
 
@@ -452,32 +431,15 @@ namespace {
 
 Scene squeeze_scene()
 {
-  Scene sc;
-  sc.gravity = 1.0;
-  sc.lid = true;
+  Scene sc = with_swimmer(lid_bed_scene(0.2), 4.0, 0.5);
   sc.lid_density = 1e6;
-  sc.swimmer = true;
-  sc.anterior = 1;
-  sc.posterior = 2;
-  sc.stroke.dplus = 4.0;
-  sc.stroke.period = 0.5;
   sc.restitution_grain = 0.5;
   sc.restitution_wall = 0.5;
   sc.tc = 0.0;
-  sc.temperature = 0.2;
   return sc;
 }
 
-DataFile squeeze_bed()
-{
-  BedSpec b;
-  b.columns = 20;
-  b.layers = 8;
-  b.swimmer = true;
-  b.dplus = 4.0;
-  b.seed = 3;
-  return lattice_bed(b);
-}
+DataFile squeeze_bed() { return swimmer_bed(20, 8, 4.0, 3); }
 
 // a healthy bed settling under the lid, with a bound of 1.2 on the rate
 // relative to the running average: its rising event rate trips the bound

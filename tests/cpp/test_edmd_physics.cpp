@@ -23,15 +23,7 @@ void run_collisions(Engine &e, uint64_t collisions, double dt)
   while (e.counters().collisions < target) e.run_until(e.time() + dt);
 }
 
-Scene periodic_gas()
-{
-  Scene sc;
-  sc.periodic_y = true;
-  sc.restitution_grain = 1.0;
-  sc.temperature = 1.0;
-  sc.seed = 5;
-  return sc;
-}
+Scene periodic_gas() { return gas_scene(1.0, 5); }
 
 /* ----------------------------------------------------------------------
    Reference equation of state of the hard-disk fluid: the virial series
@@ -165,23 +157,14 @@ std::vector<KernelCase> kernel_cases()
   tc.restitution_grain = 0.7;
   tc.lid_density = 100.0;
   cases.push_back({"TC bed under a lid", tc, lattice_bed(spec), 10.0, "gravity walls dissipation"});
-  BedSpec sspec = spec;
-  sspec.columns = 30;
-  sspec.layers = 16;
-  sspec.swimmer = true;
-  sspec.dplus = 5.0;
-  Scene sw = tc;
-  sw.swimmer = true;
-  sw.anterior = 1;
-  sw.posterior = 2;
-  sw.stroke.dplus = 5.0;
-  sw.stroke.period = 1.0;
-  cases.push_back({"swimmer in a TC bed", sw, lattice_bed(sspec), 3.0,
+  const DataFile sbed = swimmer_bed(30, 16, 5.0, spec.seed);
+  const Scene sw = with_swimmer(tc, 5.0, 1.0);
+  cases.push_back({"swimmer in a TC bed", sw, sbed, 3.0,
                    "gravity walls swimmer dissipation"});
   Scene esw = sw;
   esw.restitution_grain = 1.0;
   esw.restitution_swimmer = 1.0;
-  cases.push_back({"swimmer in an elastic bed", esw, lattice_bed(sspec), 3.0,
+  cases.push_back({"swimmer in an elastic bed", esw, sbed, 3.0,
                    "gravity walls swimmer"});
   return cases;
 }

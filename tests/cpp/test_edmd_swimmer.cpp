@@ -35,35 +35,16 @@ DataFile lone_swimmer(double dplus)
   return d;
 }
 
-Scene swimmer_scene(double dplus, double period)
-{
-  Scene sc;
-  sc.swimmer = true;
-  sc.anterior = 1;
-  sc.posterior = 2;
-  sc.stroke.dplus = dplus;
-  sc.stroke.period = period;
-  return sc;
-}
+Scene swimmer_scene(double dplus, double period) { return with_swimmer(Scene(), dplus, period); }
 
 Scene bed_scene(double dplus, double period)
 {
-  Scene sc = swimmer_scene(dplus, period);
-  sc.gravity = 1.0;
-  sc.lid = true;
-  sc.temperature = 0.3;
-  return sc;
+  return with_swimmer(lid_bed_scene(0.3), dplus, period);
 }
 
 DataFile small_bed(double dplus, int columns, int layers, uint64_t seed)
 {
-  BedSpec b;
-  b.columns = columns;
-  b.layers = layers;
-  b.swimmer = true;
-  b.dplus = dplus;
-  b.seed = seed;
-  return lattice_bed(b);
+  return swimmer_bed(columns, layers, dplus, seed);
 }
 
 double swimmer_energy(const Engine &e, double g)
