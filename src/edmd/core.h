@@ -646,26 +646,22 @@ void predict(State &s, int i)
     dx = s.min_image_x(dx);
     dy = s.min_image_y(dy);
     const double dvx = dj.vx - di.vx;
-    // one rarely taken branch: approach (b < 0), a real root (disc >= 0)
-    // and a root before the best so far, c / den < best without the
-    // division (den > 0 when b < 0); an overlap left by round-off
-    // (c <= 0) collides now.  The approach test alone is a coin flip per
-    // neighbour, so the three are combined without short-circuit.
+    // no branch: the root where the disks approach (b < 0) and meet
+    // (disc >= 0), else NEVER; the earliest kept with selects.  An overlap
+    // left by round-off (c <= 0) collides now.  (den > 0 when b < 0;
+    // otherwise the quotient, inf or NaN, is not selected.)
     const double b = dx * dvx + dy * dvy;
     const double sig = di.r + dj.r;
     const double c = dx * dx + dy * dy - sig * sig;
     const double v2 = dvx * dvx + dvy * dvy;
     const double disc = b * b - v2 * c;
-    const double cc = max_zero(c);
     const double den = std::sqrt(max_zero(disc)) - b;
-    const double lim = select_double((b < 0.0) & (disc >= 0.0), best * den, -1.0);
-    if (cc < lim) {
-      const double tau = cc / den;
-      best = tau;
-      type = EV_PAIR;
-      partner = j;
-    }
+    const double tau = select_time((b < 0.0) & (disc >= 0.0), max_zero(c) / den);
+    const bool earlier = tau < best;
+    best = select_double(earlier, tau, best);
+    partner = earlier ? j : partner;
   }
+  if (partner >= 0) type = EV_PAIR;
 
   if (F::WALLS || F::SWIMMER) {
     const uint8_t f = s.aux[i].flags;
