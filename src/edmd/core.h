@@ -632,7 +632,64 @@ void predict(State &s, int i)
   const int nn = s.aux[i].nnb;
   // start every neighbour's cache line on its way before the first is used
   for (int k = 0; k < nn; ++k) __builtin_prefetch(&s.disk[list[k]]);
-  for (int k = 0; k < nn; ++k) {
+  int k = 0;
+#if defined(__SSE2__) && !defined(SANDSWIM_EDMD_SCALAR)
+  // two neighbours at a time: lane by lane the same IEEE operations in the
+  // same order as the scalar loop below, so the same roots bit for bit
+  if (nn >= 2) {
+    const __m128d zero = _mm_setzero_pd();
+    const __m128d never = _mm_set1_pd(NEVER);
+    const __m128d vnow = _mm_set1_pd(now);
+    const __m128d xi = _mm_set1_pd(di.x), yi = _mm_set1_pd(di.y);
+    const __m128d vxi = _mm_set1_pd(di.vx), vyi = _mm_set1_pd(di.vy);
+    const __m128d ri = _mm_set1_pd(di.r);
+    const __m128d Lx = _mm_set1_pd(s.Lx), hLx = _mm_set1_pd(s.hLx), mhLx = _mm_set1_pd(-s.hLx);
+    const __m128d Ly = _mm_set1_pd(s.Ly), hLy = _mm_set1_pd(s.hLy), mhLy = _mm_set1_pd(-s.hLy);
+    const __m128d half_g = _mm_set1_pd(0.5 * s.g), g = _mm_set1_pd(s.g);
+    // x - L where x > h, x + L where x < -h, else x (min_image_x's branches)
+    auto image = [](__m128d x, __m128d L, __m128d h, __m128d mh) {
+      const __m128d hi = _mm_cmpgt_pd(x, h), lo = _mm_cmplt_pd(x, mh);
+      const __m128d mid = _mm_andnot_pd(_mm_or_pd(hi, lo), x);
+      return _mm_or_pd(mid, _mm_or_pd(_mm_and_pd(hi, _mm_sub_pd(x, L)),
+                                      _mm_and_pd(lo, _mm_add_pd(x, L))));
+    };
+    for (; k + 1 < nn; k += 2) {
+      const int j0 = list[k], j1 = list[k + 1];
+      const Disk &a = s.disk[j0];
+      const Disk &b = s.disk[j1];
+      const __m128d dt = _mm_sub_pd(vnow, _mm_setr_pd(a.t, b.t));
+      const __m128d vxj = _mm_setr_pd(a.vx, b.vx), vyj = _mm_setr_pd(a.vy, b.vy);
+      __m128d dx = _mm_sub_pd(_mm_add_pd(_mm_setr_pd(a.x, b.x), _mm_mul_pd(vxj, dt)), xi);
+      __m128d dy = _mm_sub_pd(_mm_add_pd(_mm_setr_pd(a.y, b.y), _mm_mul_pd(vyj, dt)), yi);
+      __m128d dvy = _mm_sub_pd(vyj, vyi);
+      if (F::GRAVITY) {
+        dy = _mm_sub_pd(dy, _mm_mul_pd(_mm_mul_pd(half_g, dt), dt));
+        dvy = _mm_sub_pd(dvy, _mm_mul_pd(g, dt));
+      }
+      dx = image(dx, Lx, hLx, mhLx);
+      if (s.periodic_y) dy = image(dy, Ly, hLy, mhLy);
+      const __m128d dvx = _mm_sub_pd(vxj, vxi);
+      const __m128d bb = _mm_add_pd(_mm_mul_pd(dx, dvx), _mm_mul_pd(dy, dvy));
+      const __m128d sig = _mm_add_pd(ri, _mm_setr_pd(a.r, b.r));
+      const __m128d c =
+          _mm_sub_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(sig, sig));
+      const __m128d v2 = _mm_add_pd(_mm_mul_pd(dvx, dvx), _mm_mul_pd(dvy, dvy));
+      const __m128d disc = _mm_sub_pd(_mm_mul_pd(bb, bb), _mm_mul_pd(v2, c));
+      const __m128d den = _mm_sub_pd(_mm_sqrt_pd(_mm_max_pd(disc, zero)), bb);
+      const __m128d ok = _mm_and_pd(_mm_cmplt_pd(bb, zero), _mm_cmpge_pd(disc, zero));
+      const __m128d tau = _mm_or_pd(_mm_and_pd(ok, _mm_div_pd(_mm_max_pd(c, zero), den)),
+                                    _mm_andnot_pd(ok, never));
+      const double t0 = _mm_cvtsd_f64(tau), t1 = _mm_cvtsd_f64(_mm_unpackhi_pd(tau, tau));
+      const bool e0 = t0 < best;
+      best = select_double(e0, t0, best);
+      partner = e0 ? j0 : partner;
+      const bool e1 = t1 < best;
+      best = select_double(e1, t1, best);
+      partner = e1 ? j1 : partner;
+    }
+  }
+#endif
+  for (; k < nn; ++k) {
     const int j = list[k];
     const Disk &dj = s.disk[j];
     const double dt = now - dj.t;
