@@ -1,17 +1,26 @@
 # The event-driven engine (issue 4): library sandswim_edmd, CLI sandswim-edmd,
 # Python module sandswim._edmd.  No LAMMPS dependency.
 
-add_library(sandswim_edmd STATIC engine.cpp scene.cpp data_file.cpp builders.cpp)
-target_include_directories(sandswim_edmd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sandswim_edmd PUBLIC sandswim_model)
-# sqrt without errno lets the compiler keep it inline in the prediction loops;
-# no -ffast-math: the kernels rely on IEEE comparisons and exact rounding.
-target_compile_options(sandswim_edmd PRIVATE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -Wall -Wextra>)
 option(SANDSWIM_EDMD_NATIVE "Compile the EDMD kernels for this CPU (-march=native)" OFF)
-if(SANDSWIM_EDMD_NATIVE)
-  target_compile_options(sandswim_edmd PRIVATE -march=native)
-endif()
+
+function(sandswim_edmd_library name)
+  add_library(${name} STATIC engine.cpp scene.cpp data_file.cpp builders.cpp)
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC sandswim_model)
+  # sqrt without errno lets the compiler keep it inline in the prediction
+  # loops; no -ffast-math: the kernels rely on IEEE comparisons and rounding.
+  target_compile_options(${name} PRIVATE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -Wall -Wextra>)
+  if(SANDSWIM_EDMD_NATIVE)
+    target_compile_options(${name} PRIVATE -march=native)
+  endif()
+endfunction()
+
+sandswim_edmd_library(sandswim_edmd)
+# the benchmark's reference build: only the kernel without effects exists
+# (bench/features_off.sh compares it with the engine)
+sandswim_edmd_library(sandswim_edmd_flat_only)
+target_compile_definitions(sandswim_edmd_flat_only PRIVATE SANDSWIM_EDMD_FLAT_ONLY)
 
 add_executable(sandswim-edmd main.cpp)
 target_link_libraries(sandswim-edmd PRIVATE sandswim_edmd)

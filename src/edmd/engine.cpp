@@ -353,7 +353,16 @@ static constexpr std::array<RunFn, sizeof...(K)> kernel_table(std::integer_seque
   return {{&run_kernel<K>...}};
 }
 
-static constexpr std::array<RunFn, 16> KERNELS = kernel_table(std::make_integer_sequence<int, 16>{});
+#ifndef SANDSWIM_EDMD_FLAT_ONLY
+static constexpr int NKERNELS = 16;
+#else
+// a benchmark's reference build (bench/features_off.sh): only the kernel
+// with no effects exists, as if walls, swimmer, dissipation and gravity
+// had never been written
+static constexpr int NKERNELS = 1;
+#endif
+static constexpr std::array<RunFn, NKERNELS> KERNELS =
+    kernel_table(std::make_integer_sequence<int, NKERNELS>{});
 
 // the effects the scene has, as a Features::INDEX; the general kernel
 // when a benchmark or test asked for it
@@ -367,7 +376,14 @@ static int kernel_index(const State &s)
   return (gravity ? 1 : 0) | (walls ? 2 : 0) | (s.sw.on ? 4 : 0) | (dissipation ? 8 : 0);
 }
 
-static void dispatch_run(State &s, double t) { KERNELS[kernel_index(s)](s, t); }
+static void dispatch_run(State &s, double t)
+{
+  const int k = kernel_index(s);
+  if (k >= NKERNELS)
+    throw InputError("this engine was built with SANDSWIM_EDMD_FLAT_ONLY (a benchmark's "
+                     "reference): it runs periodic, elastic, gravity-free scenes only");
+  KERNELS[k](s, t);
+}
 
 /* ---------------------------------------------------------------------- */
 
