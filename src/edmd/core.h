@@ -938,6 +938,10 @@ template <class F>
 void collide_pair(State &s, int i, int j)
 {
   if (F::SWIMMER && s.aux[i].kind == GRAIN && s.aux[j].kind != GRAIN) std::swap(i, j);    // i = swimmer
+  // both neighbour lists on their way while the collision is resolved
+  const int32_t *list_j = &s.nb[static_cast<std::size_t>(j) * s.cap];
+  __builtin_prefetch(&s.nb[static_cast<std::size_t>(i) * s.cap]);
+  __builtin_prefetch(list_j);
   advance<F>(s, i);
   advance<F>(s, j);
   Disk &a = s.disk[i];
@@ -1012,6 +1016,8 @@ void collide_pair(State &s, int i, int j)
   }
   (void) van;
   (void) vbn;
+  // j's neighbours' lines on their way while i predicts
+  for (int k = 0, nn = s.aux[j].nnb; k < nn; ++k) __builtin_prefetch(&s.disk[list_j[k]]);
   predict<F>(s, i);
   predict<F>(s, j);
 }
