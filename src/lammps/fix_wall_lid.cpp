@@ -54,6 +54,9 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
   extscalar = 1;
   extvector = -1;
   energy_global_flag = 1;
+  // fix_modify virial yes adds the lid's contact forces to the virial
+  // (pressure and stress/atom), as the stock walls do; off by default
+  virial_global_flag = virial_peratom_flag = 1;
 
   // energies and forces are extensive, the rest intensive
   extlist = new int[NOUTPUT];
@@ -299,9 +302,10 @@ void FixWallLid::initial_integrate(int /*vflag*/)
 
 /* ---------------------------------------------------------------------- */
 
-void FixWallLid::post_force(int /*vflag*/)
+void FixWallLid::post_force(int vflag)
 {
   const int accumulate = update->setupflag ? 0 : 1;
+  v_init(vflag);
   lid_contacts(accumulate);
   force_applied = applied_force();
 
@@ -317,8 +321,9 @@ void FixWallLid::post_force(int /*vflag*/)
    during minimization the lid is a wall at its height
 ------------------------------------------------------------------------- */
 
-void FixWallLid::min_post_force(int /*vflag*/)
+void FixWallLid::min_post_force(int vflag)
 {
+  v_init(vflag);
   lid_contacts(0);
   force_applied = applied_force();
   force_drag = 0.0;
@@ -378,6 +383,8 @@ void FixWallLid::lid_contacts(int accumulate)
     const double meff = mode == FIXED ? rmass[i] : sandswim::effective_mass(rmass[i], mass);
     const double fn = contact.force(delta, vn, meff);
     f[i][axis] -= fn;
+    // virial of the contact force about the lid: (-fn) (x - height) = fn gap
+    if (evflag) v_tally(axis, i, fn * gap);
     local[0] += fn;
     local[1] += contact.energy(delta);
     local[2] += (fn - kn * delta) * vn;

@@ -100,6 +100,30 @@ def test_fix_modify_energy_adds_only_the_potential_energy_to_pe():
     lmp.close()
 
 
+def test_fix_modify_virial_adds_the_lid_force_to_pressure_and_stress():
+    # one disk at rest pressed into a fixed lid: contact force kn delta at
+    # gap 0.45 from the lid; its virial fn * gap enters pyy = W / area and
+    # the per-atom stress only with fix_modify virial yes
+    fn, gap, area = KN * 0.05, 0.45, 8.0 * 20.0
+    for virial, expected in (("no", 0.0), ("yes", fn * gap / area)):
+        lmp = new_lammps()
+        scene_2d(lmp, width=8.0, atoms=[(4.0, 10.25 - gap, 1.0)], gravity=0.0, bottom=False)
+        lmp.command("fix nve all nve/sphere")
+        lmp.command("fix lid all wall/lid kn 1e4 mode fixed height 10.25")
+        lmp.command(f"fix_modify lid virial {virial}")
+        lmp.command("compute s all stress/atom NULL")
+        lmp.command("compute sy all reduce sum c_s[2]")
+        lmp.command("thermo_style custom step pyy c_sy")
+        lmp.command("run 0")
+        assert lid_vector(lmp, 3) == pytest.approx(fn, rel=1e-12)
+        pyy = lmp.extract_compute("thermo_press", 0, 1)[1]
+        assert pyy == pytest.approx(expected, rel=1e-12, abs=1e-12)
+        # stress/atom is minus the per-atom virial (pressure x volume units)
+        assert lmp.extract_compute("sy", 0, 0) == pytest.approx(-expected * area, rel=1e-12,
+                                                                abs=1e-9)
+        lmp.close()
+
+
 def test_gravity_keyword_needs_no_fix_gravity():
     lmp = new_lammps()
     scene_2d(lmp, atoms=[(4.0, 0.5, 1.0)], gravity=0.0)
