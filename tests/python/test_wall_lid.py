@@ -401,7 +401,7 @@ thermo_modify norm no format float %.15g
 
 
 def lid_rows(proc_dir):
-    """The rows fix ave/time wrote: step, height, velocity, force."""
+    """The rows fix ave/time wrote: step, height, velocity, force (and pyy)."""
     rows = []
     for line in (proc_dir / "lid.dat").read_text().splitlines():
         if line.startswith("#"):
@@ -453,8 +453,10 @@ print "FINAL $(f_lid[1]:%.15g) $(f_lid[2]:%.15g)"
 
 @pytest.mark.mpi
 def test_same_lid_on_1_2_4_ranks(tmp_path):
-    deck = BED_DECK + ("fix out all ave/time 100 1 100 f_lid[1] f_lid[2] f_lid[3] file lid.dat "
-                       "format ' %.15g'\nrun 10000\n")
+    # with the lid's virial in the pressure (pyy, the last column)
+    deck = BED_DECK + ("fix_modify lid virial yes\n"
+                       "fix out all ave/time 100 1 100 f_lid[1] f_lid[2] f_lid[3] "
+                       "c_thermo_press[2] file lid.dat format ' %.15g'\nrun 10000\n")
     results = []
     for n in (1, 2, 4):
         d = tmp_path / f"np{n}"
@@ -469,6 +471,7 @@ def test_same_lid_on_1_2_4_ranks(tmp_path):
         np.testing.assert_allclose(other[:, 1], ref[:, 1], rtol=1e-9)
         np.testing.assert_allclose(other[:, 2], ref[:, 2], rtol=1e-6, atol=1e-9)
         np.testing.assert_allclose(other[:, 3], ref[:, 3], rtol=1e-6, atol=1e-6)
+        np.testing.assert_allclose(other[:, 4], ref[:, 4], rtol=1e-6, atol=1e-6)
 
 
 # ---------------------------------------------------------------------------
