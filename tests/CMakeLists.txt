@@ -20,6 +20,19 @@ foreach(src ${SANDSWIM_CPP_TESTS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cpp)
 endforeach()
 
+# the SSE2 two-lane and the scalar pair-prediction loops take the same
+# trajectories, bit for bit (two builds of one program, outputs compared)
+if(TARGET sandswim_edmd_scalar)
+  add_executable(edmd_lanes cpp/edmd_lanes.cpp)
+  target_link_libraries(edmd_lanes PRIVATE sandswim_edmd)
+  add_executable(edmd_lanes_scalar cpp/edmd_lanes.cpp)
+  target_link_libraries(edmd_lanes_scalar PRIVATE sandswim_edmd_scalar)
+  add_test(NAME EdmdLanes.ScalarLoopTakesTheSameTrajectories
+           COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:edmd_lanes>
+                   -DB=$<TARGET_FILE:edmd_lanes_scalar> -P ${CMAKE_CURRENT_SOURCE_DIR}/cpp/same_output.cmake)
+  set_tests_properties(EdmdLanes.ScalarLoopTakesTheSameTrajectories PROPERTIES LABELS cpp)
+endif()
+
 # one ctest entry runs the whole pytest suite against this build
 add_test(NAME pytest
          COMMAND ${SANDSWIM_PYTHON} -m pytest -q -ra ${CMAKE_CURRENT_SOURCE_DIR}/python

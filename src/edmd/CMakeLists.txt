@@ -9,8 +9,12 @@ function(sandswim_edmd_library name)
   target_link_libraries(${name} PUBLIC sandswim_model)
   # sqrt without errno lets the compiler keep it inline in the prediction
   # loops; no -ffast-math: the kernels rely on IEEE comparisons and rounding.
+  # No fused multiply-adds either (GCC fuses by default wherever FMA exists,
+  # e.g. with SANDSWIM_EDMD_NATIVE, and not alike in every kernel): every
+  # kernel, the SSE2 and the scalar prediction loops and every CPU then
+  # round alike, bit for bit.
   target_compile_options(${name} PRIVATE
-    $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -Wall -Wextra>)
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -ffp-contract=off -Wall -Wextra>)
   if(SANDSWIM_EDMD_NATIVE)
     target_compile_options(${name} PRIVATE -march=native)
   endif()
@@ -21,6 +25,12 @@ sandswim_edmd_library(sandswim_edmd)
 # (bench/features_off.sh compares it with the engine)
 sandswim_edmd_library(sandswim_edmd_flat_only)
 target_compile_definitions(sandswim_edmd_flat_only PRIVATE SANDSWIM_EDMD_FLAT_ONLY)
+# the prediction loop without its SSE2 two-lane part, for the test that
+# both take the same trajectories (tests/cpp/edmd_lanes.cpp)
+if(SANDSWIM_BUILD_TESTS)
+  sandswim_edmd_library(sandswim_edmd_scalar)
+  target_compile_definitions(sandswim_edmd_scalar PRIVATE SANDSWIM_EDMD_SCALAR)
+endif()
 
 add_executable(sandswim-edmd main.cpp)
 target_link_libraries(sandswim-edmd PRIVATE sandswim_edmd)

@@ -660,12 +660,14 @@ void Engine::setup(const DataFile &data)
     }
   }
 
-  // a grain at rest on the floor under gravity: no sequence of hard-disk
-  // events can hold it up (it would meet the floor again at once, for ever)
+  // a disk at rest on the floor under gravity: no sequence of hard-disk
+  // events can hold it up (it would meet the floor again at once, for ever).
+  // Swimmer disks too: before the stroke clock's first event their radii
+  // do not change, so their gap rate is their vy.
   if (s.g > 0.0 && !s.periodic_y)
     for (int i = 0; i < n; ++i) {
       const Disk &d = s.disk[i];
-      if (s.aux[i].kind == GRAIN && d.y - d.r - s.ywall <= 0.0 && d.vy == 0.0)
+      if (d.y - d.r - s.ywall <= 0.0 && d.vy == 0.0)
         throw InputError("atom " + std::to_string(s.id[i]) + " at y = " + num(d.y + s.ylo) +
                          " with radius " + num(d.r) + " rests on the floor at y = " +
                          num(s.ywall + s.ylo) +

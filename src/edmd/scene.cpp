@@ -207,6 +207,13 @@ std::string Scene::problem() const
   if (periodic_y && lid) return "a lid needs boundary_y wall, not periodic";
   if (periodic_y && gravity > 0.0)
     return "gravity " + fmt(gravity) + " needs boundary_y wall (a floor), not periodic";
+  // a disk that stops dead on the floor under gravity rests there, which no
+  // sequence of hard-disk events can represent (it meets the floor again
+  // at once, for ever; the TC model cannot help a contact that is not closing)
+  if (gravity > 0.0 && restitution_wall == 0.0)
+    return "restitution_wall 0 under gravity " + fmt(gravity) +
+           " would stop disks dead on the floor, where hard disks cannot rest; use a "
+           "restitution_wall above 0";
   if (swimmer) {
     if (anterior < 0 || posterior < 0)
       return "the swimmer needs 'anterior ID' and 'posterior ID' (atom IDs of the data file)";

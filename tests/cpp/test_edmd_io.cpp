@@ -205,6 +205,16 @@ TEST(EdmdScene, InconsistentScenesAreRejected)
   sc.gravity = 1.0;
   EXPECT_NE(error_of([&] { Engine(sc, d); }).find("gravity 1 needs boundary_y wall"),
             std::string::npos);
+  // stopping dead on the floor under gravity: refused
+  sc = Scene();
+  sc.gravity = 1.0;
+  sc.restitution_wall = 0.0;
+  EXPECT_NE(error_of([&] { Engine(sc, d); })
+                .find("scene: restitution_wall 0 under gravity 1 would stop disks dead on the "
+                      "floor, where hard disks cannot rest"),
+            std::string::npos);
+  sc.restitution_wall = 0.1;
+  EXPECT_NO_THROW(Engine(sc, d));
   sc = Scene();
   sc.swimmer = true;
   EXPECT_NE(error_of([&] { Engine(sc, d); }).find("needs 'anterior ID'"), std::string::npos);
@@ -215,9 +225,11 @@ TEST(EdmdScene, InconsistentScenesAreRejected)
   EXPECT_NE(error_of([&] { Engine(sc, d); }).find("posterior atom ID 9 is not in the data file"),
             std::string::npos);
   sc.posterior = 2;
+  // the anterior (atom 1, diameter 1) matches D- = dplus / 2; the posterior does not
   EXPECT_NE(error_of([&] { Engine(sc, d); })
-                .find("anterior atom 1 has diameter 1 in the data file, but the stroke starts at D- = 1"),
-            std::string::npos - 1);
+                .find("swimmer: posterior atom 2 has diameter 1 in the data file, but the "
+                      "stroke starts at D+ = 2 (anterior D-, posterior D+)"),
+            std::string::npos);
   sc.dminus_set = true;
   sc.stroke.dminus = 3.0;
   EXPECT_NE(error_of([&] { Engine(sc, d); }).find("dminus 3.000000 must be smaller than dplus"),
@@ -269,6 +281,19 @@ TEST(EdmdScene, BadStartsAreNamed)
                       "vertical velocity 0 under gravity"),
             std::string::npos);
   EXPECT_NO_THROW(Engine(Scene(), d));    // without gravity it just sits there
+  {
+    // a swimmer disk resting on the floor is refused alike
+    BedSpec b;
+    b.columns = 20;
+    b.layers = 6;
+    b.swimmer = true;
+    b.dplus = 4.0;
+    b.swimmer_y = 2.0;    // the posterior (D+ = 4) touches the floor
+    Scene sw = with_swimmer(sg, 4.0, 1.0);
+    EXPECT_NE(error_of([&] { Engine(sw, lattice_bed(b)); })
+                  .find("atom 2 at y = 2 with radius 2 rests on the floor at y = 0"),
+              std::string::npos);
+  }
   d.vy[0] = 1e-3;    // rising: it bounces, every 2 vy / g
   Engine bouncing(sg, d);
   bouncing.run_until(0.5);

@@ -116,7 +116,8 @@ TEST(EdmdPhysics, ElasticBedWithGravityAndLidConservesEnergy)
 /* ----------------------------------------------------------------------
    the engine runs the kernel of the scene's effects; the general kernel
    (walls, swimmer and dissipation compiled in, switched at run time)
-   takes the same trajectory bit for bit, for every kind of scene: the
+   takes the same trajectory bit for bit, for every kind of scene (14,
+   among them each pair class as the only dissipative one): the
    specialised kernels only leave out code that would do nothing
 ------------------------------------------------------------------------- */
 
@@ -166,6 +167,31 @@ std::vector<KernelCase> kernel_cases()
   esw.restitution_swimmer = 1.0;
   cases.push_back({"swimmer in an elastic bed", esw, sbed, 3.0,
                    "gravity walls swimmer"});
+  // dissipation from one pair class only: each must pick the kernel with it
+  Scene floor_only = lid;
+  floor_only.restitution_wall = 0.8;
+  cases.push_back({"inelastic floor only", floor_only, lattice_bed(spec), 20.0,
+                   "gravity walls dissipation"});
+  Scene lid_only = lid;
+  lid_only.restitution_lid = 0.8;
+  cases.push_back({"inelastic lid only", lid_only, lattice_bed(spec), 20.0,
+                   "gravity walls dissipation"});
+  Scene sg_only = esw;
+  sg_only.restitution_swimmer = 0.8;
+  cases.push_back({"inelastic swimmer contacts only", sg_only, sbed, 3.0,
+                   "gravity walls swimmer dissipation"});
+  Scene box_floor = box;
+  box_floor.restitution_wall = 0.8;
+  cases.push_back({"box with an inelastic floor", box_floor, lattice_bed(spec), 20.0,
+                   "flat walls dissipation"});
+  // swimmers without gravity: on a floor under a lid, and in a periodic gas
+  cases.push_back({"swimmer in a box", with_swimmer(box, 5.0, 1.0), sbed, 3.0,
+                   "flat walls swimmer"});
+  cases.push_back({"swimmer in a periodic gas", with_swimmer(periodic_gas(), 5.0, 1.0), sbed,
+                   3.0, "flat swimmer"});
+  Scene cool_sw = with_swimmer(periodic_gas(), 5.0, 1.0);
+  cool_sw.restitution_grain = 0.9;
+  cases.push_back({"swimmer in a cooling gas", cool_sw, sbed, 3.0, "flat swimmer dissipation"});
   return cases;
 }
 

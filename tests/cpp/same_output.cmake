@@ -1,0 +1,12 @@
+# cmake -DA=exe -DB=exe -P same_output.cmake: runs both, fails unless their
+# standard outputs are identical (and both succeed)
+execute_process(COMMAND ${A} OUTPUT_VARIABLE out_a RESULT_VARIABLE rc_a)
+execute_process(COMMAND ${B} OUTPUT_VARIABLE out_b RESULT_VARIABLE rc_b)
+message("${A}:\n${out_a}")
+message("${B}:\n${out_b}")
+if(NOT rc_a EQUAL 0 OR NOT rc_b EQUAL 0)
+  message(FATAL_ERROR "a run failed: ${rc_a} ${rc_b}")
+endif()
+if(NOT out_a STREQUAL out_b)
+  message(FATAL_ERROR "the two builds took different trajectories")
+endif()
