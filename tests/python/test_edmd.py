@@ -67,6 +67,27 @@ def test_swimmer_rows_and_energy_terms():
     assert sim.lid_height > 0
 
 
+def test_kernel_follows_the_scene_and_the_general_one_agrees():
+    gas = edmd.hex_lattice(12, 12, 0.4, seed=2)
+    flat = edmd.from_arrays(gas, boundary_y="periodic", temperature=1.0, restitution_grain=1.0)
+    assert flat.kernel == "flat"
+    bed, keys = swimmer_bed()
+    assert edmd.from_arrays(bed, **keys).kernel == "gravity walls swimmer dissipation"
+    keys["restitution_grain"] = 1.0
+    a = edmd.from_arrays(bed, **keys)
+    b = edmd.from_arrays(bed, **keys)
+    assert a.kernel == "gravity walls swimmer"
+    b.use_general_kernel(True)
+    assert b.kernel == "gravity walls swimmer dissipation"
+    # the general kernel takes the same trajectory, bit for bit
+    a.run(2.0)
+    b.run(2.0)
+    assert a.counters()["collisions"] > 1000
+    assert np.array_equal(a.positions(), b.positions())
+    assert np.array_equal(a.velocities(), b.velocities())
+    assert a.counters() == b.counters()
+
+
 def test_checkpoint_resume_equals_straight(tmp_path):
     bed, keys = swimmer_bed()
     straight = edmd.from_arrays(bed, **keys)
