@@ -168,22 +168,19 @@ std::vector<KernelCase> kernel_cases()
   cases.push_back({"swimmer in an elastic bed", esw, sbed, 3.0,
                    "gravity walls swimmer"});
   // dissipation from one pair class only: each must pick the kernel with it
-  Scene floor_only = lid;
-  floor_only.restitution_wall = 0.8;
-  cases.push_back({"inelastic floor only", floor_only, lattice_bed(spec), 20.0,
+  auto inelastic = [](Scene sc, double Scene::*e) {
+    sc.*e = 0.8;
+    return sc;
+  };
+  const DataFile bed = lattice_bed(spec);
+  cases.push_back({"inelastic floor only", inelastic(lid, &Scene::restitution_wall), bed, 20.0,
                    "gravity walls dissipation"});
-  Scene lid_only = lid;
-  lid_only.restitution_lid = 0.8;
-  cases.push_back({"inelastic lid only", lid_only, lattice_bed(spec), 20.0,
+  cases.push_back({"inelastic lid only", inelastic(lid, &Scene::restitution_lid), bed, 20.0,
                    "gravity walls dissipation"});
-  Scene sg_only = esw;
-  sg_only.restitution_swimmer = 0.8;
-  cases.push_back({"inelastic swimmer contacts only", sg_only, sbed, 3.0,
-                   "gravity walls swimmer dissipation"});
-  Scene box_floor = box;
-  box_floor.restitution_wall = 0.8;
-  cases.push_back({"box with an inelastic floor", box_floor, lattice_bed(spec), 20.0,
-                   "flat walls dissipation"});
+  cases.push_back({"inelastic swimmer contacts only", inelastic(esw, &Scene::restitution_swimmer),
+                   sbed, 3.0, "gravity walls swimmer dissipation"});
+  cases.push_back({"box with an inelastic floor", inelastic(box, &Scene::restitution_wall), bed,
+                   20.0, "flat walls dissipation"});
   // swimmers without gravity: on a floor under a lid, and in a periodic gas
   cases.push_back({"swimmer in a box", with_swimmer(box, 5.0, 1.0), sbed, 3.0,
                    "flat walls swimmer"});
