@@ -129,6 +129,166 @@ static void for_each_near_pair(const State &s, Fn f)
 }
 
 /* ----------------------------------------------------------------------
+   initial_overlap relax: move the grains (radii kept; the swimmer disks
+   and the floor stay put) down the gradient of the overlap energy
+   sum delta^2 / 2, each overlapping pair pushed apart by a quarter of its
+   overlap a sweep, until no overlap is left beyond `tolerance` (relative
+   to the contact distance) or the largest one stops shrinking.  The lid
+   does not push back: the bed may expand upward, and the lid is raised at
+   the end to clear the highest disk.  What is left (a periodic packing
+   denser than hard disks can be) the uniform shrink after it removes.
+   Returns a line for the log.
+------------------------------------------------------------------------- */
+
+static std::string relax_overlaps(State &s)
+{
+  const int n = s.n;
+  // the grains are pushed to contact distances GAP longer than touching and
+  // the relaxation ends when every pair is at least GAP/2 apart: no contact
+  // starts in overlap, not even by round-off
+  constexpr double GAP = 1e-8;
+  constexpr int MAX_STEPS = 20000;
+  // FIRE (Bitzek et al., PRL 97, 170201 (2006)) on unit masses and unit
+  // stiffness: the standard parameters, dt in units of 1/sqrt(k/m)
+  constexpr double DT0 = 0.1, DT_MAX = 0.5, ALPHA0 = 0.1, F_INC = 1.1, F_DEC = 0.5,
+                   F_ALPHA = 0.99;
+  constexpr int N_MIN = 5;
+  const double skin = 0.5 * s.rmin;
+  // pairs that may come to touch while no grain has moved more than skin / 2
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<double> x0(n), y0(n);
+  auto gather = [&]() {
+    pairs.clear();
+    for_each_near_pair(s, [&](int i, int j, double dist) {
+      if (s.aux[i].kind != GRAIN && s.aux[j].kind != GRAIN) return;
+      if (dist < s.disk[i].r + s.disk[j].r + skin) pairs.emplace_back(i, j);
+    });
+    for (int i = 0; i < n; ++i) {
+      x0[i] = s.disk[i].x;
+      y0[i] = s.disk[i].y;
+    }
+  };
+  gather();
+  const std::vector<double> xs = x0, ys = y0;    // the start, for the log
+  std::vector<double> fx(n), fy(n), vx(n, 0.0), vy(n, 0.0);
+  // forces -grad sum delta^2/2 on the grains (swimmer disks and floor fixed);
+  // returns the worst overlap (pairs: of the contact distance; floor: of the radius)
+  auto forces = [&]() {
+    std::fill(fx.begin(), fx.end(), 0.0);
+    std::fill(fy.begin(), fy.end(), 0.0);
+    double worst = 0.0;
+    for (const auto &pr : pairs) {
+      const int i = pr.first, j = pr.second;
+      const Disk &a = s.disk[i], &b = s.disk[j];
+      const double rx = s.min_image_x(b.x - a.x), ry = s.min_image_y(b.y - a.y);
+      const double dist = std::sqrt(rx * rx + ry * ry);
+      const double sig = (a.r + b.r) * (1.0 + GAP);
+      const double delta = sig - dist;
+      if (!(delta > 0.0) || !(dist > 0.0)) continue;
+      worst = std::max(worst, delta / sig);
+      const double ux = delta * rx / dist, uy = delta * ry / dist;
+      fx[i] -= ux;
+      fy[i] -= uy;
+      fx[j] += ux;
+      fy[j] += uy;
+    }
+    for (int i = 0; i < n; ++i) {
+      if (s.aux[i].kind != GRAIN) {
+        fx[i] = fy[i] = 0.0;
+        continue;
+      }
+      const Disk &d = s.disk[i];
+      const double below = s.periodic_y ? 0.0 : s.ywall - (d.y - d.r * (1.0 + GAP));
+      if (below > 0.0) {
+        worst = std::max(worst, below / d.r);
+        fy[i] += below;
+      }
+    }
+    return worst;
+  };
+  double dt = DT0, alpha = ALPHA0;
+  int since_negative = 0, step = 0;
+  const double first = forces();
+  double worst = first, best_seen = first;
+  int since_better = 0;
+  for (; step < MAX_STEPS && worst > 0.5 * GAP; ++step) {
+    // a jammed remainder (denser than hard disks can be) stops improving
+    if (worst < best_seen * (1.0 - 1e-3)) {
+      best_seen = worst;
+      since_better = 0;
+    } else if (++since_better > 1000) {
+      break;
+    }
+    double P = 0.0, vv = 0.0, ff = 0.0;
+    for (int i = 0; i < n; ++i) {
+      P += fx[i] * vx[i] + fy[i] * vy[i];
+      vv += vx[i] * vx[i] + vy[i] * vy[i];
+      ff += fx[i] * fx[i] + fy[i] * fy[i];
+    }
+    if (P > 0.0) {
+      const double mix = ff > 0.0 ? alpha * std::sqrt(vv / ff) : 0.0;
+      for (int i = 0; i < n; ++i) {
+        vx[i] = (1.0 - alpha) * vx[i] + mix * fx[i];
+        vy[i] = (1.0 - alpha) * vy[i] + mix * fy[i];
+      }
+      if (++since_negative > N_MIN) {
+        dt = std::min(dt * F_INC, DT_MAX);
+        alpha *= F_ALPHA;
+      }
+    } else {
+      std::fill(vx.begin(), vx.end(), 0.0);
+      std::fill(vy.begin(), vy.end(), 0.0);
+      dt *= F_DEC;
+      alpha = ALPHA0;
+      since_negative = 0;
+    }
+    double moved = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (s.aux[i].kind != GRAIN) continue;
+      vx[i] += dt * fx[i];
+      vy[i] += dt * fy[i];
+      Disk &d = s.disk[i];
+      d.x += dt * vx[i];
+      d.y += dt * vy[i];
+      if (d.x >= s.Lx) d.x -= s.Lx;
+      if (d.x < 0.0) d.x += s.Lx;
+      if (s.periodic_y) {
+        if (d.y >= s.Ly) d.y -= s.Ly;
+        if (d.y < 0.0) d.y += s.Ly;
+      }
+      const double mx = s.min_image_x(d.x - x0[i]), my = s.min_image_y(d.y - y0[i]);
+      moved = std::max(moved, mx * mx + my * my);
+    }
+    if (std::sqrt(moved) > 0.5 * skin) gather();
+    worst = forces();
+  }
+  double max_move = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double mx = s.min_image_x(s.disk[i].x - xs[i]), my = s.min_image_y(s.disk[i].y - ys[i]);
+    max_move = std::max(max_move, std::sqrt(mx * mx + my * my));
+  }
+  // the lid rises to clear the highest disk: the bed may expand upward
+  std::string lid;
+  if (s.lid) {
+    double top = -1e300;
+    for (int i = 0; i < n; ++i) top = std::max(top, s.disk[i].y + s.disk[i].r);
+    top += GAP * s.rmax;
+    if (top > s.lid_y) {
+      lid = ", lid raised by " + num(top - s.lid_y);
+      s.lid_y = top;
+    }
+  }
+  const std::string left =
+      worst <= 0.5 * GAP ? std::string("none")
+                         : num(worst - GAP) + " (a packing denser than hard disks can be: the "
+                                              "shrink takes it)";
+  return "initial_overlap relax: " + std::to_string(step) + " FIRE steps, worst overlap " +
+         num(first - GAP) + " (pairs: of the contact distance; floor: of the radius) -> " +
+         left + "; grains moved up to " +
+         num(max_move) + lid + "\n";
+}
+
+/* ----------------------------------------------------------------------
    watchdog message: who, when, with whom
 ------------------------------------------------------------------------- */
 
@@ -563,7 +723,10 @@ void Engine::setup(const DataFile &data)
   }
   const double dmean = 2.0 * rsum / ngrain;
 
-  // initial overlaps: name the worst, or shrink the grains uniformly
+  // initial overlaps: name the worst, or shrink the grains uniformly (after
+  // moving them apart, with relax)
+  const bool repair = sc.initial_overlap != "error";
+  if (sc.initial_overlap == "relax") s.log += relax_overlaps(s);
   for (int pass = 0; pass < 2; ++pass) {
     OverlapReport rep;
     double factor = 1.0;
@@ -592,7 +755,7 @@ void Engine::setup(const DataFile &data)
       const bool below = !s.periodic_y && d.y - d.r < s.ywall - sc.overlap_tolerance * d.r;
       const bool above = s.lid && d.y + d.r > s.lid_y + sc.overlap_tolerance * d.r;
       if (!below && !above) continue;
-      if (s.aux[i].kind != GRAIN || sc.initial_overlap == "error")
+      if (s.aux[i].kind != GRAIN || !repair)
         throw InputError("atom " + std::to_string(s.id[i]) + " at y = " + num(d.y + s.ylo) +
                          " with radius " + num(d.r) +
                          (below ? " reaches below the floor at y = " + num(s.ywall + s.ylo)
@@ -601,12 +764,12 @@ void Engine::setup(const DataFile &data)
       factor = std::min(factor, below ? (d.y - s.ywall) / d.r : (s.lid_y - d.y) / d.r);
     }
     if (rep.pairs == 0) break;
-    if (sc.initial_overlap == "error" || pass == 1) {
+    if (!repair || pass == 1) {
       std::ostringstream o;
       o << "initial overlap: atoms " << rep.id_a << " and " << rep.id_b << " overlap by "
         << num(rep.worst) << " of their contact distance (" << rep.pairs
         << " overlapping pairs in all, tolerance " << num(sc.overlap_tolerance)
-        << "); fix the data file or set 'initial_overlap shrink'";
+        << "); fix the data file or set 'initial_overlap relax' (or shrink)";
       throw InputError(o.str());
     }
     if (!(factor > 0.5))

@@ -166,8 +166,8 @@ void Scene::set(const std::string &key, const std::string &value)
     watchdog_events = to_integer(key, value);
     if (watchdog_events < 2) throw InputError("key 'watchdog_events' must be at least 2, got " + value);
   } else if (key == "initial_overlap") {
-    if (value != "error" && value != "shrink")
-      throw InputError("key 'initial_overlap' is error or shrink, got '" + value + "'");
+    if (value != "error" && value != "shrink" && value != "relax")
+      throw InputError("key 'initial_overlap' is error, shrink or relax, got '" + value + "'");
     initial_overlap = value;
   } else if (key == "overlap_tolerance") overlap_tolerance = nonnegative();
   else if (key == "temperature") temperature = nonnegative();

@@ -82,7 +82,7 @@ struct Scene {
   long watchdog_block = 0;
   double watchdog_rate = 1.0e4;
   double watchdog_stall = 1.0e-9;
-  std::string initial_overlap = "error";    // error | shrink
+  std::string initial_overlap = "error";    // error | shrink | relax (move apart, then shrink)
   double overlap_tolerance = 1.0e-10;       // relative to the contact distance
 
   // initial velocities: temperature < 0 keeps the data file's

@@ -260,6 +260,35 @@ TEST(EdmdScene, BadStartsAreNamed)
   Engine shrunk(sc, d);
   EXPECT_NE(shrunk.log().find("grain diameters scaled by"), std::string::npos);
   EXPECT_LE(shrunk.check_overlaps().worst, 0.0);
+  // ... or moved apart, radii kept (relax): atoms 1 and 2 (overlap 0.1)
+  // end near their contact distance (FIRE overshoots a little), about their
+  // midpoint 2.45 (atom 3, overlapping atom 2 by 0.021, pushes a bit too)
+  sc.initial_overlap = "relax";
+  Engine relaxed(sc, d);
+  EXPECT_NE(relaxed.log().find("initial_overlap relax: "), std::string::npos) << relaxed.log();
+  EXPECT_NE(relaxed.log().find("-> none"), std::string::npos) << relaxed.log();
+  EXPECT_EQ(relaxed.log().find("grain diameters scaled"), std::string::npos) << relaxed.log();
+  EXPECT_EQ(relaxed.radii(), Engine(Scene(), DataFile::parse(GOOD_DATA, "data.test")).radii());
+  EXPECT_LE(relaxed.check_overlaps().worst, 0.0);
+  EXPECT_GT(relaxed.check_overlaps().worst, -0.05);    // near contact, not pushed far
+  {
+    const std::vector<double> x = relaxed.positions();    // x0 y0 x1 y1 ...
+    EXPECT_NEAR(0.5 * (x[0] + x[2]), 0.5 * (2.0 + 2.9), 0.01);
+    EXPECT_GT(x[2] - x[0], 0.99);
+  }
+  // a packing denser than hard disks can be: relax, then a smaller shrink
+  {
+    DataFile jam = hex_lattice(12, 12, 0.72, 0.15, 3);
+    for (double &dia : jam.diameter) dia *= 1.12;
+    Scene pj = gas_scene(1.0, 1);
+    pj.initial_overlap = "shrink";
+    Engine shrunk_only(pj, jam);
+    pj.initial_overlap = "relax";
+    Engine both(pj, jam);
+    EXPECT_NE(both.log().find("the shrink takes it"), std::string::npos) << both.log();
+    EXPECT_LE(both.check_overlaps().worst, 0.0);
+    EXPECT_GT(both.radii()[0], shrunk_only.radii()[0]);    // less shrunk
+  }
   // outside the box, below the floor
   d = DataFile::parse(GOOD_DATA, "data.test");
   d.x[0] = 11.0;

@@ -117,3 +117,29 @@ def test_short_run_has_no_overlaps_and_closes_energy(bed):
     assert shrunk.counters()["collisions"] > 0       # the run did something
     e = shrunk.energy()
     assert abs(e["residual"]) < 1e-12 * abs(e["total"]), e
+
+
+def test_relax_starts_the_bed_with_its_own_grain_sizes(bed):
+    """initial_overlap relax moves the grains apart (FIRE on the overlap
+    energy) instead of shrinking them: every radius and mass as in the file,
+    no overlap, the lid raised so the bed can expand, and the moves a
+    fraction of a diameter.  Measured: 1091 FIRE steps, lid raised by 0.84,
+    grains moved up to 0.81 (the top ones, with the expansion); the shrink
+    alone would scale every diameter by 0.935 (area 0.879 of the file's)."""
+    info, _, raw, _ = bed
+    relaxed = engine(info, initial_overlap="relax")
+    assert "initial_overlap relax: " in relaxed.log and "-> none" in relaxed.log, relaxed.log
+    assert "grain diameters scaled" not in relaxed.log
+    np.testing.assert_array_equal(relaxed.radii(), raw.radii())
+    np.testing.assert_array_equal(relaxed.masses(), raw.masses())
+    assert relaxed.check_overlaps()["pairs"] == 0
+    raised = float(re.search(r"lid raised by ([0-9.eE+-]+)", relaxed.log).group(1))
+    assert 0.0 < raised < 2.0 * info["bed_overlap_grain"] * 20    # ~ overlap x layers
+    assert relaxed.lid_height == pytest.approx(info["bed_lid_height"] + raised, rel=1e-9)
+    dx = np.abs(relaxed.positions() - raw.positions())
+    dx[:, 0] = np.minimum(dx[:, 0], relaxed.box_width - dx[:, 0])
+    assert dx.max() < 1.0
+    relaxed.run(RUN_TIME)
+    assert relaxed.check_overlaps()["pairs"] == 0
+    e = relaxed.energy()
+    assert abs(e["residual"]) < 1e-12 * abs(e["total"]), e
