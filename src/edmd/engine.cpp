@@ -65,13 +65,14 @@ struct Normal {
 }    // namespace
 
 /* ----------------------------------------------------------------------
-   every pair of disks that may touch at the current stored positions
-   (grains through a cell grid of size 2 rmax, swimmer disks against all):
-   f(i, j, distance)
+   every pair of disks that may touch at the current stored positions, and
+   at least every pair of grains closer than `reach` (default 2 rmax): grains
+   through a cell grid of cells no smaller than that, swimmer disks against
+   all; f(i, j, distance)
 ------------------------------------------------------------------------- */
 
 template <class Fn>
-static void for_each_near_pair(const State &s, Fn f)
+static void for_each_near_pair(const State &s, Fn f, double reach = 0.0)
 {
   const int n = s.n;
   std::vector<double> x(n), y(n);
@@ -89,7 +90,7 @@ static void for_each_near_pair(const State &s, Fn f)
     const double dx = s.min_image_x(x[j] - x[i]), dy = s.min_image_y(y[j] - y[i]);
     return std::sqrt(dx * dx + dy * dy);
   };
-  const double cmin = std::max(2.0 * s.rmax, 1e-300);
+  const double cmin = std::max(std::max(2.0 * s.rmax, reach), 1e-300);
   const int ncx = std::max(1, static_cast<int>(s.Lx / cmin));
   double ymin = 0.0, ymax = 0.0;
   for (int i = 0; i < n; ++i) {
@@ -159,10 +160,13 @@ static std::string relax_overlaps(State &s)
   std::vector<double> x0(n), y0(n);
   auto gather = [&]() {
     pairs.clear();
-    for_each_near_pair(s, [&](int i, int j, double dist) {
-      if (s.aux[i].kind != GRAIN && s.aux[j].kind != GRAIN) return;
-      if (dist < s.disk[i].r + s.disk[j].r + skin) pairs.emplace_back(i, j);
-    });
+    for_each_near_pair(
+        s,
+        [&](int i, int j, double dist) {
+          if (s.aux[i].kind != GRAIN && s.aux[j].kind != GRAIN) return;
+          if (dist < s.disk[i].r + s.disk[j].r + skin) pairs.emplace_back(i, j);
+        },
+        2.0 * s.rmax + skin);
     for (int i = 0; i < n; ++i) {
       x0[i] = s.disk[i].x;
       y0[i] = s.disk[i].y;

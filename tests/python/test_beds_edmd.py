@@ -123,7 +123,7 @@ def test_relax_starts_the_bed_with_its_own_grain_sizes(bed):
     """initial_overlap relax moves the grains apart (FIRE on the overlap
     energy) instead of shrinking them: every radius and mass as in the file,
     no overlap, the lid raised so the bed can expand, and the moves a
-    fraction of a diameter.  Measured: 1091 FIRE steps, lid raised by 0.84,
+    fraction of a diameter.  Measured: 1079 FIRE steps, lid raised by 0.84,
     grains moved up to 0.81 (the top ones, with the expansion); the shrink
     alone would scale every diameter by 0.935 (area 0.879 of the file's)."""
     info, _, raw, _ = bed
