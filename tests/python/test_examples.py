@@ -137,3 +137,31 @@ def test_stiff_preset_swimmer_moves_forward_below_no_slip(tmp_path):
     col = {n: i for i, n in enumerate(names)}
     assert np.all(rows[:, col["dx"]] > 0.0)
     assert np.all(rows[:, col["V"]] < 1.25 * frequency)
+
+
+def test_bulk_scene_runs_in_the_edmd_engine(tmp_path):
+    """examples/bulk/bulk.edmd: the same bed, swimmer, lid and gravity for
+    the event-driven engine, one fast stroke (F = 1, as the CI deck runs):
+    the DEM bed's overlaps relaxed away with the grain sizes kept, one
+    stroke row in the shared format, the energy balance closed."""
+    import shutil
+    import subprocess
+    from conftest import EDMD_CLI
+    from sandswim import edmd
+
+    src = SOURCE / "examples" / "bulk"
+    for f in ("bulk.edmd", "data.bulk"):
+        shutil.copy(src / f, tmp_path / f)
+    proc = subprocess.run([str(EDMD_CLI), "bulk.edmd", "--set", "period=1.5", "--run-time", "6"],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    # the engine's log (stderr): the relaxation left no overlap
+    assert "initial_overlap relax: " in proc.stderr and "-> none" in proc.stderr, proc.stderr
+    assert "1 strokes completed" in proc.stdout, proc.stdout
+    rows = edmd.read_strokes(tmp_path / "strokes.edmd")
+    assert rows["engine"] == "edmd" and list(rows["stroke"]) == [1.0]
+    assert rows["params"]["dplus"] == 6.0
+    assert rows["F"][0] == pytest.approx(1.0)
+    assert rows["V"][0] == pytest.approx(rows["dx"][0] / 6.0)
+    residual, total = map(float, re.search(r"energy residual (\S+) of (\S+)", proc.stdout).groups())
+    assert abs(residual) < 1e-12 * total, proc.stdout
