@@ -14,7 +14,9 @@
    2. the same with the paper's polydispersity 1.0 +- 0.15;
    3. the dense lid-loaded TC-limited bed of the swimmer scenes (g = 1,
       e = 0.7, t_c = 1e-3, lid line density 100), with and without the
-      swimmer: events/s and wall-clock seconds per simulated time unit.
+      swimmer: events/s and wall-clock seconds per simulated time unit;
+   4. a larger such bed (200 x 60) without a swimmer and with one of
+      D+ = 10, 20, 40: events/s must not fall with the size ratio.
    Times are CPU seconds of this process (std::clock), so other jobs on
    the machine shift them less than wall-clock would; the rounds are
    interleaved so drifts hit every variant alike.
@@ -159,6 +161,35 @@ int main(int argc, char **argv)
                   100.0 * (c.tc_elastic - a.tc_elastic) / double(c.collisions - a.collisions)));
     print_row("  wall-clock per simulated time unit [s]", fmt("%.3f", w / span),
               fmt("%.3e events per time unit", (c.events - a.events) / span));
+  }
+
+  // 4. the swimmer's size: the same kind of bed (200 x 60 grains of
+  // diameter ~1, TC-limited, under the lid) without a swimmer and with one
+  // of D+ = 10, 20, 40 (size ratios up to 40): the special bodies keep the
+  // cell grid the grains', so the event rate must not fall with D+
+  for (double dplus : {0.0, 10.0, 20.0, 40.0}) {
+    BedSpec b;
+    b.columns = 200;
+    b.layers = 60;
+    b.seed = 3;
+    b.swimmer = dplus > 0.0;
+    b.dplus = dplus > 0.0 ? dplus : b.dplus;
+    const Scene bed = lid_bed_scene(0.2);
+    // F = D+/4T = 0.125
+    Engine e(dplus > 0.0 ? with_swimmer(bed, dplus, 2.0 * dplus) : bed, lattice_bed(b));
+    e.run_until(4.0);
+    const Counters a = e.counters();
+    const double t0 = cpu();
+    e.run_until(quick ? 4.5 : 5.0);
+    const double w = cpu() - t0;
+    const Counters c = e.counters();
+    const std::string name = dplus > 0.0 ? "size ratio: " + std::to_string(e.size()) +
+                                               " disks, swimmer D+=" + std::to_string(int(dplus))
+                                         : "size ratio: " + std::to_string(e.size()) +
+                                               " grains, no swimmer";
+    print_row((name + " [events/s]").c_str(), fmt("%.3e", (c.events - a.events) / w),
+              fmt("%.2f%% of events at the swimmer",
+                  100.0 * (c.swimmer - a.swimmer) / double(c.events - a.events)));
   }
   return 0;
 }
