@@ -1,7 +1,7 @@
 /* ----------------------------------------------------------------------
    sandswim - benchmark of the event-driven engine (issue 4)
 
-   build/bench_edmd [--quick]
+   build/bench_edmd [--quick] [--case N]
 
    Collisions per second on one core, printed as a table:
    1. main case: N = 1e4 elastic monodisperse disks at phi = 0.70, periodic,
@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <string>
@@ -79,7 +80,17 @@ std::string fmt(const char *f, double v)
 
 int main(int argc, char **argv)
 {
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  bool quick = false;
+  int only = 0;    // --case N: that case alone
+  for (int a = 1; a < argc; ++a) {
+    if (!std::strcmp(argv[a], "--quick")) quick = true;
+    else if (!std::strcmp(argv[a], "--case") && a + 1 < argc) only = std::atoi(argv[++a]);
+    else {
+      std::fprintf(stderr, "usage: bench_edmd [--quick] [--case 1|2|3|4]\n");
+      return 1;
+    }
+  }
+  auto run_case = [&](int k) { return only == 0 || only == k; };
   const int rounds = quick ? 3 : 5;
   const double seg = quick ? 2.0 : 4.0;
 
@@ -88,7 +99,7 @@ int main(int argc, char **argv)
               std::string(42, '-').c_str());
 
   // 1. main case
-  {
+  if (run_case(1)) {
     Engine e(gas_scene(1.0, 1), hex_lattice(100, 100, 0.70, 0.0, 7));
     const double t0 = cpu();
     e.run_until(quick ? 10.0 : 20.0);    // melt the lattice, equilibrate
@@ -121,7 +132,7 @@ int main(int argc, char **argv)
   }
 
   // 2. polydisperse
-  {
+  if (run_case(2)) {
     Engine e(gas_scene(1.0, 1), hex_lattice(100, 100, 0.70, 0.15, 7));
     e.run_until(quick ? 10.0 : 20.0);
     std::vector<double> full;
@@ -131,7 +142,7 @@ int main(int argc, char **argv)
   }
 
   // 3. the swimmer scenes' bed
-  for (int swimmer = 1; swimmer >= 0; --swimmer) {
+  for (int swimmer = 1; run_case(3) && swimmer >= 0; --swimmer) {
     DataFile d = swimmer_bed(100, 50, 10.0, 3);
     if (!swimmer) {
       // the same bed with the two swimmer atoms removed
@@ -168,6 +179,7 @@ int main(int argc, char **argv)
   // of D+ = 10, 20, 40 (size ratios up to 40): the special bodies keep the
   // cell grid the grains', so the event rate must not fall with D+
   for (double dplus : {0.0, 10.0, 20.0, 40.0}) {
+    if (!run_case(4)) break;
     BedSpec b;
     b.columns = 200;
     b.layers = 60;
