@@ -139,20 +139,26 @@ def test_stiff_preset_swimmer_moves_forward_below_no_slip(tmp_path):
     assert np.all(rows[:, col["V"]] < 1.25 * frequency)
 
 
-def test_bulk_scene_runs_in_the_edmd_engine(tmp_path):
-    """examples/bulk/bulk.edmd: the same bed, swimmer, lid and gravity for
-    the event-driven engine, one fast stroke (F = 1, as the CI deck runs):
-    the DEM bed's overlaps relaxed away with the grain sizes kept, one
-    stroke row in the shared format, the energy balance closed."""
+EDMD_SCENES = {"bulk": ("bulk.edmd", "data.bulk"),
+               "free_surface": ("free_surface.edmd", "data.free_surface")}
+
+
+@pytest.mark.parametrize("name", sorted(EDMD_SCENES))
+def test_scene_runs_in_the_edmd_engine(tmp_path, name):
+    """examples/*/*.edmd: the same bed, swimmer, gravity (and lid) for the
+    event-driven engine, one fast stroke (F = 1, as the CI deck runs): the
+    DEM bed's overlaps relaxed away with the grain sizes kept, one stroke
+    row in the shared format, the energy balance closed."""
     import shutil
     import subprocess
     from conftest import EDMD_CLI
     from sandswim import edmd
 
-    src = SOURCE / "examples" / "bulk"
-    for f in ("bulk.edmd", "data.bulk"):
+    src = SOURCE / "examples" / name
+    for f in EDMD_SCENES[name]:
         shutil.copy(src / f, tmp_path / f)
-    proc = subprocess.run([str(EDMD_CLI), "bulk.edmd", "--set", "period=1.5", "--run-time", "6"],
+    proc = subprocess.run([str(EDMD_CLI), EDMD_SCENES[name][0], "--set", "period=1.5",
+                           "--set", "dump_every=0", "--run-time", "6"],
                           cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     # the engine's log (stderr): the relaxation left no overlap
