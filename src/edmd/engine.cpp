@@ -141,7 +141,7 @@ static void for_each_near_pair(const State &s, Fn f, double reach = 0.0)
    Returns a line for the log.
 ------------------------------------------------------------------------- */
 
-static std::string relax_overlaps(State &s)
+static std::string relax_overlaps(State &s, double tolerance)
 {
   const int n = s.n;
   // the grains are pushed to contact distances GAP longer than touching and
@@ -176,7 +176,9 @@ static std::string relax_overlaps(State &s)
   const std::vector<double> xs = x0, ys = y0;    // the start, for the log
   std::vector<double> fx(n), fy(n), vx(n, 0.0), vy(n, 0.0);
   // forces -grad sum delta^2/2 on the grains (swimmer disks and floor fixed);
-  // returns the worst overlap (pairs: of the contact distance; floor: of the radius)
+  // returns the worst overlap (pairs: of the contact distance; floor: of the
+  // radius) and names its disks (worst_j = -1: the floor)
+  int worst_i = -1, worst_j = -1;
   auto forces = [&]() {
     std::fill(fx.begin(), fx.end(), 0.0);
     std::fill(fy.begin(), fy.end(), 0.0);
@@ -188,9 +190,15 @@ static std::string relax_overlaps(State &s)
       const double dist = std::sqrt(rx * rx + ry * ry);
       const double sig = (a.r + b.r) * (1.0 + GAP);
       const double delta = sig - dist;
-      if (!(delta > 0.0) || !(dist > 0.0)) continue;
-      worst = std::max(worst, delta / sig);
-      const double ux = delta * rx / dist, uy = delta * ry / dist;
+      if (!(delta > 0.0)) continue;
+      if (delta / sig > worst) {
+        worst = delta / sig;
+        worst_i = i;
+        worst_j = j;
+      }
+      // concentric disks: apart along y, j up
+      const double ux = dist > 0.0 ? delta * rx / dist : 0.0;
+      const double uy = dist > 0.0 ? delta * ry / dist : delta;
       fx[i] -= ux;
       fy[i] -= uy;
       fx[j] += ux;
@@ -204,7 +212,11 @@ static std::string relax_overlaps(State &s)
       const Disk &d = s.disk[i];
       const double below = s.periodic_y ? 0.0 : s.ywall - (d.y - d.r * (1.0 + GAP));
       if (below > 0.0) {
-        worst = std::max(worst, below / d.r);
+        if (below / d.r > worst) {
+          worst = below / d.r;
+          worst_i = i;
+          worst_j = -1;
+        }
         fy[i] += below;
       }
     }
@@ -254,11 +266,22 @@ static std::string relax_overlaps(State &s)
       Disk &d = s.disk[i];
       d.x += dt * vx[i];
       d.y += dt * vy[i];
-      if (d.x >= s.Lx) d.x -= s.Lx;
-      if (d.x < 0.0) d.x += s.Lx;
+      // wrapped like advance(): the image counters keep unwrapped() right
+      if (d.x >= s.Lx) {
+        d.x -= s.Lx;
+        ++s.imgx[i];
+      } else if (d.x < 0.0) {
+        d.x += s.Lx;
+        --s.imgx[i];
+      }
       if (s.periodic_y) {
-        if (d.y >= s.Ly) d.y -= s.Ly;
-        if (d.y < 0.0) d.y += s.Ly;
+        if (d.y >= s.Ly) {
+          d.y -= s.Ly;
+          ++s.imgy[i];
+        } else if (d.y < 0.0) {
+          d.y += s.Ly;
+          --s.imgy[i];
+        }
       }
       const double mx = s.min_image_x(d.x - x0[i]), my = s.min_image_y(d.y - y0[i]);
       moved = std::max(moved, mx * mx + my * my);
@@ -271,23 +294,30 @@ static std::string relax_overlaps(State &s)
     const double mx = s.min_image_x(s.disk[i].x - xs[i]), my = s.min_image_y(s.disk[i].y - ys[i]);
     max_move = std::max(max_move, std::sqrt(mx * mx + my * my));
   }
-  // the lid rises to clear the highest disk: the bed may expand upward
+  // the lid rises to clear the highest grain: the bed may expand upward (a
+  // swimmer disk above the lid is still refused by the setup's check)
   std::string lid;
   if (s.lid) {
     double top = -1e300;
-    for (int i = 0; i < n; ++i) top = std::max(top, s.disk[i].y + s.disk[i].r);
+    for (int i = 0; i < n; ++i)
+      if (s.aux[i].kind == GRAIN) top = std::max(top, s.disk[i].y + s.disk[i].r);
     top += GAP * s.rmax;
     if (top > s.lid_y) {
       lid = ", lid raised by " + num(top - s.lid_y);
       s.lid_y = top;
     }
   }
-  const std::string left =
-      worst <= 0.5 * GAP ? std::string("none")
-                         : num(worst - GAP) + " (a packing denser than hard disks can be: the "
-                                              "shrink takes it)";
+  // what is left beyond the tolerance, with the disks (or floor) it is between
+  const double left_overlap = worst - GAP;
+  std::string left = "none";
+  if (left_overlap > tolerance) {
+    left = num(left_overlap) + " between atom " + std::to_string(s.id[worst_i]) +
+           (worst_j >= 0 ? " and atom " + std::to_string(s.id[worst_j]) : " and the floor") +
+           " (wedged, or a packing denser than hard disks can be: the shrink takes it)";
+  }
   return "initial_overlap relax: " + std::to_string(step) + " FIRE steps, worst overlap " +
-         num(first - GAP) + " (pairs: of the contact distance; floor: of the radius) -> " +
+         num(std::max(0.0, first - GAP)) +
+         " (pairs: of the contact distance; floor: of the radius) -> " +
          left + "; grains moved up to " +
          num(max_move) + lid + "\n";
 }
@@ -730,7 +760,7 @@ void Engine::setup(const DataFile &data)
   // initial overlaps: name the worst, or shrink the grains uniformly (after
   // moving them apart, with relax)
   const bool repair = sc.initial_overlap != "error";
-  if (sc.initial_overlap == "relax") s.log += relax_overlaps(s);
+  if (sc.initial_overlap == "relax") s.log += relax_overlaps(s, sc.overlap_tolerance);
   for (int pass = 0; pass < 2; ++pass) {
     OverlapReport rep;
     double factor = 1.0;

@@ -226,3 +226,37 @@ def test_floor_and_lid_pressures():
     periodic.run(1.0)
     q = periodic.pressures()
     assert np.isnan(q["floor"]) and np.isnan(q["lid"]) and q["virial"] > 0
+
+
+def test_relax_edge_cases():
+    """initial_overlap relax (review cases): a grain moved across the periodic
+    boundary keeps its unwrapped position; concentric grains are pushed
+    apart; a scene without overlaps logs zero; a swimmer disk above the lid
+    is still refused (relax raises the lid over grains only)."""
+    ones = np.ones(3)
+    sim = edmd.from_arrays(positions=[[0.05, 5.0], [0.6, 5.0], [5.0, 5.0]], diameters=ones,
+                           box=(0.0, 10.0, 0.0, 10.0), initial_overlap="relax",
+                           boundary_y="periodic")
+    assert sim.check_overlaps()["pairs"] == 0
+    x, u = sim.positions(), sim.unwrapped()
+    assert u[0, 0] < 0.0 and u[0, 0] == pytest.approx(x[0, 0] - 10.0)    # moved left across 0
+    assert 1.0 <= u[1, 0] - u[0, 0] < 1.2    # apart from grain 2 (FIRE overshoots a little)
+
+    same = edmd.from_arrays(positions=[[5.0, 5.0], [5.0, 5.0], [2.0, 2.0]], diameters=ones,
+                            box=(0.0, 10.0, 0.0, 10.0), initial_overlap="relax",
+                            boundary_y="periodic")
+    assert same.check_overlaps()["pairs"] == 0
+    assert same.radii()[0] == 0.5 and "-> none" in same.log
+
+    apart = edmd.from_arrays(positions=[[2.0, 2.0], [5.0, 5.0]], diameters=np.ones(2),
+                             box=(0.0, 10.0, 0.0, 10.0), initial_overlap="relax",
+                             boundary_y="periodic")
+    assert "worst overlap 0 " in apart.log and "-> none" in apart.log, apart.log
+
+    # a swimmer (D+ = 4 posterior, top at y = 5) above a lid at 4.5 that
+    # clears the one grain: relax does not raise the lid over swimmer disks
+    scene = dict(gravity=1.0, lid=True, lid_height=4.5, swimmer=True, anterior=1, posterior=2,
+                 dplus=4.0, period=1.0, initial_overlap="relax")
+    with pytest.raises(edmd.InputError, match="atom 2 .* reaches above the lid at y = 4.5"):
+        edmd.from_arrays(positions=[[15.0, 3.0], [10.0, 3.0], [3.0, 1.0]],
+                         diameters=[2.0, 4.0, 1.0], box=(0.0, 30.0, 0.0, 20.0), **scene)
