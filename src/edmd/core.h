@@ -426,6 +426,31 @@ struct State {
     return Stroke(sw.params).at(t - sw.start).l0;
   }
 
+  // disk i back into the box after a move of less than a box length,
+  // counting the periodic images it crossed
+  void wrap(int i)
+  {
+    Disk &d = disk[i];
+    if (d.x >= Lx) {
+      d.x -= Lx;
+      ++imgx[i];
+    } else if (d.x < 0.0) {
+      d.x += Lx;
+      --imgx[i];
+      if (d.x >= Lx) d.x = 0.0;
+    }
+    if (periodic_y) {
+      if (d.y >= Ly) {
+        d.y -= Ly;
+        ++imgy[i];
+      } else if (d.y < 0.0) {
+        d.y += Ly;
+        --imgy[i];
+        if (d.y >= Ly) d.y = 0.0;
+      }
+    }
+  }
+
   // state of particle i at time "now" without touching it
   void state_at(int i, double t, double &x, double &y, double &vx, double &vy) const
   {
@@ -472,24 +497,7 @@ inline void advance(State &s, int i)
     d.y += d.vy * dt;
   }
   d.t = s.now;
-  if (d.x >= s.Lx) {
-    d.x -= s.Lx;
-    ++s.imgx[i];
-  } else if (d.x < 0.0) {
-    d.x += s.Lx;
-    --s.imgx[i];
-    if (d.x >= s.Lx) d.x = 0.0;
-  }
-  if (s.periodic_y) {
-    if (d.y >= s.Ly) {
-      d.y -= s.Ly;
-      ++s.imgy[i];
-    } else if (d.y < 0.0) {
-      d.y += s.Ly;
-      --s.imgy[i];
-      if (d.y >= s.Ly) d.y = 0.0;
-    }
-  }
+  s.wrap(i);
   if (F::SWIMMER && s.aux[i].kind != GRAIN) {
     const int k = s.sw_index(i);
     d.r = s.sw_radius(k, s.now);

@@ -266,23 +266,7 @@ static std::string relax_overlaps(State &s, double tolerance)
       Disk &d = s.disk[i];
       d.x += dt * vx[i];
       d.y += dt * vy[i];
-      // wrapped like advance(): the image counters keep unwrapped() right
-      if (d.x >= s.Lx) {
-        d.x -= s.Lx;
-        ++s.imgx[i];
-      } else if (d.x < 0.0) {
-        d.x += s.Lx;
-        --s.imgx[i];
-      }
-      if (s.periodic_y) {
-        if (d.y >= s.Ly) {
-          d.y -= s.Ly;
-          ++s.imgy[i];
-        } else if (d.y < 0.0) {
-          d.y += s.Ly;
-          --s.imgy[i];
-        }
-      }
+      s.wrap(i);    // as advance() does: unwrapped() stays right
       const double mx = s.min_image_x(d.x - x0[i]), my = s.min_image_y(d.y - y0[i]);
       moved = std::max(moved, mx * mx + my * my);
     }
