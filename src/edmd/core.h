@@ -561,25 +561,11 @@ inline Event event_of(const State &s, int slot)
 }
 
 /* ----------------------------------------------------------------------
-   `ok ? t : NEVER` by bit masks: the approach test is a coin flip per
-   neighbour, a branch there would be mispredicted half the time
+   `ok ? a : b` and max(x, 0) without branches, by bit masks: the approach
+   test is a coin flip per neighbour, and the compiler makes branches of
+   the ternaries, which would be mispredicted half the time
 ------------------------------------------------------------------------- */
 
-inline double select_time(bool ok, double t)
-{
-  uint64_t bt, bn;
-  const double never = NEVER;
-  std::memcpy(&bt, &t, sizeof bt);
-  std::memcpy(&bn, &never, sizeof bn);
-  const uint64_t mask = static_cast<uint64_t>(0) - static_cast<uint64_t>(ok);
-  const uint64_t r = (bt & mask) | (bn & ~mask);
-  double out;
-  std::memcpy(&out, &r, sizeof out);
-  return out;
-}
-
-// `ok ? a : b` and max(x, 0) without branches (the compiler makes
-// branches of the ternaries, and the tests are coin flips here)
 inline double select_double(bool ok, double a, double b)
 {
   uint64_t ba, bb;
@@ -591,6 +577,9 @@ inline double select_double(bool ok, double a, double b)
   std::memcpy(&out, &r, sizeof out);
   return out;
 }
+
+// `ok ? t : NEVER`
+inline double select_time(bool ok, double t) { return select_double(ok, t, NEVER); }
 
 inline double max_zero(double x)
 {
