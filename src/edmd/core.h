@@ -426,11 +426,10 @@ struct State {
     return Stroke(sw.params).at(t - sw.start).l0;
   }
 
-  // disk i back into the box after a move of less than a box length,
-  // counting the periodic images it crossed
-  void wrap(int i)
+  // disk d (= disk[i]) back into the box after a move of less than a box
+  // length, counting the periodic images it crossed
+  void wrap(Disk &d, int i)
   {
-    Disk &d = disk[i];
     if (d.x >= Lx) {
       d.x -= Lx;
       ++imgx[i];
@@ -497,7 +496,7 @@ inline void advance(State &s, int i)
     d.y += d.vy * dt;
   }
   d.t = s.now;
-  s.wrap(i);
+  s.wrap(d, i);
   if (F::SWIMMER && s.aux[i].kind != GRAIN) {
     const int k = s.sw_index(i);
     d.r = s.sw_radius(k, s.now);

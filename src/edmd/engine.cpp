@@ -266,7 +266,7 @@ static std::string relax_overlaps(State &s, double tolerance)
       Disk &d = s.disk[i];
       d.x += dt * vx[i];
       d.y += dt * vy[i];
-      s.wrap(i);    // as advance() does: unwrapped() stays right
+      s.wrap(d, i);    // as advance() does: unwrapped() stays right
       const double mx = s.min_image_x(d.x - x0[i]), my = s.min_image_y(d.y - y0[i]);
       moved = std::max(moved, mx * mx + my * my);
     }
