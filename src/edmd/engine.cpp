@@ -522,7 +522,9 @@ using RunFn = void (*)(State &, double);
 template <int K>
 static void run_kernel(State &s, double t)
 {
-  run_until<Features<(K & 1) != 0, (K & 2) != 0, (K & 4) != 0, (K & 8) != 0>>(s, t);
+  using F = Features<(K & 1) != 0, (K & 2) != 0, (K & 4) != 0, (K & 8) != 0>;
+  static_assert(F::INDEX == K, "the kernel table and Features::INDEX share one bit layout");
+  run_until<F>(s, t);
 }
 
 template <int... K>
