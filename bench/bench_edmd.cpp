@@ -37,7 +37,10 @@ using namespace sandswim::edmd;
 
 namespace {
 
-double cpu() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+double cpu()
+{
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
 
 double median(std::vector<double> v)
 {
@@ -83,14 +86,18 @@ int main(int argc, char **argv)
   bool quick = false;
   int only = 0;    // --case N: that case alone
   for (int a = 1; a < argc; ++a) {
-    if (!std::strcmp(argv[a], "--quick")) quick = true;
-    else if (!std::strcmp(argv[a], "--case") && a + 1 < argc) only = std::atoi(argv[++a]);
+    if (!std::strcmp(argv[a], "--quick"))
+      quick = true;
+    else if (!std::strcmp(argv[a], "--case") && a + 1 < argc)
+      only = std::atoi(argv[++a]);
     else {
       std::fprintf(stderr, "usage: bench_edmd [--quick] [--case 1|2|3|4]\n");
       return 1;
     }
   }
-  auto run_case = [&](int k) { return only == 0 || only == k; };
+  auto run_case = [&](int k) {
+    return only == 0 || only == k;
+  };
   const int rounds = quick ? 3 : 5;
   const double seg = quick ? 2.0 : 4.0;
 
@@ -127,8 +134,10 @@ int main(int argc, char **argv)
               "what parabolic flights cost");
     print_row("  saved by the straight-flight kernel", fmt("%+.1f%%", 100.0 * (f / g - 1.0)),
               "engine/gravity - 1");
-    print_row("  equilibration", fmt("%.3e", eq_coll / eq_cpu), fmt("coll/s over %.0f coll", eq_coll));
-    print_row("  pressure Z = PA/NkT", fmt("%.4f", e.compressibility()), "collision virial, whole run");
+    print_row("  equilibration", fmt("%.3e", eq_coll / eq_cpu),
+              fmt("coll/s over %.0f coll", eq_coll));
+    print_row("  pressure Z = PA/NkT", fmt("%.4f", e.compressibility()),
+              "collision virial, whole run");
   }
 
   // 2. polydisperse
@@ -147,8 +156,15 @@ int main(int argc, char **argv)
     if (!swimmer) {
       // the same bed with the two swimmer atoms removed
       DataFile g = d;
-      auto keep = [&](std::vector<double> &v) { v.erase(v.begin(), v.begin() + 2); };
-      keep(g.diameter); keep(g.density); keep(g.x); keep(g.y); keep(g.vx); keep(g.vy);
+      auto keep = [&](std::vector<double> &v) {
+        v.erase(v.begin(), v.begin() + 2);
+      };
+      keep(g.diameter);
+      keep(g.density);
+      keep(g.x);
+      keep(g.y);
+      keep(g.vx);
+      keep(g.vy);
       g.id.erase(g.id.begin(), g.id.begin() + 2);
       g.type.erase(g.type.begin(), g.type.begin() + 2);
       g.ix.erase(g.ix.begin(), g.ix.begin() + 2);
@@ -166,7 +182,7 @@ int main(int argc, char **argv)
     const Counters c = e.counters();
     const double ev = (c.events - a.events) / w;
     const std::string name = std::string("TC-limited lid bed, ") + std::to_string(e.size()) +
-                             (swimmer ? " disks, swimmer D+=10" : " grains, no swimmer");
+        (swimmer ? " disks, swimmer D+=10" : " grains, no swimmer");
     print_row((name + " [events/s]").c_str(), fmt("%.3e", ev),
               fmt("%.0f%% TC-elastic collisions",
                   100.0 * (c.tc_elastic - a.tc_elastic) / double(c.collisions - a.collisions)));
@@ -195,10 +211,10 @@ int main(int argc, char **argv)
     e.run_until(quick ? 4.5 : 5.0);
     const double w = cpu() - t0;
     const Counters c = e.counters();
-    const std::string name = dplus > 0.0 ? "size ratio: " + std::to_string(e.size()) +
-                                               " disks, swimmer D+=" + std::to_string(int(dplus))
-                                         : "size ratio: " + std::to_string(e.size()) +
-                                               " grains, no swimmer";
+    const std::string name = dplus > 0.0
+        ? "size ratio: " + std::to_string(e.size()) +
+            " disks, swimmer D+=" + std::to_string(int(dplus))
+        : "size ratio: " + std::to_string(e.size()) + " grains, no swimmer";
     print_row((name + " [events/s]").c_str(), fmt("%.3e", (c.events - a.events) / w),
               fmt("%.2f%% of events at the swimmer",
                   100.0 * (c.swimmer - a.swimmer) / double(c.events - a.events)));

@@ -31,9 +31,12 @@ int main(int argc, char **argv)
   double duration = 2.0, equilibrate = 10.0;
   int rounds = 5;
   for (int a = 1; a + 1 < argc; a += 2) {
-    if (!std::strcmp(argv[a], "--duration")) duration = std::atof(argv[a + 1]);
-    else if (!std::strcmp(argv[a], "--rounds")) rounds = std::atoi(argv[a + 1]);
-    else if (!std::strcmp(argv[a], "--equilibrate")) equilibrate = std::atof(argv[a + 1]);
+    if (!std::strcmp(argv[a], "--duration"))
+      duration = std::atof(argv[a + 1]);
+    else if (!std::strcmp(argv[a], "--rounds"))
+      rounds = std::atoi(argv[a + 1]);
+    else if (!std::strcmp(argv[a], "--equilibrate"))
+      equilibrate = std::atof(argv[a + 1]);
     else {
       std::fprintf(stderr, "bench_edmd_main: unknown option '%s'\n", argv[a]);
       return 1;

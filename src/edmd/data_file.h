@@ -16,20 +16,20 @@
 namespace sandswim {
 namespace edmd {
 
-struct DataFile {
-  double xlo = 0.0, xhi = 0.0, ylo = 0.0, yhi = 0.0, zlo = -0.5, zhi = 0.5;
-  std::vector<long> id;
-  std::vector<int> type;
-  std::vector<double> diameter, density, x, y, vx, vy;
-  std::vector<int> ix, iy;    // image flags (0 when the file has none)
-  bool has_velocities = false;
+  struct DataFile {
+    double xlo = 0.0, xhi = 0.0, ylo = 0.0, yhi = 0.0, zlo = -0.5, zhi = 0.5;
+    std::vector<long> id;
+    std::vector<int> type;
+    std::vector<double> diameter, density, x, y, vx, vy;
+    std::vector<int> ix, iy;    // image flags (0 when the file has none)
+    bool has_velocities = false;
 
-  std::size_t size() const { return id.size(); }
+    std::size_t size() const { return id.size(); }
 
-  static DataFile read(const std::string &path);
-  static DataFile parse(const std::string &text, const std::string &name);
-  void write(const std::string &path, const std::string &title) const;
-};
+    static DataFile read(const std::string &path);
+    static DataFile parse(const std::string &text, const std::string &name);
+    void write(const std::string &path, const std::string &title) const;
+  };
 
 }    // namespace edmd
 }    // namespace sandswim

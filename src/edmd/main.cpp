@@ -100,7 +100,8 @@ int main(int argc, char **argv)
       return Engine(sc, DataFile::read(sc.resolve(sc.data_file)));
     }();
     if (!resume.empty() && !sets.empty())
-      std::fprintf(stderr, "note: --set is ignored with --resume (the checkpoint holds the scene)\n");
+      std::fprintf(stderr,
+                   "note: --set is ignored with --resume (the checkpoint holds the scene)\n");
     if (!engine.log().empty()) std::fputs(engine.log().c_str(), stderr);
     const uint64_t ev0 = engine.counters().events;
     const double tend = run_time >= 0.0 ? run_time : engine.scene().run_time;

@@ -50,8 +50,7 @@ py::array_t<double> pairs(const std::vector<double> &v)
   return a;
 }
 
-template <class T>
-py::array_t<T> flat(const std::vector<T> &v)
+template <class T> py::array_t<T> flat(const std::vector<T> &v)
 {
   py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
   std::copy(v.begin(), v.end(), a.mutable_data());
@@ -283,11 +282,15 @@ void export_Builders(py::module &m)
       "A lattice bed on a floor at y = 0 (periodic x); with swimmer=True, atoms 1 and 2 are the "
       "anterior and posterior disks in the initial shape (L0-, D-, D+).");
   m.def(
-      "read_data_file", [](const std::string &path) { return data_dict(DataFile::read(path)); },
+      "read_data_file",
+      [](const std::string &path) {
+        return data_dict(DataFile::read(path));
+      },
       py::arg("path"), "A LAMMPS data file (atom_style sphere) as arrays.");
   m.def(
       "write_data_file",
-      [](const std::string &path, py::array_t<double, py::array::c_style | py::array::forcecast> positions,
+      [](const std::string &path,
+         py::array_t<double, py::array::c_style | py::array::forcecast> positions,
          std::vector<double> diameters, std::vector<double> densities, std::vector<double> box,
          py::object velocities, py::object ids, py::object types, const std::string &title) {
         const py::ssize_t n = positions.shape(0);
@@ -312,7 +315,8 @@ void export_Builders(py::module &m)
         d.vx.assign(n, 0.0);
         d.vy.assign(n, 0.0);
         if (!velocities.is_none()) {
-          auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(velocities);
+          auto v =
+              py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(velocities);
           if (!v || v.ndim() != 2 || v.shape(0) != n) throw InputError("velocities must be (N, 2)");
           for (py::ssize_t i = 0; i < n; ++i) {
             d.vx[i] = v.data()[2 * i];
@@ -334,7 +338,9 @@ void export_Scene(py::module &m)
   m.def("scene_keys", &Scene::keys, "All keys a scene file (or scene dict) may set.");
   m.def(
       "scene_text",
-      [](const py::dict &d) { return scene_from_dict(d).to_text(); },
+      [](const py::dict &d) {
+        return scene_from_dict(d).to_text();
+      },
       "The full scene (defaults filled in) that a dict of keys describes, as scene-file text.");
 }
 
@@ -360,13 +366,34 @@ void export_Engine(py::module &m)
       .def_property_readonly("lid_height", &Engine::lid_height)
       .def_property_readonly("lid_velocity", &Engine::lid_velocity)
       .def_property_readonly("log", &Engine::log)
-      .def("positions", [](const Engine &e) { return pairs(e.positions()); })
-      .def("unwrapped", [](const Engine &e) { return pairs(e.unwrapped()); })
-      .def("velocities", [](const Engine &e) { return pairs(e.velocities()); })
-      .def("radii", [](const Engine &e) { return flat(e.radii()); })
-      .def("masses", [](const Engine &e) { return flat(e.masses()); })
-      .def("ids", [](const Engine &e) { return flat(e.ids()); })
-      .def("types", [](const Engine &e) { return flat(e.types()); })
+      .def("positions",
+           [](const Engine &e) {
+             return pairs(e.positions());
+           })
+      .def("unwrapped",
+           [](const Engine &e) {
+             return pairs(e.unwrapped());
+           })
+      .def("velocities",
+           [](const Engine &e) {
+             return pairs(e.velocities());
+           })
+      .def("radii",
+           [](const Engine &e) {
+             return flat(e.radii());
+           })
+      .def("masses",
+           [](const Engine &e) {
+             return flat(e.masses());
+           })
+      .def("ids",
+           [](const Engine &e) {
+             return flat(e.ids());
+           })
+      .def("types",
+           [](const Engine &e) {
+             return flat(e.types());
+           })
       .def("energy", &energy_dict)
       .def("counters", &counters_dict)
       .def("swimmer", &swimmer_dict)
@@ -406,7 +433,9 @@ void export_Engine(py::module &m)
       .def("save_checkpoint", &Engine::save_checkpoint, py::arg("path"))
       .def("use_general_kernel", &Engine::use_general_kernel, py::arg("on"))
       .def_property_readonly("kernel", &Engine::kernel)
-      .def_property_readonly("scene_text", [](const Engine &e) { return e.scene().to_text(); });
+      .def_property_readonly("scene_text", [](const Engine &e) {
+        return e.scene().to_text();
+      });
 }
 
 PYBIND11_MODULE(_edmd, m)

@@ -20,101 +20,102 @@
 namespace sandswim {
 namespace edmd {
 
-// any bad input: the message names the file, line, key or value
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+  // any bad input: the message names the file, line, key or value
+  class InputError : public std::runtime_error {
+   public:
+    using std::runtime_error::runtime_error;
+  };
 
-// the collapse / Zeno watchdog fired
-class WatchdogError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+  // the collapse / Zeno watchdog fired
+  class WatchdogError : public std::runtime_error {
+   public:
+    using std::runtime_error::runtime_error;
+  };
 
-struct Scene {
-  // input
-  std::string data_file;           // LAMMPS data file (atom_style sphere), relative to the scene
-  std::string mass_rule = "volume";    // volume: m = rho pi d^3/6 (LAMMPS read_data); area: rho pi d^2/4
+  struct Scene {
+    // input
+    std::string data_file;    // LAMMPS data file (atom_style sphere), relative to the scene
+    std::string mass_rule =
+        "volume";    // volume: m = rho pi d^3/6 (LAMMPS read_data); area: rho pi d^2/4
 
-  // box: periodic in x always; in y periodic or a floor (optionally a lid)
-  bool periodic_y = false;
-  double wall_bottom = 0.0;    // floor height; default: the data file's ylo
-  bool wall_bottom_set = false;
+    // box: periodic in x always; in y periodic or a floor (optionally a lid)
+    bool periodic_y = false;
+    double wall_bottom = 0.0;    // floor height; default: the data file's ylo
+    bool wall_bottom_set = false;
 
-  // physics
-  double gravity = 0.0;
-  double restitution_grain = PaperDefaults::SAND_RESTITUTION;
-  double restitution_swimmer = PaperDefaults::SWIMMER_RESTITUTION;
-  double restitution_wall = 1.0;
-  double restitution_lid = 1.0;
-  double tc = PaperDefaults::TC;    // TC model window; 0 switches it off
+    // physics
+    double gravity = 0.0;
+    double restitution_grain = PaperDefaults::SAND_RESTITUTION;
+    double restitution_swimmer = PaperDefaults::SWIMMER_RESTITUTION;
+    double restitution_wall = 1.0;
+    double restitution_lid = 1.0;
+    double tc = PaperDefaults::TC;    // TC model window; 0 switches it off
 
-  // heavy lid
-  bool lid = false;
-  double lid_density = PaperDefaults::LID_LINE_DENSITY;    // mass per unit width
-  double lid_height = 0.0;    // default: touching the highest disk
-  bool lid_height_set = false;
-  double lid_velocity = 0.0;
+    // heavy lid
+    bool lid = false;
+    double lid_density = PaperDefaults::LID_LINE_DENSITY;    // mass per unit width
+    double lid_height = 0.0;                                 // default: touching the highest disk
+    bool lid_height_set = false;
+    double lid_velocity = 0.0;
 
-  // swimmer (atom IDs of the data file)
-  bool swimmer = false;
-  long anterior = -1;
-  long posterior = -1;
-  StrokeParams stroke;        // dplus and period required; others default to the paper's
-  bool dminus_set = false, lminus_set = false, lplus_set = false;
-  double bond_k = PaperDefaults::BOND_K;
-  double swimmer_density = PaperDefaults::SWIMMER_DENSITY;
-  bool swimmer_mass_area = true;    // "area": mass follows the disk area; "fixed"
-  double bond_dt = 0.0;             // kick interval; 0 = automatic (2 pi / omega / 64)
-  double swimmer_start = 0.0;       // time at which the stroke clock starts
+    // swimmer (atom IDs of the data file)
+    bool swimmer = false;
+    long anterior = -1;
+    long posterior = -1;
+    StrokeParams stroke;    // dplus and period required; others default to the paper's
+    bool dminus_set = false, lminus_set = false, lplus_set = false;
+    double bond_k = PaperDefaults::BOND_K;
+    double swimmer_density = PaperDefaults::SWIMMER_DENSITY;
+    bool swimmer_mass_area = true;    // "area": mass follows the disk area; "fixed"
+    double bond_dt = 0.0;             // kick interval; 0 = automatic (2 pi / omega / 64)
+    double swimmer_start = 0.0;       // time at which the stroke clock starts
 
-  // numerics
-  double shell = 0.0;            // neighbour-list shell of grains; 0 = automatic
-  double swimmer_shell = 0.0;    // 0 = automatic
-  double lid_shell = 0.0;        // 0 = automatic
-  double watchdog_window = 1.0e-6;
-  long watchdog_events = 1000;
-  // global runaway watchdog: every watchdog_block events (0 = 20 per slot,
-  // at least 1e5) the block's event rate may exceed the running average
-  // rate by watchdog_rate at most, and the time must advance by more than
-  // watchdog_stall
-  long watchdog_block = 0;
-  double watchdog_rate = 1.0e4;
-  double watchdog_stall = 1.0e-9;
-  std::string initial_overlap = "error";    // error | shrink | relax (move apart, then shrink)
-  double overlap_tolerance = 1.0e-10;       // relative to the contact distance
+    // numerics
+    double shell = 0.0;            // neighbour-list shell of grains; 0 = automatic
+    double swimmer_shell = 0.0;    // 0 = automatic
+    double lid_shell = 0.0;        // 0 = automatic
+    double watchdog_window = 1.0e-6;
+    long watchdog_events = 1000;
+    // global runaway watchdog: every watchdog_block events (0 = 20 per slot,
+    // at least 1e5) the block's event rate may exceed the running average
+    // rate by watchdog_rate at most, and the time must advance by more than
+    // watchdog_stall
+    long watchdog_block = 0;
+    double watchdog_rate = 1.0e4;
+    double watchdog_stall = 1.0e-9;
+    std::string initial_overlap = "error";    // error | shrink | relax (move apart, then shrink)
+    double overlap_tolerance = 1.0e-10;       // relative to the contact distance
 
-  // initial velocities: temperature < 0 keeps the data file's
-  double temperature = -1.0;
-  uint64_t seed = 20240611;
+    // initial velocities: temperature < 0 keeps the data file's
+    double temperature = -1.0;
+    uint64_t seed = 20240611;
 
-  // run and output (times are absolute; intervals 0 = off)
-  double run_time = 0.0;
-  double dump_every = 0.0;
-  std::string dump_file;
-  std::string strokes_file;
-  double thermo_every = 0.0;
-  std::string thermo_file;    // empty: standard output
-  double checkpoint_every = 0.0;
-  std::string checkpoint_file;
+    // run and output (times are absolute; intervals 0 = off)
+    double run_time = 0.0;
+    double dump_every = 0.0;
+    std::string dump_file;
+    std::string strokes_file;
+    double thermo_every = 0.0;
+    std::string thermo_file;    // empty: standard output
+    double checkpoint_every = 0.0;
+    std::string checkpoint_file;
 
-  std::string base_dir;    // directory of the scene file; relative paths resolve here
+    std::string base_dir;    // directory of the scene file; relative paths resolve here
 
-  // set one key from text; throws InputError naming key and value
-  void set(const std::string &key, const std::string &value);
-  // the swimmer's stroke with paper defaults filled in
-  StrokeParams stroke_params() const;
-  // empty when consistent, else a message
-  std::string problem() const;
-  // "key value" lines that reproduce this scene (checkpoints store it)
-  std::string to_text() const;
-  std::string resolve(const std::string &path) const;
+    // set one key from text; throws InputError naming key and value
+    void set(const std::string &key, const std::string &value);
+    // the swimmer's stroke with paper defaults filled in
+    StrokeParams stroke_params() const;
+    // empty when consistent, else a message
+    std::string problem() const;
+    // "key value" lines that reproduce this scene (checkpoints store it)
+    std::string to_text() const;
+    std::string resolve(const std::string &path) const;
 
-  static Scene from_text(const std::string &text, const std::string &name = "scene");
-  static Scene from_file(const std::string &path);
-  static std::vector<std::string> keys();
-};
+    static Scene from_text(const std::string &text, const std::string &name = "scene");
+    static Scene from_file(const std::string &path);
+    static std::vector<std::string> keys();
+  };
 
 }    // namespace edmd
 }    // namespace sandswim

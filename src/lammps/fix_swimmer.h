@@ -73,8 +73,8 @@ class FixSwimmer : public Fix {
   tagint tags[NDISK];     // atom IDs of the anterior and posterior disk
   tagint anterior_tag;    // from the anterior keyword, 0 if not given
   char *filename;
-  FILE *fp;              // opened at the first init(), after restart() had its say
-  int restored;          // 1 if restart() restored this fix's state
+  FILE *fp;        // opened at the first init(), after restart() had its say
+  int restored;    // 1 if restart() restored this fix's state
 
   // disk state shared by all ranks, and the local index on the owner (-1 elsewhere)
   DiskState disk[NDISK];

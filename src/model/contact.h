@@ -55,8 +55,7 @@ inline double hooke_restitution_for_eta(double eta)
 inline double tsuji_polynomial(double c)
 {
   const double c2 = c * c, c3 = c2 * c, c4 = c3 * c, c5 = c4 * c, c6 = c5 * c;
-  return 1.2728 - 4.2783 * c + 11.087 * c2 - 22.348 * c3 + 27.467 * c4 - 18.022 * c5 +
-      4.8218 * c6;
+  return 1.2728 - 4.2783 * c + 11.087 * c2 - 22.348 * c3 + 27.467 * c4 - 18.022 * c5 + 4.8218 * c6;
 }
 
 /* ----------------------------------------------------------------------

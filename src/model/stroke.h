@@ -19,17 +19,17 @@ namespace sandswim {
 ------------------------------------------------------------------------- */
 
 struct PaperDefaults {
-  static constexpr double DIAMETER_RATIO = 2.0;    // D+/D- = 2
-  static constexpr double LENGTH_RATIO = 2.0;      // L0+/L0- = 2
-  static constexpr double LMINUS_PER_DMINUS = 2.5; // L0- = 2.5 D-
-  static constexpr double BOND_K = 1.0e4;          // K ~ 1e4
-  static constexpr double SWIMMER_DENSITY = 0.68;  // rho_swimmer
-  static constexpr double SAND_DENSITY = 1.0;      // rho_sand
-  static constexpr double SAND_RESTITUTION = 0.7;  // epsilon_sand
+  static constexpr double DIAMETER_RATIO = 2.0;       // D+/D- = 2
+  static constexpr double LENGTH_RATIO = 2.0;         // L0+/L0- = 2
+  static constexpr double LMINUS_PER_DMINUS = 2.5;    // L0- = 2.5 D-
+  static constexpr double BOND_K = 1.0e4;             // K ~ 1e4
+  static constexpr double SWIMMER_DENSITY = 0.68;     // rho_swimmer
+  static constexpr double SAND_DENSITY = 1.0;         // rho_sand
+  static constexpr double SAND_RESTITUTION = 0.7;     // epsilon_sand
   static constexpr double SWIMMER_RESTITUTION = 1.0;
-  static constexpr double TC = 1.0e-3;             // TC model window t_c
-  static constexpr double LID_LINE_DENSITY = 100.0; // rho_wall
-  static constexpr double GRAIN_DIAMETER = 1.0;    // mean; uniform on 1 +- 0.15
+  static constexpr double TC = 1.0e-3;                 // TC model window t_c
+  static constexpr double LID_LINE_DENSITY = 100.0;    // rho_wall
+  static constexpr double GRAIN_DIAMETER = 1.0;        // mean; uniform on 1 +- 0.15
   static constexpr double GRAIN_POLYDISPERSITY = 0.15;
   static constexpr double GRAVITY = 1.0;
 };
@@ -44,12 +44,12 @@ struct PaperDefaults {
 ------------------------------------------------------------------------- */
 
 struct StrokeParams {
-  double dplus = 0.0;   // maximum disk diameter D+
-  double dminus = 0.0;  // minimum disk diameter D-
-  double lminus = 0.0;  // minimum natural bond length L0-
-  double lplus = 0.0;   // maximum natural bond length L0+
-  double period = 0.0;  // duration T of one phase; a stroke lasts 4T
-  double deflate = 1.0; // deflation time as a fraction of T, in (0, 1]
+  double dplus = 0.0;      // maximum disk diameter D+
+  double dminus = 0.0;     // minimum disk diameter D-
+  double lminus = 0.0;     // minimum natural bond length L0-
+  double lplus = 0.0;      // maximum natural bond length L0+
+  double period = 0.0;     // duration T of one phase; a stroke lasts 4T
+  double deflate = 1.0;    // deflation time as a fraction of T, in (0, 1]
 
   // the paper's proportions from D+ and T alone
   static StrokeParams paper(double dplus, double period)
@@ -66,7 +66,9 @@ struct StrokeParams {
   // empty string when valid, else a message naming the bad value
   std::string problem() const
   {
-    auto num = [](double v) { return std::to_string(v); };
+    auto num = [](double v) {
+      return std::to_string(v);
+    };
     if (!(dplus > 0.0)) return "dplus " + num(dplus) + " must be positive";
     if (!(dminus > 0.0)) return "dminus " + num(dminus) + " must be positive";
     if (!(dminus < dplus))
@@ -75,8 +77,7 @@ struct StrokeParams {
     if (!(lplus >= lminus))
       return "lplus " + num(lplus) + " must not be smaller than lminus " + num(lminus);
     if (!(period > 0.0)) return "period " + num(period) + " must be positive";
-    if (!(deflate > 0.0 && deflate <= 1.0))
-      return "deflate " + num(deflate) + " must be in (0, 1]";
+    if (!(deflate > 0.0 && deflate <= 1.0)) return "deflate " + num(deflate) + " must be in (0, 1]";
     return {};
   }
 
@@ -92,15 +93,15 @@ struct StrokeParams {
 ------------------------------------------------------------------------- */
 
 struct StrokeState {
-  long stroke = 0;       // completed strokes before this instant
-  int phase = 0;         // 0..3 = A..D
-  double tphase = 0.0;   // time since the start of this phase
-  double l0 = 0.0;       // natural bond length L0(t)
-  double da = 0.0;       // anterior diameter D_A(t)
-  double dp = 0.0;       // posterior diameter D_P(t)
-  double l0_rate = 0.0;  // dL0/dt
-  double da_rate = 0.0;  // dD_A/dt
-  double dp_rate = 0.0;  // dD_P/dt
+  long stroke = 0;         // completed strokes before this instant
+  int phase = 0;           // 0..3 = A..D
+  double tphase = 0.0;     // time since the start of this phase
+  double l0 = 0.0;         // natural bond length L0(t)
+  double da = 0.0;         // anterior diameter D_A(t)
+  double dp = 0.0;         // posterior diameter D_P(t)
+  double l0_rate = 0.0;    // dL0/dt
+  double da_rate = 0.0;    // dD_A/dt
+  double dp_rate = 0.0;    // dD_P/dt
 };
 
 class Stroke {
@@ -209,8 +210,8 @@ inline double disk_mass(double density, double diameter, int dimension)
 ------------------------------------------------------------------------- */
 
 struct StrokeObservables {
-  double dx = 0.0;     // midpoint displacement along the swimming direction
-  double work = 0.0;   // net work of the swimmer over the stroke
+  double dx = 0.0;      // midpoint displacement along the swimming direction
+  double work = 0.0;    // net work of the swimmer over the stroke
   double velocity = 0.0;
   double efficiency = 0.0;
   double frequency = 0.0;

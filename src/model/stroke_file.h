@@ -36,9 +36,9 @@ static constexpr const char *STROKE_FILE_COLUMNS =
     "stroke time dx W V E F WA_A WA_B WA_C WA_D WP_A WP_B WP_C WP_D W_actuator";
 
 struct StrokeRecord {
-  long stroke = 0;           // 1-based index of the completed stroke
-  double time = 0.0;         // time at the end of the stroke
-  double dx = 0.0;           // midpoint displacement along the swimming direction
+  long stroke = 0;                     // 1-based index of the completed stroke
+  double time = 0.0;                   // time at the end of the stroke
+  double dx = 0.0;                     // midpoint displacement along the swimming direction
   double work_disk[2][4] = {{0.0}};    // [anterior, posterior][phase A..D]
   double work_actuator = 0.0;
 

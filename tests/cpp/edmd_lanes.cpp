@@ -59,12 +59,12 @@ int main()
   bed.layers = 16;
   bed.seed = 8;
   report("TC bed under a lid", Engine(lid_bed_scene(0.3), lattice_bed(bed)), 4.0);
-  report("swimmer in a TC bed", Engine(with_swimmer(lid_bed_scene(0.3), 5.0, 1.0),
-                                       swimmer_bed(30, 16, 5.0, 9)), 3.0);
+  report("swimmer in a TC bed",
+         Engine(with_swimmer(lid_bed_scene(0.3), 5.0, 1.0), swimmer_bed(30, 16, 5.0, 9)), 3.0);
   Scene floor;    // a floor and a lid, no gravity, a swimmer
   floor.lid = true;
   floor.temperature = 1.0;
-  report("swimmer, floor, no gravity", Engine(with_swimmer(floor, 5.0, 1.0),
-                                              swimmer_bed(30, 16, 5.0, 10)), 3.0);
+  report("swimmer, floor, no gravity",
+         Engine(with_swimmer(floor, 5.0, 1.0), swimmer_bed(30, 16, 5.0, 10)), 3.0);
   return 0;
 }

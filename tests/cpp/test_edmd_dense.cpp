@@ -42,7 +42,7 @@ TEST(EdmdDense, TenMillionEventsWithoutOverlap)
   EXPECT_GT(c.lid, 1000u);
   EXPECT_LT(c.max_contact_overlap, 1e-10);
   EXPECT_GE(e.swimmer().strokes, 1);
-  const double scale = std::fabs(E.initial) + E.dissipated + std::fabs(E.work_inflation) +
-                       std::fabs(E.work_bond);
+  const double scale =
+      std::fabs(E.initial) + E.dissipated + std::fabs(E.work_inflation) + std::fabs(E.work_bond);
   EXPECT_LT(std::fabs(E.residual) / scale, 1e-11);
 }

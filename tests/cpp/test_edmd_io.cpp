@@ -32,8 +32,7 @@ std::string slurp(const std::string &path)
 }
 
 // the message of the InputError that f throws ("" if none)
-template <class F>
-std::string error_of(F f)
+template <class F> std::string error_of(F f)
 {
   try {
     f();
@@ -65,9 +64,15 @@ Velocities
 3 0.0 -1.0 0.0 0 0 0
 )";
 
-Scene bed_scene() { return with_swimmer(lid_bed_scene(0.3), 6.0, 1.0); }
+Scene bed_scene()
+{
+  return with_swimmer(lid_bed_scene(0.3), 6.0, 1.0);
+}
 
-DataFile bed_data() { return swimmer_bed(24, 14, 6.0, 12); }
+DataFile bed_data()
+{
+  return swimmer_bed(24, 14, 6.0, 12);
+}
 
 }    // namespace
 
@@ -154,24 +159,35 @@ TEST(EdmdData, ErrorsNameFileAndLine)
 {
   std::string bad = GOOD_DATA;
   bad.replace(bad.find("1 1 1.0 1.0 2.0"), 15, "1 1 1.0 x.0 2.0");
-  EXPECT_EQ(error_of([&] { DataFile::parse(bad, "data.bad"); }),
+  EXPECT_EQ(error_of([&] {
+              DataFile::parse(bad, "data.bad");
+            }),
             "data.bad:12: expected a number, got 'x.0'");
   bad = GOOD_DATA;
   bad.replace(bad.find("3 atoms"), 7, "4 atoms");
-  EXPECT_NE(error_of([&] { DataFile::parse(bad, "data.bad"); })
-                .find("data.bad:10: the header says 4 atoms but the Atoms section has 3 lines"),
+  EXPECT_NE(error_of([&] {
+              DataFile::parse(bad, "data.bad");
+            }).find("data.bad:10: the header says 4 atoms but the Atoms section has 3 lines"),
             std::string::npos);
   bad = GOOD_DATA;
   bad.replace(bad.find("Atoms # sphere"), 14, "Atoms # atomic");
-  EXPECT_NE(error_of([&] { DataFile::parse(bad, "data.bad"); }).find("need sphere"),
+  EXPECT_NE(error_of([&] {
+              DataFile::parse(bad, "data.bad");
+            }).find("need sphere"),
             std::string::npos);
   bad = GOOD_DATA;
   bad.replace(bad.find("3 2 1.2 1.0 6.0 6.0 0.0"), 23, "3 2 0.0 1.0 6.0 6.0 0.0");
-  EXPECT_NE(error_of([&] { DataFile::parse(bad, "data.bad"); }).find("point particles"),
+  EXPECT_NE(error_of([&] {
+              DataFile::parse(bad, "data.bad");
+            }).find("point particles"),
             std::string::npos);
-  EXPECT_NE(error_of([] { DataFile::read("/nonexistent/data.x"); }).find("cannot open data file"),
+  EXPECT_NE(error_of([] {
+              DataFile::read("/nonexistent/data.x");
+            }).find("cannot open data file"),
             std::string::npos);
-  EXPECT_NE(error_of([] { DataFile::parse("title\n\n2 atoms\n", "d"); }).find("xlo xhi"),
+  EXPECT_NE(error_of([] {
+              DataFile::parse("title\n\n2 atoms\n", "d");
+            }).find("xlo xhi"),
             std::string::npos);
 }
 
@@ -181,15 +197,25 @@ TEST(EdmdScene, KeysAndErrors)
   EXPECT_EQ(s.gravity, 1.0);
   EXPECT_TRUE(s.lid);
   EXPECT_EQ(s.tc, 0.002);
-  EXPECT_EQ(error_of([] { Scene::from_text("gravity\n", "s.txt"); }),
+  EXPECT_EQ(error_of([] {
+              Scene::from_text("gravity\n", "s.txt");
+            }),
             "s.txt:1: key 'gravity' has no value");
-  EXPECT_EQ(error_of([] { Scene::from_text("\ngravty 1\n", "s.txt"); }),
+  EXPECT_EQ(error_of([] {
+              Scene::from_text("\ngravty 1\n", "s.txt");
+            }),
             "s.txt:2: unknown key 'gravty' (the keys are listed in docs/edmd.md)");
-  EXPECT_EQ(error_of([] { Scene::from_text("restitution_grain 1.3\n", "s.txt"); }),
+  EXPECT_EQ(error_of([] {
+              Scene::from_text("restitution_grain 1.3\n", "s.txt");
+            }),
             "s.txt:1: key 'restitution_grain' is a restitution coefficient in [0, 1], got 1.3");
-  EXPECT_EQ(error_of([] { Scene::from_text("period -2\n", "s.txt"); }),
+  EXPECT_EQ(error_of([] {
+              Scene::from_text("period -2\n", "s.txt");
+            }),
             "s.txt:1: key 'period' must be positive, got -2");
-  EXPECT_EQ(error_of([] { Scene::from_text("lid maybe\n", "s.txt"); }),
+  EXPECT_EQ(error_of([] {
+              Scene::from_text("lid maybe\n", "s.txt");
+            }),
             "s.txt:1: key 'lid' needs on or off, got 'maybe'");
   // the text form reproduces the scene
   Scene t = bed_scene();
@@ -203,13 +229,17 @@ TEST(EdmdScene, InconsistentScenesAreRejected)
   Scene sc;
   sc.periodic_y = true;
   sc.gravity = 1.0;
-  EXPECT_NE(error_of([&] { Engine(sc, d); }).find("gravity 1 needs boundary_y wall"),
+  EXPECT_NE(error_of([&] {
+              Engine(sc, d);
+            }).find("gravity 1 needs boundary_y wall"),
             std::string::npos);
   // stopping dead on the floor under gravity: refused
   sc = Scene();
   sc.gravity = 1.0;
   sc.restitution_wall = 0.0;
-  EXPECT_NE(error_of([&] { Engine(sc, d); })
+  EXPECT_NE(error_of([&] {
+              Engine(sc, d);
+            })
                 .find("scene: restitution_wall 0 under gravity 1 would stop disks dead on the "
                       "floor, where hard disks cannot rest"),
             std::string::npos);
@@ -217,28 +247,39 @@ TEST(EdmdScene, InconsistentScenesAreRejected)
   EXPECT_NO_THROW(Engine(sc, d));
   sc = Scene();
   sc.swimmer = true;
-  EXPECT_NE(error_of([&] { Engine(sc, d); }).find("needs 'anterior ID'"), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              Engine(sc, d);
+            }).find("needs 'anterior ID'"),
+            std::string::npos);
   sc.anterior = 1;
   sc.posterior = 9;
   sc.stroke.dplus = 2.0;
   sc.stroke.period = 1.0;
-  EXPECT_NE(error_of([&] { Engine(sc, d); }).find("posterior atom ID 9 is not in the data file"),
+  EXPECT_NE(error_of([&] {
+              Engine(sc, d);
+            }).find("posterior atom ID 9 is not in the data file"),
             std::string::npos);
   sc.posterior = 2;
   // the anterior (atom 1, diameter 1) matches D- = dplus / 2; the posterior does not
-  EXPECT_NE(error_of([&] { Engine(sc, d); })
+  EXPECT_NE(error_of([&] {
+              Engine(sc, d);
+            })
                 .find("swimmer: posterior atom 2 has diameter 1 in the data file, but the "
                       "stroke starts at D+ = 2 (anterior D-, posterior D+)"),
             std::string::npos);
   sc.dminus_set = true;
   sc.stroke.dminus = 3.0;
-  EXPECT_NE(error_of([&] { Engine(sc, d); }).find("dminus 3.000000 must be smaller than dplus"),
+  EXPECT_NE(error_of([&] {
+              Engine(sc, d);
+            }).find("dminus 3.000000 must be smaller than dplus"),
             std::string::npos);
   // an unstable bond kick interval
   Engine e0(bed_scene(), bed_data());
   Scene sb = bed_scene();
   sb.bond_dt = 0.1;
-  EXPECT_NE(error_of([&] { Engine(sb, bed_data()); }).find("bond_dt 0.1 is unstable"),
+  EXPECT_NE(error_of([&] {
+              Engine(sb, bed_data());
+            }).find("bond_dt 0.1 is unstable"),
             std::string::npos);
 }
 
@@ -250,7 +291,9 @@ TEST(EdmdScene, BadStartsAreNamed)
   d.x[2] = 2.5;
   d.y[2] = 3.0;    // atom 3 overlaps atom 2 by 0.021
   Scene sc;
-  const std::string msg = error_of([&] { Engine(sc, d); });
+  const std::string msg = error_of([&] {
+    Engine(sc, d);
+  });
   EXPECT_NE(msg.find("initial overlap: atoms 1 and 2 overlap by 0.1 of their contact distance"),
             std::string::npos)
       << msg;
@@ -292,20 +335,24 @@ TEST(EdmdScene, BadStartsAreNamed)
   // outside the box, below the floor
   d = DataFile::parse(GOOD_DATA, "data.test");
   d.x[0] = 11.0;
-  EXPECT_NE(error_of([&] { Engine(Scene(), d); })
-                .find("atom 1 at x = 11 is outside the periodic box [0, 10)"),
+  EXPECT_NE(error_of([&] {
+              Engine(Scene(), d);
+            }).find("atom 1 at x = 11 is outside the periodic box [0, 10)"),
             std::string::npos);
   d = DataFile::parse(GOOD_DATA, "data.test");
   d.y[0] = 0.2;
-  EXPECT_NE(error_of([&] { Engine(Scene(), d); })
-                .find("atom 1 at y = 0.2 with radius 0.5 reaches below the floor at y = 0"),
+  EXPECT_NE(error_of([&] {
+              Engine(Scene(), d);
+            }).find("atom 1 at y = 0.2 with radius 0.5 reaches below the floor at y = 0"),
             std::string::npos);
   // at rest on the floor under gravity: refused, named, with the way out
   d = DataFile::parse(GOOD_DATA, "data.test");
   d.y[0] = 0.5;
   Scene sg;
   sg.gravity = 1.0;
-  EXPECT_NE(error_of([&] { Engine(sg, d); })
+  EXPECT_NE(error_of([&] {
+              Engine(sg, d);
+            })
                 .find("atom 1 at y = 0.5 with radius 0.5 rests on the floor at y = 0 with "
                       "vertical velocity 0 under gravity"),
             std::string::npos);
@@ -319,8 +366,9 @@ TEST(EdmdScene, BadStartsAreNamed)
     b.dplus = 4.0;
     b.swimmer_y = 2.0;    // the posterior (D+ = 4) touches the floor
     Scene sw = with_swimmer(sg, 4.0, 1.0);
-    EXPECT_NE(error_of([&] { Engine(sw, lattice_bed(b)); })
-                  .find("atom 2 at y = 2 with radius 2 rests on the floor at y = 0"),
+    EXPECT_NE(error_of([&] {
+                Engine(sw, lattice_bed(b));
+              }).find("atom 2 at y = 2 with radius 2 rests on the floor at y = 0"),
               std::string::npos);
   }
   d.vy[0] = 1e-3;    // rising: it bounces, every 2 vy / g
@@ -340,8 +388,9 @@ TEST(EdmdScene, BadStartsAreNamed)
   sl.lid = true;
   sl.lid_height_set = true;
   sl.lid_height = 6.2;
-  EXPECT_NE(error_of([&] { Engine(sl, DataFile::parse(GOOD_DATA, "data.test")); })
-                .find("atom 3 at y = 6 with radius 0.6 reaches above the lid at y = 6.2"),
+  EXPECT_NE(error_of([&] {
+              Engine(sl, DataFile::parse(GOOD_DATA, "data.test"));
+            }).find("atom 3 at y = 6 with radius 0.6 reaches above the lid at y = 6.2"),
             std::string::npos);
 }
 
@@ -409,7 +458,9 @@ TEST(EdmdCheckpoint, ResumedRunEqualsUninterrupted)
   // a file that is not a checkpoint
   const std::string junk = tmp_path("junk.bin");
   std::ofstream(junk) << "hello";
-  EXPECT_NE(error_of([&] { Engine::load_checkpoint(junk); }).find("truncated or unreadable"),
+  EXPECT_NE(error_of([&] {
+              Engine::load_checkpoint(junk);
+            }).find("truncated or unreadable"),
             std::string::npos);
 
   // the v2 layout (no global watchdog state at the end) still loads and
@@ -421,7 +472,7 @@ TEST(EdmdCheckpoint, ResumedRunEqualsUninterrupted)
   }
   const std::string v3 = "sandswim-edmd-checkpoint v3";
   const std::size_t at = bytes.find(v3);
-  ASSERT_EQ(at, 8u);    // after its 8-byte length
+  ASSERT_EQ(at, 8u);                                       // after its 8-byte length
   const std::size_t tail = 8 + 8 + 8 + 8 + 4 + 256 * 4;    // the v3 watchdog fields
   std::string v2 = bytes.substr(0, bytes.size() - tail);
   v2[at + v3.size() - 1] = '2';
@@ -433,7 +484,9 @@ TEST(EdmdCheckpoint, ResumedRunEqualsUninterrupted)
   EXPECT_EQ(old.counters().events, straight.counters().events);
   v2[at + v3.size() - 1] = '1';
   std::ofstream(v2path, std::ios::binary) << v2;
-  EXPECT_NE(error_of([&] { Engine::load_checkpoint(v2path); })
+  EXPECT_NE(error_of([&] {
+              Engine::load_checkpoint(v2path);
+            })
                 .find("has format 'sandswim-edmd-checkpoint v1'; this build reads "
                       "'sandswim-edmd-checkpoint v3' and v2 only"),
             std::string::npos);
@@ -493,7 +546,10 @@ Scene squeeze_scene()
   return sc;
 }
 
-DataFile squeeze_bed() { return swimmer_bed(20, 8, 4.0, 3); }
+DataFile squeeze_bed()
+{
+  return swimmer_bed(20, 8, 4.0, 3);
+}
 
 // a healthy bed settling under the lid, with a bound of 1.2 on the rate
 // relative to the running average: its rising event rate trips the bound

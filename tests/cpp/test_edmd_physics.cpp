@@ -23,7 +23,10 @@ void run_collisions(Engine &e, uint64_t collisions, double dt)
   while (e.counters().collisions < target) e.run_until(e.time() + dt);
 }
 
-Scene periodic_gas() { return gas_scene(1.0, 5); }
+Scene periodic_gas()
+{
+  return gas_scene(1.0, 5);
+}
 
 /* ----------------------------------------------------------------------
    Reference equation of state of the hard-disk fluid: the virial series
@@ -67,7 +70,10 @@ double hard_disk_z(double eta)
   return z / ((1.0 - eta) * (1.0 - eta));
 }
 
-double henderson_z(double eta) { return (1.0 + eta * eta / 8.0) / ((1.0 - eta) * (1.0 - eta)); }
+double henderson_z(double eta)
+{
+  return (1.0 + eta * eta / 8.0) / ((1.0 - eta) * (1.0 - eta));
+}
 
 }    // namespace
 
@@ -160,13 +166,11 @@ std::vector<KernelCase> kernel_cases()
   cases.push_back({"TC bed under a lid", tc, lattice_bed(spec), 10.0, "gravity walls dissipation"});
   const DataFile sbed = swimmer_bed(30, 16, 5.0, spec.seed);
   const Scene sw = with_swimmer(tc, 5.0, 1.0);
-  cases.push_back({"swimmer in a TC bed", sw, sbed, 3.0,
-                   "gravity walls swimmer dissipation"});
+  cases.push_back({"swimmer in a TC bed", sw, sbed, 3.0, "gravity walls swimmer dissipation"});
   Scene esw = sw;
   esw.restitution_grain = 1.0;
   esw.restitution_swimmer = 1.0;
-  cases.push_back({"swimmer in an elastic bed", esw, sbed, 3.0,
-                   "gravity walls swimmer"});
+  cases.push_back({"swimmer in an elastic bed", esw, sbed, 3.0, "gravity walls swimmer"});
   // dissipation from one pair class only: each must pick the kernel with it
   auto inelastic = [](Scene sc, double Scene::*e) {
     sc.*e = 0.8;
@@ -182,10 +186,10 @@ std::vector<KernelCase> kernel_cases()
   cases.push_back({"box with an inelastic floor", inelastic(box, &Scene::restitution_wall), bed,
                    20.0, "flat walls dissipation"});
   // swimmers without gravity: on a floor under a lid, and in a periodic gas
-  cases.push_back({"swimmer in a box", with_swimmer(box, 5.0, 1.0), sbed, 3.0,
-                   "flat walls swimmer"});
-  cases.push_back({"swimmer in a periodic gas", with_swimmer(periodic_gas(), 5.0, 1.0), sbed,
-                   3.0, "flat swimmer"});
+  cases.push_back(
+      {"swimmer in a box", with_swimmer(box, 5.0, 1.0), sbed, 3.0, "flat walls swimmer"});
+  cases.push_back({"swimmer in a periodic gas", with_swimmer(periodic_gas(), 5.0, 1.0), sbed, 3.0,
+                   "flat swimmer"});
   Scene cool_sw = with_swimmer(periodic_gas(), 5.0, 1.0);
   cool_sw.restitution_grain = 0.9;
   cases.push_back({"swimmer in a cooling gas", cool_sw, sbed, 3.0, "flat swimmer dissipation"});

@@ -19,8 +19,7 @@ using namespace sandswim::edmd;
 namespace {
 
 // first time the gap function changes sign from positive, by stepping with dt
-template <class Gap>
-double first_contact(Gap gap, double tmax, double dt)
+template <class Gap> double first_contact(Gap gap, double tmax, double dt)
 {
   double prev = gap(0.0);
   for (double t = dt; t <= tmax; t += dt) {
@@ -183,8 +182,11 @@ TEST(EdmdPredict, FloorAgainstStepping)
     const double h0 = 2.0 * u(rng), w = 4.0 * (u(rng) - 0.5), g = 0.5 + u(rng);
     const double tau = floor_time(h0, w, g);
     const double dt = 1e-5;
-    const double ref = first_contact([&](double t) { return h0 + w * t - 0.5 * g * t * t; },
-                                     50.0, dt);
+    const double ref = first_contact(
+        [&](double t) {
+          return h0 + w * t - 0.5 * g * t * t;
+        },
+        50.0, dt);
     EXPECT_LE(tau, ref) << trial;
     EXPECT_GT(tau, ref - dt) << trial;
   }
@@ -218,8 +220,7 @@ TEST(EdmdPredict, LidAndShell)
    the two event queues behind one interface agree on random workloads
 ------------------------------------------------------------------------- */
 
-template <class Q>
-std::vector<std::pair<double, int>> drain_order(Q &q, int nslot, uint64_t seed)
+template <class Q> std::vector<std::pair<double, int>> drain_order(Q &q, int nslot, uint64_t seed)
 {
   std::mt19937_64 rng(seed);
   std::exponential_distribution<double> later(1.0);
@@ -239,9 +240,7 @@ std::vector<std::pair<double, int>> drain_order(Q &q, int nslot, uint64_t seed)
     const int other = pick(rng);
     const double r = later(rng);
     q.update(other, r > 4.0 ? NEVER : now + r);
-    if (step % 5000 == 0) {
-      EXPECT_TRUE(q.valid());
-    }
+    if (step % 5000 == 0) { EXPECT_TRUE(q.valid()); }
   }
   return popped;
 }

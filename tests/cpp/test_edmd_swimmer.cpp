@@ -35,7 +35,10 @@ DataFile lone_swimmer(double dplus)
   return d;
 }
 
-Scene swimmer_scene(double dplus, double period) { return with_swimmer(Scene(), dplus, period); }
+Scene swimmer_scene(double dplus, double period)
+{
+  return with_swimmer(Scene(), dplus, period);
+}
 
 Scene bed_scene(double dplus, double period)
 {
@@ -74,7 +77,7 @@ TEST(EdmdSwimmer, EnergyBalanceClosesToRoundOff)
     e.run_until(8.5);    // a full stroke and a bit
     const EnergyTerms E = e.energy();
     const double scale = std::fabs(E.initial) + E.dissipated + std::fabs(E.work_inflation) +
-                         std::fabs(E.work_bond) + std::fabs(E.mass_change);
+        std::fabs(E.work_bond) + std::fabs(E.mass_change);
     std::printf("mass %s: residual %.3e of %.4g (dissipated %.4g, inflation %.4g, bond %.4g, "
                 "mass %.4g), %llu events\n",
                 area ? "area" : "fixed", E.residual, scale, E.dissipated, E.work_inflation,
@@ -84,8 +87,10 @@ TEST(EdmdSwimmer, EnergyBalanceClosesToRoundOff)
     EXPECT_GT(E.dissipated, 0.0);
     EXPECT_GT(E.work_inflation, 0.0);
     EXPECT_LT(std::fabs(E.residual) / scale, 1e-12);
-    if (area) EXPECT_NE(E.mass_change, 0.0);
-    else EXPECT_EQ(E.mass_change, 0.0);
+    if (area)
+      EXPECT_NE(E.mass_change, 0.0);
+    else
+      EXPECT_EQ(E.mass_change, 0.0);
     EXPECT_EQ(e.check_invariants(), "");
     EXPECT_LT(e.check_overlaps().worst, 1e-10);
     EXPECT_EQ(e.swimmer().strokes, 1);
@@ -114,8 +119,7 @@ TEST(EdmdSwimmer, StrokeRowsAddUp)
     for (auto &disk : r.work_disk)
       for (double w : disk) sum += w;
     EXPECT_EQ(sum, r.work());
-    const double es = swimmer_energy(e, 1.0), u = e.energy().bond,
-                 mass = e.energy().mass_change;
+    const double es = swimmer_energy(e, 1.0), u = e.energy().bond, mass = e.energy().mass_change;
     const double own = (es - es_prev) + (u - u_prev) - (mass - mass_prev);
     EXPECT_NEAR(r.work_actuator - r.work(), own, 1e-9 * std::fabs(r.work_actuator))
         << "stroke " << k;
