@@ -8,7 +8,8 @@ PACKAGES=(
   lammps liblammps-dev python3-lammps
   openmpi-bin libopenmpi-dev
   libfftw3-dev
-  python3 python3-dev python3-numpy python3-matplotlib python3-pytest
+  python3 python3-dev python3-numpy python3-matplotlib python3-pytest python3-tqdm
+  snakemake
   libgtest-dev googletest pybind11-dev
 )
 

@@ -8,31 +8,16 @@
 #ifndef SANDSWIM_MODEL_STROKE_H
 #define SANDSWIM_MODEL_STROKE_H
 
+#include "paper.h"
+#include "text.h"
+
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace sandswim {
-
-/* ----------------------------------------------------------------------
-   paper defaults (Shimada et al., text around Eq. 1)
-------------------------------------------------------------------------- */
-
-struct PaperDefaults {
-  static constexpr double DIAMETER_RATIO = 2.0;       // D+/D- = 2
-  static constexpr double LENGTH_RATIO = 2.0;         // L0+/L0- = 2
-  static constexpr double LMINUS_PER_DMINUS = 2.5;    // L0- = 2.5 D-
-  static constexpr double BOND_K = 1.0e4;             // K ~ 1e4
-  static constexpr double SWIMMER_DENSITY = 0.68;     // rho_swimmer
-  static constexpr double SAND_DENSITY = 1.0;         // rho_sand
-  static constexpr double SAND_RESTITUTION = 0.7;     // epsilon_sand
-  static constexpr double SWIMMER_RESTITUTION = 1.0;
-  static constexpr double TC = 1.0e-3;                 // TC model window t_c
-  static constexpr double LID_LINE_DENSITY = 100.0;    // rho_wall
-  static constexpr double GRAIN_DIAMETER = 1.0;        // mean; uniform on 1 +- 0.15
-  static constexpr double GRAIN_POLYDISPERSITY = 0.15;
-  static constexpr double GRAVITY = 1.0;
-};
 
 /* ----------------------------------------------------------------------
    geometry and timing of one swimmer's stroke
@@ -52,14 +37,26 @@ struct StrokeParams {
   double deflate = 1.0;    // deflation time as a fraction of T, in (0, 1]
 
   // the paper's proportions from D+ and T alone
-  static StrokeParams paper(double dplus, double period)
+  static StrokeParams paper(double dplus, double period) { return derive(dplus, period, {}); }
+
+  // the one derivation of a stroke from D+, T and the optional overrides: a
+  // NaN override (the default) takes the paper's proportion, D- = D+/2,
+  // L0- = 2.5 D-, L0+ = 2 L0-, each from the value it derives from
+  struct Overrides {
+    double dminus = std::numeric_limits<double>::quiet_NaN();
+    double lminus = std::numeric_limits<double>::quiet_NaN();
+    double lplus = std::numeric_limits<double>::quiet_NaN();
+    double deflate = 1.0;
+  };
+  static StrokeParams derive(double dplus, double period, const Overrides &o)
   {
     StrokeParams p;
     p.dplus = dplus;
-    p.dminus = dplus / PaperDefaults::DIAMETER_RATIO;
-    p.lminus = PaperDefaults::LMINUS_PER_DMINUS * p.dminus;
-    p.lplus = PaperDefaults::LENGTH_RATIO * p.lminus;
+    p.dminus = std::isnan(o.dminus) ? dplus / PaperDefaults::DIAMETER_RATIO : o.dminus;
+    p.lminus = std::isnan(o.lminus) ? PaperDefaults::LMINUS_PER_DMINUS * p.dminus : o.lminus;
+    p.lplus = std::isnan(o.lplus) ? PaperDefaults::LENGTH_RATIO * p.lminus : o.lplus;
     p.period = period;
+    p.deflate = o.deflate;
     return p;
   }
 
@@ -67,8 +64,14 @@ struct StrokeParams {
   std::string problem() const
   {
     auto num = [](double v) {
-      return std::to_string(v);
+      return number_text(v);
     };
+    const std::pair<const char *, double> all[] = {{"dplus", dplus},   {"dminus", dminus},
+                                                   {"lminus", lminus}, {"lplus", lplus},
+                                                   {"period", period}, {"deflate", deflate}};
+    for (const auto &nv : all)
+      if (!std::isfinite(nv.second))
+        return std::string(nv.first) + " " + num(nv.second) + " must be a finite number";
     if (!(dplus > 0.0)) return "dplus " + num(dplus) + " must be positive";
     if (!(dminus > 0.0)) return "dminus " + num(dminus) + " must be positive";
     if (!(dminus < dplus))
@@ -196,6 +199,30 @@ class Stroke {
 };
 
 /* ----------------------------------------------------------------------
+   the rate segments of one phase: a phase is one segment of constant
+   rates, except phases B and D of a fast-deflation stroke (deflate < 1),
+   where the deflating disk shrinks over deflate T and then holds: two
+   segments.  Offsets are from the start of the phase.
+------------------------------------------------------------------------- */
+
+struct PhaseSegment {
+  double begin = 0.0;    // offset of the segment's start within the phase
+  double end = 0.0;      // offset of its end
+};
+
+inline int phase_segment_count(const StrokeParams &p, int phase)
+{
+  return p.deflate < 1.0 && (phase == 1 || phase == 3) ? 2 : 1;
+}
+
+inline PhaseSegment phase_segment(const StrokeParams &p, int phase, int sub)
+{
+  const double T = p.period;
+  if (phase_segment_count(p, phase) == 1) return {0.0, T};
+  return sub == 0 ? PhaseSegment{0.0, p.deflate * T} : PhaseSegment{p.deflate * T, T};
+}
+
+/* ----------------------------------------------------------------------
    disk mass from its size: area in 2D, volume in 3D
 ------------------------------------------------------------------------- */
 
@@ -203,6 +230,92 @@ inline double disk_mass(double density, double diameter, int dimension)
 {
   if (dimension == 2) return density * M_PI * diameter * diameter / 4.0;
   return density * M_PI * diameter * diameter * diameter / 6.0;
+}
+
+/* ----------------------------------------------------------------------
+   the swimmer's mass rule: AREA, each disk's mass follows its area (its
+   volume in 3D) as it breathes; FIXED, each disk keeps the mass it has at
+   the stroke's start shape (anterior at D-, posterior at D+)
+------------------------------------------------------------------------- */
+
+enum class SwimmerMass { AREA, FIXED };
+
+inline const char *swimmer_mass_name(SwimmerMass rule)
+{
+  return rule == SwimmerMass::AREA ? "area" : "fixed";
+}
+
+// false if the word is neither "area" nor "fixed"
+inline bool parse_swimmer_mass(const std::string &word, SwimmerMass &rule)
+{
+  if (word == "area")
+    rule = SwimmerMass::AREA;
+  else if (word == "fixed")
+    rule = SwimmerMass::FIXED;
+  else
+    return false;
+  return true;
+}
+
+// disk 0 = anterior, 1 = posterior, at diameter d now
+inline double swimmer_disk_mass(SwimmerMass rule, double density, const StrokeParams &p, int disk,
+                                double diameter, int dimension)
+{
+  if (rule == SwimmerMass::FIXED) diameter = disk == 0 ? p.dminus : p.dplus;
+  return disk_mass(density, diameter, dimension);
+}
+
+/* ----------------------------------------------------------------------
+   the density column of a data file (atom_style sphere): VOLUME, LAMMPS'
+   read_data rule m = rho pi d^3 / 6; AREA, m = rho pi d^2 / 4.  The bed
+   tool writes 1.5 rho_area / d, so that the VOLUME rule gives each disk
+   its area mass.
+------------------------------------------------------------------------- */
+
+enum class DataDensity { VOLUME, AREA };
+
+inline const char *data_density_name(DataDensity rule)
+{
+  return rule == DataDensity::VOLUME ? "volume" : "area";
+}
+
+inline bool parse_data_density(const std::string &word, DataDensity &rule)
+{
+  if (word == "volume")
+    rule = DataDensity::VOLUME;
+  else if (word == "area")
+    rule = DataDensity::AREA;
+  else
+    return false;
+  return true;
+}
+
+inline double data_file_mass(DataDensity rule, double density, double diameter)
+{
+  return rule == DataDensity::AREA ? density * M_PI * diameter * diameter / 4.0
+                                   : density * M_PI * diameter * diameter * diameter / 6.0;
+}
+
+// the density column that gives a disk of area density rho_area its area
+// mass under LAMMPS' read_data rule
+inline double data_density_for_area(double rho_area, double diameter)
+{
+  return 1.5 * rho_area / diameter;
+}
+
+/* ----------------------------------------------------------------------
+   when the stroke clock may start: at or after the start of the run that
+   first drives the swimmer (a clock started in the past would begin the
+   record mid-stroke); empty when valid
+------------------------------------------------------------------------- */
+
+inline std::string stroke_start_problem(double start, double now)
+{
+  if (!std::isfinite(start)) return "start " + number_text(start) + " must be a finite number";
+  if (start < now)
+    return "start " + number_text(start) + " is before the current time " + number_text(now) +
+        ": the stroke clock cannot start in the past";
+  return {};
 }
 
 /* ----------------------------------------------------------------------

@@ -15,10 +15,12 @@
    A row is written with a single call and flushed, so a killed run
    leaves only complete rows; readers ignore a last line with no newline.
 
-   A run continued from a restart or checkpoint appends to the same file,
-   first a line "# restart after stroke K" (K = strokes completed at the
-   restart point): readers drop the rows of strokes after K that stand
-   before it (written by a run that went on past the restart point).
+   A run continued from a restart or checkpoint continues the same file
+   (StrokeFileWriter::resume): rows of strokes after K (K = strokes
+   completed at the restart point, written by a run that went on past it)
+   are cut, then a line "# restart after stroke K" follows.  Readers also
+   drop rows of strokes after K that stand before such a line, so files of
+   older versions, which only appended, read as one history too.
 ------------------------------------------------------------------------- */
 
 #ifndef SANDSWIM_MODEL_STROKE_FILE_H
@@ -26,14 +28,26 @@
 
 #include "stroke.h"
 
+#include "outputs.h"
+
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <string>
+
+#include <unistd.h>
 
 namespace sandswim {
 
 static constexpr const char *STROKE_FILE_MAGIC = "# sandswim strokes v1";
-static constexpr const char *STROKE_FILE_COLUMNS =
-    "stroke time dx W V E F WA_A WA_B WA_C WA_D WP_A WP_B WP_C WP_D W_actuator";
+// the "# columns:" line: STROKE_COLUMNS of outputs.h, space separated
+inline std::string stroke_file_columns()
+{
+  std::string line;
+  for (const char *name : STROKE_COLUMNS) line += (line.empty() ? "" : " ") + std::string(name);
+  return line;
+}
 
 struct StrokeRecord {
   long stroke = 0;                     // 1-based index of the completed stroke
@@ -62,7 +76,7 @@ inline std::string stroke_file_header(const char *engine, const StrokeParams &p)
                 "%s\n# engine %s\n# dplus %.17g dminus %.17g lminus %.17g lplus %.17g "
                 "period %.17g deflate %.17g\n# columns: %s\n",
                 STROKE_FILE_MAGIC, engine, p.dplus, p.dminus, p.lminus, p.lplus, p.period,
-                p.deflate, STROKE_FILE_COLUMNS);
+                p.deflate, stroke_file_columns().c_str());
   return buf;
 }
 
@@ -95,6 +109,117 @@ inline bool stroke_file_write(std::FILE *fp, const std::string &text)
   const bool ok = std::fputs(text.c_str(), fp) >= 0;
   return std::fflush(fp) == 0 && ok;
 }
+
+/* ----------------------------------------------------------------------
+   the stroke-file writer both engines use.  open() starts a fresh file;
+   resume() continues the file of a run restarted after `completed`
+   strokes: it cuts a torn last line (a killed run), cuts every row of a
+   stroke after `completed` and whatever follows it (written by the run
+   after its restart point), then writes "# restart after stroke K".  So a
+   resumed file never holds a row twice, and reads as one history even
+   without the reader's marker rule.  Every write is checked and flushed;
+   each call returns an empty string, or a message naming the file.
+------------------------------------------------------------------------- */
+
+class StrokeFileWriter {
+ public:
+  StrokeFileWriter() = default;
+  StrokeFileWriter(const StrokeFileWriter &) = delete;
+  StrokeFileWriter &operator=(const StrokeFileWriter &) = delete;
+  ~StrokeFileWriter() { close(); }
+
+  bool is_open() const { return fp_ != nullptr; }
+  const std::string &path() const { return path_; }
+
+  std::string open(const std::string &path, const char *engine, const StrokeParams &p)
+  {
+    close();
+    path_ = path;
+    params_ = p;
+    fp_ = std::fopen(path.c_str(), "w");
+    if (!fp_) return "cannot open stroke file " + path + ": " + std::strerror(errno);
+    return put(stroke_file_header(engine, p));
+  }
+
+  std::string resume(const std::string &path, const char *engine, const StrokeParams &p,
+                     long completed)
+  {
+    close();
+    path_ = path;
+    params_ = p;
+    std::string text;
+    if (std::FILE *in = std::fopen(path.c_str(), "rb")) {
+      char buf[65536];
+      size_t n;
+      while ((n = std::fread(buf, 1, sizeof(buf), in)) > 0) text.append(buf, n);
+      const bool bad = std::ferror(in) != 0;
+      std::fclose(in);
+      if (bad) return "cannot read stroke file " + path + ": " + std::strerror(errno);
+    } else if (errno != ENOENT) {
+      return "cannot read stroke file " + path + ": " + std::strerror(errno);
+    }
+    const size_t keep = resume_keep(text, completed);
+    if (keep == std::string::npos)
+      return "stroke file " + path + " is not a sandswim stroke file (its first line is not '" +
+          STROKE_FILE_MAGIC + "'): not continued, not overwritten";
+    if (keep == 0) return open(path, engine, p);    // nothing complete to continue
+    if (keep < text.size() && ::truncate(path.c_str(), static_cast<off_t>(keep)) != 0)
+      return "cannot cut stroke file " + path + ": " + std::strerror(errno);
+    fp_ = std::fopen(path.c_str(), "a");
+    if (!fp_) return "cannot open stroke file " + path + ": " + std::strerror(errno);
+    return put(stroke_file_restart_marker(completed));
+  }
+
+  std::string write(const StrokeRecord &r) { return put(stroke_file_row(params_, r)); }
+
+  std::string close()
+  {
+    if (!fp_) return {};
+    const int rc = std::fclose(fp_);
+    fp_ = nullptr;
+    if (rc != 0) return "cannot close stroke file " + path_ + ": " + std::strerror(errno);
+    return {};
+  }
+
+  /* --------------------------------------------------------------------
+     bytes of `text` a resume after `completed` strokes keeps: up to the
+     first complete row of a later stroke, without a torn last line;
+     0 if not even the first line is complete; npos if the text is not a
+     stroke file
+  -------------------------------------------------------------------- */
+
+  static size_t resume_keep(const std::string &text, long completed)
+  {
+    const size_t first_nl = text.find('\n');
+    if (first_nl == std::string::npos)    // empty, or a torn first line
+      return std::string(STROKE_FILE_MAGIC).compare(0, text.size(), text) == 0 ? 0
+                                                                               : std::string::npos;
+    if (text.compare(0, first_nl, STROKE_FILE_MAGIC) != 0) return std::string::npos;
+    size_t pos = first_nl + 1;
+    while (pos < text.size()) {
+      const size_t nl = text.find('\n', pos);
+      if (nl == std::string::npos) return pos;    // torn last line
+      if (text[pos] != '#') {
+        const long stroke = std::strtol(text.c_str() + pos, nullptr, 10);
+        if (stroke > completed) return pos;
+      }
+      pos = nl + 1;
+    }
+    return pos;
+  }
+
+ private:
+  std::FILE *fp_ = nullptr;
+  std::string path_;
+  StrokeParams params_;
+
+  std::string put(const std::string &text)
+  {
+    if (!stroke_file_write(fp_, text))
+      return "cannot write stroke file " + path_ + ": " + std::strerror(errno);
+    return {};
+  }
+};
 
 }    // namespace sandswim
 
