@@ -23,9 +23,24 @@
 #ifndef SANDSWIM_MODEL_CONTACT_H
 #define SANDSWIM_MODEL_CONTACT_H
 
+#include "text.h"
+
 #include <cmath>
+#include <string>
 
 namespace sandswim {
+
+/* ----------------------------------------------------------------------
+   the valid range of a restitution, one for every contact of both engines:
+   (0, 1] (e = 0 has no spring-dashpot equivalent); empty when valid, else
+   a message naming it, e.g. "restitution_swimmer 0 must be in (0, 1]"
+------------------------------------------------------------------------- */
+
+inline std::string restitution_problem(const std::string &name, double e)
+{
+  if (e > 0.0 && e <= 1.0) return {};
+  return name + " " + number_text(e) + " must be in (0, 1]";
+}
 
 /* ----------------------------------------------------------------------
    eta for a target restitution e in (0, 1]  (e = 1: eta = 0)
