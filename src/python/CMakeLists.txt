@@ -28,3 +28,20 @@ LAUNCHER = \"${CMAKE_BINARY_DIR}/lmp_sandswim\"
 EDMD_CLI = \"${CMAKE_BINARY_DIR}/sandswim-edmd\"
 ")
 add_custom_target(sandswim_python ALL DEPENDS ${_py_outputs})
+
+# sandswim._model: the model headers (src/model) for Python, so the package
+# retypes no paper constant, derivation or formula (presets.py, beds.py)
+if(SANDSWIM_BUILD_PYTHON)
+  # Debian's interpreter (a cache entry: src/edmd's find_package left one, empty)
+  set(PYTHON_EXECUTABLE ${SANDSWIM_PYTHON} CACHE FILEPATH "Python for pybind11" FORCE)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    pybind11_add_module(_model MODULE model_module.cpp)
+    target_link_libraries(_model PRIVATE sandswim_model)
+    set_target_properties(_model PROPERTIES
+      LIBRARY_OUTPUT_DIRECTORY ${SANDSWIM_PYTHON_DIR}/sandswim)
+    add_dependencies(sandswim_python _model)
+  else()
+    message(WARNING "pybind11 not found: the Python module sandswim._model is not built")
+  endif()
+endif()
