@@ -20,9 +20,9 @@ swimmer and walls) with the same stiffness: the force a contact carries is
 the local stress times a grain size wherever it sits, so equal stiffness
 gives equal overlaps.
 
-Every number comes from ``src/model/contact.h`` (the one home of the contact
-law): this module compiles a ten-line probe against that header with the
-system C++ compiler and reads its output, so presets, ``fix swimmer`` and
+Every number comes from ``src/model/`` through :mod:`sandswim._model`: the
+contact law (``contact.h``), the paper's constants (``paper.h``) and the
+grain-pair formulas of ``presets.h``, so presets, ``fix swimmer`` and
 ``fix wall/lid`` can never disagree about the law.
 
 Regenerate the files (they are committed) with::
@@ -33,13 +33,13 @@ and check them with ``... -m sandswim.presets check`` (the tests do this).
 """
 
 import argparse
-import hashlib
 import json
 import math
 import os
 import pathlib
-import subprocess
 import sys
+
+from . import _model
 
 # name -> grain-grain normal stiffness kn (force per overlap, LJ units with
 # grain diameter 1, area density 1, g = 1): three decades
@@ -53,40 +53,8 @@ ORDER = ("soft", "medium", "stiff", "hard")
 # and impact speed (tests/python/test_presets.py, potentials/README.md).
 STEPS_PER_CONTACT = 150
 # the lightest pair: two grains of the smallest diameter, 1.0 - 0.15
-SMALLEST_DIAMETER = 0.85
-LARGEST_DIAMETER = 1.15
-
-_PROBE = r"""
-#include "contact.h"
-#include "stroke.h"
-#include <cstdio>
-#include <cstdlib>
-int main(int argc, char **argv)
-{
-  using namespace sandswim;
-  const double e = PaperDefaults::SAND_RESTITUTION;
-  const double d = std::atof(argv[1]);
-  const double m = disk_mass(PaperDefaults::SAND_DENSITY, d, 2);
-  const double meff = effective_mass(m, m);
-  std::printf("{\"restitution\": %.17g, \"eta\": %.17g, \"tsuji_input\": %.17g,"
-              " \"tsuji_eta\": %.17g, \"restitution_of_eta\": %.17g,"
-              " \"grain_diameter\": %.17g, \"polydispersity\": %.17g,"
-              " \"lid_line_density\": %.17g, \"gravity\": %.17g, \"meff\": %.17g,"
-              " \"contact_time\": {",
-              e, hooke_eta_for_restitution(e), tsuji_input_for_restitution(e),
-              tsuji_polynomial(tsuji_input_for_restitution(e)),
-              hooke_restitution_for_eta(hooke_eta_for_restitution(e)),
-              PaperDefaults::GRAIN_DIAMETER, PaperDefaults::GRAIN_POLYDISPERSITY,
-              PaperDefaults::LID_LINE_DENSITY, PaperDefaults::GRAVITY, meff);
-  for (int i = 2; i < argc; i++) {
-    const double kn = std::atof(argv[i]);
-    const HookeContact c = HookeContact::with_restitution(kn, e);
-    std::printf("%s\"%s\": %.17g", i > 2 ? ", " : "", argv[i], c.contact_time(meff));
-  }
-  std::printf("}}\n");
-  return 0;
-}
-"""
+SMALLEST_DIAMETER = _model.grain_diameter_min()
+LARGEST_DIAMETER = _model.grain_diameter_max()
 
 
 def source_dir():
@@ -119,33 +87,41 @@ def preset_path(name):
 
 
 def contact_model(stiffnesses=None, diameter=SMALLEST_DIAMETER):
-    """The contact-law numbers of src/model/contact.h for the given stiffnesses.
+    """The contact-law numbers of src/model/ for the given stiffnesses.
 
-    Compiles (once, cached in ~/.cache/sandswim/presets) a probe that includes
-    contact.h and stroke.h, and returns its JSON: restitution, eta, the
-    Tsuji input, and the contact time of a pair of grains of ``diameter``
-    for each stiffness.
+    Returns a dict: the sand's restitution, its Hooke eta, the Tsuji input
+    that gives it and the eta LAMMPS maps that input to, the restitution of
+    that eta (a round trip), the paper's grain sizes, lid line density and
+    gravity, the effective mass of a pair of grains of ``diameter``, and
+    ``contact_time``: {kn: contact time of that pair} for each stiffness.
+
+    Example:
+        >>> m = contact_model([1.0e4])
+        >>> m["restitution"], round(m["restitution_of_eta"], 12)
+        (0.7, 0.7)
+        >>> 0.016 < m["contact_time"][1.0e4] < 0.017
+        True
     """
     if stiffnesses is None:
         stiffnesses = [STIFFNESS[n] for n in ORDER]
-    model = source_dir() / "src" / "model"
-    headers = b"".join((model / h).read_bytes() for h in ("contact.h", "stroke.h"))
-    key = hashlib.sha256(headers + _PROBE.encode()).hexdigest()[:16]
-    cache = pathlib.Path(os.environ.get("XDG_CACHE_HOME", pathlib.Path.home() / ".cache"))
-    cache = cache / "sandswim" / "presets" / key
-    exe = cache / "probe"
-    if not exe.exists():
-        cache.mkdir(parents=True, exist_ok=True)
-        src = cache / "probe.cpp"
-        src.write_text(_PROBE)
-        cxx = os.environ.get("CXX", "c++")
-        tmp = cache / f"probe.{os.getpid()}"
-        subprocess.run([cxx, "-std=c++17", "-O1", f"-I{model}", str(src), "-o", str(tmp)],
-                       check=True)
-        os.replace(tmp, exe)
-    args = [str(exe), repr(diameter)] + [repr(float(k)) for k in stiffnesses]
-    out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
-    return json.loads(out)
+    paper = _model.PAPER
+    e = paper["SAND_RESTITUTION"]
+    eta = _model.hooke_eta_for_restitution(e)
+    tsuji_input = _model.grain_tsuji_input()
+    return {
+        "restitution": e,
+        "eta": eta,
+        "tsuji_input": tsuji_input,
+        "tsuji_eta": _model.tsuji_polynomial(tsuji_input),
+        "restitution_of_eta": _model.hooke_restitution_for_eta(eta),
+        "grain_diameter": paper["GRAIN_DIAMETER"],
+        "polydispersity": paper["GRAIN_POLYDISPERSITY"],
+        "lid_line_density": paper["LID_LINE_DENSITY"],
+        "gravity": paper["GRAVITY"],
+        "meff": _model.grain_pair_effective_mass(diameter),
+        "contact_time": {float(kn): _model.grain_contact_time(float(kn), diameter)
+                         for kn in stiffnesses},
+    }
 
 
 def _round_down(x, digits=2):
@@ -160,7 +136,7 @@ def presets():
     out = {}
     for name in ORDER:
         kn = STIFFNESS[name]
-        tc = model["contact_time"][repr(kn)]
+        tc = model["contact_time"][kn]
         out[name] = {
             "preset": name,
             "kn_grain": kn,
