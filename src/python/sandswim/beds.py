@@ -42,15 +42,20 @@ import sys
 
 import numpy as np
 
+from . import _model
+from . import datafile as _datafile
 from . import presets as _presets
 
 GRAIN_TYPE = 1
 SWIMMER_TYPE = 2
-DMIN, DMAX = 0.85, 1.15          # paper: diameters uniform on 1.0 +- 0.15
-SAND_DENSITY = 1.0               # paper: rho_sand = 1 (area density in 2D)
-SWIMMER_DENSITY = 0.68           # paper: rho_swimmer = 0.68
-LID_LINE_DENSITY = 100.0         # paper: rho_wall = 100
-GRAVITY = 1.0
+# the paper's numbers, from src/model (paper.h, presets.h) through sandswim._model
+_PAPER = _model.PAPER
+DMIN = _model.grain_diameter_min()             # diameters uniform on 1.0 +- 0.15
+DMAX = _model.grain_diameter_max()
+SAND_DENSITY = _PAPER["SAND_DENSITY"]          # rho_sand = 1 (area density in 2D)
+SWIMMER_DENSITY = _PAPER["SWIMMER_DENSITY"]    # rho_swimmer = 0.68
+LID_LINE_DENSITY = _PAPER["LID_LINE_DENSITY"]  # rho_wall = 100
+GRAVITY = _PAPER["GRAVITY"]
 PACKING_GUESS = 0.80             # to size the grain count from the target depth
 SPACING = 1.25                   # initial lattice spacing (> DMAX): no overlaps
 SETTLED_KE = 1.0e-6              # settled: kinetic energy per grain / (m g d) below this
@@ -84,12 +89,15 @@ class BedSpec:
 def sphere_density(area_density, diameter):
     """Density column value so that read_data's sphere formula gives the disk mass.
 
+    The model's ``data_density_for_area`` (1.5 rho / d), through
+    :func:`sandswim.datafile.density_column`.
+
     Example:
         >>> m = sphere_density(1.0, 0.9) * 4.0 / 3.0 * math.pi * 0.45 ** 3
         >>> abs(m - math.pi * 0.9 ** 2 / 4.0) < 1e-15
         True
     """
-    return 1.5 * area_density / diameter
+    return _datafile.density_column(area_density, diameter)
 
 
 def _lammps():
@@ -98,82 +106,53 @@ def _lammps():
 
 
 # ---------------------------------------------------------------------------
-# data files
+# data files: read and written by sandswim.datafile (the engines' own code)
 # ---------------------------------------------------------------------------
 
-def write_data(path, box, atoms, comments=(), title="sandswim bed"):
-    """Write a LAMMPS data file (atom_style sphere) with commented header.
+DENSITY_NOTE = (
+    "The density column is the sphere density 1.5 rho/d, so that read_data's",
+    "mass = density * 4/3 pi r^3 gives the disk mass rho pi d^2 / 4 (rho = area",
+    "density: 1 for grains, 0.68 for swimmer disks); no set command is needed.",
+)
 
-    atoms: dict of numpy arrays id, type, diameter, area_density, x (N x 3),
-    v (N x 3, optional).
+
+def write_data(path, box, atoms, comments=(), title="sandswim bed"):
+    """Write a bed as a LAMMPS data file (atom_style sphere) with commented header.
+
+    box: ((xlo, ylo), (xhi, yhi)); atoms: dict of numpy arrays id, type,
+    diameter, area_density, x (N x 3), v (N x 3, optional).  Written by
+    :func:`sandswim.datafile.write_data_file`.
     """
-    path = pathlib.Path(path)
-    n = len(atoms["id"])
-    lines = [f"{title} (LAMMPS data file, atom_style sphere)"]
-    lines += [f"# {c}" for c in comments]
-    lines += [
-        "# The density column is the sphere density 1.5 rho/d, so that read_data's",
-        "# mass = density * 4/3 pi r^3 gives the disk mass rho pi d^2 / 4 (rho = area",
-        "# density: 1 for grains, 0.68 for swimmer disks); no set command is needed.",
-        "",
-        f"{n} atoms",
-        f"{max(2, int(np.max(atoms['type'])))} atom types",
-        "",
-        f"{box[0][0]!r} {box[1][0]!r} xlo xhi",
-        f"{box[0][1]!r} {box[1][1]!r} ylo yhi",
-        "-0.5 0.5 zlo zhi",
-        "",
-        "Atoms # sphere",
-        "",
-    ]
-    for i in range(n):
-        d = float(atoms["diameter"][i])
-        rho = sphere_density(float(atoms["area_density"][i]), d)
-        x = atoms["x"][i]
-        lines.append(f"{int(atoms['id'][i])} {int(atoms['type'][i])} {d:.12g} {rho:.12g} "
-                     f"{float(x[0]):.12g} {float(x[1]):.12g} 0.0")
-    if atoms.get("v") is not None:
-        lines += ["", "Velocities", ""]
-        for i in range(n):
-            v = atoms["v"][i]
-            lines.append(f"{int(atoms['id'][i])} {float(v[0]):.8g} {float(v[1]):.8g} 0 0 0 0")
-    path.write_text("\n".join(lines) + "\n")
+    d = np.asarray(atoms["diameter"], float)
+    _datafile.write_data_file(
+        path, np.asarray(atoms["x"], float)[:, :2], d, sphere_density(atoms["area_density"], d),
+        (box[0][0], box[1][0], box[0][1], box[1][1]), velocities=atoms.get("v"),
+        ids=atoms["id"], types=atoms["type"],
+        title=f"{title} (LAMMPS data file, atom_style sphere)",
+        comments=[*comments, *DENSITY_NOTE], atom_types=SWIMMER_TYPE)
 
 
 def read_data(path):
-    """Read a bed data file written by write_data: (box, atoms, comments)."""
-    text = pathlib.Path(path).read_text().splitlines()
-    comments = [ln[2:] for ln in text[1:] if ln.startswith("# ")]
-    box = [[0.0, 0.0], [0.0, 0.0]]
-    rows, vel = [], {}
-    section = None
-    for ln in text[1:]:
-        s = ln.split("#")[0].strip()
-        if not s:
-            continue
-        if s in ("Atoms", "Velocities"):
-            section = s
-            continue
-        parts = s.split()
-        if section is None:
-            if parts[-2:] == ["xlo", "xhi"]:
-                box[0][0], box[1][0] = float(parts[0]), float(parts[1])
-            elif parts[-2:] == ["ylo", "yhi"]:
-                box[0][1], box[1][1] = float(parts[0]), float(parts[1])
-        elif section == "Atoms":
-            rows.append([float(p) for p in parts[:7]])
-        else:
-            vel[int(parts[0])] = [float(parts[1]), float(parts[2]), 0.0]
-    a = np.array(rows)
-    d = a[:, 2]
+    """Read a bed data file: (box, atoms, comments), as :func:`write_data` takes them.
+
+    Read by :func:`sandswim.datafile.read_data_file`; area_density is each
+    atom's read_data mass over its disk area.
+    """
+    system = _datafile.read_data_file(path)
+    xlo, xhi, ylo, yhi = system["box"]
+    box = [[xlo, ylo], [xhi, yhi]]
+    n = len(system["ids"])
+    pos = np.asarray(system["positions"], float).reshape(n, 2)
+    vel = np.asarray(system["velocities"], float).reshape(n, 2)
     atoms = {
-        "id": a[:, 0].astype(int),
-        "type": a[:, 1].astype(int),
-        "diameter": d,
-        "area_density": a[:, 3] * d / 1.5,
-        "x": a[:, 4:7].copy(),
-        "v": np.array([vel.get(int(i), [0.0, 0.0, 0.0]) for i in a[:, 0]]),
+        "id": np.asarray(system["ids"], int),
+        "type": np.asarray(system["types"], int),
+        "diameter": np.asarray(system["diameters"], float),
+        "area_density": _datafile.area_densities(system),
+        "x": np.column_stack([pos, np.zeros(n)]),
+        "v": np.column_stack([vel, np.zeros(n)]),
     }
+    comments = [c for c in system["comments"] if c not in DENSITY_NOTE]
     return box, atoms, comments
 
 
@@ -436,8 +415,8 @@ def insert_swimmer(bed, out, dplus, depth, x=None, relax_time=20.0, max_time=400
     lid = info["bed_lid"] > 0.5
     if x is None:
         x = 0.5 * width
-    dminus = 0.5 * dplus
-    lminus = 2.5 * dminus
+    shape = _model.StrokeParams.paper(dplus, 1.0)    # D- and L0- from D+ (stroke.h)
+    dminus, lminus = shape.dminus, shape.lminus
     y = info["bed_surface"] - depth
     if y - 0.5 * dplus < 0.0 or y + 0.5 * dplus > info["bed_surface"]:
         raise ValueError(f"swimmer of D+ {dplus} at depth {depth} does not fit in the bed "

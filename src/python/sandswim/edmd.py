@@ -2,6 +2,9 @@
 
 The C++ core lives in :mod:`sandswim._edmd` (pybind11); this module adds
 keyword-style constructors and readers for the files both engines write.
+Data files are read and written by :mod:`sandswim.datafile` and stroke files
+read by :func:`sandswim.strokes.read_strokes` (the same functions are
+re-exported here).
 ``docs/edmd.md`` is the reference for the physics, the scene keys and the
 file formats.
 
@@ -25,14 +28,14 @@ import subprocess
 import numpy as np
 
 from . import _edmd
+from .datafile import read_data_file, write_data_file
+from .strokes import read_strokes
 
 Engine = _edmd.Engine
 InputError = _edmd.InputError
 WatchdogError = _edmd.WatchdogError
 hex_lattice = _edmd.hex_lattice
 lattice_bed = _edmd.lattice_bed
-read_data_file = _edmd.read_data_file
-write_data_file = _edmd.write_data_file
 scene_keys = _edmd.scene_keys
 
 __all__ = ["Engine", "InputError", "WatchdogError", "from_arrays", "from_data_file",
@@ -115,44 +118,6 @@ def _scene(keys):
         elif isinstance(value, float):
             value = repr(value)
         out[key] = str(value)
-    return out
-
-
-def read_strokes(path):
-    """Read a per-stroke file of either engine (``# sandswim strokes v1``).
-
-    Returns:
-        dict with ``engine``, ``params`` (dplus, dminus, lminus, lplus, period,
-        deflate) and one numpy array per column (stroke, time, dx, W, V, E, F,
-        WA_A .. WP_D, W_actuator).  A last line without newline (a run killed
-        while writing) is ignored.
-    """
-    with open(path) as f:
-        text = f.read()
-    lines = text.split("\n")
-    if not text.endswith("\n"):
-        lines = lines[:-1]
-    if not lines or lines[0].strip() != "# sandswim strokes v1":
-        raise ValueError(f"{path}: not a sandswim strokes file")
-    out = {"engine": None, "params": {}}
-    columns = None
-    rows = []
-    for line in lines[1:]:
-        if line.startswith("# engine"):
-            out["engine"] = line.split()[2]
-        elif line.startswith("# columns:"):
-            columns = line.split(":", 1)[1].split()
-        elif line.startswith("#"):
-            words = line[1:].split()
-            for k, v in zip(words[::2], words[1::2]):
-                out["params"][k] = float(v)
-        elif line.strip():
-            rows.append([float(w) for w in line.split()])
-    if columns is None:
-        raise ValueError(f"{path}: no '# columns:' line")
-    data = np.array(rows, float).reshape(-1, len(columns))
-    for k, name in enumerate(columns):
-        out[name] = data[:, k]
     return out
 
 

@@ -1,18 +1,25 @@
-"""Reader for the per-stroke file both engines write (src/model/stroke_file.h).
+"""The one reader of the per-stroke file both engines write (src/model/stroke_file.h).
 
-A run continued from a restart appends to the same file after a line
-``# restart after stroke K``: rows of strokes after K written before that
-line (by a run that went on past the restart point) are superseded and
-dropped, so the rows read are those of one continuous history.
+``sandswim.edmd.read_strokes`` is this same function.  The columns must be
+the model's ``STROKE_COLUMNS`` (``src/model/outputs.h``, through
+:mod:`sandswim._model`), in that order.  A run continued from a restart
+appends to the same file after a line ``# restart after stroke K``: rows of
+strokes after K written before that line (by a run that went on past the
+restart point) are superseded and dropped, so the rows read are those of one
+continuous history.  To write a stroke file as the engines do, use
+``sandswim._model.StrokeFileWriter``.
 
 Example:
     >>> import io
-    >>> text = ("# sandswim strokes v1\\n# engine edmd\\n"
-    ...         "# dplus 8 dminus 4 lminus 10 lplus 20 period 16 deflate 1\\n"
-    ...         "# columns: stroke time dx W\\n1 64 2.5 10\\n2 128 2.")
+    >>> from sandswim import _model
+    >>> p = _model.StrokeParams.paper(8.0, 16.0)
+    >>> r = _model.StrokeRecord(stroke=1, time=64.0, dx=2.5,
+    ...                         work_disk=[[1, 2, 3, 4], [0, 0, 0, 0]])
+    >>> text = (_model.stroke_file_header("edmd", p) + _model.stroke_file_row(p, r)
+    ...         + "2 128 2.")
     >>> s = read_strokes(io.StringIO(text))
-    >>> s.engine, s.params["dplus"], list(s["dx"]), s.partial
-    ('edmd', 8.0, [2.5], True)
+    >>> s.engine, s.params["dplus"], list(s["dx"]), list(s["W"]), s.partial
+    ('edmd', 8.0, [2.5], [10.0], True)
 """
 
 import io
@@ -20,17 +27,24 @@ import os
 
 import numpy as np
 
-MAGIC = "# sandswim strokes v1"
+from . import _model
+
+MAGIC = _model.STROKE_FILE_MAGIC
+COLUMNS = tuple(_model.STROKE_COLUMNS)
 
 
 class Strokes:
     """Rows of a stroke file as named numpy columns.
 
+    ``s["dx"]`` is a column; ``s["engine"]`` and ``s["params"]`` are the
+    header's (so code written for the dict the old EDMD reader returned
+    still works).
+
     Attributes:
         engine: "lammps" or "edmd".
         params: the stroke parameters of the header (dplus, dminus, lminus,
             lplus, period, deflate).
-        columns: the column names, in file order.
+        columns: the column names, in file order (the model's STROKE_COLUMNS).
         partial: True when the file ended in an incomplete row (a killed
             run); that row is dropped.
     """
@@ -44,13 +58,20 @@ class Strokes:
         self._data = {name: data[:, i] for i, name in enumerate(columns)}
 
     def __getitem__(self, name):
+        if name == "engine":
+            return self.engine
+        if name == "params":
+            return self.params
         return self._data[name]
 
     def __len__(self):
         return len(next(iter(self._data.values()))) if self._data else 0
 
     def __contains__(self, name):
-        return name in self._data
+        return name in self._data or name in ("engine", "params")
+
+    def keys(self):
+        return ["engine", "params", *self.columns]
 
     def as_dict(self):
         return dict(self._data)
@@ -60,8 +81,9 @@ def read_strokes(source):
     """Read a stroke file from a path or an open text stream.
 
     Raises:
-        ValueError: the file is not a sandswim stroke file, or a complete
-            row has the wrong number of fields.
+        ValueError: the file is not a sandswim stroke file, its columns are
+            not the model's STROKE_COLUMNS, or a complete row has the wrong
+            number of fields.
     """
     if isinstance(source, (str, os.PathLike)):
         with open(source, "r", encoding="utf-8") as fh:
@@ -90,6 +112,9 @@ def read_strokes(source):
                 engine = body.split()[1]
             elif body.startswith("columns:"):
                 columns = body[len("columns:"):].split()
+                if tuple(columns) != COLUMNS:
+                    raise ValueError(f"{name}:{lineno}: columns {' '.join(columns)}; a stroke "
+                                     f"file has the columns {' '.join(COLUMNS)}")
             elif body.startswith("dplus "):
                 words = body.split()
                 params = {k: float(v) for k, v in zip(words[::2], words[1::2])}
