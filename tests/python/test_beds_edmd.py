@@ -32,7 +32,7 @@ import pytest
 from conftest import SOURCE
 
 sandswim = pytest.importorskip("sandswim")
-from sandswim import beds, edmd  # noqa: E402
+from sandswim import beds, datafile, edmd  # noqa: E402
 
 BED = SOURCE / "examples" / "bulk" / "data.bulk"
 FREQUENCY = 0.125          # F = D+/4T, the decks' default
@@ -41,16 +41,10 @@ SWIMMER_DENSITY = 0.68     # the paper's swimmer area density (docs/beds.md)
 
 
 def read_atoms(path):
-    """{id: (type, diameter, density)} from the data file's Atoms section."""
-    atoms = {}
-    lines = path.read_text().splitlines()
-    start = next(i for i, ln in enumerate(lines) if ln.startswith("Atoms")) + 2
-    for ln in lines[start:]:
-        if not ln.strip():
-            break
-        f = ln.split()
-        atoms[int(f[0])] = (int(f[1]), float(f[2]), float(f[3]))
-    return atoms
+    """{id: (type, diameter, density)} from the data file (sandswim.datafile)."""
+    system = datafile.read_data_file(path)
+    return {int(i): (int(t), float(d), float(rho)) for i, t, d, rho in
+            zip(system["ids"], system["types"], system["diameters"], system["densities"])}
 
 
 def engine(info, lid=True, **keys):
