@@ -118,14 +118,12 @@ struct FieldWriter {
   void operator()(double &x) { x = in[i++].cast<double>(); }
 };
 
-}    // namespace
+/* ----------------------------------------------------------------------
+   paper.h
+------------------------------------------------------------------------- */
 
-PYBIND11_MODULE(_model, m)
+void export_Paper(py::module &m)
 {
-  m.doc() = "The sandswim model (src/model/*.h): paper constants, the stroke, mass rules, the "
-            "contact law, output names and the stroke-file writer.";
-
-  /* ---- paper.h ---- */
   py::dict paper;
   paper["DIAMETER_RATIO"] = PaperDefaults::DIAMETER_RATIO;
   paper["LENGTH_RATIO"] = PaperDefaults::LENGTH_RATIO;
@@ -142,12 +140,24 @@ PYBIND11_MODULE(_model, m)
   paper["GRAVITY"] = PaperDefaults::GRAVITY;
   paper["NO_SLIP_VELOCITY_PER_F"] = PaperDefaults::NO_SLIP_VELOCITY_PER_F;
   m.attr("PAPER") = paper;
+}
 
-  /* ---- text.h ---- */
+/* ----------------------------------------------------------------------
+   text.h
+------------------------------------------------------------------------- */
+
+void export_Text(py::module &m)
+{
   m.def("number_text", &number_text, py::arg("value"),
         "The shortest text that reads back as the same double (as in the engines' messages).");
+}
 
-  /* ---- stroke.h ---- */
+/* ----------------------------------------------------------------------
+   stroke.h
+------------------------------------------------------------------------- */
+
+void export_Stroke(py::module &m)
+{
   py::class_<StrokeParams>(m, "StrokeParams",
                            "Geometry and timing of one swimmer's stroke (stroke.h).")
       .def(py::init<>())
@@ -284,8 +294,14 @@ PYBIND11_MODULE(_model, m)
         return d;
       },
       py::arg("params"), py::arg("dx"), py::arg("work"), "V = dx/4T, E = S dx/W, F = D+/4T.");
+}
 
-  /* ---- contact.h ---- */
+/* ----------------------------------------------------------------------
+   contact.h
+------------------------------------------------------------------------- */
+
+void export_Contact(py::module &m)
+{
   m.def("restitution_problem", &restitution_problem, py::arg("name"), py::arg("e"),
         "'' when e is in (0, 1], else the message.");
   m.def("hooke_eta_for_restitution", &hooke_eta_for_restitution, py::arg("e"));
@@ -304,16 +320,28 @@ PYBIND11_MODULE(_model, m)
       .def("force", &HookeContact::force, py::arg("delta"), py::arg("vn"), py::arg("meff"))
       .def("energy", &HookeContact::energy, py::arg("delta"))
       .def("contact_time", &HookeContact::contact_time, py::arg("meff"));
+}
 
-  /* ---- presets.h ---- */
+/* ----------------------------------------------------------------------
+   presets.h
+------------------------------------------------------------------------- */
+
+void export_Presets(py::module &m)
+{
   m.def("grain_diameter_min", &grain_diameter_min, "Smallest grain diameter (1 - 0.15).");
   m.def("grain_diameter_max", &grain_diameter_max, "Largest grain diameter (1 + 0.15).");
   m.def("grain_pair_effective_mass", &grain_pair_effective_mass, py::arg("diameter"));
   m.def("grain_contact", &grain_contact, py::arg("kn"));
   m.def("grain_contact_time", &grain_contact_time, py::arg("kn"), py::arg("diameter"));
   m.def("grain_tsuji_input", &grain_tsuji_input);
+}
 
-  /* ---- outputs.h ---- */
+/* ----------------------------------------------------------------------
+   outputs.h
+------------------------------------------------------------------------- */
+
+void export_Outputs(py::module &m)
+{
   m.attr("NPHASE") = NPHASE;
   m.attr("PHASE_BEFORE_START") = PHASE_BEFORE_START;
   m.def("phase_number", &phase_number, py::arg("phase_index"),
@@ -327,8 +355,14 @@ PYBIND11_MODULE(_model, m)
       py::arg("phase_index"));
   m.attr("STROKE_COLUMNS") = names(STROKE_COLUMNS, NCOLUMN);
   m.attr("SWIMMER_OUTPUTS") = names(SWIMMER_OUTPUTS, NSWIMMER_OUTPUT);
+}
 
-  /* ---- stroke_file.h ---- */
+/* ----------------------------------------------------------------------
+   stroke_file.h
+------------------------------------------------------------------------- */
+
+void export_StrokeFile(py::module &m)
+{
   m.attr("STROKE_FILE_MAGIC") = STROKE_FILE_MAGIC;
   m.def("stroke_file_columns", &stroke_file_columns);
   m.def(
@@ -419,8 +453,14 @@ PYBIND11_MODULE(_model, m)
           },
           py::arg("text"), py::arg("completed"),
           "Bytes of `text` a resume keeps (None: not a stroke file).");
+}
 
-  /* ---- ledger.h ---- */
+/* ----------------------------------------------------------------------
+   ledger.h
+------------------------------------------------------------------------- */
+
+void export_Ledger(py::module &m)
+{
   py::class_<StrokeLedger>(m, "StrokeLedger", "What both engines book about the strokes.")
       .def(py::init<>())
       .def_property_readonly("started", &StrokeLedger::started)
@@ -482,4 +522,23 @@ PYBIND11_MODULE(_model, m)
           },
           py::arg("values"));
   m.attr("LEDGER_NFIELD") = StrokeLedger::NFIELD;
+}
+
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+PYBIND11_MODULE(_model, m)
+{
+  m.doc() = "The sandswim model (src/model/*.h): paper constants, the stroke, mass rules, the "
+            "contact law, output names and the stroke-file writer.";
+
+  export_Paper(m);
+  export_Text(m);
+  export_Stroke(m);
+  export_Contact(m);
+  export_Presets(m);
+  export_Outputs(m);
+  export_StrokeFile(m);
+  export_Ledger(m);
 }

@@ -152,3 +152,50 @@ def test_swimmer_is_carved_and_relaxed(swim):
         assert overlap.max() > 0.0          # the bed closed in on the disk
         assert overlap.max() < 6 * 100.0 / 1.0e4
     assert 2.0 < info["swimmer_depth"] < 6.0
+
+
+# ---------------------------------------------------------------------------
+# the paper's numbers come from the model, and the bed's files from datafile
+
+PAPER_NUMBERS = {0.68, 0.7, 0.85, 1.15, 0.15, 100.0, 1.5, 2.5}
+
+
+def numeric_literals(module):
+    """Every number written in a module's code (docstrings and comments aside)."""
+    import tokenize
+    with open(module.__file__) as fh:
+        return {float(t.string) for t in tokenize.generate_tokens(fh.readline)
+                if t.type == tokenize.NUMBER}
+
+
+def test_beds_and_presets_retype_no_paper_number():
+    # issue 8: "the paper's constants are retyped in beds.py, presets.py"
+    from sandswim import _model
+    for module in (beds, presets):
+        assert numeric_literals(module) & PAPER_NUMBERS == set(), module.__name__
+    assert (beds.DMIN, beds.DMAX) == (0.85, 1.15)
+    assert beds.SWIMMER_DENSITY == _model.PAPER["SWIMMER_DENSITY"] == 0.68
+    assert beds.LID_LINE_DENSITY == 100.0
+    assert beds.sphere_density(0.68, 4.0) == 1.5 * 0.68 / 4.0
+
+
+def test_write_and_read_data_round_trip(tmp_path):
+    path = tmp_path / "bed.data"
+    box = [[0.0, 0.0], [6.0, 4.0]]
+    atoms = {"id": np.array([1, 2, 3]), "type": np.array([1, 1, 1]),
+             "diameter": np.array([0.9, 1.1, 1.0]), "area_density": np.array([1.0, 1.0, 0.68]),
+             "x": np.array([[1.0, 1.0, 0.0], [2.5, 1.0, 0.0], [4.0, 1.2, 0.0]]),
+             "v": np.array([[0.1, -0.2, 0.0], [0.0, 0.0, 0.0], [1.0 / 3.0, 0.0, 0.0]])}
+    beds.write_data(path, box, atoms, comments=["seed 7"])
+    text = path.read_text()
+    # one grain type only, yet the header declares the swimmer's type 2 too
+    assert "\n2 atom types\n" in text and "# seed 7\n" in text
+    back_box, back, comments = beds.read_data(path)
+    assert back_box == box and comments == ["seed 7"]
+    for key in ("id", "type", "diameter", "x", "v"):
+        np.testing.assert_array_equal(back[key], atoms[key], err_msg=key)
+    np.testing.assert_allclose(back["area_density"], atoms["area_density"], rtol=1e-15)
+    # LAMMPS' read_data gives the disk masses rho pi d^2 / 4
+    lammps_atoms, _ = read_with_lammps(path)
+    np.testing.assert_allclose(lammps_atoms["rmass"], atoms["area_density"] * math.pi
+                               * atoms["diameter"] ** 2 / 4.0, rtol=1e-14)

@@ -24,6 +24,24 @@ def test_committed_presets_match_the_contact_model():
     assert presets.check() == [], "run: python -m sandswim.presets write"
 
 
+def test_presets_compile_no_probe():
+    """issue 8: presets.py compiled a C++ probe at run time; now every number
+    comes through sandswim._model (and the committed files did not change)."""
+    import ast
+    from sandswim import _model
+    with open(presets.__file__) as fh:
+        tree = ast.parse(fh.read())
+    imported = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+    assert not imported & {"subprocess", "hashlib"}
+    m = presets.contact_model([1.0e4])
+    assert m["tsuji_input"] == _model.tsuji_input_for_restitution(0.7)
+    # two grains of d = 0.85, area density 1: meff = m / 2 (closed form, contact.h)
+    meff = math.pi * 0.85 ** 2 / 8.0
+    assert m["meff"] == pytest.approx(meff, rel=1e-15)
+    assert m["contact_time"][1.0e4] == pytest.approx(
+        _model.HookeContact.with_restitution(1.0e4, 0.7).contact_time(meff), rel=1e-15)
+
+
 def test_presets_span_three_decades_and_resolve_the_contact():
     values = [presets.read_preset(presets.preset_path(n)) for n in presets.ORDER]
     kn = [v["kn_grain"] for v in values]

@@ -268,7 +268,9 @@ def _settle(lmp, ngrains, max_time, lid, chunk=1.0, quiet_chunks=2):
     steps = max(1, int(round(chunk / dt)))
     quiet = 0
     t = 0.0
-    ke_scale = ngrains * (math.pi / 4.0) * GRAVITY * 1.0
+    # m g d of a mean grain
+    d = _PAPER["GRAIN_DIAMETER"]
+    ke_scale = ngrains * _model.disk_mass(SAND_DENSITY, d, 2) * GRAVITY * d
     while t < max_time:
         lmp.command(f"run {steps} pre no post no" if t > 0 else f"run {steps} post no")
         t += steps * dt
@@ -289,7 +291,8 @@ def make_bed(spec, out):
     """Prepare, settle and write a bed; returns the info dict written to OUT.lmp."""
     out = pathlib.Path(out)
     rng = np.random.default_rng(spec.seed)
-    area_per_grain = math.pi / 4.0 * (1.0 + (DMAX - DMIN) ** 2 / 12.0)
+    # mean disk area: pi/4 <d^2>, d uniform on [DMIN, DMAX]
+    area_per_grain = math.pi / 4.0 * (_PAPER["GRAIN_DIAMETER"] ** 2 + (DMAX - DMIN) ** 2 / 12.0)
     n = int(round(PACKING_GUESS * spec.width * spec.depth / area_per_grain))
     ncol = int(spec.width // SPACING)
     if ncol < 2:

@@ -5,8 +5,9 @@ Reading goes through the EDMD engine's own parser (C++ ``DataFile::read`` in
 Python reads a file exactly as ``sandswim-edmd`` does, with the same checks and
 the same ``file:line`` messages.  Writing uses the layout of the engine's
 ``DataFile::write`` plus header comments and a minimum type count (what the bed
-tool needs); LAMMPS' ``read_data`` and the EDMD engine read the result.  :mod:`sandswim.beds`, :mod:`sandswim.edmd` and the tests use
-this module; nothing else in the package parses or prints a data file.
+tool needs); LAMMPS' ``read_data`` and the EDMD engine read the result.
+:mod:`sandswim.beds`, :mod:`sandswim.edmd` and the tests use this module;
+nothing else in the package parses or prints a data file.
 
 A *system* is a dict of arrays:
 
