@@ -530,8 +530,22 @@ void export_Ledger(py::module &m)
 
 PYBIND11_MODULE(_model, m)
 {
-  m.doc() = "The sandswim model (src/model/*.h): paper constants, the stroke, mass rules, the "
-            "contact law, output names and the stroke-file writer.";
+  m.doc() = R"(The sandswim model (src/model/*.h) for Python: the paper's constants, the stroke,
+the mass rules, the contact law, the output names, the stroke ledger and the stroke-file writer.
+
+Example:
+    >>> from sandswim import _model
+    >>> p = _model.StrokeParams.derive(8.0, 16.0, deflate=0.5)
+    >>> p
+    StrokeParams(dplus=8, dminus=4, lminus=10, lplus=20, period=16, deflate=0.5)
+    >>> state = _model.Stroke(p).at(20.0)
+    >>> state["phase"], state["D_A"], state["D_P"]
+    (2, 5.0, 6.0)
+    >>> _model.phase_segments(p, 1)
+    [(0.0, 8.0), (8.0, 16.0)]
+    >>> _model.STROKE_COLUMNS[:4]
+    ('stroke', 'time', 'dx', 'W')
+)";
 
   export_Paper(m);
   export_Text(m);
