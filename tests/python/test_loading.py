@@ -9,12 +9,17 @@ import os
 import pathlib
 import shutil
 import subprocess
+import sys
 
 import pytest
 
 from conftest import BUILD, LAUNCHER, PYDIR, env_with_python, error_line
 
-# a swimmer alone in a 2D box: 40 steps, prints L0 and L (f_sw[4], f_sw[3])
+# fix swimmer's global vector: f_ID[n] is SWIMMER_OUTPUTS[n - 1] (src/model/outputs.h)
+SWIMMER_OUTPUTS = ("stroke", "phase", "L", "L0")
+L_INDEX, L0_INDEX = 3, 4
+
+# a swimmer alone in a 2D box: 40 steps, prints L0 and L
 DECK = """
 units lj
 dimension 2
@@ -35,13 +40,13 @@ fix nve swimmer nve/sphere
 fix 2d all enforce2d
 fix sw swimmer swimmer dplus 4 period 5 mass fixed
 timestep 0.001
-thermo_style custom step f_sw[3] f_sw[4]
+thermo_style custom step f_sw[L] f_sw[L0]
 thermo_modify format float %.15g
 run 40
-variable L equal f_sw[3]
-variable L0 equal f_sw[4]
+variable L equal f_sw[L]
+variable L0 equal f_sw[L0]
 print "RESULT ${L0} ${L}"
-"""
+""".replace("f_sw[L0]", f"f_sw[{L0_INDEX}]").replace("f_sw[L]", f"f_sw[{L_INDEX}]")
 
 PREAMBLE_NOTE = "python sandswim_load"
 
@@ -64,6 +69,27 @@ def _run(cmd, cwd, deck, name="in.swim"):
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory):
     return _run([str(LAUNCHER)], tmp_path_factory.mktemp("ref"), DECK)
+
+
+def test_output_indices_are_the_models():
+    from sandswim import _model
+    assert _model.SWIMMER_OUTPUTS[:4] == SWIMMER_OUTPUTS
+    assert (_model.SWIMMER_OUTPUTS[L_INDEX - 1], _model.SWIMMER_OUTPUTS[L0_INDEX - 1]) == \
+        ("L", "L0")
+
+
+def test_import_stays_cheap():
+    """``import sandswim`` loads neither numpy nor a compiled module (the
+    submodules load on first use)."""
+    code = ("import sys, sandswim; "
+            "print(sorted(m for m in ('numpy', 'sandswim._model', 'sandswim._edmd') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=env_with_python(), timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"
+    from sandswim import strokes   # and a submodule still loads on demand
+    assert strokes.COLUMNS[0] == "stroke"
 
 
 def test_launcher_runs_the_deck(reference):
