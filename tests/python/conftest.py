@@ -12,9 +12,13 @@ import sys
 
 import pytest
 
+# absolute, and exported so: a test that changes directory (or a tool run in
+# another one) still finds the tree when the variables were given relative
 SOURCE = pathlib.Path(os.environ.get("SANDSWIM_SOURCE",
-                                     pathlib.Path(__file__).resolve().parents[2]))
-BUILD = pathlib.Path(os.environ.get("SANDSWIM_BUILD", SOURCE / "build"))
+                                     pathlib.Path(__file__).resolve().parents[2])).resolve()
+BUILD = pathlib.Path(os.environ.get("SANDSWIM_BUILD", SOURCE / "build")).resolve()
+os.environ["SANDSWIM_SOURCE"] = str(SOURCE)
+os.environ["SANDSWIM_BUILD"] = str(BUILD)
 PYDIR = BUILD / "python"
 if str(PYDIR) not in sys.path:
     sys.path.insert(0, str(PYDIR))

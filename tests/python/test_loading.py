@@ -138,9 +138,9 @@ def test_stock_lmp_with_python_preamble(tmp_path, reference):
     assert got == pytest.approx(reference, rel=1e-12)
 
 
-def test_python_lammps_instance(tmp_path, reference):
+def test_python_lammps_instance(tmp_path, reference, monkeypatch):
     import sandswim
-    os.chdir(tmp_path)
+    monkeypatch.chdir(tmp_path)    # restored after the test
     lmp = sandswim.lammps(cmdargs=["-log", "none", "-screen", "none"])
     assert {"fix swimmer", "fix wall/lid"} <= set(sandswim.styles())
     lmp.commands_string(DECK.replace('print "RESULT ${L0} ${L}"', ""))
@@ -149,10 +149,10 @@ def test_python_lammps_instance(tmp_path, reference):
     assert got == pytest.approx(reference, rel=1e-12)
 
 
-def test_python_register_into_user_instance(tmp_path, reference):
+def test_python_register_into_user_instance(tmp_path, reference, monkeypatch):
     import lammps
     import sandswim
-    os.chdir(tmp_path)
+    monkeypatch.chdir(tmp_path)
     lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none"])
     assert sandswim.register(lmp) is lmp
     lmp.commands_string(DECK.replace('print "RESULT ${L0} ${L}"', ""))
