@@ -31,6 +31,7 @@
 #define SANDSWIM_EDMD_CORE_H
 
 #include "event_calendar.h"
+#include "ledger.h"
 #include "predict.h"
 #include "scene.h"
 #include "stroke.h"
@@ -200,14 +201,13 @@ namespace edmd {
     double bx[2] = {0.0, 0.0}, by[2] = {0.0, 0.0}, bR[2] = {0.0, 0.0};
     double shell = 0.0;
 
-    // initial swimming direction (posterior -> anterior)
-    double ex = 1.0, ey = 0.0;
+    // the model's per-stroke book (ledger.h): direction and origin from the
+    // clock's start, each disk's work per phase, the strokes it closed
+    StrokeLedger ledger;
 
-    // accounting
-    double work_disk[2][4] = {{0.0}};    // current stroke, on the surroundings
+    // accounting: the actuators of the open stroke (booked in the ledger
+    // when it closes), and totals since t = 0
     double stroke_inflation = 0.0, stroke_kicks = 0.0, stroke_U0 = 0.0;
-    double stroke_mid_x = 0.0, stroke_mid_y = 0.0;
-    long strokes_done = 0;
     double total_inflation = 0.0;                // all actuator inflation work (J dsigma/dt)
     double total_kicks = 0.0;                    // kinetic energy the bond kicks gave the disks
     double total_mass = 0.0;                     // energy change from mass following area
@@ -294,7 +294,7 @@ namespace edmd {
     // outputs (indices of the next output time)
     long next_dump = 1, next_thermo = 1, next_checkpoint = 1, dump_frames = 0;
 
-    std::FILE *strokes_fp = nullptr;    // not part of a checkpoint
+    StrokeFileWriter strokes_out;    // not part of a checkpoint
     std::string log;
 
     /* -------------------------------------------------------------------- */
@@ -922,7 +922,8 @@ namespace edmd {
     s.sw.total_work[k] += work;
     s.sw.total_translation[k] += translation;
     s.sw.total_disk_inflation[k] += inflation;
-    if (s.sw.phase >= 0) s.sw.work_disk[k][s.sw.phase] += work;
+    // the ledger books work only while the stroke clock runs
+    if (s.sw.ledger.started()) s.sw.ledger.add_work(k, s.sw.phase, work);
   }
 
   /* ----------------------------------------------------------------------
@@ -1234,11 +1235,10 @@ namespace edmd {
       // a rate change: the next segment of the stroke
       long index = w.seg_index;
       int sub = w.seg_sub;
-      const bool split = w.params.deflate < 1.0;
       if (index < 0) {
         index = 0;
         sub = 0;
-      } else if (split && (index % 4 == 1 || index % 4 == 3) && sub == 0) {
+      } else if (sub + 1 < phase_segment_count(w.params, static_cast<int>(index % 4))) {
         sub = 1;
       } else {
         ++index;

@@ -67,13 +67,18 @@ namespace edmd {
   // swimmer bookkeeping beyond the per-stroke rows
   struct SwimmerInfo {
     bool on = false;
-    int phase = -1;    // 0..3 = A..D, -1 before the stroke clock starts
-    long strokes = 0;
+    int phase = 0;       // phase_number() (outputs.h): 1..4 = A..D, 0 before the clock starts
+    long strokes = 0;    // completed strokes
     double bond_dt = 0.0;
     double length = 0.0, l0 = 0.0, da = 0.0, dp = 0.0;
+    double va[2] = {0.0, 0.0}, vp[2] = {0.0, 0.0};    // anterior, posterior velocity
+    double tension = 0.0;                             // K (L - L0)
+    double bond_energy = 0.0;                         // K/2 (L - L0)^2
     double work[2] = {0.0, 0.0};           // on the surroundings since the start, per disk
     double translation[2] = {0.0, 0.0};    // its translation part
     double inflation[2] = {0.0, 0.0};      // its inflation part
+    double work_phase[2][4] = {{0.0}};     // per disk and phase since the clock start (ledger)
+    StrokeRecord last;                     // the last completed stroke (ledger)
   };
 
   // pressures over the virial window (since reset_virial()); NaN where there
@@ -149,6 +154,9 @@ namespace edmd {
 
     void write_dump(const std::string &path, bool append) const;
     void save_checkpoint(const std::string &path) const;
+    // close the output files, checking each (IOError names the file); the
+    // destructor closes them too, but cannot report a failure
+    void finish();
     std::string log() const;
 
     // the event loop has only the effects the scene uses (gravity, walls,

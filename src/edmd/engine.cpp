@@ -8,11 +8,13 @@
 #include "core.h"
 
 #include <array>
+#include <cerrno>
 #include <cinttypes>
 #include <cstring>
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <type_traits>
 #include <utility>
 
 namespace sandswim {
@@ -456,15 +458,11 @@ namespace edmd {
       return;
     }
     w.phase = static_cast<int>(index % 4);
-    const double T = p.period;
-    const double t0 = w.start + static_cast<double>(index) * T;
-    double begin = t0, end = t0 + T;
-    if (p.deflate < 1.0 && (w.phase == 1 || w.phase == 3)) {
-      if (sub == 0)
-        end = t0 + p.deflate * T;
-      else
-        begin = t0 + p.deflate * T;
-    }
+    const double t0 = w.start + static_cast<double>(index) * p.period;
+    // the model's rate segments of the phase (one, or two when a fast
+    // deflation ends within B or D)
+    const PhaseSegment seg = phase_segment(p, w.phase, sub);
+    const double begin = t0 + seg.begin, end = t0 + seg.end;
     w.seg_end = end;
     const double tmid = 0.5 * (begin + end);
     const StrokeState st = Stroke(p).at(tmid - w.start);
@@ -489,28 +487,39 @@ namespace edmd {
     my = 0.5 * (ya + yp);
   }
 
+  /* ----------------------------------------------------------------------
+   a stroke boundary (the clock's first event included): the ledger starts
+   at the clock's first event, with the direction posterior -> anterior and
+   the midpoint then; later boundaries close the open stroke, with the
+   actuators' work over it (inflation, kicks, bond energy change), and
+   write its row
+------------------------------------------------------------------------- */
+
   void swimmer_stroke_boundary(State &s)
   {
     SwimmerState &w = s.sw;
-    double mx, my;
-    swimmer_midpoint(s, mx, my);
+    double mid[3] = {0.0, 0.0, 0.0};
+    swimmer_midpoint(s, mid[0], mid[1]);
     const double U = bond_energy(s);
-    if (w.seg_index >= 0) {
-      StrokeRecord r;
-      r.stroke = ++w.strokes_done;
-      r.time = s.now;
-      r.dx = (mx - w.stroke_mid_x) * w.ex + (my - w.stroke_mid_y) * w.ey;
-      std::memcpy(r.work_disk, w.work_disk, sizeof(r.work_disk));
-      r.work_actuator = w.stroke_inflation + w.stroke_kicks + U - w.stroke_U0;
+    if (!w.ledger.started()) {
+      double xa, ya, vxa, vya, xp, yp, vxp, vyp;
+      s.state_at(w.disk[0], s.now, xa, ya, vxa, vya);
+      s.state_at(w.disk[1], s.now, xp, yp, vxp, vyp);
+      const double axis[3] = {s.min_image_x(xa - xp), s.min_image_y(ya - yp), 0.0};
+      if (!w.ledger.start(axis, mid, 0))
+        throw std::logic_error("edmd: the swimmer's disks are concentric at the clock's start");
+    } else {
+      w.ledger.add_actuator(w.stroke_inflation + w.stroke_kicks + U - w.stroke_U0);
+      const StrokeRecord r = w.ledger.close(s.now, mid);
       w.records.push_back(r);
-      if (s.strokes_fp) stroke_file_write(s.strokes_fp, stroke_file_row(w.params, r));
+      if (s.strokes_out.is_open()) {
+        const std::string why = s.strokes_out.write(r);
+        if (!why.empty()) throw IOError(why);
+      }
     }
-    std::memset(w.work_disk, 0, sizeof(w.work_disk));
     w.stroke_inflation = 0.0;
     w.stroke_kicks = 0.0;
     w.stroke_U0 = U;
-    w.stroke_mid_x = mx;
-    w.stroke_mid_y = my;
   }
 
   /* ----------------------------------------------------------------------
@@ -582,16 +591,14 @@ namespace edmd {
   /* ---------------------------------------------------------------------- */
 
   Engine::Engine() : s_(new State) {}
-  Engine::~Engine()
-  {
-    if (s_ && s_->strokes_fp) std::fclose(s_->strokes_fp);
-  }
+  Engine::~Engine() = default;
   Engine::Engine(Engine &&) noexcept = default;
   Engine &Engine::operator=(Engine &&) noexcept = default;
 
   Engine::Engine(const Scene &scene, const DataFile &data) : s_(new State)
   {
     s_->scene = scene;
+    s_->scene.apply_bed_info();    // what the scene does not set, from the bed's info file
     setup(data);
     open_outputs(false);
   }
@@ -634,7 +641,7 @@ namespace edmd {
     s.e_gg = sc.restitution_grain;
     s.e_sg = sc.restitution_swimmer;
     s.e_wall = sc.restitution_wall;
-    s.e_lid = sc.restitution_lid;
+    s.e_lid = sc.lid_restitution;
     s.tc = sc.tc;
     s.wd_window = sc.watchdog_window;
     s.wd_max = static_cast<uint32_t>(sc.watchdog_events);
@@ -663,12 +670,14 @@ namespace edmd {
         s.aux[w.disk[k]].kind = k == 0 ? ANTERIOR : POSTERIOR;
       }
       w.params = sc.stroke_params();
-      if (sc.swimmer_start < 0.0)
-        throw InputError("swimmer_start " + num(sc.swimmer_start) + " must not be negative");
-      w.start = sc.swimmer_start;
+      // the model's start rule: not before the time of the run that first
+      // drives the swimmer (here the setup's, 0)
+      const std::string late = stroke_start_problem(sc.start, 0.0);
+      if (!late.empty()) throw InputError("swimmer: " + late);
+      w.start = sc.start;
       w.K = sc.bond_k;
       w.density = sc.swimmer_density;
-      w.mass_area = sc.swimmer_mass_area;
+      w.mass_area = sc.swimmer_mass == SwimmerMass::AREA;
       const double want_d[2] = {w.params.dminus, w.params.dplus};
       for (int k = 0; k < 2; ++k) {
         const int i = w.disk[k];
@@ -692,9 +701,11 @@ namespace edmd {
       d.pcount = 0u;
       d.type = EV_NONE;
       const double dia = data.diameter[i];
-      c.m = sc.mass_rule == "area" ? data.density[i] * M_PI * dia * dia / 4.0
-                                   : data.density[i] * M_PI * dia * dia * dia / 6.0;
-      if (s.aux[i].kind != GRAIN && w.mass_area) c.m = disk_mass(w.density, dia, 2);
+      // grains by the data file's density rule; swimmer disks by the
+      // model's swimmer mass rule (FIXED: the start shape's, not the file's)
+      c.m = s.aux[i].kind == GRAIN
+          ? data_file_mass(sc.mass_rule, data.density[i], dia)
+          : swimmer_disk_mass(sc.swimmer_mass, w.density, w.params, s.sw_index(i), dia, 2);
       double x = data.x[i] - s.xlo;
       if (x < -tol_x || x > s.Lx + tol_x)
         throw InputError("atom " + std::to_string(s.id[i]) + " at x = " + num(data.x[i]) +
@@ -817,8 +828,9 @@ namespace edmd {
           d.r *= factor;
           // the disk keeps its area density: its mass follows its area
           const double dia = 2.0 * d.r;
-          s.cold[i].m = sc.mass_rule == "area" ? data.density[i] * M_PI * dia * dia / 4.0
-                                               : s.cold[i].m * factor * factor;
+          s.cold[i].m = sc.mass_rule == DataDensity::AREA
+              ? data_file_mass(DataDensity::AREA, data.density[i], dia)
+              : s.cold[i].m * factor * factor;
         }
       s.rmax *= factor;
       s.rmin *= factor;
@@ -892,12 +904,12 @@ namespace edmd {
     }
     s.lid_shell = sc.lid_shell > 0.0 ? sc.lid_shell : 0.5 * dmean;
 
-    // swimmer schedule, bond and direction
+    // swimmer schedule and bond (the direction: at the clock's first event)
     if (w.on) {
-      const int a = w.disk[0], p = w.disk[1];
       swimmer_set_segment(s, -1, 0);
-      const double mmin = w.mass_area ? disk_mass(w.density, w.params.dminus, 2)
-                                      : std::min(s.cold[a].m, s.cold[p].m);
+      // the lighter disk: the anterior at D- (area rule: either disk at D-)
+      const double mmin =
+          swimmer_disk_mass(sc.swimmer_mass, w.density, w.params, 0, w.params.dminus, 2);
       const double omega = std::sqrt(2.0 * w.K / mmin);
       w.h = sc.bond_dt > 0.0 ? sc.bond_dt : 2.0 * M_PI / omega / 64.0;
       if (omega * w.h >= 2.0)
@@ -909,11 +921,6 @@ namespace edmd {
             " > 0.5; the bond's kick scheme is inaccurate there\n";
       w.kick_t0 = 0.0;
       w.kick_k = 0;
-      const double dx = s.min_image_x(s.disk[a].x - s.disk[p].x);
-      const double dy = s.min_image_y(s.disk[a].y - s.disk[p].y);
-      const double L = std::sqrt(dx * dx + dy * dy);
-      w.ex = dx / L;
-      w.ey = dy / L;
       for (int k = 0; k < 2; ++k) {
         const Disk &d = s.disk[w.disk[k]];
         w.bx[k] = d.x;
@@ -921,7 +928,6 @@ namespace edmd {
         w.bR[k] = d.r + w.shell;
       }
       w.U_initial = bond_energy(s);
-      swimmer_stroke_boundary(s);    // seg_index < 0: only sets the stroke's start values
     }
     s.lid_Y = s.lid_y;
 
@@ -1001,28 +1007,33 @@ namespace edmd {
   {
     State &s = *s_;
     const Scene &sc = s.scene;
-    if (s.strokes_fp) {
-      std::fclose(s.strokes_fp);
-      s.strokes_fp = nullptr;
-    }
+    std::string why = s.strokes_out.close();
+    if (!why.empty()) throw IOError(why);
     if (s.sw.on && !sc.strokes_file.empty()) {
+      // a resumed run continues the file after the checkpoint's last
+      // completed stroke: a torn last line and the rows written after the
+      // checkpoint are cut, then "# restart after stroke K" (stroke_file.h)
       const std::string path = sc.resolve(sc.strokes_file);
-      s.strokes_fp = std::fopen(path.c_str(), append ? "a" : "w");
-      if (!s.strokes_fp) throw InputError("cannot write strokes file '" + path + "'");
-      if (!append) stroke_file_write(s.strokes_fp, stroke_file_header("edmd", s.sw.params));
+      why = append ? s.strokes_out.resume(path, "edmd", s.sw.params, s.sw.ledger.completed())
+                   : s.strokes_out.open(path, "edmd", s.sw.params);
+      if (!why.empty()) throw IOError(why);
     }
     if (!append && !sc.dump_file.empty() && sc.dump_every > 0.0) {
       const std::string path = sc.resolve(sc.dump_file);
       std::FILE *fp = std::fopen(path.c_str(), "w");
-      if (!fp) throw InputError("cannot write dump file '" + path + "'");
-      std::fclose(fp);
+      if (!fp || std::fclose(fp) != 0) throw IOError("cannot write dump file '" + path + "'");
     }
     if (!append && !sc.thermo_file.empty() && sc.thermo_every > 0.0) {
       const std::string path = sc.resolve(sc.thermo_file);
       std::FILE *fp = std::fopen(path.c_str(), "w");
-      if (!fp) throw InputError("cannot write thermo file '" + path + "'");
-      std::fclose(fp);
+      if (!fp || std::fclose(fp) != 0) throw IOError("cannot write thermo file '" + path + "'");
     }
+  }
+
+  void Engine::finish()
+  {
+    const std::string why = s_->strokes_out.close();
+    if (!why.empty()) throw IOError(why);
   }
 
   /* ---------------------------------------------------------------------- */
@@ -1076,25 +1087,27 @@ namespace edmd {
     State &s = *s_;
     std::FILE *fp = stdout;
     bool close = false;
+    std::string path = "standard output";
     if (!s.scene.thermo_file.empty()) {
-      fp = std::fopen(s.scene.resolve(s.scene.thermo_file).c_str(), "a");
-      if (!fp) return;
+      path = s.scene.resolve(s.scene.thermo_file);
+      fp = std::fopen(path.c_str(), "a");
+      if (!fp) throw IOError("cannot open thermo file '" + path + "': " + std::strerror(errno));
       close = true;
     }
+    int rc;
     if (header) {
-      std::fprintf(fp,
-                   "# time events collisions kinetic potential lid_y bond dissipated "
-                   "swimmer_work residual\n");
+      rc = std::fprintf(fp,
+                        "# time events collisions kinetic potential lid_y bond dissipated "
+                        "swimmer_work residual\n");
     } else {
       const EnergyTerms E = energy();
-      std::fprintf(fp, "%.10g %" PRIu64 " %" PRIu64 " %.10g %.10g %.10g %.10g %.10g %.10g %.3e\n",
-                   s.now, s.n_events, s.n_pair, E.kinetic, E.potential, lid_height(), E.bond,
-                   E.dissipated, E.swimmer_work(), E.residual);
+      rc = std::fprintf(fp,
+                        "%.10g %" PRIu64 " %" PRIu64 " %.10g %.10g %.10g %.10g %.10g %.10g %.3e\n",
+                        s.now, s.n_events, s.n_pair, E.kinetic, E.potential, lid_height(), E.bond,
+                        E.dissipated, E.swimmer_work(), E.residual);
     }
-    if (close)
-      std::fclose(fp);
-    else
-      std::fflush(fp);
+    const bool ok = rc >= 0 && (close ? std::fclose(fp) == 0 : std::fflush(fp) == 0);
+    if (!ok) throw IOError("cannot write thermo file '" + path + "': " + std::strerror(errno));
   }
 
   /* ----------------------------------------------------------------------
@@ -1249,8 +1262,8 @@ namespace edmd {
     SwimmerInfo info;
     info.on = s.sw.on;
     if (!info.on) return info;
-    info.phase = s.sw.phase;
-    info.strokes = s.sw.strokes_done;
+    info.phase = phase_number(s.sw.phase);
+    info.strokes = s.sw.ledger.completed();
     info.bond_dt = s.sw.h;
     double xa, ya, vxa, vya, xp, yp, vxp, vyp;
     s.state_at(s.sw.disk[0], s.now, xa, ya, vxa, vya);
@@ -1260,7 +1273,15 @@ namespace edmd {
     info.l0 = s.l0_at(s.now);
     info.da = 2.0 * s.sw_radius(0, s.now);
     info.dp = 2.0 * s.sw_radius(1, s.now);
+    info.va[0] = vxa;
+    info.va[1] = vya;
+    info.vp[0] = vxp;
+    info.vp[1] = vyp;
+    info.tension = s.sw.K * (info.length - info.l0);
+    info.bond_energy = bond_energy(s);
+    info.last = s.sw.ledger.last();
     for (int k = 0; k < 2; ++k) {
+      for (int ph = 0; ph < NPHASE; ++ph) info.work_phase[k][ph] = s.sw.ledger.work_total(k, ph);
       info.work[k] = s.sw.total_work[k];
       info.translation[k] = s.sw.total_translation[k];
       info.inflation[k] = s.sw.total_disk_inflation[k];
@@ -1421,18 +1442,22 @@ namespace edmd {
   {
     const State &s = *s_;
     std::FILE *fp = std::fopen(path.c_str(), append ? "a" : "w");
-    if (!fp) throw InputError("cannot write dump file '" + path + "'");
+    if (!fp) throw IOError("cannot open dump file '" + path + "': " + std::strerror(errno));
     const std::vector<double> xy = positions(), v = velocities(), r = radii();
     const double ytop = s.periodic_y ? s.ylo + s.Ly : (s.lid ? lid_height() : s.ylo + s.Ly);
-    std::fprintf(fp, "ITEM: TIME\n%.16g\nITEM: TIMESTEP\n%ld\nITEM: NUMBER OF ATOMS\n%d\n", s.now,
-                 s.dump_frames, s.n);
-    std::fprintf(fp, "ITEM: BOX BOUNDS pp %s pp\n%.16g %.16g\n%.16g %.16g\n%.16g %.16g\n",
-                 s.periodic_y ? "pp" : "ff", s.xlo, s.xlo + s.Lx, s.ylo, ytop, s.zlo, s.zhi);
-    std::fprintf(fp, "ITEM: ATOMS id type radius x y z vx vy vz\n");
-    for (int i = 0; i < s.n; ++i)
-      std::fprintf(fp, "%ld %d %.10g %.12g %.12g 0 %.10g %.10g 0\n", s.id[i], s.type[i], r[i],
-                   xy[2 * i], xy[2 * i + 1], v[2 * i], v[2 * i + 1]);
-    std::fclose(fp);
+    bool ok =
+        std::fprintf(fp, "ITEM: TIME\n%.16g\nITEM: TIMESTEP\n%ld\nITEM: NUMBER OF ATOMS\n%d\n",
+                     s.now, s.dump_frames, s.n) >= 0;
+    ok = std::fprintf(fp, "ITEM: BOX BOUNDS pp %s pp\n%.16g %.16g\n%.16g %.16g\n%.16g %.16g\n",
+                      s.periodic_y ? "pp" : "ff", s.xlo, s.xlo + s.Lx, s.ylo, ytop, s.zlo,
+                      s.zhi) >= 0 &&
+        ok;
+    ok = std::fprintf(fp, "ITEM: ATOMS id type radius x y z vx vy vz\n") >= 0 && ok;
+    for (int i = 0; i < s.n && ok; ++i)
+      ok = std::fprintf(fp, "%ld %d %.10g %.12g %.12g 0 %.10g %.10g 0\n", s.id[i], s.type[i], r[i],
+                        xy[2 * i], xy[2 * i + 1], v[2 * i], v[2 * i + 1]) >= 0;
+    ok = std::fclose(fp) == 0 && ok;
+    if (!ok) throw IOError("cannot write dump file '" + path + "': " + std::strerror(errno));
     ++const_cast<State &>(s).dump_frames;
   }
 
@@ -1443,9 +1468,13 @@ namespace edmd {
 
   namespace {
 
-    // v3 adds the global watchdog's running average; v2 files still load (the
-    // average then restarts on resume, which changes no trajectory)
-    static constexpr const char *CHECKPOINT_MAGIC = "sandswim-edmd-checkpoint v3";
+    // v4 stores the stroke ledger (model: ledger.h) through its visit();
+    // v3 adds the global watchdog's running average; v2 and v3 files still
+    // load (their ledger fields converted; v2's average restarts on resume,
+    // which changes no trajectory)
+    static constexpr int CHECKPOINT_VERSION = 4;
+    static constexpr const char *CHECKPOINT_MAGIC = "sandswim-edmd-checkpoint v4";
+    static constexpr const char *CHECKPOINT_MAGIC_V3 = "sandswim-edmd-checkpoint v3";
     static constexpr const char *CHECKPOINT_MAGIC_V2 = "sandswim-edmd-checkpoint v2";
 
     struct Writer {
@@ -1497,6 +1526,55 @@ namespace edmd {
         v.resize(k);
         in.read(&v[0], static_cast<std::streamsize>(k));
         check();
+      }
+    };
+
+    /* ----------------------------------------------------------------------
+     the swimmer's per-stroke fields of a v2/v3 checkpoint, into the ledger:
+     the direction then was the one taken at t = 0 (kept: the resumed
+     strokes continue the run's own projection); the per-phase totals are
+     the closed strokes' rows plus the open stroke's
+  ------------------------------------------------------------------------- */
+
+    struct LegacyLedger {
+      double ex = 1.0, ey = 0.0;
+      double work_disk[2][4] = {{0.0}};
+      double mid_x = 0.0, mid_y = 0.0;
+      long strokes_done = 0;
+
+      void restore(SwimmerState &w) const
+      {
+        std::vector<double> f;    // the ledger's fields in visit() order
+        f.push_back(w.seg_index >= 0 ? 1.0 : 0.0);
+        for (double c : {ex, ey, 0.0, mid_x, mid_y, 0.0}) f.push_back(c);
+        f.push_back(static_cast<double>(strokes_done));
+        f.push_back(static_cast<double>(strokes_done));
+        for (const auto &d : work_disk)
+          for (double v : d) f.push_back(v);
+        double actuator_total = 0.0;
+        for (int k = 0; k < 2; ++k)
+          for (int ph = 0; ph < 4; ++ph) {
+            double total = work_disk[k][ph];
+            for (const StrokeRecord &r : w.records) total += r.work_disk[k][ph];
+            f.push_back(total);
+          }
+        for (const StrokeRecord &r : w.records) actuator_total += r.work_actuator;
+        f.push_back(0.0);    // the open stroke's actuator work: booked when it closes
+        f.push_back(actuator_total);
+        const StrokeRecord last = w.records.empty() ? StrokeRecord() : w.records.back();
+        f.push_back(static_cast<double>(last.stroke));
+        f.push_back(last.time);
+        f.push_back(last.dx);
+        for (const auto &d : last.work_disk)
+          for (double v : d) f.push_back(v);
+        f.push_back(last.work_actuator);
+        std::size_t k = 0;
+        StrokeLedger ledger;
+        ledger.visit([&](auto &field) {
+          using T = std::remove_reference_t<decltype(field)>;
+          field = static_cast<T>(f.at(k++));
+        });
+        w.ledger = ledger;
       }
     };
 
@@ -1613,15 +1691,25 @@ namespace edmd {
       ar.pod(w.by);
       ar.pod(w.bR);
       ar.pod(w.shell);
-      ar.pod(w.ex);
-      ar.pod(w.ey);
-      ar.pod(w.work_disk);
+      // the stroke ledger (v4); v2 and v3 kept its fields apart, read below
+      LegacyLedger legacy;
+      if (version >= 4) {
+        w.ledger.visit([&](auto &field) {
+          ar.pod(field);
+        });
+      } else {
+        ar.pod(legacy.ex);
+        ar.pod(legacy.ey);
+        ar.pod(legacy.work_disk);
+      }
       ar.pod(w.stroke_inflation);
       ar.pod(w.stroke_kicks);
       ar.pod(w.stroke_U0);
-      ar.pod(w.stroke_mid_x);
-      ar.pod(w.stroke_mid_y);
-      ar.pod(w.strokes_done);
+      if (version < 4) {
+        ar.pod(legacy.mid_x);
+        ar.pod(legacy.mid_y);
+        ar.pod(legacy.strokes_done);
+      }
       ar.pod(w.total_inflation);
       ar.pod(w.total_kicks);
       ar.pod(w.total_mass);
@@ -1630,6 +1718,7 @@ namespace edmd {
       ar.pod(w.total_disk_inflation);
       ar.pod(w.U_initial);
       ar.vec(w.records);
+      if (version < 4) legacy.restore(w);
       ar.pod(s.dissipated);
       ar.pod(s.virial);
       ar.pod(s.virial_t0);
@@ -1677,7 +1766,7 @@ namespace edmd {
       std::string base = s_->scene.base_dir;
       w.str(scene);
       w.str(base);
-      serialize(w, *s_, 3);
+      serialize(w, *s_, CHECKPOINT_VERSION);
       w.out.flush();
       if (!w.out) throw InputError("writing checkpoint '" + path + "' failed");
     }
@@ -1693,11 +1782,14 @@ namespace edmd {
     if (!r.in) throw InputError("cannot open checkpoint '" + path + "'");
     std::string magic, scene_text, base;
     r.str(magic);
-    const int version = magic == CHECKPOINT_MAGIC ? 3 : magic == CHECKPOINT_MAGIC_V2 ? 2 : 0;
+    const int version = magic == CHECKPOINT_MAGIC ? CHECKPOINT_VERSION
+        : magic == CHECKPOINT_MAGIC_V3            ? 3
+        : magic == CHECKPOINT_MAGIC_V2            ? 2
+                                                  : 0;
     if (version == 0) {
       if (magic.rfind("sandswim-edmd-checkpoint ", 0) == 0)
         throw InputError("checkpoint '" + path + "' has format '" + magic +
-                         "'; this build reads '" + CHECKPOINT_MAGIC + "' and v2 only");
+                         "'; this build reads '" + CHECKPOINT_MAGIC + "', v3 and v2 only");
       throw InputError("'" + path + "' is not a sandswim-edmd checkpoint");
     }
     r.str(scene_text);

@@ -4,7 +4,8 @@
    sandswim-edmd SCENE [--set key=value ...] [--resume CHECKPOINT]
                  [--run-time T] [--quiet]
 
-   Exit status: 0 done, 1 bad input, 2 the collapse watchdog stopped the
+   Exit status: 0 done, 1 bad input or an output file that could not be
+   written (the message names it), 2 the collapse watchdog stopped the
    run, 3 any other failure.  docs/edmd.md lists the scene keys.
 ------------------------------------------------------------------------- */
 
@@ -12,6 +13,7 @@
 
 #include <chrono>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -27,10 +29,10 @@ void usage(std::FILE *fp)
                "usage: sandswim-edmd SCENE [--set key=value ...] [--resume CHECKPOINT]\n"
                "                     [--run-time T] [--quiet]\n"
                "  SCENE        key-value scene file (docs/edmd.md)\n"
-               "  --set k=v    override one scene key (repeatable)\n"
-               "  --resume F   continue from checkpoint F (the scene file is then optional;\n"
-               "               --set and --run-time still apply to what follows)\n"
-               "  --run-time T absolute time to run to (default: the scene's run_time)\n"
+               "  --set k=v    override one scene key (repeatable); ignored with --resume\n"
+               "  --resume F   continue from checkpoint F, which holds the scene (a scene\n"
+               "               file is then optional and --set is ignored; --run-time applies)\n"
+               "  --run-time T absolute time to run to, finite (default: the scene's run_time)\n"
                "  --quiet      no summary line\n");
 }
 
@@ -68,8 +70,9 @@ int main(int argc, char **argv)
       const std::string v = need("a time");
       char *end = nullptr;
       run_time = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0' || !(run_time >= 0.0)) {
-        std::fprintf(stderr, "ERROR: --run-time needs a non-negative time, got '%s'\n", v.c_str());
+      if (end == v.c_str() || *end != '\0' || !(run_time >= 0.0) || !std::isfinite(run_time)) {
+        std::fprintf(stderr, "ERROR: --run-time needs a finite non-negative time, got '%s'\n",
+                     v.c_str());
         return 1;
       }
     } else if (arg == "--quiet") {
@@ -106,6 +109,7 @@ int main(int argc, char **argv)
     const uint64_t ev0 = engine.counters().events;
     const double tend = run_time >= 0.0 ? run_time : engine.scene().run_time;
     if (tend > engine.time()) engine.run(tend - engine.time());
+    engine.finish();
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     if (!quiet) {
@@ -121,6 +125,9 @@ int main(int argc, char **argv)
     }
     return 0;
   } catch (const InputError &e) {
+    std::fprintf(stderr, "ERROR: %s\n", e.what());
+    return 1;
+  } catch (const IOError &e) {
     std::fprintf(stderr, "ERROR: %s\n", e.what());
     return 1;
   } catch (const WatchdogError &e) {

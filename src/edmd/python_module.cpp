@@ -172,59 +172,79 @@ py::dict counters_dict(const Engine &e)
   return d;
 }
 
+// the swimmer's quantities under fix swimmer's output names (SWIMMER_OUTPUTS
+// of outputs.h) where the engine has them; on, bond_dt and the per-disk
+// tuples work, translation, inflation are the engine's own
 py::dict swimmer_dict(const Engine &e)
 {
   const SwimmerInfo s = e.swimmer();
   py::dict d;
+  auto out = [&](int entry, py::object v) {
+    d[SWIMMER_OUTPUTS[entry]] = v;
+  };
   d["on"] = s.on;
-  d["phase"] = s.phase;
-  d["strokes"] = s.strokes;
+  out(OUT_STROKE, py::int_(s.strokes));
+  out(OUT_PHASE, py::int_(s.phase));
+  out(OUT_L, py::float_(s.length));
+  out(OUT_L0, py::float_(s.l0));
+  out(OUT_DA, py::float_(s.da));
+  out(OUT_DP, py::float_(s.dp));
+  for (int c = 0; c < 3; ++c) {
+    out(OUT_VA + c, py::float_(c < 2 ? s.va[c] : 0.0));
+    out(OUT_VP + c, py::float_(c < 2 ? s.vp[c] : 0.0));
+  }
+  for (int ph = 0; ph < NPHASE; ++ph) {
+    out(OUT_WORK_A + ph, py::float_(s.work_phase[0][ph]));
+    out(OUT_WORK_P + ph, py::float_(s.work_phase[1][ph]));
+    out(OUT_LAST_WORK_A + ph, py::float_(s.last.work_disk[0][ph]));
+    out(OUT_LAST_WORK_P + ph, py::float_(s.last.work_disk[1][ph]));
+  }
+  if (s.on) {
+    const StrokeObservables o = stroke_observables(e.stroke_params(), s.last.dx, s.last.work());
+    out(OUT_DX, py::float_(o.dx));
+    out(OUT_W, py::float_(o.work));
+    out(OUT_V, py::float_(o.velocity));
+    out(OUT_E, py::float_(o.efficiency));
+    out(OUT_F, py::float_(o.frequency));
+  }
+  out(OUT_E_BOND, py::float_(s.bond_energy));
+  out(OUT_W_TRANSLATE, py::float_(s.translation[0] + s.translation[1]));
+  out(OUT_W_INFLATE, py::float_(s.inflation[0] + s.inflation[1]));
+  out(OUT_W_ACTUATOR_LAST, py::float_(s.last.work_actuator));
+  out(OUT_TENSION, py::float_(s.tension));
   d["bond_dt"] = s.bond_dt;
-  d["length"] = s.length;
-  d["l0"] = s.l0;
-  d["da"] = s.da;
-  d["dp"] = s.dp;
   d["work"] = py::make_tuple(s.work[0], s.work[1]);
   d["translation"] = py::make_tuple(s.translation[0], s.translation[1]);
   d["inflation"] = py::make_tuple(s.inflation[0], s.inflation[1]);
   return d;
 }
 
-// the per-stroke rows, column by column, named as in the stroke file
+// the per-stroke rows, column by column, keyed by the stroke file's
+// columns (STROKE_COLUMNS of outputs.h)
 py::dict strokes_dict(const Engine &e)
 {
   const auto &rows = e.strokes();
   const StrokeParams p = e.stroke_params();
   const std::size_t n = rows.size();
-  std::vector<double> stroke(n), time(n), dx(n), W(n), V(n), E(n), F(n), WA(n);
-  std::vector<double> wd[2][4];
-  for (auto &disk : wd)
-    for (auto &c : disk) c.resize(n);
+  std::vector<double> col[NCOLUMN];
+  for (auto &c : col) c.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const StrokeObservables o = stroke_observables(p, rows[i].dx, rows[i].work());
-    stroke[i] = static_cast<double>(rows[i].stroke);
-    time[i] = rows[i].time;
-    dx[i] = o.dx;
-    W[i] = o.work;
-    V[i] = o.velocity;
-    E[i] = o.efficiency;
-    F[i] = o.frequency;
-    WA[i] = rows[i].work_actuator;
-    for (int k = 0; k < 2; ++k)
-      for (int ph = 0; ph < 4; ++ph) wd[k][ph][i] = rows[i].work_disk[k][ph];
+    col[COL_STROKE][i] = static_cast<double>(rows[i].stroke);
+    col[COL_TIME][i] = rows[i].time;
+    col[COL_DX][i] = o.dx;
+    col[COL_W][i] = o.work;
+    col[COL_V][i] = o.velocity;
+    col[COL_E][i] = o.efficiency;
+    col[COL_F][i] = o.frequency;
+    for (int ph = 0; ph < NPHASE; ++ph) {
+      col[COL_WA_A + ph][i] = rows[i].work_disk[0][ph];
+      col[COL_WP_A + ph][i] = rows[i].work_disk[1][ph];
+    }
+    col[COL_W_ACTUATOR][i] = rows[i].work_actuator;
   }
   py::dict d;
-  d["stroke"] = flat(stroke);
-  d["time"] = flat(time);
-  d["dx"] = flat(dx);
-  d["W"] = flat(W);
-  d["V"] = flat(V);
-  d["E"] = flat(E);
-  d["F"] = flat(F);
-  const char *names[2][4] = {{"WA_A", "WA_B", "WA_C", "WA_D"}, {"WP_A", "WP_B", "WP_C", "WP_D"}};
-  for (int k = 0; k < 2; ++k)
-    for (int ph = 0; ph < 4; ++ph) d[names[k][ph]] = flat(wd[k][ph]);
-  d["W_actuator"] = flat(WA);
+  for (int c = 0; c < NCOLUMN; ++c) d[STROKE_COLUMNS[c]] = flat(col[c]);
   return d;
 }
 
@@ -360,6 +380,8 @@ void export_Engine(py::module &m)
       .def("run_until", &Engine::run_until, py::arg("time"),
            py::call_guard<py::gil_scoped_release>())
       .def("run_scene", &Engine::run_scene, py::call_guard<py::gil_scoped_release>())
+      .def("finish", &Engine::finish,
+           "Close the output files, checking each (OutputError names the file)")
       .def_property_readonly("time", &Engine::time)
       .def_property_readonly("size", &Engine::size)
       .def_property_readonly("box_width", &Engine::box_width)
@@ -443,6 +465,7 @@ PYBIND11_MODULE(_edmd, m)
   m.doc() = "sandswim's event-driven hard-disk engine (C++ core; see sandswim.edmd)";
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
   static py::exception<WatchdogError> watchdog_error(m, "WatchdogError", PyExc_RuntimeError);
+  static py::exception<IOError> io_error(m, "OutputError", PyExc_OSError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -450,6 +473,8 @@ PYBIND11_MODULE(_edmd, m)
       input_error(e.what());
     } catch (const WatchdogError &e) {
       watchdog_error(e.what());
+    } catch (const IOError &e) {
+      io_error(e.what());
     }
   });
   export_Scene(m);

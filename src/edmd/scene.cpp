@@ -4,6 +4,9 @@
 
 #include "scene.h"
 
+#include "contact.h"
+
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -55,6 +58,7 @@ namespace edmd {
     }
 
     const char *const KEYS[] = {"data",
+                                "bed_info",
                                 "mass_rule",
                                 "boundary_y",
                                 "wall_bottom",
@@ -62,7 +66,7 @@ namespace edmd {
                                 "restitution_grain",
                                 "restitution_swimmer",
                                 "restitution_wall",
-                                "restitution_lid",
+                                "lid_restitution",
                                 "tc",
                                 "lid",
                                 "lid_density",
@@ -81,7 +85,7 @@ namespace edmd {
                                 "swimmer_density",
                                 "swimmer_mass",
                                 "bond_dt",
-                                "swimmer_start",
+                                "start",
                                 "shell",
                                 "swimmer_shell",
                                 "lid_shell",
@@ -103,7 +107,25 @@ namespace edmd {
                                 "checkpoint_every",
                                 "checkpoint"};
 
+    // documented aliases (docs/edmd.md): alias -> canonical key
+    const char *const ALIASES[][2] = {{"swimmer_start", "start"},
+                                      {"restitution_lid", "lid_restitution"}};
+
   }    // namespace
+
+  /* ---------------------------------------------------------------------- */
+
+  std::string Scene::canonical(const std::string &key)
+  {
+    for (const auto &a : ALIASES)
+      if (key == a[0]) return a[1];
+    return key;
+  }
+
+  bool Scene::has(const std::string &key) const
+  {
+    return std::find(given.begin(), given.end(), canonical(key)) != given.end();
+  }
 
   /* ---------------------------------------------------------------------- */
 
@@ -116,8 +138,9 @@ namespace edmd {
    one key; range checks that need no other key happen here
 ------------------------------------------------------------------------- */
 
-  void Scene::set(const std::string &key, const std::string &value)
+  void Scene::set(const std::string &key_as_given, const std::string &value)
   {
+    const std::string key = canonical(key_as_given);
     auto number = [&]() {
       return to_number(key, value);
     };
@@ -131,19 +154,21 @@ namespace edmd {
       if (v < 0.0) throw InputError("key '" + key + "' must not be negative, got " + value);
       return v;
     };
+    // the model's one range of a restitution, (0, 1] (contact.h)
     auto restitution = [&]() {
       const double v = number();
-      if (v < 0.0 || v > 1.0)
-        throw InputError("key '" + key + "' is a restitution coefficient in [0, 1], got " + value);
+      const std::string why = restitution_problem(key, v);
+      if (!why.empty()) throw InputError("key '" + key + "': " + why);
       return v;
     };
 
     if (key == "data")
       data_file = value;
+    else if (key == "bed_info")
+      bed_info = value;
     else if (key == "mass_rule") {
-      if (value != "area" && value != "volume")
+      if (!parse_data_density(value, mass_rule))
         throw InputError("key 'mass_rule' is area or volume, got '" + value + "'");
-      mass_rule = value;
     } else if (key == "boundary_y") {
       if (value == "periodic")
         periodic_y = true;
@@ -162,8 +187,8 @@ namespace edmd {
       restitution_swimmer = restitution();
     else if (key == "restitution_wall")
       restitution_wall = restitution();
-    else if (key == "restitution_lid")
-      restitution_lid = restitution();
+    else if (key == "lid_restitution")
+      lid_restitution = restitution();
     else if (key == "tc")
       tc = nonnegative();
     else if (key == "lid")
@@ -203,16 +228,12 @@ namespace edmd {
     else if (key == "swimmer_density")
       swimmer_density = positive();
     else if (key == "swimmer_mass") {
-      if (value == "area")
-        swimmer_mass_area = true;
-      else if (value == "fixed")
-        swimmer_mass_area = false;
-      else
+      if (!parse_swimmer_mass(value, swimmer_mass))
         throw InputError("key 'swimmer_mass' is area or fixed, got '" + value + "'");
     } else if (key == "bond_dt")
       bond_dt = nonnegative();
-    else if (key == "swimmer_start")
-      swimmer_start = number();
+    else if (key == "start")
+      start = number();
     else if (key == "shell")
       shell = nonnegative();
     else if (key == "swimmer_shell")
@@ -263,40 +284,109 @@ namespace edmd {
       checkpoint_file = value;
     else
       throw InputError("unknown key '" + key + "' (the keys are listed in docs/edmd.md)");
+    if (!has(key)) given.push_back(key);
+  }
+
+  /* ----------------------------------------------------------------------
+   the bed tool's info file: "variable NAME equal VALUE" and "variable NAME
+   string VALUE" lines ('#' comments); the numbers the scene does not set
+------------------------------------------------------------------------- */
+
+  void Scene::apply_bed_info()
+  {
+    if (bed_info.empty()) return;
+    const std::string path = resolve(bed_info);
+    std::ifstream in(path);
+    if (!in)
+      throw InputError((bed_info_origin.empty() ? std::string() : bed_info_origin + ": ") +
+                       "bed_info: cannot open bed info file '" + path + "'");
+    // bed variable -> scene key
+    const char *const TAKEN[][2] = {{"bed_lid_height", "lid_height"},
+                                    {"bed_lid_density", "lid_density"},
+                                    {"swimmer_anterior", "anterior"},
+                                    {"swimmer_posterior", "posterior"},
+                                    {"swimmer_dplus", "dplus"}};
+    std::vector<std::pair<std::string, std::string>> found;    // key, value text
+    std::string line;
+    int lineno = 0;
+    while (std::getline(in, line)) {
+      ++lineno;
+      const std::string where = path + ":" + std::to_string(lineno) + ": ";
+      const auto hash = line.find('#');
+      if (hash != std::string::npos) line.erase(hash);
+      std::istringstream words(line);
+      std::string command, name, style, value, extra;
+      if (!(words >> command)) continue;
+      if (command != "variable" || !(words >> name >> style >> value) || (words >> extra))
+        throw InputError(where +
+                         "expected 'variable NAME equal VALUE' or 'variable NAME "
+                         "string VALUE', got '" +
+                         line + "'");
+      if (style != "equal" && style != "string")
+        throw InputError(where + "variable " + name + ": style '" + style +
+                         "' is not equal or string");
+      double v = 0.0;
+      if (style == "equal") {
+        const char *s = value.c_str();
+        char *end = nullptr;
+        errno = 0;
+        v = std::strtod(s, &end);
+        if (end == s || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+          throw InputError(where + "variable " + name + " needs a number, got '" + value + "'");
+      }
+      for (const auto &nk : TAKEN) {
+        if (name != nk[0]) continue;
+        if (style != "equal")
+          throw InputError(where + "variable " + name + " needs a number (equal style)");
+        std::string text = value;
+        if (name == "swimmer_anterior" || name == "swimmer_posterior") {
+          if (v != std::floor(v) || std::fabs(v) > 9.0e15)
+            throw InputError(where + "variable " + name + " is an atom ID, got '" + value + "'");
+          text = std::to_string(static_cast<long>(v));
+        }
+        found.emplace_back(nk[1], text);
+        try {
+          if (!has(nk[1])) {
+            Scene probe;    // range checks of the key, without touching this scene yet
+            probe.set(nk[1], text);
+          }
+        } catch (const InputError &e) {
+          throw InputError(where + "variable " + name + ": " + e.what());
+        }
+      }
+    }
+    for (const auto &kv : found)
+      if (!has(kv.first)) set(kv.first, kv.second);
   }
 
   /* ---------------------------------------------------------------------- */
 
   StrokeParams Scene::stroke_params() const
   {
-    StrokeParams p = StrokeParams::paper(stroke.dplus, stroke.period);
-    if (dminus_set) p.dminus = stroke.dminus;
-    if (lminus_set)
-      p.lminus = stroke.lminus;
-    else
-      p.lminus = PaperDefaults::LMINUS_PER_DMINUS * p.dminus;
-    if (lplus_set)
-      p.lplus = stroke.lplus;
-    else
-      p.lplus = PaperDefaults::LENGTH_RATIO * p.lminus;
-    p.deflate = stroke.deflate;
-    return p;
+    StrokeParams::Overrides o;
+    if (dminus_set) o.dminus = stroke.dminus;
+    if (lminus_set) o.lminus = stroke.lminus;
+    if (lplus_set) o.lplus = stroke.lplus;
+    o.deflate = stroke.deflate;
+    return StrokeParams::derive(stroke.dplus, stroke.period, o);
   }
 
   /* ---------------------------------------------------------------------- */
 
   std::string Scene::problem() const
   {
+    // the model's range of every restitution (also for values set directly)
+    const std::pair<const char *, double> es[] = {{"restitution_grain", restitution_grain},
+                                                  {"restitution_swimmer", restitution_swimmer},
+                                                  {"restitution_wall", restitution_wall},
+                                                  {"lid_restitution", lid_restitution}};
+    for (const auto &e : es) {
+      const std::string why = restitution_problem(e.first, e.second);
+      if (!why.empty()) return why;
+    }
     if (periodic_y && lid) return "a lid needs boundary_y wall, not periodic";
     if (periodic_y && gravity > 0.0)
       return "gravity " + fmt(gravity) + " needs boundary_y wall (a floor), not periodic";
-    // a disk that stops dead on the floor under gravity rests there, which no
-    // sequence of hard-disk events can represent (it meets the floor again
-    // at once, for ever; the TC model cannot help a contact that is not closing)
-    if (gravity > 0.0 && restitution_wall == 0.0)
-      return "restitution_wall 0 under gravity " + fmt(gravity) +
-          " would stop disks dead on the floor, where hard disks cannot rest; use a "
-          "restitution_wall above 0";
     if (swimmer) {
       if (anterior < 0 || posterior < 0)
         return "the swimmer needs 'anterior ID' and 'posterior ID' (atom IDs of the data file)";
@@ -323,14 +413,15 @@ namespace edmd {
       if (!v.empty()) o << k << ' ' << v << '\n';
     };
     kv("data", data_file);
-    kv("mass_rule", mass_rule);
+    kv("bed_info", bed_info);
+    kv("mass_rule", data_density_name(mass_rule));
     kv("boundary_y", periodic_y ? "periodic" : "wall");
     if (wall_bottom_set) kv("wall_bottom", fmt(wall_bottom));
     kv("gravity", fmt(gravity));
     kv("restitution_grain", fmt(restitution_grain));
     kv("restitution_swimmer", fmt(restitution_swimmer));
     kv("restitution_wall", fmt(restitution_wall));
-    kv("restitution_lid", fmt(restitution_lid));
+    kv("lid_restitution", fmt(lid_restitution));
     kv("tc", fmt(tc));
     kv("lid", lid ? "on" : "off");
     kv("lid_density", fmt(lid_density));
@@ -347,9 +438,9 @@ namespace edmd {
     kv("deflate", fmt(stroke.deflate));
     kv("bond_k", fmt(bond_k));
     kv("swimmer_density", fmt(swimmer_density));
-    kv("swimmer_mass", swimmer_mass_area ? "area" : "fixed");
+    kv("swimmer_mass", swimmer_mass_name(swimmer_mass));
     kv("bond_dt", fmt(bond_dt));
-    kv("swimmer_start", fmt(swimmer_start));
+    kv("start", fmt(start));
     kv("shell", fmt(shell));
     kv("swimmer_shell", fmt(swimmer_shell));
     kv("lid_shell", fmt(lid_shell));
@@ -391,6 +482,11 @@ namespace edmd {
     std::istringstream in(text);
     std::string line;
     int lineno = 0;
+    struct Seen {
+      std::string canonical, as_given;
+      int line;
+    };
+    std::vector<Seen> seen;
     while (std::getline(in, line)) {
       ++lineno;
       const auto hash = line.find('#');
@@ -403,11 +499,21 @@ namespace edmd {
       if (words >> extra)
         throw InputError(name + ":" + std::to_string(lineno) + ": key '" + key +
                          "' takes one value, got also '" + extra + "'");
+      // a key twice in one file is a mistake (the CLI's --set and Python may
+      // override a file's value: that is deliberate)
+      const std::string ckey = canonical(key);
+      for (const Seen &k : seen)
+        if (k.canonical == ckey)
+          throw InputError(name + ":" + std::to_string(lineno) + ": key '" + key +
+                           "' given twice (line " + std::to_string(k.line) + " sets it already" +
+                           (k.as_given == key ? std::string() : " as '" + k.as_given + "'") + ")");
+      seen.push_back({ckey, key, lineno});
       try {
         s.set(key, value);
       } catch (const InputError &e) {
         throw InputError(name + ":" + std::to_string(lineno) + ": " + e.what());
       }
+      if (ckey == "bed_info") s.bed_info_origin = name + ":" + std::to_string(lineno);
     }
     return s;
   }

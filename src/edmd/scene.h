@@ -26,6 +26,13 @@ namespace edmd {
     using std::runtime_error::runtime_error;
   };
 
+  // an output file could not be written, flushed or closed: the message
+  // names the file (the CLI exits 1, as for bad input)
+  class IOError : public std::runtime_error {
+   public:
+    using std::runtime_error::runtime_error;
+  };
+
   // the collapse / Zeno watchdog fired
   class WatchdogError : public std::runtime_error {
    public:
@@ -35,8 +42,13 @@ namespace edmd {
   struct Scene {
     // input
     std::string data_file;    // LAMMPS data file (atom_style sphere), relative to the scene
-    std::string mass_rule =
-        "volume";    // volume: m = rho pi d^3/6 (LAMMPS read_data); area: rho pi d^2/4
+    // the data file's density column: VOLUME, m = rho pi d^3/6 (LAMMPS
+    // read_data); AREA, m = rho pi d^2/4 (model: stroke.h)
+    DataDensity mass_rule = DataDensity::VOLUME;
+    // the bed tool's info file (data.X.lmp): lid_height, lid_density,
+    // anterior, posterior and dplus from it unless the scene sets them
+    std::string bed_info;
+    std::string bed_info_origin;    // "file:line" of the bed_info key, for messages
 
     // box: periodic in x always; in y periodic or a floor (optionally a lid)
     bool periodic_y = false;
@@ -48,7 +60,7 @@ namespace edmd {
     double restitution_grain = PaperDefaults::SAND_RESTITUTION;
     double restitution_swimmer = PaperDefaults::SWIMMER_RESTITUTION;
     double restitution_wall = 1.0;
-    double restitution_lid = 1.0;
+    double lid_restitution = 1.0;     // key lid_restitution (alias restitution_lid)
     double tc = PaperDefaults::TC;    // TC model window; 0 switches it off
 
     // heavy lid
@@ -66,9 +78,9 @@ namespace edmd {
     bool dminus_set = false, lminus_set = false, lplus_set = false;
     double bond_k = PaperDefaults::BOND_K;
     double swimmer_density = PaperDefaults::SWIMMER_DENSITY;
-    bool swimmer_mass_area = true;    // "area": mass follows the disk area; "fixed"
-    double bond_dt = 0.0;             // kick interval; 0 = automatic (2 pi / omega / 64)
-    double swimmer_start = 0.0;       // time at which the stroke clock starts
+    SwimmerMass swimmer_mass = SwimmerMass::AREA;    // the model's rule (stroke.h)
+    double bond_dt = 0.0;    // kick interval; 0 = automatic (2 pi / omega / 64)
+    double start = 0.0;      // time the stroke clock starts (key start, alias swimmer_start)
 
     // numerics
     double shell = 0.0;            // neighbour-list shell of grains; 0 = automatic
@@ -102,8 +114,15 @@ namespace edmd {
 
     std::string base_dir;    // directory of the scene file; relative paths resolve here
 
+    // the canonical keys set so far (set(), from any entry point)
+    std::vector<std::string> given;
+    bool has(const std::string &key) const;
+
     // set one key from text; throws InputError naming key and value
     void set(const std::string &key, const std::string &value);
+    // fill what the scene does not set from bed_info (resolved like data);
+    // a missing file or a bad line is an InputError naming file:line
+    void apply_bed_info();
     // the swimmer's stroke with paper defaults filled in
     StrokeParams stroke_params() const;
     // empty when consistent, else a message
@@ -115,6 +134,9 @@ namespace edmd {
     static Scene from_text(const std::string &text, const std::string &name = "scene");
     static Scene from_file(const std::string &path);
     static std::vector<std::string> keys();
+    // the canonical name of a key: an alias's (swimmer_start -> start,
+    // restitution_lid -> lid_restitution), else the key itself
+    static std::string canonical(const std::string &key);
   };
 
 }    // namespace edmd

@@ -125,7 +125,7 @@ TEST(EdmdData, CommittedBedGivesLammpsMasses)
   ASSERT_GT(posterior, 0);
   // a settled soft-disk bed overlaps by up to 3.5%: accept it as is, masses only
   Scene sc;
-  EXPECT_EQ(sc.mass_rule, "volume");
+  EXPECT_EQ(sc.mass_rule, sandswim::DataDensity::VOLUME);
   sc.overlap_tolerance = 0.05;
   sc.wall_bottom = -1.0;
   sc.wall_bottom_set = true;
@@ -150,7 +150,7 @@ TEST(EdmdData, CommittedBedGivesLammpsMasses)
   }
   EXPECT_EQ(swimmer_disks, 2);
   // the other rule reads the column as an area density: different masses
-  sc.mass_rule = "area";
+  sc.mass_rule = sandswim::DataDensity::AREA;
   const Engine a(sc, d);
   EXPECT_NEAR(a.masses()[0], d.density[0] * M_PI * d.diameter[0] * d.diameter[0] / 4.0, 1e-15);
 }
@@ -208,7 +208,7 @@ TEST(EdmdScene, KeysAndErrors)
   EXPECT_EQ(error_of([] {
               Scene::from_text("restitution_grain 1.3\n", "s.txt");
             }),
-            "s.txt:1: key 'restitution_grain' is a restitution coefficient in [0, 1], got 1.3");
+            "s.txt:1: key 'restitution_grain': restitution_grain 1.3 must be in (0, 1]");
   EXPECT_EQ(error_of([] {
               Scene::from_text("period -2\n", "s.txt");
             }),
@@ -233,15 +233,14 @@ TEST(EdmdScene, InconsistentScenesAreRejected)
               Engine(sc, d);
             }).find("gravity 1 needs boundary_y wall"),
             std::string::npos);
-  // stopping dead on the floor under gravity: refused
+  // a restitution of 0 (which would also stop disks dead on the floor under
+  // gravity): refused by the model's range (0, 1], set in the struct too
   sc = Scene();
   sc.gravity = 1.0;
   sc.restitution_wall = 0.0;
   EXPECT_NE(error_of([&] {
               Engine(sc, d);
-            })
-                .find("scene: restitution_wall 0 under gravity 1 would stop disks dead on the "
-                      "floor, where hard disks cannot rest"),
+            }).find("scene: restitution_wall 0 must be in (0, 1]"),
             std::string::npos);
   sc.restitution_wall = 0.1;
   EXPECT_NO_THROW(Engine(sc, d));
@@ -271,7 +270,7 @@ TEST(EdmdScene, InconsistentScenesAreRejected)
   sc.stroke.dminus = 3.0;
   EXPECT_NE(error_of([&] {
               Engine(sc, d);
-            }).find("dminus 3.000000 must be smaller than dplus"),
+            }).find("stroke: dminus 3 must be smaller than dplus 2"),
             std::string::npos);
   // an unstable bond kick interval
   Engine e0(bed_scene(), bed_data());
@@ -463,33 +462,78 @@ TEST(EdmdCheckpoint, ResumedRunEqualsUninterrupted)
             }).find("truncated or unreadable"),
             std::string::npos);
 
-  // the v2 layout (no global watchdog state at the end) still loads and
-  // resumes the same trajectory; an unknown version is refused by name
+  // an unknown version is refused by name
   std::string bytes;
   {
     std::ifstream in(path, std::ios::binary);
     bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
+  const std::string v4 = "sandswim-edmd-checkpoint v4";
+  const std::size_t at = bytes.find(v4);
+  ASSERT_EQ(at, 8u);    // after its 8-byte length
+  bytes[at + v4.size() - 1] = '1';
+  const std::string v1path = tmp_path("checkpoint_v1.bin");
+  std::ofstream(v1path, std::ios::binary) << bytes;
+  EXPECT_NE(error_of([&] {
+              Engine::load_checkpoint(v1path);
+            })
+                .find("has format 'sandswim-edmd-checkpoint v1'; this build reads "
+                      "'sandswim-edmd-checkpoint v4', v3 and v2 only"),
+            std::string::npos);
+}
+
+/* ----------------------------------------------------------------------
+   checkpoints of the layouts before the stroke ledger (v3, and v2: v3
+   without the global watchdog's fields at the end) load and resume the
+   uninterrupted run, strokes included.  tests/cpp/data/edmd_v3 holds a v3
+   checkpoint the previous build wrote at t = 5 (one stroke done) from
+   scene.edmd and bed.data there
+------------------------------------------------------------------------- */
+
+TEST(EdmdCheckpoint, LegacyV3AndV2Resume)
+{
+  const std::string dir = std::string(SANDSWIM_SOURCE_DIR) + "/tests/cpp/data/edmd_v3";
+  const double t_end = 9.5;    // two strokes of 4 T = 4
+  Engine straight = Engine::from_scene_file(dir + "/scene.edmd");
+  straight.run_until(t_end);
+  ASSERT_EQ(straight.strokes().size(), 2u);
+
+  std::string bytes;
+  {
+    std::ifstream in(dir + "/checkpoint_v3.bin", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   const std::string v3 = "sandswim-edmd-checkpoint v3";
   const std::size_t at = bytes.find(v3);
-  ASSERT_EQ(at, 8u);                                       // after its 8-byte length
+  ASSERT_EQ(at, 8u);
   const std::size_t tail = 8 + 8 + 8 + 8 + 4 + 256 * 4;    // the v3 watchdog fields
   std::string v2 = bytes.substr(0, bytes.size() - tail);
   v2[at + v3.size() - 1] = '2';
   const std::string v2path = tmp_path("checkpoint_v2.bin");
   std::ofstream(v2path, std::ios::binary) << v2;
-  Engine old = Engine::load_checkpoint(v2path);
-  old.run_until(t_end);
-  EXPECT_EQ(old.positions(), straight.positions());
-  EXPECT_EQ(old.counters().events, straight.counters().events);
-  v2[at + v3.size() - 1] = '1';
-  std::ofstream(v2path, std::ios::binary) << v2;
-  EXPECT_NE(error_of([&] {
-              Engine::load_checkpoint(v2path);
-            })
-                .find("has format 'sandswim-edmd-checkpoint v1'; this build reads "
-                      "'sandswim-edmd-checkpoint v3' and v2 only"),
-            std::string::npos);
+
+  for (const std::string &file : {dir + "/checkpoint_v3.bin", v2path}) {
+    Engine old = Engine::load_checkpoint(file);
+    EXPECT_EQ(old.time(), 5.0) << file;
+    EXPECT_EQ(old.swimmer().strokes, 1) << file;
+    old.run_until(t_end);
+    EXPECT_EQ(old.positions(), straight.positions()) << file;
+    EXPECT_EQ(old.counters().events, straight.counters().events) << file;
+    ASSERT_EQ(old.strokes().size(), 2u) << file;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const sandswim::StrokeRecord &a = old.strokes()[k], &b = straight.strokes()[k];
+      EXPECT_EQ(a.stroke, b.stroke);
+      EXPECT_EQ(a.time, b.time);
+      EXPECT_EQ(a.dx, b.dx) << file << " stroke " << k + 1;
+      EXPECT_EQ(a.work(), b.work()) << file << " stroke " << k + 1;
+      EXPECT_EQ(a.work_actuator, b.work_actuator) << file << " stroke " << k + 1;
+    }
+    // the ledger's totals: the closed strokes' rows plus the open stroke's
+    for (int disk = 0; disk < 2; ++disk)
+      for (int ph = 0; ph < 4; ++ph)
+        EXPECT_NEAR(old.swimmer().work_phase[disk][ph], straight.swimmer().work_phase[disk][ph],
+                    1e-12 * (1.0 + std::fabs(straight.swimmer().work_phase[disk][ph])));
+  }
 }
 
 /* ----------------------------------------------------------------------

@@ -179,7 +179,7 @@ std::vector<KernelCase> kernel_cases()
   const DataFile bed = lattice_bed(spec);
   cases.push_back({"inelastic floor only", inelastic(lid, &Scene::restitution_wall), bed, 20.0,
                    "gravity walls dissipation"});
-  cases.push_back({"inelastic lid only", inelastic(lid, &Scene::restitution_lid), bed, 20.0,
+  cases.push_back({"inelastic lid only", inelastic(lid, &Scene::lid_restitution), bed, 20.0,
                    "gravity walls dissipation"});
   cases.push_back({"inelastic swimmer contacts only", inelastic(esw, &Scene::restitution_swimmer),
                    sbed, 3.0, "gravity walls swimmer dissipation"});

@@ -72,7 +72,7 @@ TEST(EdmdSwimmer, EnergyBalanceClosesToRoundOff)
 {
   for (bool area : {true, false}) {
     Scene sc = bed_scene(6.0, 2.0);
-    sc.swimmer_mass_area = area;
+    sc.swimmer_mass = area ? SwimmerMass::AREA : SwimmerMass::FIXED;
     Engine e(sc, small_bed(6.0, 30, 16, 4));
     e.run_until(8.5);    // a full stroke and a bit
     const EnergyTerms E = e.energy();
@@ -156,7 +156,7 @@ TEST(EdmdSwimmer, FreeSwimmerBondConverges)
   const double h0 = 0.02 / omega;
   for (int level = 0; level < 4; ++level) {
     Scene sc = swimmer_scene(dplus, period);
-    sc.swimmer_mass_area = false;
+    sc.swimmer_mass = SwimmerMass::FIXED;
     sc.bond_dt = h0 * std::pow(0.5, level);
     sc.periodic_y = true;
     Engine e(sc, lone_swimmer(dplus));
@@ -205,7 +205,7 @@ TEST(EdmdSwimmer, GrowingDiskHitsRestingGrainOnTime)
   d.vy.push_back(0.0);
   Scene sc = swimmer_scene(dplus, period);
   sc.periodic_y = true;
-  sc.swimmer_mass_area = false;
+  sc.swimmer_mass = SwimmerMass::FIXED;
   Engine e(sc, d);
   const double rate = 0.5 * (p.dplus - p.dminus) / period;
   const double t_hit = period + gap / rate;

@@ -16,6 +16,8 @@ import pytest
 from conftest import BUILD, EDMD_CLI
 
 edmd = pytest.importorskip("sandswim.edmd")
+# the one reader of the stroke file (it honours a resume's restart marker)
+read_strokes = pytest.importorskip("sandswim.strokes").read_strokes
 
 
 def swimmer_bed(**extra):
@@ -62,8 +64,10 @@ def test_swimmer_rows_and_energy_terms():
     scale = abs(e["initial"]) + e["dissipated"] + abs(e["swimmer_work"])
     assert abs(e["residual"]) < 1e-11 * scale
     s = sim.swimmer()
-    assert s["on"] and s["strokes"] == 2 and s["phase"] == 0
-    assert s["da"] == pytest.approx(2.0) and s["dp"] == pytest.approx(4.0)
+    # fix swimmer's names and phase numbers (outputs.h): phase 1 = A of stroke 3
+    assert s["on"] and s["stroke"] == 2 and s["phase"] == 1
+    assert s["D_A"] == pytest.approx(2.0) and s["D_P"] == pytest.approx(4.0)
+    assert s["dx"] == rows["dx"][-1] and s["W_actuator"] == rows["W_actuator"][-1]
     assert sim.lid_height > 0
 
 
@@ -168,25 +172,29 @@ def test_cli_runs_scene_and_writes_files(tmp_path):
     bed, _ = swimmer_bed()
     assert len(frames[0]["id"]) == len(bed["ids"])
     assert set(["id", "type", "radius", "x", "y", "z", "vx", "vy", "vz"]) <= set(frames[0])
-    rows = edmd.read_strokes(tmp_path / "strokes.txt")
-    assert rows["engine"] == "edmd"
-    assert rows["params"]["dplus"] == 4.0
+    rows = read_strokes(tmp_path / "strokes.txt")
+    assert rows.engine == "edmd"
+    assert rows.params["dplus"] == 4.0
     assert list(rows["stroke"]) == [1.0]
     assert (tmp_path / "ck.bin").exists()
     # resuming the checkpoint (written at t = 4) to t = 8 equals a straight run to 8
     resumed = subprocess.run([str(EDMD_CLI), "--resume", str(tmp_path / "ck.bin"),
                               "--run-time", "8"], capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
-    rows = edmd.read_strokes(tmp_path / "strokes.txt")
+    rows = read_strokes(tmp_path / "strokes.txt")
     assert list(rows["stroke"]) == [1.0, 2.0]
+    # the resume continues the file after its marker, no row written twice
+    text = (tmp_path / "strokes.txt").read_text()
+    assert text.count("\n# restart after stroke 1\n") == 1
+    assert [ln.split()[0] for ln in text.splitlines() if not ln.startswith("#")] == ["1", "2"]
     straight_dir = tmp_path / "straight"
     straight_dir.mkdir()
     scene2 = write_scene(straight_dir, run_time=8.0)
     proc2 = subprocess.run([str(EDMD_CLI), str(scene2)], capture_output=True, text=True,
                            timeout=300)
     assert proc2.returncode == 0, proc2.stderr
-    a = edmd.read_strokes(tmp_path / "strokes.txt")
-    b = edmd.read_strokes(straight_dir / "strokes.txt")
+    a = read_strokes(tmp_path / "strokes.txt")
+    b = read_strokes(straight_dir / "strokes.txt")
     for col in ["dx", "W", "W_actuator"]:
         assert np.array_equal(a[col], b[col]), col
     assert (tmp_path / "dump.edmd").read_text() == (straight_dir / "dump.edmd").read_text()
