@@ -138,9 +138,10 @@ namespace edmd {
    one key; range checks that need no other key happen here
 ------------------------------------------------------------------------- */
 
-  void Scene::set(const std::string &key_as_given, const std::string &value)
+  void Scene::set(const std::string &key, const std::string &value)
   {
-    const std::string key = canonical(key_as_given);
+    // dispatch on the canonical name; messages name the key as given
+    const std::string ckey = canonical(key);
     auto number = [&]() {
       return to_number(key, value);
     };
@@ -162,129 +163,129 @@ namespace edmd {
       return v;
     };
 
-    if (key == "data")
+    if (ckey == "data")
       data_file = value;
-    else if (key == "bed_info")
+    else if (ckey == "bed_info")
       bed_info = value;
-    else if (key == "mass_rule") {
+    else if (ckey == "mass_rule") {
       if (!parse_data_density(value, mass_rule))
         throw InputError("key 'mass_rule' is area or volume, got '" + value + "'");
-    } else if (key == "boundary_y") {
+    } else if (ckey == "boundary_y") {
       if (value == "periodic")
         periodic_y = true;
       else if (value == "wall")
         periodic_y = false;
       else
         throw InputError("key 'boundary_y' is periodic or wall, got '" + value + "'");
-    } else if (key == "wall_bottom") {
+    } else if (ckey == "wall_bottom") {
       wall_bottom = number();
       wall_bottom_set = true;
-    } else if (key == "gravity")
+    } else if (ckey == "gravity")
       gravity = nonnegative();
-    else if (key == "restitution_grain")
+    else if (ckey == "restitution_grain")
       restitution_grain = restitution();
-    else if (key == "restitution_swimmer")
+    else if (ckey == "restitution_swimmer")
       restitution_swimmer = restitution();
-    else if (key == "restitution_wall")
+    else if (ckey == "restitution_wall")
       restitution_wall = restitution();
-    else if (key == "lid_restitution")
+    else if (ckey == "lid_restitution")
       lid_restitution = restitution();
-    else if (key == "tc")
+    else if (ckey == "tc")
       tc = nonnegative();
-    else if (key == "lid")
+    else if (ckey == "lid")
       lid = to_switch(key, value);
-    else if (key == "lid_density")
+    else if (ckey == "lid_density")
       lid_density = positive();
-    else if (key == "lid_height") {
+    else if (ckey == "lid_height") {
       lid_height = number();
       lid_height_set = true;
-    } else if (key == "lid_velocity")
+    } else if (ckey == "lid_velocity")
       lid_velocity = number();
-    else if (key == "swimmer")
+    else if (ckey == "swimmer")
       swimmer = to_switch(key, value);
-    else if (key == "anterior")
+    else if (ckey == "anterior")
       anterior = to_integer(key, value);
-    else if (key == "posterior")
+    else if (ckey == "posterior")
       posterior = to_integer(key, value);
-    else if (key == "dplus")
+    else if (ckey == "dplus")
       stroke.dplus = positive();
-    else if (key == "dminus") {
+    else if (ckey == "dminus") {
       stroke.dminus = positive();
       dminus_set = true;
-    } else if (key == "lminus") {
+    } else if (ckey == "lminus") {
       stroke.lminus = positive();
       lminus_set = true;
-    } else if (key == "lplus") {
+    } else if (ckey == "lplus") {
       stroke.lplus = positive();
       lplus_set = true;
-    } else if (key == "period")
+    } else if (ckey == "period")
       stroke.period = positive();
-    else if (key == "deflate") {
+    else if (ckey == "deflate") {
       stroke.deflate = number();
       if (!(stroke.deflate > 0.0 && stroke.deflate <= 1.0))
         throw InputError("key 'deflate' must be in (0, 1], got " + value);
-    } else if (key == "bond_k")
+    } else if (ckey == "bond_k")
       bond_k = positive();
-    else if (key == "swimmer_density")
+    else if (ckey == "swimmer_density")
       swimmer_density = positive();
-    else if (key == "swimmer_mass") {
+    else if (ckey == "swimmer_mass") {
       if (!parse_swimmer_mass(value, swimmer_mass))
         throw InputError("key 'swimmer_mass' is area or fixed, got '" + value + "'");
-    } else if (key == "bond_dt")
+    } else if (ckey == "bond_dt")
       bond_dt = nonnegative();
-    else if (key == "start")
+    else if (ckey == "start")
       start = number();
-    else if (key == "shell")
+    else if (ckey == "shell")
       shell = nonnegative();
-    else if (key == "swimmer_shell")
+    else if (ckey == "swimmer_shell")
       swimmer_shell = nonnegative();
-    else if (key == "lid_shell")
+    else if (ckey == "lid_shell")
       lid_shell = nonnegative();
-    else if (key == "watchdog_window")
+    else if (ckey == "watchdog_window")
       watchdog_window = positive();
-    else if (key == "watchdog_rate")
+    else if (ckey == "watchdog_rate")
       watchdog_rate = positive();
-    else if (key == "watchdog_stall")
+    else if (ckey == "watchdog_stall")
       watchdog_stall = nonnegative();
-    else if (key == "watchdog_block") {
+    else if (ckey == "watchdog_block") {
       watchdog_block = to_integer(key, value);
       if (watchdog_block != 0 && watchdog_block < 100)
         throw InputError("key 'watchdog_block' is 0 (automatic) or at least 100, got " + value);
-    } else if (key == "watchdog_events") {
+    } else if (ckey == "watchdog_events") {
       watchdog_events = to_integer(key, value);
       if (watchdog_events < 2)
         throw InputError("key 'watchdog_events' must be at least 2, got " + value);
-    } else if (key == "initial_overlap") {
+    } else if (ckey == "initial_overlap") {
       if (value != "error" && value != "shrink" && value != "relax")
         throw InputError("key 'initial_overlap' is error, shrink or relax, got '" + value + "'");
       initial_overlap = value;
-    } else if (key == "overlap_tolerance")
+    } else if (ckey == "overlap_tolerance")
       overlap_tolerance = nonnegative();
-    else if (key == "temperature")
+    else if (ckey == "temperature")
       temperature = nonnegative();
-    else if (key == "seed") {
+    else if (ckey == "seed") {
       const long v = to_integer(key, value);
       if (v < 0) throw InputError("key 'seed' must not be negative, got " + value);
       seed = static_cast<uint64_t>(v);
-    } else if (key == "run_time")
+    } else if (ckey == "run_time")
       run_time = nonnegative();
-    else if (key == "dump_every")
+    else if (ckey == "dump_every")
       dump_every = nonnegative();
-    else if (key == "dump")
+    else if (ckey == "dump")
       dump_file = value;
-    else if (key == "strokes")
+    else if (ckey == "strokes")
       strokes_file = value;
-    else if (key == "thermo_every")
+    else if (ckey == "thermo_every")
       thermo_every = nonnegative();
-    else if (key == "thermo")
+    else if (ckey == "thermo")
       thermo_file = value;
-    else if (key == "checkpoint_every")
+    else if (ckey == "checkpoint_every")
       checkpoint_every = nonnegative();
-    else if (key == "checkpoint")
+    else if (ckey == "checkpoint")
       checkpoint_file = value;
     else
       throw InputError("unknown key '" + key + "' (the keys are listed in docs/edmd.md)");
-    if (!has(key)) given.push_back(key);
+    if (!has(ckey)) given.push_back(ckey);
   }
 
   /* ----------------------------------------------------------------------
