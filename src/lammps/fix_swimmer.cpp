@@ -18,6 +18,10 @@
 #include "fix_swimmer.h"
 
 #include "contact.h"
+#include "ledger.h"
+#include "outputs.h"
+#include "paper.h"
+#include "restart_fields.h"
 #include "stroke.h"
 #include "stroke_file.h"
 
@@ -34,69 +38,81 @@
 #include "update.h"
 
 #include <cmath>
-#include <cstdint>
 #include <cstring>
-#include <filesystem>
+#include <limits>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
+using sandswim::StrokeParams;
+using sandswim::SwimmerMass;
 
 namespace {
 
-constexpr double RESTART_VERSION = 1.0;
+// restart data: 2 = one table of fields (visit_restart), the ledger's included
+constexpr double RESTART_VERSION = 2.0;
 constexpr double BOND_WARN_FRACTION = 0.1;     // warn above this fraction of 2/omega
 constexpr double CUTOFF_WARN_FACTOR = 1.05;    // warn if disk pair cutoffs exceed the bed's by more
-constexpr long TAIL_BYTES = 4096;    // read back from a continued stroke file (a row is < 1 kB)
+// swimmer-grain stiffness when kn is not given: kn_swimmer of the medium
+// preset (potentials/medium.lmp), not a number of the paper
+constexpr double DEFAULT_KN = 1.0e4;
+constexpr double NOT_SET = std::numeric_limits<double>::quiet_NaN();
 
-// the global vector, 1-based as f_ID[n]; see docs/fix_swimmer.rst
-enum VectorIndex {
-  V_STROKE = 0,
-  V_PHASE,
-  V_L,
-  V_L0,
-  V_DA,
-  V_DP,
-  V_VA,               // 3
-  V_VP = V_VA + 3,    // 3
-  V_PA = V_VP + 3,
-  V_PP,
-  V_WORK_A,                   // 4: anterior in phases A..D, cumulative
-  V_WORK_P = V_WORK_A + 4,    // 4: posterior
-  V_DX = V_WORK_P + 4,        // last completed stroke from here ...
-  V_W,
-  V_V,
-  V_E,
-  V_F,
-  V_WACT,    // cumulative
-  V_EMASS,
-  V_EBOND,
-  V_ECONTACT,
-  V_NCONTACT,
-  V_WTRANS,
-  V_WINFL,
-  V_WACT_LAST,
-  V_TENSION,
-  V_LAST_WORK_A,    // 4: last stroke, anterior
-  V_LAST_WORK_P = V_LAST_WORK_A + 4,
-  V_TIME = V_LAST_WORK_P + 4,    // diagnostic: wall time spent in the fix, this rank
-  V_SIZE
-};
+// the documented aliases of the canonical keywords (one name per concept in
+// both engines: the canonical ones are the EDMD scene keys)
+constexpr std::pair<const char *, const char *> ALIASES[] = {{"K", "bond_k"},
+                                                             {"density", "swimmer_density"},
+                                                             {"mass", "swimmer_mass"},
+                                                             {"restitution", "restitution_swimmer"},
+                                                             {"file", "strokes"}};
 
 double dot3(const double *a, const double *b)
 {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
+/* ----------------------------------------------------------------------
+   the orthogonal minimum image, one period at most (every position is
+   within a box length of the box): the one rule of every site (candidate
+   lists, contacts, the bond's step, the disks' roles); inline, so the
+   contact loop tests one flag and two bounds per component
+------------------------------------------------------------------------- */
+
+struct MinimumImage {
+  int periodic[3];
+  double prd[3], half[3];
+
+  explicit MinimumImage(const Domain *domain) :
+      periodic{domain->xperiodic, domain->yperiodic,
+               domain->dimension == 3 ? domain->zperiodic : 0},
+      prd{domain->prd[0], domain->prd[1], domain->prd[2]}, half{domain->prd_half[0],
+                                                                domain->prd_half[1],
+                                                                domain->prd_half[2]}
+  {
+  }
+
+  double operator()(int k, double d) const
+  {
+    if (!periodic[k]) return d;
+    return d > half[k] ? d - prd[k] : (d < -half[k] ? d + prd[k] : d);
+  }
+
+  void apply(double *del) const
+  {
+    for (int k = 0; k < 3; k++) del[k] = (*this)(k, del[k]);
+  }
+};
+
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), stroke(nullptr), filename(nullptr), fp(nullptr), other(nullptr),
-    other_law_mine(nullptr)
+    Fix(lmp, narg, arg), stroke(nullptr), ledger(nullptr), stroke_file(nullptr), filename(nullptr),
+    other(nullptr), other_law_mine(nullptr)
 {
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "Fix swimmer requires atom_style sphere (per-atom radius and rmass)");
@@ -106,28 +122,30 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   scalar_flag = 1;
   extscalar = 1;
   vector_flag = 1;
-  size_vector = V_SIZE;
+  size_vector = sandswim::NSWIMMER_OUTPUT;
   extvector = 0;
   global_freq = 1;
   restart_global = 1;
   time_depend = 1;
   energy_global_flag = 1;
   virial_global_flag = 1;
+  virial_peratom_flag = 1;
   thermo_virial = 1;
   nevery = 1;
 
   parse_args(narg, arg);
 
-  sandswim::StrokeParams params;
-  params.dplus = dplus;
-  params.dminus = dminus;
-  params.lminus = lminus;
-  params.lplus = lplus;
-  params.period = period;
-  params.deflate = deflate;
-  const std::string why = params.problem();
+  // the stroke: StrokeParams::derive is the one derivation of D-, L0-, L0+
+  StrokeParams::Overrides overrides;
+  overrides.dminus = dminus_set;
+  overrides.lminus = lminus_set;
+  overrides.lplus = lplus_set;
+  overrides.deflate = deflate;
+  const StrokeParams p = StrokeParams::derive(dplus, period, overrides);
+  const std::string why = p.problem();
   if (!why.empty()) error->all(FLERR, "Fix swimmer: {}", why);
-  stroke = new sandswim::Stroke(params);
+  stroke = new sandswim::Stroke(p);
+  ledger = new sandswim::StrokeLedger;
   eta = sandswim::hooke_eta_for_restitution(restitution);
 
   // the two disks: exactly two atoms, both of finite size
@@ -175,7 +193,7 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
     if (anterior_tag == tags[1]) std::swap(tags[0], tags[1]);
   } else {
     double del[3] = {all[4] - all[0], all[5] - all[1], all[6] - all[2]};
-    minimum_image(del);
+    MinimumImage(domain).apply(del);
     int ahead = 0;    // 1 if the higher ID is ahead
     int k = 0;
     while (k < 3 && del[k] == 0.0) k++;
@@ -186,12 +204,8 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   }
   find_local();
 
-  const int dim = domain->dimension;
-  mass_fixed_value[0] = sandswim::disk_mass(density, dminus, dim);
-  mass_fixed_value[1] = sandswim::disk_mass(density, dplus, dim);
-
   // the per-stroke file is opened at the first init(): only then is it known
-  // whether restart() restored the state (a continued run appends)
+  // whether restart() restored the state (a continued run resumes it)
   restored = 0;
 
   // state
@@ -201,6 +215,7 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   candidates_nlocal = -1;
   ncandidate_builds = 0;
   time_spent = 0.0;
+  extracted = 0.0;
   for (int d = 0; d < NDISK; d++) {
     candidates[d] = nullptr;
     ncandidate[d] = maxcandidate[d] = 0;
@@ -210,25 +225,23 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   clock_now = clock_prev = 0.0;
   clock_set = 0;
   clock_base = 0.0;
+  clock_origin = 0.0;
   step_base = 0;
   dt_base = 0.0;
-  l0_now = l0_prev = lminus;
+  l0_now = l0_prev = p.lminus;
   phase_now = 0;
   stroke_now = 0;
   mass_change_step = 0.0;
   tension = tension_prev = length = 0.0;
   energy_contact = energy_bond = 0.0;
   ncontact = 0;
-  origin_set = 0;
   unwrap_set = 0;
-  stroke_open = 0;
-  work_bond_actuate = work_actuator = work_actuator_stroke = energy_mass = 0.0;
-  last_stroke = 0;
-  last_dx = last_work = last_work_actuator = 0.0;
+  work_bond_actuate = work_actuator = energy_mass = 0.0;
+  for (double &c : restart_params) c = 0.0;
+  const int dim = domain->dimension;
   for (int d = 0; d < NDISK; d++) {
-    diam_now[d] = d == 0 ? dminus : dplus;
+    diam_now[d] = d == 0 ? p.dminus : p.dplus;
     radius_prev[d] = 0.5 * diam_now[d];
-    mass_prev[d] = 0.0;
     fnsum[d] = fnsum_prev[d] = 0.0;
     power[d] = 0.0;
     work_translate[d] = work_inflate[d] = 0.0;
@@ -240,11 +253,8 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
     }
     disk[d].radius = 0.5 * diam_now[d];
     disk[d].radius_rate = 0.0;
-    disk[d].mass = mass_fixed_value[d];
-    for (int p = 0; p < NPHASE; p++)
-      work_phase[d][p] = work_stroke[d][p] = last_work_phase[d][p] = 0.0;
+    disk[d].mass = sandswim::swimmer_disk_mass(SwimmerMass::FIXED, density, p, d, diam_now[d], dim);
   }
-  for (int k = 0; k < 3; k++) direction[k] = mid_start[k] = 0.0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -253,11 +263,19 @@ FixSwimmer::~FixSwimmer()
 {
   remove_exclusion();
   delete stroke;
+  delete ledger;
+  delete stroke_file;
   delete[] filename;
   delete[] other;
   delete[] other_law_mine;
   for (auto &c : candidates) memory->destroy(c);
-  if (fp) fclose(fp);
+}
+
+/* ---------------------------------------------------------------------- */
+
+const StrokeParams &FixSwimmer::params() const
+{
+  return stroke->params();
 }
 
 /* ----------------------------------------------------------------------
@@ -267,71 +285,94 @@ FixSwimmer::~FixSwimmer()
 void FixSwimmer::parse_args(int narg, char **arg)
 {
   dplus = period = -1.0;
-  dminus = lminus = lplus = -1.0;
+  dminus_set = lminus_set = lplus_set = NOT_SET;
   deflate = 1.0;
   bond_k = sandswim::PaperDefaults::BOND_K;
   density = sandswim::PaperDefaults::SWIMMER_DENSITY;
   kn = DEFAULT_KN;
   restitution = sandswim::PaperDefaults::SWIMMER_RESTITUTION;
-  mass_fixed = 0;
+  mass_rule = static_cast<int>(SwimmerMass::AREA);
   start_time = 0.0;
   start_set = 0;
   anterior_tag = 0;
   int have_dplus = 0, have_period = 0;
+
+  // canonical name -> the spelling and value it was given with
+  std::map<std::string, std::pair<std::string, std::string>> given;
 
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg) error->all(FLERR, "Fix swimmer: keyword {} needs a value", key);
     const char *val = arg[iarg + 1];
-    // a positive number for this keyword, or an error naming it and the value
-    auto positive = [&]() {
+    std::string name = key;
+    for (const auto &alias : ALIASES)
+      if (key == alias.first) name = alias.second;
+
+    // a keyword (or its alias) once only
+    const auto seen = given.find(name);
+    if (seen != given.end()) {
+      const std::string &first = seen->second.first;
+      if (first == key)
+        error->all(FLERR, "Fix swimmer: keyword {} given twice ({} {} and {} {})", key, first,
+                   seen->second.second, key, val);
+      error->all(FLERR, "Fix swimmer: keyword {} given twice ({} {} and its alias {} {})", name,
+                 first, seen->second.second, key, val);
+    }
+    given[name] = {key, val};
+
+    // a finite number for this keyword, or an error naming it and the value
+    auto finite = [&]() {
       const double v = utils::numeric(FLERR, val, false, lmp);
+      if (!std::isfinite(v))
+        error->all(FLERR, "Fix swimmer: {} {} must be a finite number", key, val);
+      return v;
+    };
+    auto positive = [&]() {
+      const double v = finite();
       if (!(v > 0.0)) error->all(FLERR, "Fix swimmer: {} {} must be positive", key, v);
       return v;
     };
-    if (key == "dplus") {
+    if (name == "dplus") {
       dplus = positive();
       have_dplus = 1;
-    } else if (key == "period") {
+    } else if (name == "period") {
       period = positive();
       have_period = 1;
-    } else if (key == "dminus") {
-      dminus = positive();
-    } else if (key == "lminus") {
-      lminus = positive();
-    } else if (key == "lplus") {
-      lplus = positive();
-    } else if (key == "K") {
+    } else if (name == "dminus") {
+      dminus_set = positive();
+    } else if (name == "lminus") {
+      lminus_set = positive();
+    } else if (name == "lplus") {
+      lplus_set = positive();
+    } else if (name == "bond_k") {
       bond_k = positive();
-    } else if (key == "density") {
+    } else if (name == "swimmer_density") {
       density = positive();
-    } else if (key == "mass") {
-      if (strcmp(val, "area") == 0)
-        mass_fixed = 0;
-      else if (strcmp(val, "fixed") == 0)
-        mass_fixed = 1;
-      else
-        error->all(FLERR, "Fix swimmer: mass {} must be area or fixed", val);
-    } else if (key == "deflate") {
-      deflate = utils::numeric(FLERR, val, false, lmp);
+    } else if (name == "swimmer_mass") {
+      SwimmerMass rule;
+      if (!sandswim::parse_swimmer_mass(val, rule))
+        error->all(FLERR, "Fix swimmer: {} {} must be area or fixed", key, val);
+      mass_rule = static_cast<int>(rule);
+    } else if (name == "deflate") {
+      deflate = finite();
       if (!(deflate > 0.0 && deflate <= 1.0))
         error->all(FLERR, "Fix swimmer: deflate {} must be in (0, 1]", deflate);
-    } else if (key == "anterior") {
+    } else if (name == "anterior") {
       anterior_tag = utils::tnumeric(FLERR, val, false, lmp);
       if (anterior_tag <= 0)
         error->all(FLERR, "Fix swimmer: anterior {} must be a positive atom ID", anterior_tag);
-    } else if (key == "kn") {
+    } else if (name == "kn") {
       kn = positive();
-    } else if (key == "restitution") {
+    } else if (name == "restitution_swimmer") {
       restitution = utils::numeric(FLERR, val, false, lmp);
-      if (!(restitution > 0.0 && restitution <= 1.0))
-        error->all(FLERR, "Fix swimmer: restitution {} must be in (0, 1]", restitution);
-    } else if (key == "file") {
+      const std::string why = sandswim::restitution_problem(key, restitution);
+      if (!why.empty()) error->all(FLERR, "Fix swimmer: {}", why);
+    } else if (name == "strokes") {
       delete[] filename;
       filename = utils::strdup(val);
-    } else if (key == "start") {
-      start_time = utils::numeric(FLERR, val, false, lmp);
+    } else if (name == "start") {
+      start_time = finite();
       start_set = 1;
     } else {
       error->all(FLERR, "Fix swimmer: unknown keyword {}", key);
@@ -341,15 +382,6 @@ void FixSwimmer::parse_args(int narg, char **arg)
 
   if (!have_dplus) error->all(FLERR, "Fix swimmer: dplus is required");
   if (!have_period) error->all(FLERR, "Fix swimmer: period is required");
-
-  // defaults of the paper: D- = D+/2, L0- = 2.5 D-, L0+ = 2 L0-
-  if (dminus < 0.0) dminus = dplus / sandswim::PaperDefaults::DIAMETER_RATIO;
-  if (lminus < 0.0) lminus = sandswim::PaperDefaults::LMINUS_PER_DMINUS * dminus;
-  if (lplus < 0.0) lplus = sandswim::PaperDefaults::LENGTH_RATIO * lminus;
-  if (!(dminus < dplus))
-    error->all(FLERR, "Fix swimmer: dminus {} must be smaller than dplus {}", dminus, dplus);
-  if (!(lplus >= lminus))
-    error->all(FLERR, "Fix swimmer: lplus {} must not be smaller than lminus {}", lplus, lminus);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -422,7 +454,7 @@ void FixSwimmer::init()
                    "once no include all makes it cheap",
                    neighbor->every, neighbor->delay, neighbor->dist_check ? "yes" : "no",
                    neighbor->build_once ? "yes" : "no", group->names[neighbor->includegroup]);
-  if (filename && comm->me == 0 && !fp) open_file();
+  if (filename && comm->me == 0 && !stroke_file) open_file();
 
   // geometry: one image per contact and per bond in periodic directions
   const int nlocal = atom->nlocal;
@@ -447,7 +479,7 @@ void FixSwimmer::init()
   const char *axis = "xyz";
   for (int k = 0; k < ndim; k++) {
     if (!domain->periodicity[k]) continue;
-    const double need = dplus + 2.0 * rmax_all;
+    const double need = params().dplus + 2.0 * rmax_all;
     if (domain->prd[k] <= need)
       error->all(FLERR,
                  "Fix swimmer: periodic box length {} along {} must exceed {} (dplus plus "
@@ -501,46 +533,19 @@ int FixSwimmer::displacement_bounded() const
 
 /* ----------------------------------------------------------------------
    open the per-stroke file (rank 0): a fresh run writes it anew with its
-   header; a run continued from a restart appends to it, first the marker
-   "# restart after stroke K" (readers drop rows of later strokes written
-   before it), or writes the header if there is no such file yet
+   header; a run continued from a restart resumes it (StrokeFileWriter::
+   resume: a torn last line and the rows of strokes after the restart point
+   are cut, then "# restart after stroke K"), or writes the header if there
+   is no such file yet
 ------------------------------------------------------------------------- */
 
 void FixSwimmer::open_file()
 {
-  std::error_code ec;
-  int append = restored && std::filesystem::exists(filename, ec);
-
-  // a killed run may have left an incomplete last line (a row is one short
-  // write): cut it off, so that the marker starts a line of its own
-  if (append) {
-    const std::uintmax_t size = std::filesystem::file_size(filename, ec);
-    FILE *in = ec ? nullptr : fopen(filename, "rb");
-    if (!in)
-      error->one(FLERR, "Fix swimmer: cannot read file {}: {}", filename, utils::getsyserror());
-    const long tail = static_cast<long>(MIN(size, static_cast<std::uintmax_t>(TAIL_BYTES)));
-    std::string buf(tail, '\0');
-    if (tail > 0 && (fseek(in, -tail, SEEK_END) != 0 || fread(&buf[0], 1, tail, in) != buf.size()))
-      error->one(FLERR, "Fix swimmer: cannot read file {}", filename);
-    fclose(in);
-    if (tail > 0 && buf.back() != '\n') {
-      const size_t last = buf.rfind('\n');
-      const std::uintmax_t keep = size - tail + (last == std::string::npos ? 0 : last + 1);
-      std::filesystem::resize_file(filename, keep, ec);
-      if (ec)
-        error->one(FLERR, "Fix swimmer: cannot cut the incomplete last line of file {}: {}",
-                   filename, ec.message());
-      if (keep == 0) append = 0;    // not even the header was complete
-    }
-  }
-
-  fp = fopen(filename, append ? "a" : "w");
-  if (!fp)
-    error->one(FLERR, "Fix swimmer: cannot open file {}: {}", filename, utils::getsyserror());
-  const std::string text = append ? sandswim::stroke_file_restart_marker(stroke_open)
-                                  : sandswim::stroke_file_header("lammps", stroke->params());
-  if (!sandswim::stroke_file_write(fp, text))
-    error->one(FLERR, "Fix swimmer: cannot write file {}", filename);
+  stroke_file = new sandswim::StrokeFileWriter;
+  const std::string why = restored
+      ? stroke_file->resume(filename, "lammps", params(), ledger->completed())
+      : stroke_file->open(filename, "lammps", params());
+  if (!why.empty()) error->one(FLERR, "Fix swimmer: {}", why);
 }
 
 /* ----------------------------------------------------------------------
@@ -575,11 +580,15 @@ void FixSwimmer::remove_exclusion()
 
 void FixSwimmer::check_timestep()
 {
+  const StrokeParams &p = params();
+  const auto rule = static_cast<SwimmerMass>(mass_rule);
+  const int dim = domain->dimension;
   double mu;
-  if (mass_fixed)
-    mu = sandswim::effective_mass(mass_fixed_value[0], mass_fixed_value[1]);
+  if (rule == SwimmerMass::FIXED)
+    mu = sandswim::effective_mass(sandswim::swimmer_disk_mass(rule, density, p, 0, p.dminus, dim),
+                                  sandswim::swimmer_disk_mass(rule, density, p, 1, p.dplus, dim));
   else
-    mu = 0.5 * sandswim::disk_mass(density, dminus, domain->dimension);
+    mu = 0.5 * sandswim::swimmer_disk_mass(rule, density, p, 0, p.dminus, dim);
   const double omega = sqrt(bond_k / mu);
   const double limit = 2.0 / omega;
   const double dt = update->dt;
@@ -621,22 +630,6 @@ double FixSwimmer::clock_at(bigint step) const
 }
 
 /* ----------------------------------------------------------------------
-   orthogonal minimum image, one period at most (all positions are within a
-   box length of the box)
-------------------------------------------------------------------------- */
-
-void FixSwimmer::minimum_image(double *del) const
-{
-  for (int k = 0; k < 3; k++) {
-    if (!domain->periodicity[k]) continue;
-    if (del[k] > domain->prd_half[k])
-      del[k] -= domain->prd[k];
-    else if (del[k] < -domain->prd_half[k])
-      del[k] += domain->prd[k];
-  }
-}
-
-/* ----------------------------------------------------------------------
    local indices of the two disks on their owner, -1 on every other rank
 ------------------------------------------------------------------------- */
 
@@ -673,6 +666,7 @@ void FixSwimmer::set_shape(double t, int setup_flag)
   diam_now[1] = s.dp;
   const double rate[NDISK] = {running ? s.da_rate : 0.0, running ? s.dp_rate : 0.0};
   const int dim = domain->dimension;
+  const auto rule = static_cast<SwimmerMass>(mass_rule);
 
   double *radius = atom->radius;
   double *rmass = atom->rmass;
@@ -680,8 +674,7 @@ void FixSwimmer::set_shape(double t, int setup_flag)
   for (int d = 0; d < NDISK; d++) {
     disk[d].radius = 0.5 * diam_now[d];
     disk[d].radius_rate = 0.5 * rate[d];
-    disk[d].mass = mass_fixed ? mass_fixed_value[d]
-                              : sandswim::disk_mass(density, diam_now[d], dim);
+    disk[d].mass = sandswim::swimmer_disk_mass(rule, density, params(), d, diam_now[d], dim);
     const int i = ilocal[d];
     if (i < 0) continue;
     if (!setup_flag) mass_change_step += 0.5 * (disk[d].mass - rmass[i]) * dot3(v[i], v[i]);
@@ -730,7 +723,13 @@ void FixSwimmer::setup_pre_force(int /*vflag*/)
   // the stroke clock: zero at simulation time start (default: now) on the
   // first run, then counted in timesteps; a changed timestep starts a new base
   if (!clock_set) {
-    clock_base = start_set ? simulation_time() - start_time : 0.0;
+    const double now = simulation_time();
+    // a start in the past (beyond the round-off of a time counted in steps) is refused
+    const double snap = sandswim::Stroke::PHASE_SNAP * MAX(1.0, fabs(now));
+    if (start_set && start_time < now - snap)
+      error->all(FLERR, "Fix swimmer: {}", sandswim::stroke_start_problem(start_time, now));
+    clock_origin = start_set ? start_time : now;
+    clock_base = start_set ? now - start_time : 0.0;
     step_base = update->ntimestep;
     dt_base = update->dt;
     clock_set = 1;
@@ -748,7 +747,7 @@ void FixSwimmer::setup_pre_force(int /*vflag*/)
   if (!unwrap_set) {
     double del[3];
     for (int k = 0; k < 3; k++) del[k] = disk[0].x[k] - disk[1].x[k];
-    minimum_image(del);
+    MinimumImage(domain).apply(del);
     for (int k = 0; k < 3; k++) {
       xunwrap[1][k] = disk[1].x[k];
       xunwrap[0][k] = disk[1].x[k] + del[k];
@@ -832,10 +831,7 @@ void FixSwimmer::build_candidates()
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   const int skip = skipbits;
-  const double *prd = domain->prd;
-  const double *half = domain->prd_half;
-  const int per[3] = {domain->xperiodic, domain->yperiodic,
-                      domain->dimension == 3 ? domain->zperiodic : 0};
+  const MinimumImage image(domain);
   const double approach = neighbor->ago == 0 ? skin : 2.0 * skin;
   for (int d = 0; d < NDISK; d++) {
     ncandidate[d] = 0;
@@ -847,14 +843,11 @@ void FixSwimmer::build_candidates()
       const double rj = radius[j];
       if (rj <= 0.0) continue;
       const double cut = reach + rj;
-      double dx = x[j][0] - xd[0];
-      if (per[0]) dx = dx > half[0] ? dx - prd[0] : (dx < -half[0] ? dx + prd[0] : dx);
+      const double dx = image(0, x[j][0] - xd[0]);
       if (dx >= cut || dx <= -cut) continue;
-      double dy = x[j][1] - xd[1];
-      if (per[1]) dy = dy > half[1] ? dy - prd[1] : (dy < -half[1] ? dy + prd[1] : dy);
+      const double dy = image(1, x[j][1] - xd[1]);
       if (dy >= cut || dy <= -cut) continue;
-      double dz = x[j][2] - xd[2];
-      if (per[2]) dz = dz > half[2] ? dz - prd[2] : (dz < -half[2] ? dz + prd[2] : dz);
+      const double dz = image(2, x[j][2] - xd[2]);
       if (dz >= cut || dz <= -cut) continue;
       if (dx * dx + dy * dy + dz * dz >= cut * cut) continue;
       if (ncandidate[d] == maxcandidate[d]) {
@@ -870,7 +863,11 @@ void FixSwimmer::build_candidates()
 }
 
 /* ----------------------------------------------------------------------
-   disk-grain contacts, disk-disk contacts with other swimmers, the bond
+   disk-grain contacts, disk-disk contacts with other swimmers, the bond.
+   The virial goes through Fix::v_tally (global and per atom): half of a
+   disk-grain contact's to the grain (its rank, now), half to the disk (its
+   owner, after the reduction); half of a disk-disk contact's to each disk,
+   by its own fix; half of the bond's to each disk's owner.
 ------------------------------------------------------------------------- */
 
 void FixSwimmer::compute_forces(int /*vflag*/)
@@ -880,16 +877,15 @@ void FixSwimmer::compute_forces(int /*vflag*/)
   double **f = atom->f;
   const double *radius = atom->radius;
   const double *rmass = atom->rmass;
-  const int vglobal = vflag_global;
+  const int vtally = evflag;    // v_init(): a virial is wanted on this step
+  const MinimumImage image(domain);
 
-  const double *prd = domain->prd;
-  const double *half = domain->prd_half;
-  const int per[3] = {domain->xperiodic, domain->yperiodic,
-                      domain->dimension == 3 ? domain->zperiodic : 0};
-
-  // local sums: per disk force on the bed (3), sum fn, energy, count; mass term
-  constexpr int NR = 6;
-  double buf[NDISK * NR + 1] = {0.0}, all[NDISK * NR + 1];
+  // local sums: per disk force on the bed (3), sum fn, energy, count; mass
+  // term; with vtally, per disk the disk's half of its contacts' virial (6)
+  constexpr int NR = 6, NV = 6;
+  constexpr int NBUF = NDISK * NR + 1 + NDISK * NV;
+  double buf[NBUF] = {0.0}, all[NBUF];
+  double *vdisk_local = buf + NDISK * NR + 1;
 
   const sandswim::HookeContact law{kn, eta};
   build_candidates();
@@ -898,6 +894,7 @@ void FixSwimmer::compute_forces(int /*vflag*/)
     const double rd = disk[d].radius, rdot = disk[d].radius_rate, md = disk[d].mass;
     const double *vd = disk[d].v;
     double fx = 0.0, fy = 0.0, fz = 0.0, fsum = 0.0, esum = 0.0, nsum = 0.0;
+    double *vdisk = vdisk_local + NV * d;
 
     // every local grain that can touch the disk before the next rebuild of the
     // candidates (all local finite-size atoms of no swimmer); bounding box first
@@ -907,14 +904,11 @@ void FixSwimmer::compute_forces(int /*vflag*/)
       const int j = cand[jj];
       const double rj = radius[j];
       const double cut = rd + rj;
-      double dx = x[j][0] - xd0;
-      if (per[0]) dx = dx > half[0] ? dx - prd[0] : (dx < -half[0] ? dx + prd[0] : dx);
+      const double dx = image(0, x[j][0] - xd0);
       if (dx >= cut || dx <= -cut) continue;
-      double dy = x[j][1] - xd1;
-      if (per[1]) dy = dy > half[1] ? dy - prd[1] : (dy < -half[1] ? dy + prd[1] : dy);
+      const double dy = image(1, x[j][1] - xd1);
       if (dy >= cut || dy <= -cut) continue;
-      double dz = x[j][2] - xd2;
-      if (per[2]) dz = dz > half[2] ? dz - prd[2] : (dz < -half[2] ? dz + prd[2] : dz);
+      const double dz = image(2, x[j][2] - xd2);
       if (dz >= cut || dz <= -cut) continue;
       const double rsq = dx * dx + dy * dy + dz * dz;
       if (rsq >= cut * cut) continue;
@@ -939,14 +933,12 @@ void FixSwimmer::compute_forces(int /*vflag*/)
       fsum += fn;
       esum += law.energy(delta);
       nsum += 1.0;
-      if (vglobal) {
-        const double fr = fn * r;
-        virial[0] += fr * nx * nx;
-        virial[1] += fr * ny * ny;
-        virial[2] += fr * nz * nz;
-        virial[3] += fr * nx * ny;
-        virial[4] += fr * nx * nz;
-        virial[5] += fr * ny * nz;
+      if (vtally) {
+        const double fr = 0.5 * fn * r;
+        double vhalf[NV] = {fr * nx * nx, fr * ny * ny, fr * nz * nz,
+                            fr * nx * ny, fr * nx * nz, fr * ny * nz};
+        v_tally(j, vhalf);
+        for (int m = 0; m < NV; m++) vdisk[m] += vhalf[m];
       }
     }
     buf[NR * d + 0] = fx;
@@ -957,7 +949,7 @@ void FixSwimmer::compute_forces(int /*vflag*/)
     buf[NR * d + 5] = nsum;
   }
   buf[NDISK * NR] = mass_change_step;
-  MPI_Allreduce(buf, all, NDISK * NR + 1, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(buf, all, vtally ? NBUF : NDISK * NR + 1, MPI_DOUBLE, MPI_SUM, world);
 
   energy_contact = 0.0;
   double count = 0.0;
@@ -968,10 +960,10 @@ void FixSwimmer::compute_forces(int /*vflag*/)
     count += all[NR * d + 5];
   }
   mass_change_step = all[NDISK * NR];
+  double *vdisk_all = all + NDISK * NR + 1;
 
   // disk-disk contacts with other swimmers: computed alike on every rank, from
   // the shared states; each fix applies the force to its own disks only
-  const int me = comm->me;
   for (int o = 0; o < nother; o++) {
     const double okn = other_law_mine[o] ? kn : other[o]->contact_kn();
     const double oeta = other_law_mine[o] ? eta : other[o]->contact_eta();
@@ -980,7 +972,7 @@ void FixSwimmer::compute_forces(int /*vflag*/)
       for (int e = 0; e < NDISK; e++) {
         const DiskState &de = other[o]->disk_state(e);
         double del[3] = {de.x[0] - disk[d].x[0], de.x[1] - disk[d].x[1], de.x[2] - disk[d].x[2]};
-        minimum_image(del);
+        image.apply(del);
         const double cut = disk[d].radius + de.radius;
         const double rsq = dot3(del, del);
         if (rsq >= cut * cut || rsq == 0.0) continue;
@@ -994,14 +986,15 @@ void FixSwimmer::compute_forces(int /*vflag*/)
         fnsum[d] += fn;
         energy_contact += 0.5 * olaw.energy(delta);
         count += 1.0;
-        if (vglobal && me == 0) {
+        if (vtally) {
           const double fr = 0.5 * fn * r;
-          virial[0] += fr * n[0] * n[0];
-          virial[1] += fr * n[1] * n[1];
-          virial[2] += fr * n[2] * n[2];
-          virial[3] += fr * n[0] * n[1];
-          virial[4] += fr * n[0] * n[2];
-          virial[5] += fr * n[1] * n[2];
+          double *vd = vdisk_all + NV * d;
+          vd[0] += fr * n[0] * n[0];
+          vd[1] += fr * n[1] * n[1];
+          vd[2] += fr * n[2] * n[2];
+          vd[3] += fr * n[0] * n[1];
+          vd[4] += fr * n[0] * n[2];
+          vd[5] += fr * n[1] * n[2];
         }
       }
   }
@@ -1011,7 +1004,7 @@ void FixSwimmer::compute_forces(int /*vflag*/)
   // unwrapped disk positions (each disk's step is small: minimum image)
   for (int d = 0; d < NDISK; d++) {
     for (int k = 0; k < 3; k++) dxstep[d][k] = disk[d].x[k] - xprev[d][k];
-    minimum_image(dxstep[d]);
+    image.apply(dxstep[d]);
   }
   double del[3];
   for (int k = 0; k < 3; k++)
@@ -1023,21 +1016,19 @@ void FixSwimmer::compute_forces(int /*vflag*/)
   energy_bond = 0.5 * bond_k * (length - l0_now) * (length - l0_now);
   double fbond[3];
   for (int k = 0; k < 3; k++) fbond[k] = -tension * del[k] / length;    // on the anterior
-  if (vglobal && me == 0) {
-    virial[0] += del[0] * fbond[0];
-    virial[1] += del[1] * fbond[1];
-    virial[2] += del[2] * fbond[2];
-    virial[3] += del[0] * fbond[1];
-    virial[4] += del[0] * fbond[2];
-    virial[5] += del[1] * fbond[2];
-  }
+  double vbond[NV] = {del[0] * fbond[0], del[1] * fbond[1], del[2] * fbond[2],
+                      del[0] * fbond[1], del[0] * fbond[2], del[1] * fbond[2]};
 
-  // the owners apply reactions and the bond
+  // the owners apply reactions and the bond, and tally their disk's virial
   for (int d = 0; d < NDISK; d++) {
-    const int i = ilocal[d];
+    int i = ilocal[d];
     if (i < 0) continue;
     const double sign = d == 0 ? 1.0 : -1.0;
     for (int k = 0; k < 3; k++) f[i][k] += -fdisk[d][k] + sign * fbond[k];
+    if (vtally) {
+      v_tally(i, vdisk_all + NV * d);
+      v_tally(1, &i, 2.0, vbond);
+    }
   }
 }
 
@@ -1061,15 +1052,12 @@ void FixSwimmer::post_force(int vflag)
 
 void FixSwimmer::start_origin()
 {
-  if (!origin_set && clock_now >= 0.0) {
-    double del[3];
-    for (int k = 0; k < 3; k++) del[k] = xunwrap[0][k] - xunwrap[1][k];
-    const double len = sqrt(dot3(del, del));
-    for (int k = 0; k < 3; k++) direction[k] = del[k] / len;
-    midpoint(mid_start);
-    stroke_open = stroke_now;
-    origin_set = 1;
-  }
+  if (ledger->started() || clock_now < 0.0) return;
+  double axis[3], mid[3];
+  for (int k = 0; k < 3; k++) axis[k] = xunwrap[0][k] - xunwrap[1][k];
+  midpoint(mid);
+  if (!ledger->start(axis, mid, stroke_now))
+    error->all(FLERR, "Fix swimmer: disks {} and {} are at the same position", tags[0], tags[1]);
 }
 
 /* ----------------------------------------------------------------------
@@ -1119,23 +1107,20 @@ void FixSwimmer::account_step()
 
   // a step belongs to the phase of its midpoint
   const double tmid = 0.5 * (clock_prev + clock_now);
-  const int counted = origin_set && tmid >= 0.0;
+  const int counted = ledger->started() && tmid >= 0.0;
   long kmid = 0;
   int pmid = 0;
   if (counted) {
     const sandswim::StrokeState s = stroke->at(tmid);
     kmid = s.stroke;
     pmid = s.phase;
-    if (kmid > stroke_open) close_stroke(clock_prev);
+    if (kmid > ledger->open_stroke()) close_stroke(clock_prev);
   }
   for (int d = 0; d < NDISK; d++)
     for (int k = 0; k < 3; k++) xunwrap[d][k] += dxs[d][k];
   if (counted) {
-    for (int d = 0; d < NDISK; d++) {
-      work_phase[d][pmid] += wdisk[d];
-      work_stroke[d][pmid] += wdisk[d];
-    }
-    work_actuator_stroke += wact;
+    for (int d = 0; d < NDISK; d++) ledger->add_work(d, pmid, wdisk[d]);
+    ledger->add_actuator(wact);
     // close the stroke now if the next step's midpoint lies in the next stroke
     if (stroke->at(clock_now + 0.5 * update->dt).stroke > kmid) close_stroke(clock_now);
   }
@@ -1153,38 +1138,20 @@ void FixSwimmer::midpoint(double *mid) const
 }
 
 /* ----------------------------------------------------------------------
-   the open stroke is complete at stroke-clock time t
+   the open stroke is complete at stroke-clock time t: its record carries
+   the simulation time clock_origin + t (exact across restarts: this LAMMPS
+   restarts update->atime at read_restart)
 ------------------------------------------------------------------------- */
 
 void FixSwimmer::close_stroke(double t)
 {
-  double mid[3], del[3];
+  double mid[3];
   midpoint(mid);
-  for (int k = 0; k < 3; k++) del[k] = mid[k] - mid_start[k];
-
-  sandswim::StrokeRecord rec;
-  rec.stroke = stroke_open + 1;
-  rec.time = t;
-  rec.dx = dot3(del, direction);
-  for (int d = 0; d < NDISK; d++)
-    for (int p = 0; p < NPHASE; p++) rec.work_disk[d][p] = work_stroke[d][p];
-  rec.work_actuator = work_actuator_stroke;
-
-  last_stroke = rec.stroke;
-  last_dx = rec.dx;
-  last_work = rec.work();
-  last_work_actuator = rec.work_actuator;
-  for (int d = 0; d < NDISK; d++)
-    for (int p = 0; p < NPHASE; p++) {
-      last_work_phase[d][p] = work_stroke[d][p];
-      work_stroke[d][p] = 0.0;
-    }
-  work_actuator_stroke = 0.0;
-  for (int k = 0; k < 3; k++) mid_start[k] = mid[k];
-  stroke_open++;
-
-  if (fp && !sandswim::stroke_file_write(fp, sandswim::stroke_file_row(stroke->params(), rec)))
-    error->one(FLERR, "Fix swimmer: cannot write file {}", filename);
+  const sandswim::StrokeRecord rec = ledger->close(clock_origin + t, mid);
+  if (stroke_file) {
+    const std::string why = stroke_file->write(rec);
+    if (!why.empty()) error->one(FLERR, "Fix swimmer: {}", why);
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -1220,63 +1187,64 @@ double FixSwimmer::compute_scalar()
 
 double FixSwimmer::compute_vector(int n)
 {
-  if (n >= V_VA && n < V_VA + 3) return vend[0][n - V_VA];
-  if (n >= V_VP && n < V_VP + 3) return vend[1][n - V_VP];
-  if (n >= V_WORK_A && n < V_WORK_A + NPHASE) return work_phase[0][n - V_WORK_A];
-  if (n >= V_WORK_P && n < V_WORK_P + NPHASE) return work_phase[1][n - V_WORK_P];
-  if (n >= V_LAST_WORK_A && n < V_LAST_WORK_A + NPHASE)
-    return last_work_phase[0][n - V_LAST_WORK_A];
-  if (n >= V_LAST_WORK_P && n < V_LAST_WORK_P + NPHASE)
-    return last_work_phase[1][n - V_LAST_WORK_P];
+  using namespace sandswim;
+  const StrokeRecord &last = ledger->last();
+  if (n >= OUT_VA && n < OUT_VA + 3) return vend[0][n - OUT_VA];
+  if (n >= OUT_VP && n < OUT_VP + 3) return vend[1][n - OUT_VP];
+  if (n >= OUT_WORK_A && n < OUT_WORK_A + NPHASE) return ledger->work_total(0, n - OUT_WORK_A);
+  if (n >= OUT_WORK_P && n < OUT_WORK_P + NPHASE) return ledger->work_total(1, n - OUT_WORK_P);
+  if (n >= OUT_LAST_WORK_A && n < OUT_LAST_WORK_A + NPHASE)
+    return last.work_disk[0][n - OUT_LAST_WORK_A];
+  if (n >= OUT_LAST_WORK_P && n < OUT_LAST_WORK_P + NPHASE)
+    return last.work_disk[1][n - OUT_LAST_WORK_P];
 
-  const sandswim::StrokeObservables obs =
-      sandswim::stroke_observables(stroke->params(), last_dx, last_work);
+  const StrokeObservables obs = stroke_observables(params(), last.dx, last.work());
   switch (n) {
-    case V_STROKE:
+    case OUT_STROKE:
       return static_cast<double>(stroke_now);
-    case V_PHASE:
-      return static_cast<double>(phase_now + 1);
-    case V_L:
+    case OUT_PHASE:
+      return static_cast<double>(phase_number(phase_now));
+    case OUT_L:
       return length;
-    case V_L0:
+    case OUT_L0:
       return l0_now;
-    case V_DA:
+    case OUT_DA:
       return diam_now[0];
-    case V_DP:
+    case OUT_DP:
       return diam_now[1];
-    case V_PA:
+    case OUT_PA:
       return power[0];
-    case V_PP:
+    case OUT_PP:
       return power[1];
-    case V_DX:
-      return last_dx;
-    case V_W:
-      return last_work;
-    case V_V:
-      return last_stroke > 0 ? obs.velocity : 0.0;
-    case V_E:
-      return last_stroke > 0 ? obs.efficiency : 0.0;
-    case V_F:
+    case OUT_DX:
+      return last.dx;
+    case OUT_W:
+      return last.work();
+    case OUT_V:
+      return last.stroke > 0 ? obs.velocity : 0.0;
+    case OUT_E:
+      return last.stroke > 0 ? obs.efficiency : 0.0;
+    case OUT_F:
       return obs.frequency;
-    case V_WACT:
+    case OUT_W_ACTUATOR:
       return work_actuator;
-    case V_EMASS:
+    case OUT_E_MASS:
       return energy_mass;
-    case V_EBOND:
+    case OUT_E_BOND:
       return energy_bond;
-    case V_ECONTACT:
+    case OUT_E_CONTACT:
       return energy_contact;
-    case V_NCONTACT:
+    case OUT_CONTACTS:
       return static_cast<double>(ncontact);
-    case V_WTRANS:
+    case OUT_W_TRANSLATE:
       return work_translate[0] + work_translate[1];
-    case V_WINFL:
+    case OUT_W_INFLATE:
       return work_inflate[0] + work_inflate[1];
-    case V_WACT_LAST:
-      return last_work_actuator;
-    case V_TENSION:
+    case OUT_W_ACTUATOR_LAST:
+      return last.work_actuator;
+    case OUT_TENSION:
       return tension;
-    case V_TIME:
+    case OUT_TIME_SPENT:
       return time_spent;
     default:
       return 0.0;
@@ -1284,46 +1252,43 @@ double FixSwimmer::compute_vector(int n)
 }
 
 /* ----------------------------------------------------------------------
-   restart: clock, roles, direction and every accumulator
+   every field a restart file stores, in one order (restart_fields.h):
+   the stroke parameters it was written with, the stroke clock by its base
+   and its origin in simulation time, the roles, the unwrapped positions,
+   the accumulators and the stroke ledger
 ------------------------------------------------------------------------- */
+
+template <class V> void FixSwimmer::visit_restart(V &&v)
+{
+  for (double &p : restart_params) v(p);
+  v(clock_set);
+  v(clock_base);
+  v(step_base);
+  v(dt_base);
+  v(clock_origin);
+  v(tags[0]);
+  v(tags[1]);
+  v(unwrap_set);
+  for (auto &xd : xunwrap)
+    for (double &c : xd) v(c);
+  for (double &w : work_translate) v(w);
+  for (double &w : work_inflate) v(w);
+  v(work_bond_actuate);
+  v(work_actuator);
+  v(energy_mass);
+  ledger->visit(v);
+}
+
+/* ---------------------------------------------------------------------- */
 
 void FixSwimmer::write_restart(FILE *fpr)
 {
-  std::vector<double> list;
-  list.push_back(RESTART_VERSION);
-  for (double p : {dplus, dminus, lminus, lplus, period, deflate}) list.push_back(p);
-  // the stroke clock by its base, not by simulation time: this LAMMPS restarts
-  // update->atime at read_restart, the timestep number it keeps
-  list.push_back(clock_set);
-  list.push_back(clock_base);
-  list.push_back(static_cast<double>(step_base));
-  list.push_back(dt_base);
-  list.push_back(static_cast<double>(tags[0]));
-  list.push_back(static_cast<double>(tags[1]));
-  list.push_back(origin_set);
-  list.push_back(unwrap_set);
-  for (double c : direction) list.push_back(c);
-  for (auto &xd : xunwrap)
-    for (double c : xd) list.push_back(c);
-  for (double c : mid_start) list.push_back(c);
-  list.push_back(static_cast<double>(stroke_open));
-  for (auto &wd : work_phase)
-    for (double w : wd) list.push_back(w);
-  for (auto &wd : work_stroke)
-    for (double w : wd) list.push_back(w);
-  for (double w : work_translate) list.push_back(w);
-  for (double w : work_inflate) list.push_back(w);
-  list.push_back(work_bond_actuate);
-  list.push_back(work_actuator);
-  list.push_back(work_actuator_stroke);
-  list.push_back(energy_mass);
-  list.push_back(static_cast<double>(last_stroke));
-  list.push_back(last_dx);
-  list.push_back(last_work);
-  list.push_back(last_work_actuator);
-  for (auto &wd : last_work_phase)
-    for (double w : wd) list.push_back(w);
-
+  const StrokeParams &p = params();
+  const double now[6] = {p.dplus, p.dminus, p.lminus, p.lplus, p.period, p.deflate};
+  for (int m = 0; m < 6; m++) restart_params[m] = now[m];
+  const std::vector<double> list = sandswim::restart_pack(RESTART_VERSION, [this](auto &v) {
+    visit_restart(v);
+  });
   if (comm->me == 0) {
     const int size = static_cast<int>(list.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fpr);
@@ -1335,49 +1300,22 @@ void FixSwimmer::write_restart(FILE *fpr)
 
 void FixSwimmer::restart(char *buf)
 {
-  const auto *list = reinterpret_cast<const double *>(buf);
-  int n = 0;
-  if (list[n++] != RESTART_VERSION)
-    error->all(FLERR, "Fix swimmer: restart data of version {} not understood", list[0]);
-  const double stored[6] = {list[1], list[2], list[3], list[4], list[5], list[6]};
-  const double now[6] = {dplus, dminus, lminus, lplus, period, deflate};
-  const char *names[6] = {"dplus", "dminus", "lminus", "lplus", "period", "deflate"};
-  n += 6;
-  for (int p = 0; p < 6; p++)
-    if (stored[p] != now[p] && comm->me == 0)
-      error->warning(FLERR, "Fix swimmer: {} {} differs from the restart file's {}", names[p],
-                     now[p], stored[p]);
-  clock_set = static_cast<int>(list[n++]);
-  clock_base = list[n++];
-  step_base = static_cast<bigint>(list[n++]);
-  dt_base = list[n++];
+  auto fields = [this](auto &v) {
+    visit_restart(v);
+  };
+  const std::string why = sandswim::restart_problem(buf, RESTART_VERSION, fields);
+  if (!why.empty()) error->all(FLERR, "Fix swimmer {}: {}", id, why);
+  sandswim::restart_unpack(buf, fields);
+
   // the same base (a restarted run counts the clock as the single run did); a
   // new timestep is picked up at setup
-  tags[0] = static_cast<tagint>(list[n++]);
-  tags[1] = static_cast<tagint>(list[n++]);
-  origin_set = static_cast<int>(list[n++]);
-  unwrap_set = static_cast<int>(list[n++]);
-  for (double &c : direction) c = list[n++];
-  for (auto &xd : xunwrap)
-    for (double &c : xd) c = list[n++];
-  for (double &c : mid_start) c = list[n++];
-  stroke_open = static_cast<long>(list[n++]);
-  for (auto &wd : work_phase)
-    for (double &w : wd) w = list[n++];
-  for (auto &wd : work_stroke)
-    for (double &w : wd) w = list[n++];
-  for (double &w : work_translate) w = list[n++];
-  for (double &w : work_inflate) w = list[n++];
-  work_bond_actuate = list[n++];
-  work_actuator = list[n++];
-  work_actuator_stroke = list[n++];
-  energy_mass = list[n++];
-  last_stroke = static_cast<long>(list[n++]);
-  last_dx = list[n++];
-  last_work = list[n++];
-  last_work_actuator = list[n++];
-  for (auto &wd : last_work_phase)
-    for (double &w : wd) w = list[n++];
+  const StrokeParams &p = params();
+  const double now[6] = {p.dplus, p.dminus, p.lminus, p.lplus, p.period, p.deflate};
+  const char *names[6] = {"dplus", "dminus", "lminus", "lplus", "period", "deflate"};
+  for (int m = 0; m < 6; m++)
+    if (restart_params[m] != now[m] && comm->me == 0)
+      error->warning(FLERR, "Fix swimmer: {} {} differs from the restart file's {}", names[m],
+                     now[m], restart_params[m]);
   find_local();
   restored = 1;
 }
@@ -1402,8 +1340,14 @@ void *FixSwimmer::extract(const char *name, int &dim)
   if (strcmp(name, "time_spent") == 0) return &time_spent;
   if (strcmp(name, "direction") == 0) {
     dim = 1;
-    return direction;
+    return const_cast<double *>(ledger->direction());
   }
+  // every output by its name in SWIMMER_OUTPUTS (outputs.h): its value now
+  for (int n = 0; n < sandswim::NSWIMMER_OUTPUT; n++)
+    if (strcmp(name, sandswim::SWIMMER_OUTPUTS[n]) == 0) {
+      extracted = compute_vector(n);
+      return &extracted;
+    }
   return nullptr;
 }
 

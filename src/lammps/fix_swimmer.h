@@ -19,15 +19,16 @@ FixStyle(swimmer,FixSwimmer);
 
 namespace sandswim {
 class Stroke;
-}
+struct StrokeParams;
+class StrokeLedger;
+class StrokeFileWriter;
+}    // namespace sandswim
 
 namespace LAMMPS_NS {
 
 class FixSwimmer : public Fix {
  public:
   static constexpr int NDISK = 2;    // 0 = anterior, 1 = posterior
-  static constexpr int NPHASE = 4;
-  static constexpr double DEFAULT_KN = 1.0e4;    // swimmer-grain stiffness: potentials/medium.lmp
 
   // one disk as every rank sees it after pre_force (read by other swimmers)
   struct DiskState {
@@ -61,25 +62,27 @@ class FixSwimmer : public Fix {
 
  private:
   sandswim::Stroke *stroke;
-  double dplus, dminus, lminus, lplus, period, deflate;
+  sandswim::StrokeLedger *ledger;             // direction, origin, work per phase, records
+  sandswim::StrokeFileWriter *stroke_file;    // rank 0, with the strokes keyword
+  double dplus, period;
+  double dminus_set, lminus_set, lplus_set, deflate;    // NaN = the paper's proportion
   double bond_k, density, kn, restitution, eta;
-  int mass_fixed;
+  int mass_rule;        // sandswim::SwimmerMass
   double start_time;    // simulation time at which the stroke clock is zero (keyword)
   int start_set;        // 1 if the start keyword was given
   // stroke clock = clock_base + (step - step_base) * dt_base, rebased when dt changes
   int clock_set;
   double clock_base, dt_base;
   bigint step_base;
+  double clock_origin;    // simulation time at stroke-clock zero: time = clock_origin + clock
   tagint tags[NDISK];     // atom IDs of the anterior and posterior disk
   tagint anterior_tag;    // from the anterior keyword, 0 if not given
   char *filename;
-  FILE *fp;        // opened at the first init(), after restart() had its say
   int restored;    // 1 if restart() restored this fix's state
 
   // disk state shared by all ranks, and the local index on the owner (-1 elsewhere)
   DiskState disk[NDISK];
   int ilocal[NDISK];
-  double mass_fixed_value[NDISK];
 
   // other swimmers in this bed, their disks handled through their shared state
   int nother;
@@ -96,13 +99,13 @@ class FixSwimmer : public Fix {
   int candidates_nlocal;
   double ncandidate_builds;    // how often the lists were built (extract)
   double time_spent;           // wall time in this fix's per-step methods (extract)
+  double extracted;            // the value extract() returns for an output name
 
   // the swimmer's shape now and its evaluation time
   double clock_now, clock_prev;
   double l0_now, l0_prev, diam_now[NDISK], radius_prev[NDISK];
   int phase_now;
   long stroke_now;
-  double mass_prev[NDISK];
   double mass_change_step;    // 0.5 dm v^2 of this step (owner part before the reduction)
 
   // forces and accounting at the current and previous evaluation
@@ -115,24 +118,17 @@ class FixSwimmer : public Fix {
   int ncontact;
   double vend[NDISK][3], power[NDISK];    // end-of-step velocity and instantaneous power
 
-  // cumulative accounting (stored in restart files)
-  int origin_set;
+  // cumulative accounting (stored in restart files; the strokes' is in the ledger)
   int unwrap_set;
-  double direction[3];    // unit vector posterior -> anterior at the clock start
   double xunwrap[NDISK][3];
-  double mid_start[3];                  // bond midpoint at the start of the open stroke
-  long stroke_open;                     // 0-based index of the stroke being accumulated
-  double work_phase[NDISK][NPHASE];     // since the clock start
-  double work_stroke[NDISK][NPHASE];    // of the open stroke
   double work_translate[NDISK], work_inflate[NDISK];
   double work_bond_actuate;
-  double work_actuator, work_actuator_stroke;
+  double work_actuator;    // since the first run, before the clock start included
   double energy_mass;
-  // the last completed stroke
-  long last_stroke;
-  double last_dx, last_work, last_work_actuator, last_work_phase[NDISK][NPHASE];
+  double restart_params[6];    // the stroke parameters a restart file was written with
 
   void parse_args(int, char **);
+  const sandswim::StrokeParams &params() const;
   double simulation_time() const;
   double clock_at(bigint) const;
   void set_shape(double, int);
@@ -150,7 +146,7 @@ class FixSwimmer : public Fix {
   void open_file();
   void add_exclusion();
   void remove_exclusion();
-  void minimum_image(double *) const;
+  template <class V> void visit_restart(V &&);
 };
 
 }    // namespace LAMMPS_NS
