@@ -1,6 +1,6 @@
 """fix swimmer: no contact is ever lost, and the pair style never sees the disks.
 
-A disk grows from D- to D+ inside a bed (phase B, via ``start -T``).  At every
+A disk grows from D- to D+ inside a bed (phase B, after phase A with the disks held).  At every
 sampled step the fix's contact count and contact energy equal a brute-force
 search over all grains (minimum image) of the dumped positions: also across
 the periodic boundary, across MPI subdomains, and in 3D.  The stock way
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from conftest import run_lammps
-from test_fix_swimmer_support import V, bed_script, fix_vector, make_lammps, min_image
+from test_fix_swimmer_support import V, bed_script, fix_vector, make_lammps, min_image, phase_a_held
 
 KN = 1.0e4
 EVERY = 25
@@ -60,15 +60,17 @@ def brute_force(cols, prd, dim, disk_ids):
 
 
 def growing_disk_deck(dim, centre, box, nprocs_grid="", neigh=""):
-    # period T = 0.4; start = -T puts the clock at the start of phase B, where the
-    # anterior inflates from D- = 2 to D+ = 4 while the posterior deflates; the
-    # disks start at the phase's bond length L0+ = 10
+    # period T = 0.4; phase A (4000 steps) with the disks held at rest in the
+    # bed at rest brings the clock to the start of phase B, where the anterior
+    # inflates from D- = 2 to D+ = 4 while the posterior deflates; the disks
+    # stand at the phase's bond length L0+ = 10
     scene = dict(dim=dim, box=box, spacing=1.0, dmin=0.85, dmax=1.0, hole=0.5, dplus=4.0,
-                 period=0.4, dt=1.0e-4, kn=KN, centre=centre, swimmer="start -0.4",
+                 period=0.4, dt=1.0e-4, kn=KN, centre=centre, swimmer="",
                  separation=10.0)
     deck = bed_script(**scene)
     if nprocs_grid:
         deck = deck.replace("create_box 2 box", f"processors {nprocs_grid}\ncreate_box 2 box")
+    deck += phase_a_held(4000)
     deck += (
         f"{neigh}\n"
         f"dump d all custom {EVERY} dump.bed id type x y z radius\n"

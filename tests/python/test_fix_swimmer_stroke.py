@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from test_fix_swimmer_support import (V, atoms, bed_script, fix_vector, make_lammps,
+from test_fix_swimmer_support import (V, atoms, bed_script, fix_vector, make_lammps, phase_a_held,
                                       piecewise_linear_response, run_quiet)
 
 
@@ -215,7 +215,8 @@ def test_power_is_force_times_velocity_plus_inflation():
     # a single grain resting against the inflating anterior (phase B)
     lmp = make_lammps()
     deck = bed_script(grains=False, box=40.0, dplus=4.0, period=1.0, kn=1.0e4,
-                      swimmer="start -1.0 mass fixed", separation=10.0)
+                      swimmer="mass fixed", separation=10.0)
+    deck += phase_a_held(1000)    # T = 1 at dt 1e-3: the next run starts phase B
     deck += ("create_atoms 1 single 26.4 20.0 0.0 units box\n"
              "set atom 3 diameter 1.0\nset atom 3 density/disc 1.0\n")
     lmp.commands_string(deck)

@@ -137,6 +137,19 @@ def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dpl
     return "\n".join(lines) + "\n"
 
 
+def phase_a_held(steps, group="g_sw"):
+    """Commands that run phase A of the first stroke (``steps`` steps of T) with
+    the disks held at rest, so that the next run starts at phase B with the
+    disks where they stand: what ``start -T`` did before a start before the
+    first run was refused.  Grains created after these commands never see
+    phase A; the bond's natural length reaches L0+ at the end of phase A, so
+    with the disks L0+ apart it then pulls with no tension."""
+    return (f"fix hold_phase_a {group} setforce 0.0 0.0 0.0\n"
+            f"velocity {group} set 0.0 0.0 0.0\n"
+            f"run {steps} post no\n"
+            "unfix hold_phase_a\n")
+
+
 def make_lammps():
     """An in-process LAMMPS with the sandswim styles, quiet."""
     import sandswim

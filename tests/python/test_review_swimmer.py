@@ -13,7 +13,8 @@ import pytest
 
 from conftest import run_lammps
 from sandswim.strokes import read_strokes
-from test_fix_swimmer_support import V, atoms, bed_script, fix_vector, make_lammps, run_quiet
+from test_fix_swimmer_support import (V, atoms, bed_script, fix_vector, make_lammps, phase_a_held,
+                                      run_quiet)
 
 KN = 1.0e4
 
@@ -25,13 +26,14 @@ KN = 1.0e4
 def _one_grain_scene(tmp_path, neigh, moves, start, nsteps, skin=0.1, d0=1.22, dplus=2.0,
                      dt=1.0e-4, run_commands=None):
     """A swimmer (D+ = 2: the anterior has radius 0.5 .. 1.0) and one grain of
-    diameter 1, d0 from the anterior's centre along +x.  ``moves`` are extra
+    diameter 1, d0 from the anterior's centre along +x; the stroke clock is
+    at -``start`` (>= 0) when the moves and the record begin.  ``moves`` are extra
     commands (fix move ...) that drive the atoms; nothing is integrated by
     nve, so the scene is fully prescribed.  Returns the per-step rows
     (step, fix contact count, x_anterior, x_grain, D_A) and the brute-force
     overlap of grain and anterior per row."""
     deck = bed_script(grains=False, box=40.0, dplus=dplus, period=1.0, kn=KN, dt=dt,
-                      swimmer=f"start {start} mass fixed", separation=2.5 * dplus)
+                      swimmer="mass fixed", separation=2.5 * dplus)
     deck = deck.replace("neighbor 0.3 bin", f"neighbor {skin} bin")
     deck = deck.replace("neigh_modify every 1 delay 0 check yes", neigh)
     deck = deck.replace("fix nve all nve/sphere disc\n", "")
@@ -39,6 +41,9 @@ def _one_grain_scene(tmp_path, neigh, moves, start, nsteps, skin=0.1, d0=1.22, d
     deck += (f"create_atoms 1 single {xa + d0} 20.0 0.0 units box\n"
              "set atom 3 diameter 1.0\nset atom 3 density/disc 1.0\n"
              "group grain id 3\ngroup ant id 1\n"
+             # the clock at -start when the moves begin (a start before the
+             # first run is refused): phase A first, nothing moving
+             f"{phase_a_held(int(round(-start / dt))) if start < 0 else ''}"
              f"{moves}\n"
              'fix pr all print 1 "$(step) $(f_sw[32]) $(x[1]:%.17g) $(x[3]:%.17g) '
              '$(f_sw[5]:%.17g)" file contacts.txt screen no\n'
@@ -60,7 +65,7 @@ def test_growth_rebuild_between_reneighborings_keeps_every_contact(tmp_path):
 
     Here skin = 0.1; grain and anterior oscillate in antiphase with amplitude
     0.049 < skin/2 (so LAMMPS never reneighbors after setup); the anterior
-    inflates in phase B (start -T); its growth past R = 0.6 triggers a rebuild
+    inflates in phase B (clock T at the start); its growth past R = 0.6 triggers a rebuild
     at t = 0.2 exactly when the two are farthest apart (outside the old reach
     by 0.018); half a wiggle later they overlap by up to 0.019 (a force of 190
     on the grain), which the old list missed for ~300 steps."""
@@ -227,8 +232,9 @@ def test_restart_with_the_same_file_keeps_the_earlier_strokes(tmp_path):
 def test_restart_supersedes_rows_written_past_the_restart_point(tmp_path):
     """A run that went on past its restart point (rows 3 and part of a row 4, as
     a killed run leaves them) and is then continued from the restart file: the
-    incomplete line is cut off, the marker says "after stroke 2", and the
-    reader drops the stale row 3, so the rows equal the single run's."""
+    resume (StrokeFileWriter::resume) cuts the torn line and the stale row 3,
+    then writes the marker "after stroke 2", so the file holds no row twice and
+    its rows equal the single run's, even for a reader that ignores the marker."""
     ref = _reference_strokes(tmp_path)
     path = tmp_path / "strokes.txt"
     got = _run_with_restart(tmp_path, path, 400, past=250, damage="4 3.9 0.01")
@@ -236,7 +242,9 @@ def test_restart_supersedes_rows_written_past_the_restart_point(tmp_path):
     lines = path.read_text().splitlines()
     assert lines.count("# restart after stroke 2") == 1
     assert not any(l.startswith("4 3.9 0.01") for l in lines)
-    assert sum(1 for l in lines if l.startswith("3 ")) == 2    # the stale row stays in the file
+    rows = [int(l.split()[0]) for l in lines if l and not l.startswith("#")]
+    assert rows == [1, 2, 3, 4], rows    # no row repeated, none torn
+    assert path.read_text().endswith("\n")
 
 
 def test_restart_with_a_new_file_writes_the_header(tmp_path):
@@ -292,9 +300,11 @@ def _single_grain_balance(dt, restitution=1.0):
     one stroke.  Returns the residual and the work."""
     lmp = make_lammps()
     deck = bed_script(grains=False, box=40.0, dplus=4.0, period=0.25, kn=KN, dt=dt,
-                      swimmer=f"restitution {restitution} start -0.25", separation=10.0)
-    # phase B first: a grain 0.1 ahead of the anterior (R = 1, inflating to 2)
-    # and one 0.1 behind the posterior (R = 2, deflating, re-inflating in D)
+                      swimmer=f"restitution {restitution}", separation=10.0)
+    # phase A with the disks held, then phase B first: a grain 0.1 ahead of the
+    # anterior (R = 1, inflating to 2) and one 0.1 behind the posterior (R = 2,
+    # deflating, re-inflating in D)
+    deck += phase_a_held(int(round(0.25 / dt)))
     deck += ("create_atoms 1 single 26.6 20.3 0.0 units box\n"
              "create_atoms 1 single 12.4 19.7 0.0 units box\n"
              "set type 1 diameter 1.0\nset type 1 density/disc 1.0\n")
