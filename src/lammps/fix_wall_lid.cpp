@@ -18,6 +18,8 @@
 #include "fix_wall_lid.h"
 
 #include "contact.h"
+#include "paper.h"
+#include "restart_fields.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -33,12 +35,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
+#include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr double DEFAULT_DENSITY = 100.0;    // paper: rho_wall = 100
-static constexpr int NRESTART = 4;
+static constexpr double DEFAULT_DENSITY = sandswim::PaperDefaults::LID_LINE_DENSITY;
+// restart data: 1 = [version, field count, height, velocity, dissipated, height set]
+// (before: the four fields alone, which this version refuses)
+static constexpr double RESTART_VERSION = 1.0;
 static constexpr double BIG_TOP = 1.0e300;    // "no atom" marker in max reductions
 
 /* ---------------------------------------------------------------------- */
@@ -68,7 +75,7 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
   mode = DYNAMIC;
   axis = domain->dimension == 2 ? 1 : 2;
   kn = 0.0;
-  restitution = 1.0;
+  restitution = 1.0;    // the paper's lid reflects specularly: elastic
   eta = 0.0;
   density = DEFAULT_DENSITY;
   area = mass = 0.0;
@@ -85,35 +92,48 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
   // parse keywords
   int kn_given = 0;
   int velocity_given = 0;
+  std::map<std::string, std::string> given;    // keyword -> its first value
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg) error->all(FLERR, "Fix wall/lid: keyword {} needs a value", key);
     const char *value = arg[iarg + 1];
+    const auto seen = given.find(key);
+    if (seen != given.end())
+      error->all(FLERR, "Fix wall/lid: keyword {} given twice ({} {} and {} {})", key, key,
+                 seen->second, key, value);
+    given[key] = value;
+    // a finite number for this keyword, or an error naming it and the value
+    auto finite = [&](const char *text) {
+      const double v = utils::numeric(FLERR, text, false, lmp);
+      if (!std::isfinite(v))
+        error->all(FLERR, "Fix wall/lid: {} {} must be a finite number", key, text);
+      return v;
+    };
     if (key == "kn") {
-      kn = utils::numeric(FLERR, value, false, lmp);
-      if (kn <= 0.0) error->all(FLERR, "Fix wall/lid: kn {} must be positive", kn);
+      kn = finite(value);
+      if (!(kn > 0.0)) error->all(FLERR, "Fix wall/lid: kn {} must be positive", kn);
       kn_given = 1;
       iarg += 2;
     } else if (key == "density") {
-      density = utils::numeric(FLERR, value, false, lmp);
-      if (density <= 0.0) error->all(FLERR, "Fix wall/lid: density {} must be positive", density);
+      density = finite(value);
+      if (!(density > 0.0)) error->all(FLERR, "Fix wall/lid: density {} must be positive", density);
       iarg += 2;
     } else if (key == "restitution") {
       restitution = utils::numeric(FLERR, value, false, lmp);
-      if (restitution <= 0.0 || restitution > 1.0)
-        error->all(FLERR, "Fix wall/lid: restitution {} must be in (0, 1]", restitution);
+      const std::string why = sandswim::restitution_problem(key, restitution);
+      if (!why.empty()) error->all(FLERR, "Fix wall/lid: {}", why);
       iarg += 2;
     } else if (key == "height") {
-      height = utils::numeric(FLERR, value, false, lmp);
+      height = finite(value);
       height_set = 1;
       iarg += 2;
     } else if (key == "damp") {
-      drag = utils::numeric(FLERR, value, false, lmp);
-      if (drag < 0.0) error->all(FLERR, "Fix wall/lid: damp {} must not be negative", drag);
+      drag = finite(value);
+      if (!(drag >= 0.0)) error->all(FLERR, "Fix wall/lid: damp {} must not be negative", drag);
       iarg += 2;
     } else if (key == "velocity") {
-      velocity = utils::numeric(FLERR, value, false, lmp);
+      velocity = finite(value);
       velocity_given = 1;
       iarg += 2;
     } else if (key == "mode") {
@@ -130,8 +150,8 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
         if (utils::strmatch(arg[iarg + 2], "^v_")) {
           pressure_str = utils::strdup(arg[iarg + 2] + 2);
         } else {
-          pressure = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-          if (pressure <= 0.0)
+          pressure = finite(arg[iarg + 2]);
+          if (!(pressure > 0.0))
             error->all(FLERR, "Fix wall/lid: pressure {} must be positive", pressure);
         }
         iarg += 3;
@@ -150,8 +170,8 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
         iarg += 3;
       } else {
         gravity_source = GRAVITY_VALUE;
-        gravity_value = utils::numeric(FLERR, value, false, lmp);
-        if (gravity_value <= 0.0)
+        gravity_value = finite(value);
+        if (!(gravity_value > 0.0))
           error->all(FLERR, "Fix wall/lid: gravity {} must be positive (it acts along -{})",
                      gravity_value, axis == 1 ? "y" : "z");
         iarg += 2;
@@ -509,20 +529,30 @@ double FixWallLid::compute_vector(int n)
 }
 
 /* ----------------------------------------------------------------------
+   every field a restart file stores, in one order (restart_fields.h)
+------------------------------------------------------------------------- */
+
+template <class V> void FixWallLid::visit_restart(V &&v)
+{
+  v(height);
+  v(velocity);
+  v(energy_dissipated);
+  v(height_set);
+}
+
+/* ----------------------------------------------------------------------
    the lid's state survives write_restart / read_restart
 ------------------------------------------------------------------------- */
 
 void FixWallLid::write_restart(FILE *fp)
 {
-  double list[NRESTART];
-  list[0] = height;
-  list[1] = velocity;
-  list[2] = energy_dissipated;
-  list[3] = height_set;
+  const std::vector<double> list = sandswim::restart_pack(RESTART_VERSION, [this](auto &v) {
+    visit_restart(v);
+  });
   if (comm->me == 0) {
-    int size = NRESTART * sizeof(double);
+    const int size = static_cast<int>(list.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), NRESTART, fp);
+    fwrite(list.data(), sizeof(double), list.size(), fp);
   }
 }
 
@@ -530,11 +560,12 @@ void FixWallLid::write_restart(FILE *fp)
 
 void FixWallLid::restart(char *buf)
 {
-  const double *list = reinterpret_cast<double *>(buf);
-  height = list[0];
-  velocity = list[1];
-  energy_dissipated = list[2];
-  height_set = static_cast<int>(list[3]);
+  auto fields = [this](auto &v) {
+    visit_restart(v);
+  };
+  const std::string why = sandswim::restart_problem(buf, RESTART_VERSION, fields);
+  if (!why.empty()) error->all(FLERR, "Fix wall/lid {}: {}", id, why);
+  sandswim::restart_unpack(buf, fields);
   if (comm->me == 0)
     utils::logmesg(lmp, "fix wall/lid {}: restored height {} velocity {}\n", id, height, velocity);
 }

@@ -94,6 +94,7 @@ class FixWallLid : public Fix {
   double external_potential() const;
   void lid_contacts(int accumulate);
   void check_atoms_below();
+  template <class V> void visit_restart(V &&);
 };
 
 }    // namespace LAMMPS_NS
