@@ -150,7 +150,9 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
         if (utils::strmatch(arg[iarg + 2], "^v_")) {
           pressure_str = utils::strdup(arg[iarg + 2] + 2);
         } else {
-          pressure = finite(arg[iarg + 2]);
+          pressure = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+          if (!std::isfinite(pressure))
+            error->all(FLERR, "Fix wall/lid: pressure {} must be a finite number", arg[iarg + 2]);
           if (!(pressure > 0.0))
             error->all(FLERR, "Fix wall/lid: pressure {} must be positive", pressure);
         }

@@ -10,6 +10,7 @@ conservation law.
 
 import math
 import re
+import struct
 
 import numpy as np
 import pytest
@@ -524,6 +525,19 @@ ERRORS = [
      r"keyword velocity -2 cannot be used with mode fixed"),
     ("velocity all set 0 50 0\nfix lid all wall/lid kn 10 height 5.6 mode fixed\n"
      "timestep 0.01\nrun 100\n", r"atoms at or above the lid at height 5.6"),
+    # utils::numeric reads 1e400 as inf: every number must be finite
+    ("fix lid all wall/lid kn 1e4 density 1e400\n", r"density 1e400 must be a finite number"),
+    ("fix lid all wall/lid kn 1e400\n", r"kn 1e400 must be a finite number"),
+    ("fix lid all wall/lid kn 1e4 height 1e400\n", r"height 1e400 must be a finite number"),
+    ("fix lid all wall/lid kn 1e4 velocity -1e400\n", r"velocity -1e400 must be a finite number"),
+    ("fix lid all wall/lid kn 1e4 damp 1e400\n", r"damp 1e400 must be a finite number"),
+    ("fix lid all wall/lid kn 1e4 gravity 1e400\n", r"gravity 1e400 must be a finite number"),
+    ("fix lid all wall/lid kn 1e4 mode pressure 1e400\n",
+     r"Fix wall/lid: pressure 1e400 must be a finite number"),
+    ("fix lid all wall/lid kn 1e4 restitution 0\n", r"restitution 0 must be in \(0, 1\]"),
+    # a keyword once only
+    ("fix lid all wall/lid kn 1e4 density 5 density 100\n",
+     r"Fix wall/lid: keyword density given twice \(density 5 and density 100\)"),
 ]
 
 
@@ -533,6 +547,62 @@ def test_error_lines(tmp_path, tail, pattern):
     line = error_line(proc)
     assert proc.returncode != 0
     assert re.search(pattern, line), line
+
+
+# ---------------------------------------------------------------------------
+# the versioned restart: [version, field count, fields]; another count refused
+# ---------------------------------------------------------------------------
+
+LID_RESTART = HEADER + """fix lid all wall/lid kn 1e4 height 8 gravity 1
+run 10
+write_restart lid.restart
+print "HEIGHT $(f_lid[1]:%.17g)"
+"""
+
+LID_READ = """read_restart lid.restart
+thermo_style custom step
+fix nve all nve/sphere
+fix lid all wall/lid kn 1e4 gravity 1
+run 0
+print "HEIGHT $(f_lid[1]:%.17g)"
+"""
+
+
+def _lid_payload(data):
+    """Offset of the lid's restart data (after the style name and the size)."""
+    i = data.find(b"wall/lid\0")
+    assert i > 0
+    j = i + len(b"wall/lid\0")
+    assert struct.unpack("i", data[j:j + 4])[0] == 6 * 8
+    return j + 4
+
+
+def test_restart_round_trip_of_the_lid(tmp_path):
+    proc = run_lammps(LID_RESTART, tmp_path)
+    h = re.findall(r"^HEIGHT (\S+)", proc.stdout, re.M)[-1]
+    data = (tmp_path / "lid.restart").read_bytes()
+    k = _lid_payload(data)
+    version, count = struct.unpack("2d", data[k:k + 16])
+    assert (version, count) == (1.0, 4.0)
+    proc = run_lammps(LID_READ, tmp_path)
+    assert re.findall(r"^HEIGHT (\S+)", proc.stdout, re.M)[-1] == h
+
+
+@pytest.mark.parametrize("offset,value,pattern", [
+    (8, 5.0, r"Fix wall/lid lid: restart data holds 5 fields, version 1 has 4 \(a corrupted "
+             r"or foreign restart file\)"),
+    (0, 7.0, r"Fix wall/lid lid: restart data of version 7 not understood \(this build reads "
+             r"version 1\)"),
+], ids=["size", "version"])
+def test_restart_of_the_lid_with_a_corrupted_header_is_refused(tmp_path, offset, value, pattern):
+    run_lammps(LID_RESTART, tmp_path)
+    data = bytearray((tmp_path / "lid.restart").read_bytes())
+    k = _lid_payload(data) + offset
+    data[k:k + 8] = struct.pack("d", value)
+    (tmp_path / "lid.restart").write_bytes(bytes(data))
+    proc = run_lammps(LID_READ, tmp_path, check=False)
+    assert proc.returncode != 0
+    assert re.search(pattern, error_line(proc)), error_line(proc)
 
 
 def test_error_periodic_vertical(tmp_path):
