@@ -316,8 +316,10 @@ void FixSwimmer::parse_args(int narg, char **arg)
       if (first == key)
         error->all(FLERR, "Fix swimmer: keyword {} given twice ({} {} and {} {})", key, first,
                    seen->second.second, key, val);
-      error->all(FLERR, "Fix swimmer: keyword {} given twice ({} {} and its alias {} {})", name,
-                 first, seen->second.second, key, val);
+      const std::string &alias = first == name ? key : first;
+      error->all(FLERR,
+                 "Fix swimmer: keyword {} given twice ({} {} and {} {}; {} is an alias of {})",
+                 name, first, seen->second.second, key, val, alias, name);
     }
     given[name] = {key, val};
 

@@ -9,9 +9,14 @@ thousand steps even without a swimmer, so this bed is loose (spacing 1.1, a
 measured deviation of 4e-11 against the 1e-9 tolerance).
 """
 
+import re
+import struct
+
 import numpy as np
 import pytest
 
+from conftest import error_line, run_lammps
+from sandswim.strokes import read_strokes
 from test_fix_swimmer_support import PHYSICS, V, atoms, bed_script, fix_vector, make_lammps, run_quiet
 
 N = 1100    # steps per half; period 0.25 at dt 5e-4 -> a stroke is 2000 steps
@@ -84,3 +89,87 @@ def test_restart_continues_exactly(tmp_path):
     assert np.abs(new_a["x"] - ref_a["x"]).max() < 1.0e-9
     assert np.abs(new_a["v"] - ref_a["v"]).max() < 1.0e-9 * max(1.0, np.abs(ref_a["v"]).max())
     assert np.abs(new_a["radius"] - ref_a["radius"]).max() < 1.0e-12
+
+
+# ---------------------------------------------------------------------------
+# the restart table: simulation time across a restart, a corrupted header
+# ---------------------------------------------------------------------------
+
+EMPTY_REDECLARE = """comm_modify vel yes
+pair_style granular
+pair_coeff * * hooke 10000.0 0.0 tangential linear_nohistory 0 0
+pair_coeff * 2 hooke 10000.0 0.0 tangential linear_nohistory 0 0 cutoff 1.0
+neighbor 0.3 bin
+neigh_modify every 1 delay 0 check yes
+fix sw g_sw swimmer dplus 4.0 period 0.05 kn 10000.0 strokes {path} start 0.03
+fix nve all nve/sphere disc
+fix twod all enforce2d
+timestep 0.001
+"""
+
+
+def _empty_swimmer(path):
+    return bed_script(grains=False, box=40.0, dplus=4.0, period=0.05, dt=1.0e-3,
+                      swimmer=f"strokes {path} start 0.03")
+
+
+def test_stroke_time_is_simulation_time_across_a_restart(tmp_path):
+    """The record's time is clock origin + stroke clock, both in the restart
+    file: this LAMMPS restarts update->atime at read_restart, yet N + restart
+    + N writes the single run's times (start 0.03: strokes end at 0.23, 0.43,
+    0.63, 0.83)."""
+    lmp = make_lammps()
+    lmp.commands_string(_empty_swimmer(tmp_path / "ref.txt"))
+    lmp.command("run 900")
+    lmp.close()
+    ref = read_strokes(tmp_path / "ref.txt")
+
+    path = tmp_path / "strokes.txt"
+    lmp = make_lammps()
+    lmp.commands_string(_empty_swimmer(path))
+    lmp.command("run 500")
+    lmp.command(f"write_restart {tmp_path / 'r.restart'}")
+    lmp.close()
+    lmp = make_lammps()
+    lmp.command(f"read_restart {tmp_path / 'r.restart'}")
+    lmp.commands_string(EMPTY_REDECLARE.format(path=path))
+    lmp.command("run 400")
+    lmp.close()
+    got = read_strokes(path)
+    assert list(ref["stroke"]) == list(got["stroke"]) == [1, 2, 3, 4]
+    assert np.allclose(ref["time"], [0.23, 0.43, 0.63, 0.83], rtol=0, atol=1e-12)
+    for name in ref.columns:
+        assert np.array_equal(got[name], ref[name]), name
+
+
+def _swimmer_payload(data):
+    """Offset of fix swimmer's restart data: after its style name and size."""
+    i = data.find(b"swimmer\0")
+    assert i > 0
+    j = i + len(b"swimmer\0")
+    return j + 4
+
+
+@pytest.mark.parametrize("offset,value,pattern", [
+    (8, 12.0, r"Fix swimmer sw: restart data holds 12 fields, version 2 has \d+ \(a corrupted "
+              r"or foreign restart file\)"),
+    (0, 1.0, r"Fix swimmer sw: restart data of version 1 not understood \(this build reads "
+             r"version 2\)"),
+], ids=["size", "version"])
+def test_a_corrupted_restart_header_is_refused(tmp_path, offset, value, pattern):
+    lmp = make_lammps()
+    lmp.commands_string(_empty_swimmer(tmp_path / "a.txt"))
+    lmp.command("run 10")
+    lmp.command(f"write_restart {tmp_path / 'r.restart'}")
+    lmp.close()
+    data = bytearray((tmp_path / "r.restart").read_bytes())
+    k = _swimmer_payload(data)
+    nbytes = struct.unpack("i", data[k - 4:k])[0]
+    assert struct.unpack("2d", data[k:k + 16]) == (2.0, nbytes / 8 - 2)
+    data[k + offset:k + offset + 8] = struct.pack("d", value)
+    (tmp_path / "r.restart").write_bytes(bytes(data))
+    deck = f"read_restart {tmp_path / 'r.restart'}\n" + EMPTY_REDECLARE.format(
+        path=tmp_path / "b.txt") + "run 1\n"
+    proc = run_lammps(deck, tmp_path, check=False)
+    assert proc.returncode != 0
+    assert re.search(pattern, error_line(proc)), error_line(proc)
