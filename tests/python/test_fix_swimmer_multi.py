@@ -21,7 +21,7 @@ def two_swimmers(dt, kn2=2.0e4, grains=False, period2=0.5):
                 ("b", [22.0, 20.0, 0.0], 0, f"mass fixed kn {kn2} period {period2}")]
     deck = bed_script(dim=2, box=40.0, dplus=4.0, period=0.5, dt=dt, kn=1.0e4,
                       swimmers=swimmers, grains=grains, spacing=1.1, hole=0.5)
-    # "period" of b given twice: the fix takes the last value
+    # b's own kn and period replace the scene's (bed_script)
     lmp = make_lammps()
     lmp.commands_string(deck)
     lmp.command("run 0 post no")

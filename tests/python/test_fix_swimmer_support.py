@@ -127,7 +127,12 @@ def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dpl
         "neigh_modify every 1 delay 0 check yes",
     ]
     for k, (fid, c, ax, extra) in enumerate(swimmers):
-        lines.append(f"fix {fid} g_{fid} swimmer dplus {dplus} period {period} kn {kn} {extra}")
+        # the scene's dplus, period and kn unless the extra keywords give their
+        # own (a keyword given twice is an error)
+        given = extra.split()[::2]
+        base = " ".join(f"{k} {v}" for k, v in (("dplus", dplus), ("period", period), ("kn", kn))
+                        if k not in given)
+        lines.append(f"fix {fid} g_{fid} swimmer {base} {extra}")
     lines += [
         "fix nve all nve/sphere" + (" disc" if dim == 2 else ""),
     ]
