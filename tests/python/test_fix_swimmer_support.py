@@ -127,7 +127,12 @@ def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dpl
         "neigh_modify every 1 delay 0 check yes",
     ]
     for k, (fid, c, ax, extra) in enumerate(swimmers):
-        lines.append(f"fix {fid} g_{fid} swimmer dplus {dplus} period {period} kn {kn} {extra}")
+        # the scene's dplus, period and kn unless the extra keywords give their
+        # own (a keyword given twice is an error)
+        given = extra.split()[::2]
+        base = " ".join(f"{k} {v}" for k, v in (("dplus", dplus), ("period", period), ("kn", kn))
+                        if k not in given)
+        lines.append(f"fix {fid} g_{fid} swimmer {base} {extra}")
     lines += [
         "fix nve all nve/sphere" + (" disc" if dim == 2 else ""),
     ]
@@ -135,6 +140,19 @@ def bed_script(dim=2, box=24.0, spacing=1.0, dmin=0.9, dmax=1.0, seed=12345, dpl
         lines.append("fix twod all enforce2d")
     lines += [f"timestep {dt}", "thermo 0", commands]
     return "\n".join(lines) + "\n"
+
+
+def phase_a_held(steps, group="g_sw"):
+    """Commands that run phase A of the first stroke (``steps`` steps of T) with
+    the disks held at rest, so that the next run starts at phase B with the
+    disks where they stand: what ``start -T`` did before a start before the
+    first run was refused.  Grains created after these commands never see
+    phase A; the bond's natural length reaches L0+ at the end of phase A, so
+    with the disks L0+ apart it then pulls with no tension."""
+    return (f"fix hold_phase_a {group} setforce 0.0 0.0 0.0\n"
+            f"velocity {group} set 0.0 0.0 0.0\n"
+            f"run {steps} post no\n"
+            "unfix hold_phase_a\n")
 
 
 def make_lammps():
