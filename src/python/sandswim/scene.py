@@ -1,0 +1,903 @@
+"""One scene, both engines: the LAMMPS deck and the EDMD scene from one description.
+
+A scene is written once, as a file in the EDMD scene format (``key value``
+lines, ``#`` comments; ``examples/bulk/bulk.scene``) or as a Python object,
+and run with either engine::
+
+    python -m sandswim.scene deck bulk.scene > in.bulk       # the LAMMPS deck
+    python -m sandswim.scene edmd bulk.scene > bulk.edmd     # the EDMD scene
+    python -m sandswim.scene run --engine lammps bulk.scene --np 2
+    python -m sandswim.scene run --engine edmd bulk.scene
+
+What a scene holds (``docs/edmd.md`` lists the EDMD keys; every EDMD key is
+a scene key and is checked by the EDMD engine's own parser,
+``sandswim._edmd.scene_text``):
+
+* the bed: ``data FILE`` (a LAMMPS data file, atom_style sphere, grains type 1,
+  swimmer disks type 2) and ``bed_info FILE`` (the bed tool's ``FILE.lmp``;
+  default ``<data>.lmp``), from which both engines take the lid height and
+  density, the swimmer's atom IDs and its D+ unless the scene sets them;
+* the swimmer: ``swimmer on``, ``dplus`` (default: the bed's), ``period`` T or
+  ``frequency`` F = D+/4T (one of the two), ``deflate``, ``dminus``, ``lminus``,
+  ``lplus``, ``bond_k``, ``swimmer_density``, ``swimmer_mass``,
+  ``restitution_swimmer``, ``start``, ``anterior``/``posterior`` (default: the
+  bed's);
+* the lid (``lid on``, ``lid_density``, ``lid_height``, ``lid_velocity``,
+  ``lid_restitution``) or, with ``lid off``, a free surface;
+* ``gravity``, the restitutions and ``tc`` (the TC model is the EDMD's; the
+  DEM's grain restitution is its preset's, 0.7);
+* DEM-only keys: ``preset`` soft|medium|stiff|hard (default medium: the
+  ``potentials/`` include file), ``timestep`` (0, the default: the preset's
+  dt_preset; either way rounded down so that a stroke is a whole number of
+  steps), ``kn`` (swimmer-grain stiffness; default the preset's),
+  ``image`` yes|no, ``paper_bed`` (the bed that ``-var scale paper`` reads);
+* the run and what to record: ``run_strokes`` N (default 1), ``frames`` per
+  phase (dump frames and pictures, default 1), ``strokes FILE`` (default
+  strokes.txt), ``dump FILE`` (default ``dump.<name>.lammpstrj``; ``none``:
+  no dump), ``thermo_every`` (time; default one phase), ``thermo FILE``
+  (EDMD's; the DEM's thermo goes to log.lammps), ``checkpoint_every`` (time)
+  and ``checkpoint FILE`` (the DEM writes a LAMMPS restart file there).
+  Where both engines write a file the DEM takes the name as given and the
+  EDMD engine the same name with the extension ``.edmd`` (strokes.txt and
+  strokes.edmd), so both can run in one folder.
+
+Names are the canonical ones of both engines (fix keyword == scene key;
+``docs/fix_swimmer.rst``); the documented aliases ``swimmer_start`` and
+``restitution_lid`` are read as ``start`` and ``lid_restitution``.
+
+Until the canonical fix keywords and the EDMD ``bed_info``/``start`` keys are
+in every build, one switch, ``SANDSWIM_LEGACY_NAMES=1`` (or ``legacy=True``),
+makes both generators write the old spellings (fix swimmer ``K``, ``density``,
+``mass``, ``restitution``, ``file``; EDMD ``swimmer_start``,
+``restitution_lid``) and resolve ``bed_info`` in Python (the EDMD scene then
+carries the bed's numbers, written by this generator, not by hand).
+
+Example:
+    >>> from sandswim.scene import Scene
+    >>> s = Scene(data="data.bulk", gravity=1, lid=True, swimmer=True, frequency=0.125,
+    ...           run_strokes=3, bed_info_values={"swimmer_dplus": 6.0})
+    >>> s.period
+    12.0
+    >>> s.edmd_keys()["run_time"]
+    '144'
+    >>> Scene(preset="rubber")
+    Traceback (most recent call last):
+      ...
+    sandswim.scene.SceneError: Scene(): key 'preset' is soft, medium, stiff or hard, got 'rubber'
+"""
+
+import argparse
+import math
+import os
+import pathlib
+import shlex
+import subprocess
+import sys
+
+__all__ = ["Scene", "SceneError", "legacy_names", "main"]
+
+PRESETS = ("soft", "medium", "stiff", "hard")
+
+# keys only this module knows (the EDMD engine never sees them)
+DEM_KEYS = ("preset", "timestep", "kn", "image", "paper_bed")
+SCENE_KEYS = ("frequency", "run_strokes", "frames")
+# canonical EDMD names that a build may not know yet, and their old spelling
+CANONICAL_EDMD = {"start": "swimmer_start", "lid_restitution": "restitution_lid",
+                  "bed_info": None}
+ALIASES = {"swimmer_start": "start", "restitution_lid": "lid_restitution"}
+# EDMD keys this module sets itself from the scene's other keys
+DERIVED_EDMD = {"run_time": "run_strokes (whole strokes, in both engines)",
+                "dump_every": "frames (dump frames per phase, in both engines)"}
+# fix swimmer keywords: canonical -> the old spelling (documented alias)
+FIX_ALIASES = {"bond_k": "K", "swimmer_density": "density", "swimmer_mass": "mass",
+               "restitution_swimmer": "restitution", "strokes": "file"}
+# optional swimmer keys passed to fix swimmer when the scene sets them
+FIX_SWIMMER_OPTIONAL = ("dminus", "lminus", "lplus", "bond_k", "swimmer_density",
+                        "swimmer_mass", "restitution_swimmer")
+# EDMD keys whose value the deck cannot represent other than by the default
+DECK_DEFAULT_ONLY = {"boundary_y": "wall", "mass_rule": "volume", "restitution_wall": "1",
+                     "wall_bottom": None, "temperature": None}
+# bed_info variables each engine takes when the scene does not set the key
+FROM_BED_INFO = {"anterior": "swimmer_anterior", "posterior": "swimmer_posterior",
+                 "dplus": "swimmer_dplus", "lid_height": "bed_lid_height",
+                 "lid_density": "bed_lid_density"}
+
+
+class SceneError(ValueError):
+    """A bad scene: the message names file:line (or ``Scene()``), the key and the value."""
+
+
+def legacy_names():
+    """The one switch: True when SANDSWIM_LEGACY_NAMES=1 (old spellings, bed_info in Python)."""
+    return os.environ.get("SANDSWIM_LEGACY_NAMES", "") == "1"
+
+
+def _edmd():
+    from . import _edmd as mod
+    return mod
+
+
+def _text(value):
+    """A Python value as scene text (the rule of sandswim._edmd: on/off, round-trip floats)."""
+    if isinstance(value, bool):
+        return "on" if value else "off"
+    if isinstance(value, float):
+        return repr(value) if value != int(value) or abs(value) >= 1e16 else str(int(value))
+    return str(value)
+
+
+def _number(text):
+    return float(text)
+
+
+def _fmt(x):
+    """A float as the shortest text that reads back the same (12.0 -> 12)."""
+    x = float(x)
+    return str(int(x)) if x == int(x) and abs(x) < 1e16 else repr(x)
+
+
+def _switch(text):
+    return text in ("on", "yes", "true", "1")
+
+
+def _source_dir():
+    """The source tree of this build (potentials/, build/), absolute."""
+    try:
+        from . import _paths
+        return pathlib.Path(_paths.SOURCE_DIR).resolve()
+    except ImportError:       # running from src/python without a build
+        from . import presets
+        return pathlib.Path(presets.source_dir()).resolve()
+
+
+class Scene:
+    """One scene for both engines.
+
+    Args:
+        name: the scene's name (file names, labels); a file's stem by default.
+        base: the folder relative paths are resolved in (the scene file's).
+        bed_info_values: the bed_info variables, instead of reading the file
+            (for scenes built in Python without a bed on disk).
+        **keys: scene keys with Python values (True/False for on/off).
+    """
+
+    def __init__(self, name="scene", base=".", bed_info_values=None, **keys):
+        self.name = name
+        self.base = pathlib.Path(base)
+        self.source = "Scene()"
+        self.description = []          # the scene file's leading comment lines
+        self._keys = {}                # key -> [text, where, comment]
+        self._bed_info = dict(bed_info_values) if bed_info_values is not None else None
+        for key, value in keys.items():
+            self.set(key, value)
+        self.check()
+
+    # ---- input ------------------------------------------------------------
+
+    @classmethod
+    def from_file(cls, path):
+        """Read a scene file; errors name the file and line."""
+        path = pathlib.Path(path)
+        try:
+            text = path.read_text()
+        except OSError as e:
+            raise SceneError(f"cannot open scene file '{path}': {e.strerror}") from None
+        return cls.from_text(text, name=path.stem, base=path.parent, source=str(path))
+
+    @classmethod
+    def from_text(cls, text, name="scene", base=".", source="scene"):
+        s = cls.__new__(cls)
+        s.name, s.base, s.source = name, pathlib.Path(base), source
+        s.description, s._keys, s._bed_info = [], {}, None
+        leading = True
+        for lineno, line in enumerate(text.splitlines(), start=1):
+            body, _, comment = line.partition("#")
+            words = body.split()
+            if not words:
+                if leading and line.strip().startswith("#"):
+                    s.description.append(line.strip()[1:].strip())
+                elif leading and s.description and not line.strip():
+                    leading = False
+                continue
+            leading = False
+            where = f"{source}:{lineno}"
+            if len(words) == 1:
+                raise SceneError(f"{where}: key '{words[0]}' has no value")
+            if len(words) > 2:
+                raise SceneError(f"{where}: key '{words[0]}' takes one value, "
+                                 f"got also '{words[2]}'")
+            s._set(words[0], words[1], where, comment.strip())
+        s.check()
+        return s
+
+    def set(self, key, value, comment=""):
+        """Set one key (a Python value or its text); checked at once."""
+        self._set(key, _text(value), f"{self.source} (set)" if self.source != "Scene()"
+                  else "Scene()", comment, replace=True)
+        return self
+
+    def _set(self, key, text, where, comment="", replace=False):
+        key = ALIASES.get(key, key)
+        if key in self._keys and not replace:
+            raise SceneError(f"{where}: key '{key}' given twice (first at "
+                             f"{self._keys[key][1]})")
+        self._check_key(key, text, where)
+        self._keys[key] = [text, where, comment]
+
+    def _check_key(self, key, text, where):
+        def bad(msg):
+            raise SceneError(f"{where}: key '{key}' {msg}, got '{text}'")
+        if key in DERIVED_EDMD:
+            raise SceneError(f"{where}: key '{key}' is set by the scene from "
+                             f"{DERIVED_EDMD[key]}; remove it")
+        if key == "preset":
+            if text not in PRESETS:
+                bad("is soft, medium, stiff or hard")
+        elif key in ("timestep",):
+            try:
+                v = _number(text)
+            except ValueError:
+                bad("needs a number")
+            if not (v >= 0.0 and math.isfinite(v)):
+                bad("must be 0 (the preset's) or positive")
+        elif key in ("kn", "frequency"):
+            try:
+                v = _number(text)
+            except ValueError:
+                bad("needs a number")
+            if not (v > 0.0 and math.isfinite(v)):
+                bad("must be positive")
+        elif key in ("frames", "run_strokes"):
+            try:
+                v = int(text)
+            except ValueError:
+                bad("needs a whole number")
+            if v < 1:
+                bad("must be at least 1")
+        elif key == "image":
+            if text not in ("yes", "no", "on", "off"):
+                bad("is yes or no")
+        elif key == "paper_bed":
+            pass
+        else:
+            # every other key is the EDMD engine's: its own parser decides
+            mod = _edmd()
+            known = set(mod.scene_keys())
+            edmd_key = key
+            if key in CANONICAL_EDMD and key not in known:
+                edmd_key = CANONICAL_EDMD[key]
+                if edmd_key is None:        # bed_info, before the EDMD engine reads it
+                    return
+            if edmd_key not in known:
+                raise SceneError(f"{where}: unknown key '{key}' (scene keys: docs/edmd.md "
+                                 f"and sandswim.scene)")
+            try:
+                mod.scene_text({edmd_key: text})
+            except mod.InputError as e:
+                raise SceneError(f"{where}: {e}") from None
+
+    def check(self):
+        """Checks that need more than one key."""
+        if self.has("period") and self.has("frequency"):
+            raise SceneError(f"{self.where('frequency')}: key 'frequency' and key 'period' "
+                             f"(at {self.where('period')}) are one choice: give one of the two")
+        return self
+
+    # ---- access -------------------------------------------------------------
+
+    def has(self, key):
+        return key in self._keys
+
+    def get(self, key, default=None):
+        """The key's text, or default."""
+        return self._keys[key][0] if key in self._keys else default
+
+    def where(self, key):
+        return self._keys[key][1] if key in self._keys else self.source
+
+    def keys(self):
+        return dict((k, v[0]) for k, v in self._keys.items())
+
+    def path(self, key):
+        """A file key resolved in the scene's folder."""
+        p = pathlib.Path(os.path.expanduser(self.get(key)))
+        return p if p.is_absolute() else self.base / p
+
+    @property
+    def bed_info_file(self):
+        if self.has("bed_info"):
+            return self.get("bed_info")
+        return self.get("data") + ".lmp" if self.has("data") else None
+
+    @property
+    def bed_info(self):
+        """The bed_info variables (read once)."""
+        if self._bed_info is None:
+            f = self.bed_info_file
+            if f is None:
+                self._bed_info = {}
+            else:
+                p = pathlib.Path(f) if pathlib.Path(f).is_absolute() else self.base / f
+                if not p.exists():
+                    raise SceneError(f"{self.where('bed_info')}: bed_info '{f}' not found "
+                                     f"(looked for {p})")
+                from .beds import read_info
+                self._bed_info = read_info(p)
+        return self._bed_info
+
+    def _from_bed(self, key):
+        """The scene's value of key, else the bed's (bed_info), else None."""
+        if self.has(key):
+            return _number(self.get(key))
+        var = FROM_BED_INFO[key]
+        v = self.bed_info.get(var)
+        return None if v is None else float(v)
+
+    @property
+    def dplus(self):
+        d = self._from_bed("dplus")
+        if d is None:
+            raise SceneError(f"{self.source}: no dplus: set 'dplus D' or a bed_info with "
+                             f"swimmer_dplus")
+        return d
+
+    @property
+    def period(self):
+        """T: the scene's period, or D+/(4F) from its frequency."""
+        if self.has("period"):
+            return _number(self.get("period"))
+        if self.has("frequency"):
+            return self.dplus / (4.0 * _number(self.get("frequency")))
+        raise SceneError(f"{self.source}: the swimmer needs 'period T' or 'frequency F'")
+
+    @property
+    def frequency(self):
+        if self.has("frequency"):
+            return _number(self.get("frequency"))
+        return self.dplus / (4.0 * self.period)
+
+    @property
+    def run_strokes(self):
+        return int(self.get("run_strokes", "1"))
+
+    @property
+    def frames(self):
+        return int(self.get("frames", "1"))
+
+    @property
+    def lid(self):
+        return _switch(self.get("lid", "off"))
+
+    @property
+    def swimmer(self):
+        return _switch(self.get("swimmer", "off"))
+
+    @property
+    def start(self):
+        return _number(self.get("start", "0"))
+
+    def output(self, key, engine):
+        """The file an engine writes for an output key (None: off)."""
+        defaults = {"strokes": "strokes.txt", "dump": f"dump.{self.name}.lammpstrj",
+                    "thermo": "thermo.edmd"}
+        name = self.get(key, defaults.get(key))
+        if name is None or name == "none":
+            return None
+        if engine == "edmd" and key != "thermo":
+            stem, ext = os.path.splitext(name)
+            return stem + ".edmd"
+        return name
+
+    # ---- output -------------------------------------------------------------
+
+    def to_text(self):
+        """The scene file text (description, keys in order, their comments)."""
+        lines = [f"# {d}".rstrip() for d in self.description]
+        if lines:
+            lines.append("")
+        for key, (text, _, comment) in self._keys.items():
+            line = f"{key} {text}"
+            if comment:
+                line = f"{line:<27} # {comment}"
+            lines.append(line)
+        return "\n".join(lines) + "\n"
+
+    def to_file(self, path):
+        pathlib.Path(path).write_text(self.to_text())
+
+    def edmd_keys(self, legacy=None):
+        """The EDMD scene as an ordered dict key -> text (validated by sandswim._edmd)."""
+        return {k: v[0] for k, v in self._edmd_items(legacy)}
+
+    def _edmd_items(self, legacy=None):
+        legacy = legacy_names() if legacy is None else legacy
+        items = []
+        for key, (text, _, comment) in self._keys.items():
+            if key in DEM_KEYS or key in SCENE_KEYS or key in ("strokes", "dump", "thermo",
+                                                               "checkpoint"):
+                continue
+            if key == "bed_info" and legacy:
+                continue
+            name = CANONICAL_EDMD.get(key, key) if legacy and key in CANONICAL_EDMD else key
+            items.append((name, (text, comment)))
+            if key == "data" and not self.has("bed_info") and not legacy:
+                items.append(("bed_info", (self.bed_info_file,
+                                           "the bed's numbers: lid, swimmer IDs and D+")))
+        if legacy:
+            # bed_info resolved here, as the EDMD engine does from the design on
+            wanted = ["anterior", "posterior", "dplus"] if self.swimmer else []
+            if self.lid:
+                wanted += ["lid_height", "lid_density"]
+            for key in wanted:
+                if not self.has(key) and FROM_BED_INFO[key] in self.bed_info:
+                    v = self.bed_info[FROM_BED_INFO[key]]
+                    items.append((key, (_fmt(v), f"{FROM_BED_INFO[key]} of "
+                                                 f"{self.bed_info_file} (bed_info)")))
+        if self.swimmer and not self.has("period"):
+            src = "dplus" if self.has("dplus") else \
+                f"bed_info swimmer_dplus {_fmt(self.dplus)}"
+            items.append(("period", (_fmt(self.period),
+                                     f"T = D+/(4F): {src}, F {self.get('frequency')}")))
+        if self.swimmer:
+            items.append(("run_time", (_fmt(self.start + 4.0 * self.period * self.run_strokes),
+                                       f"{self.run_strokes} strokes of 4T" +
+                                       (f" after the start {self.get('start')}"
+                                        if self.start else ""))))
+            items.append(("strokes", (self.output("strokes", "edmd"), "one row per stroke")))
+        thermo_every = self.get("thermo_every")
+        if thermo_every is None and self.swimmer:
+            items.append(("thermo_every", (_fmt(self.period), "once a phase")))
+        if self.output("thermo", "edmd"):
+            items.append(("thermo", (self.output("thermo", "edmd"), "")))
+        dump = self.output("dump", "edmd")
+        if dump and self.swimmer:
+            items.append(("dump_every", (_fmt(self.period / self.frames),
+                                         f"{self.frames} frame(s) a phase")))
+            items.append(("dump", (dump, "LAMMPS text dump")))
+        if self.has("checkpoint"):
+            items.append(("checkpoint", (self.output("checkpoint", "edmd"), "")))
+        # the one parser: every key, together (a canonical name this build does not
+        # know yet is checked under its old spelling; bed_info was checked above)
+        mod = _edmd()
+        known = set(mod.scene_keys())
+        check = {}
+        for k, v in items:
+            if k not in known and k in CANONICAL_EDMD:
+                if CANONICAL_EDMD[k] is None:
+                    continue
+                k = CANONICAL_EDMD[k]
+            check[k] = v[0]
+        try:
+            mod.scene_text(check)
+        except mod.InputError as e:
+            raise SceneError(f"{self.source}: the EDMD scene: {e}") from None
+        return items
+
+    def edmd_scene(self, legacy=None):
+        """The EDMD scene file text (docs/edmd.md)."""
+        src = self._src_name()
+        edmd_file = f"{self.name}.edmd"
+        out = [f"# {d}".rstrip() for d in self.description]
+        out += [
+            "#",
+            f"# The EDMD scene of {src}, written by",
+            f"#   python -m sandswim.scene edmd {src} > {edmd_file}",
+            f"# (edit {src} and regenerate; tests/python/test_scene.py checks that the",
+            "# committed one is current).",
+            "#",
+            f"#   {self._bin('sandswim-edmd')} {edmd_file}"
+            f"{' ' * max(1, 27 - len(edmd_file))}# {self.run_strokes} strokes",
+            f"#   {self._bin('sandswim-edmd')} {edmd_file} --set period=6",
+            "",
+        ]
+        for key, (text, comment) in self._edmd_items(legacy):
+            line = f"{key} {text}"
+            if comment:
+                line = f"{line:<27} # {comment}"
+            out.append(line)
+        return "\n".join(out) + "\n"
+
+    def _src_name(self):
+        return pathlib.Path(self.source).name if self.source != "Scene()" else \
+            f"{self.name}.scene"
+
+    def _rel(self, path):
+        """path relative to the scene's folder when both are in one tree, else absolute."""
+        path = pathlib.Path(path).resolve()
+        base = self.base.resolve()
+        try:
+            common = os.path.commonpath([path, base])
+        except ValueError:
+            return str(path)
+        if common == os.sep:
+            return str(path)
+        return os.path.relpath(path, base)
+
+    def _bin(self, exe):
+        return os.path.join(self._rel(_source_dir() / "build"), exe)
+
+    def _preset_values(self):
+        from .presets import read_preset
+        p = _source_dir() / "potentials" / f"{self.get('preset', 'medium')}.lmp"
+        return read_preset(p) if p.exists() else {}
+
+    def _deck_checks(self):
+        """Keys the deck cannot honour: an error rather than a silent difference."""
+        for key, default in DECK_DEFAULT_ONLY.items():
+            if self.has(key) and (default is None or self.get(key) != default):
+                raise SceneError(f"{self.where(key)}: key '{key}' {self.get(key)} has no "
+                                 f"counterpart in the LAMMPS deck (only its default there)")
+        if self.has("restitution_grain"):
+            e = _number(self.get("restitution_grain"))
+            want = self._preset_values().get("restitution_grain", 0.7)
+            if e != want:
+                raise SceneError(
+                    f"{self.where('restitution_grain')}: key 'restitution_grain' "
+                    f"{self.get('restitution_grain')}: the DEM's preset "
+                    f"{self.get('preset', 'medium')} gives {_fmt(want)} (potentials/)")
+        if not self.swimmer:
+            raise SceneError(f"{self.source}: the deck drives a swimmer: set 'swimmer on'")
+        if not self.has("data"):
+            raise SceneError(f"{self.source}: no data file: set 'data FILE'")
+
+    def lammps_deck(self, legacy=None):
+        """The LAMMPS deck: plain input a user can read and edit."""
+        legacy = legacy_names() if legacy is None else legacy
+        self._deck_checks()
+        kw = (lambda k: FIX_ALIASES.get(k, k)) if legacy else (lambda k: k)
+        name, src = self.name, self._src_name()
+        label = name.replace("_", " ")
+        deck_file = f"in.{name}"
+        lmp = self._bin("lmp_sandswim")
+        data = self.get("data")
+        pot = self._rel(_source_dir() / "potentials")
+        lid = self.lid
+        gravity = _number(self.get("gravity", "0"))
+        paper = self.get("paper_bed")
+        start = self.start
+        V = []    # lines
+
+        def add(*lines):
+            V.extend(lines)
+
+        add(*[f"# {d}".rstrip() for d in self.description])
+        add("#",
+            f"# The LAMMPS deck of {src}, written by",
+            f"#   python -m sandswim.scene deck {src} > {deck_file}",
+            f"# (edit {src} and regenerate, or edit this deck; tests/python/test_scene.py",
+            "# checks that the committed one is current).",
+            "#",
+            f"#   {lmp} -in {deck_file}"
+            f"{' ' * max(1, 28 - len(deck_file))}# D+ = {_fmt(self.dplus)}, "
+            f"{self.run_strokes} strokes at F = {_fmt(self.frequency)}",
+            f"#   {lmp} -in {deck_file} -var deflate 0.25  # fast deflation (direction trick)"
+            if self.has("deflate") else
+            f"#   {lmp} -in {deck_file} -var strokes 6 -var frequency 0.25")
+        if paper:
+            add(f"#   mpirun -np 8 {lmp} -in {deck_file} -var scale paper   # D+ = 20 "
+                "(see README.md)")
+        add(f"#   {lmp} -in {deck_file} -var strokes 1 -var frequency 1 -var image no"
+            "   # CI: one fast stroke",
+            "#",
+            f"# One row per stroke on screen and in {self.output('strokes', 'lammps')}: dx, W, "
+            "V = dx/4T, E = S dx/W.",
+            "",
+            "units           lj",
+            "dimension       2",
+            "atom_style      sphere",
+            "atom_modify     map array",
+            "boundary        p fm p",
+            "comm_modify     vel yes",
+            "",
+            "# ---- knobs (override with -var NAME VALUE) ---------------------------------",
+            f"variable        potentials index {pot}")
+        if paper:
+            p = paper[2:] if paper.startswith("~/") else paper
+            add(f"variable        scale index small              # small: {data} "
+                f"(D+ = {_fmt(self.dplus)}); paper: D+ = 20",
+                "variable        home getenv HOME",
+                f"variable        paper_bed index {'${home}/' + p if paper.startswith('~/') else p}")
+        def knob(name, value, comment=""):
+            line = f"variable        {name} index {value}"
+            return f"{line:<47}# {comment}" if comment else line
+
+        add(knob("bed", data, "a bed with a swimmer (python -m sandswim.beds)"))
+        bed_info = self.bed_info_file
+        own_info = bed_info != data + ".lmp"
+        if own_info:
+            add(knob("bed_info", bed_info, "its numbers (the bed tool's FILE.lmp)"))
+        add(knob("contacts", self.get("preset", "medium"),
+                 "contact preset: soft, medium, stiff, hard (potentials/)"),
+            knob("strokes", self.run_strokes),
+            knob("frequency", _fmt(self.frequency), "F = D+/4T"),
+            knob("deflate", self.get("deflate", "1"),
+                 "deflation time / T; < 1 is the fast-deflation stroke"),
+            knob("steps", 0, "> 0: this many steps instead of the strokes"),
+            knob("timestep", self.get("timestep", "0"),
+                 "0: the preset's dt_preset; rounded to whole steps a stroke"),
+            knob("image", "yes" if _switch(self.get("image", "yes")) else "no",
+                 "PNG pictures from dump image"),
+            knob("frames", self.frames, "dump/image frames per phase T"))
+        if start:
+            add(knob("start", self.get("start"), "the stroke clock starts at this time"))
+        if paper:
+            add('if "${scale} == paper" then "variable bed delete" '
+                '"variable bed index ${paper_bed}"')
+        add("",
+            "# ---- the bed, its numbers, and its contact preset --------------------------",
+            "read_data       ${bed}",
+            "include         ${bed_info}" if own_info else "include         ${bed}.lmp",
+            "include         ${potentials}/${contacts}.lmp",
+            "group           grains type 1",
+            "group           swimmer type 2",
+            "",
+            "pair_style      granular",
+            "pair_coeff      * * hooke ${kn_grain} ${tsuji_grain} damping tsuji tangential "
+            "linear_nohistory 0 0",
+            "# swimmer pairs are excluded by fix swimmer, which owns those contacts; the",
+            "# small cutoff keeps the neighbor bins the bed's",
+            "pair_coeff      * 2 hooke ${kn_swimmer} 0.0 damping velocity tangential "
+            "linear_nohistory 0 0 cutoff 0.5",
+            "neighbor        0.3 bin",
+            "neigh_modify    every 1 delay 0 check yes",
+            "",
+            "# ---- stroke timing: a whole number of steps per stroke ---------------------")
+        add("variable        dplus equal " +
+            (self.get("dplus") if self.has("dplus") else "${swimmer_dplus}"),
+            "variable        period equal v_dplus/(4.0*${frequency})",
+            'if "${timestep} == 0" then "variable dt_max equal ${dt_preset}" &',
+            '  else "variable dt_max equal ${timestep}"',
+            "# a multiple of 4 x frames, so that every dump frame falls on a phase end",
+            "# or a whole fraction of a phase, and the last frame is the final state",
+            "variable        stroke_steps equal "
+            "ceil(4.0*v_period/${dt_max}/(4.0*${frames}))*4*${frames}",
+            "variable        phase_steps equal v_stroke_steps/4",
+            "variable        dt equal 4.0*v_period/v_stroke_steps",
+            "timestep        ${dt}")
+        if start:
+            add("# the clock starts after start_steps steps (start rounded to whole steps)",
+                "variable        start_steps equal round(${start}/v_dt)",
+                'if "${steps} == 0" then "variable nrun equal '
+                '${start_steps}+${strokes}*${stroke_steps}" &',
+                '  else "variable nrun equal ${steps}"')
+        else:
+            add('if "${steps} == 0" then "variable nrun equal ${strokes}*${stroke_steps}" &',
+                '  else "variable nrun equal ${steps}"')
+        add("variable        frame_steps equal v_phase_steps/${frames}",
+            "",
+            "# ---- the scene: swimmer, integrator, gravity, walls -------------------------")
+        anterior = self.get("anterior") if self.has("anterior") else "${swimmer_anterior}"
+        kn = self.get("kn") if self.has("kn") else "${kn_swimmer}"
+        extra = []
+        for key in FIX_SWIMMER_OPTIONAL:
+            if self.has(key):
+                extra.append(f"{kw(key)} {self.get(key)}")
+        if start:
+            extra.append("start ${start}")
+        extra.append(f"{kw('strokes')} {self.output('strokes', 'lammps')}")
+        add("fix             sw swimmer swimmer dplus ${dplus} period ${period} "
+            f"kn {kn} &",
+            f"                anterior {anterior} deflate ${{deflate}} " + " ".join(extra))
+        add("fix             integrate all nve/sphere disc",
+            "fix             twod all enforce2d")
+        if gravity > 0.0:
+            add(f"fix             gravity all gravity {self.get('gravity')} vector 0 -1 0")
+        add("fix             bottom all wall/gran granular hooke ${kn_wall} 0.0 damping "
+            "velocity &",
+            "                tangential linear_nohistory 0 0 yplane 0.0 NULL")
+        if lid:
+            dens = self.get("lid_density", "${bed_lid_density}")
+            height = self.get("lid_height", "${bed_lid_height}")
+            vel = self.get("lid_velocity", "${bed_lid_velocity}")
+            rest = f" restitution {self.get('lid_restitution')}" \
+                if self.has("lid_restitution") else ""
+            add(f"fix             lid all wall/lid kn ${{kn_wall}} density {dens} &",
+                f"                height {height} velocity {vel}{rest}")
+        if self.has("tc"):
+            add(f"# tc {self.get('tc')}: the TC model is the EDMD engine's; the DEM has no "
+                "counterpart")
+        if not lid:
+            add(*FREE_SURFACE_BLOCK)
+        add("",
+            "# ---- output -----------------------------------------------------------------",
+            "# f_sw: [1] stroke [2] phase [3] L [5] D_A [6] D_P; last stroke [23] dx [24] W "
+            "[25] V [26] E [27] F")
+        if lid:
+            add("# f_lid: [1] height [2] velocity [4] pressure")
+        add("# the stroke number from the step count (fix swimmer's f_sw[1] may still read",
+            "# the last stroke at its final step: its clock step*dt can fall short by "
+            "round-off)")
+        s0 = "${start_steps}+" if start else ""
+        sstep = "(step-v_start_steps)" if start else "step"
+        stroke_no = f"floor({sstep}/v_stroke_steps)"
+        if start:
+            add("variable        next_stroke equal ${start_steps}+"
+                "(floor((step-${start_steps})/${stroke_steps})+1)*${stroke_steps}")
+        else:
+            add("variable        next_stroke equal (floor(step/${stroke_steps})+1)*"
+                "${stroke_steps}")
+        row = (f'"stroke $({stroke_no}:%3.0f)  dx $(f_sw[23]:%9.5f)  W $(f_sw[24]:%11.4f)  '
+               'V $(f_sw[25]:%9.6f)  E $(f_sw[26]:%9.5f)  ')
+        if lid:
+            row += '(F $(f_sw[27]:%.4f))"'
+        else:
+            row += ('y $(v_swimmer_height:%.3f)  burial $(v_burial:%6.3f)  '
+                    'dip $(v_dip:%6.3f)"')
+        add("fix             report all print v_next_stroke &",
+            f"  {row} &",
+            "  screen yes")
+        if lid:
+            add("thermo_style    custom step time f_sw[1] f_sw[2] f_sw[3] f_sw[5] f_sw[6] "
+                "f_lid[1] f_lid[4] ke")
+        else:
+            add("thermo_style    custom step time f_sw[1] f_sw[2] f_sw[3] f_sw[5] f_sw[6] "
+                "v_swimmer_height v_burial v_dip ke")
+        add("thermo_modify   norm no flush yes")
+        if self.has("thermo_every"):
+            add(f"variable        thermo_every equal round({self.get('thermo_every')}/v_dt)")
+        else:
+            add("variable        thermo_every index ${phase_steps}")
+        add("thermo          ${thermo_every}")
+        dump = self.output("dump", "lammps")
+        if dump:
+            add(f"dump            traj all custom ${{frame_steps}} {dump} id type radius "
+                "x y vx vy")
+        add("# the picture: disks at their real diameters, the swimmer red, framed on the box",
+            "variable        img_h equal 2*ceil(600*ly/lx)",
+            "variable        img_zoom equal 1150*sqrt(lx*lx+ly*ly+lz*lz)/(0.63*lx*v_img_h)",
+            'if "${image} == yes" then &',
+            f'  "dump img all image ${{frame_steps}} {name}.*.png type diameter size 1200 '
+            '${img_h} zoom ${img_zoom} box no 0.0" &',
+            '  "dump_modify img acolor 1 tan acolor 2 red backcolor white pad 6"')
+        if self.has("checkpoint"):
+            every = self.get("checkpoint_every", "0")
+            add(f"# a restart file every {every} time units (read_restart continues the "
+                "stroke file)",
+                f"variable        restart_steps equal round({every}/v_dt)",
+                f"restart         ${{restart_steps}} {self.output('checkpoint', 'lammps')}")
+        add("",
+            f'print           "{label}: D+ ${{dplus}}, T ${{period}}, F ${{frequency}}, '
+            'dt ${dt}, ${nrun} steps, preset ${preset}, phi ${bed_phi}, deflate ${deflate}"',
+            "run             ${nrun}")
+        if lid:
+            add(f'print           "{label}: done after $({stroke_no}:%.0f) strokes; '
+                'no-slip line V = 1.25 F = $(1.25*v_frequency:%.5f)"')
+        else:
+            add(f'print           "{label}: done after $({stroke_no}:%.0f) strokes; '
+                'swimmer height $(v_swimmer_height:%.3f), burial $(v_burial:%.3f), '
+                'surface dip $(v_dip:%.3f)"')
+        del s0
+        return "\n".join(V) + "\n"
+
+    # ---- running --------------------------------------------------------------
+
+    def write_engine_file(self, engine, legacy=None):
+        """Write in.<name> or <name>.edmd into the scene's folder; returns its path."""
+        if engine == "lammps":
+            path = self.base / f"in.{self.name}"
+            path.write_text(self.lammps_deck(legacy))
+        elif engine == "edmd":
+            path = self.base / f"{self.name}.edmd"
+            path.write_text(self.edmd_scene(legacy))
+        else:
+            raise SceneError(f"engine '{engine}' is lammps or edmd")
+        return path
+
+    def command(self, engine, np=1, args=(), legacy=None):
+        """(argv, cwd) that runs this scene in an engine; writes the engine's file."""
+        build = _source_dir() / "build"
+        try:
+            from . import _paths
+            build = pathlib.Path(_paths.BUILD_DIR)
+        except ImportError:
+            pass
+        path = self.write_engine_file(engine, legacy)
+        if engine == "lammps":
+            argv = [str(build / "lmp_sandswim"), "-in", path.name, *args]
+            if np > 1:
+                argv = ["mpirun", "-np", str(np), *argv]
+        else:
+            if np > 1:
+                raise SceneError("the EDMD engine runs on one core: no --np")
+            argv = [str(build / "sandswim-edmd"), path.name, *args]
+        return argv, self.base
+
+    def run(self, engine, np=1, args=(), legacy=None, **kw):
+        argv, cwd = self.command(engine, np, args, legacy)
+        return subprocess.run(argv, cwd=cwd, **kw)
+
+
+# the free surface: h(x) and its dip over the swimmer (the deck of a scene without lid)
+FREE_SURFACE_BLOCK = [
+    "",
+    "# ---- the free surface and its dip over the swimmer ---------------------------",
+    "# h(x): the top of the highest grain in each column 2 wide",
+    "compute         radius grains property/atom radius",
+    "variable        top atom y+c_radius",
+    "# stored each step by a fix, so that no atom-style variable runs inside the",
+    "# vector-style formulas below (this LAMMPS then refuses global vectors)",
+    "fix             top grains ave/atom 1 1 1 v_top",
+    "compute         columns grains chunk/atom bin/1d x lower 2.0 units box",
+    "compute         surface grains reduce/chunk columns max f_top",
+    "# column centres, from the leftmost grain centre of each column (each holds some)",
+    "compute         grain_x grains property/atom x",
+    "compute         column_min_x grains reduce/chunk columns min c_grain_x",
+    "# the swimmer: bond midpoint (minimum image in x), horizontal reach, highest top",
+    "variable        gap equal x[${swimmer_anterior}]-x[${swimmer_posterior}]",
+    "variable        mid_x equal x[${swimmer_posterior}]+0.5*(v_gap-lx*round(v_gap/lx))",
+    "variable        reach equal 0.5*abs(v_gap-lx*round(v_gap/lx))+0.25*(f_sw[5]+f_sw[6]+"
+    "abs(f_sw[5]-f_sw[6]))+2.0",
+    "variable        top_a equal y[${swimmer_anterior}]+0.5*f_sw[5]",
+    "variable        top_p equal y[${swimmer_posterior}]+0.5*f_sw[6]",
+    "variable        swimmer_top equal 0.5*(v_top_a+v_top_p+abs(v_top_a-v_top_p))",
+    "variable        swimmer_height equal (xcm(swimmer,y))",
+    "# columns over the swimmer (its reach, padded by one column) and the far field",
+    "variable        column_x vector 0*c_column_min_x[1]+2.0*floor(c_column_min_x/2.0)+1.0",
+    "variable        column_dx vector v_column_x-v_mid_x-lx*round((v_column_x-v_mid_x)/lx)",
+    "variable        near vector abs(v_column_dx)<=v_reach",
+    "# (an indexed reference first invokes a chunk compute whose length is not known before)",
+    "variable        h_near vector 0*c_surface[1]+c_surface+1.0e6*(1-v_near)",
+    "variable        h_far vector (1-v_near)*c_surface",
+    "variable        far vector 1-v_near",
+    "variable        far_surface equal sum(v_h_far)/sum(v_far)",
+    "# burial: how far the swimmer's top lies below the far-field surface; the dip",
+    "# (far-field mean minus the lowest column over the swimmer) is reported only",
+    "# while the swimmer is buried by at least one grain diameter, -1 otherwise:",
+    "# a disk sticking out leaves missing grains, not a dip made by voids",
+    "variable        burial equal v_far_surface-v_swimmer_top",
+    "variable        buried equal v_burial>=1.0",
+    "variable        dip equal v_buried*(v_far_surface-min(v_h_near))-(1-v_buried)",
+    "fix             profile grains ave/time ${phase_steps} 1 ${phase_steps} c_surface "
+    "mode vector &",
+    "                file surface.txt",
+]
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(
+        prog="python -m sandswim.scene",
+        description="One scene, both engines: write the LAMMPS deck or the EDMD scene of a "
+                    "scene file, or run it (in the scene's folder).")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    for cmd, what in (("deck", "the LAMMPS deck"), ("edmd", "the EDMD scene file"),
+                      ("check", "only check the scene")):
+        p = sub.add_parser(cmd, help=f"print {what}")
+        p.add_argument("scene")
+        p.add_argument("--legacy", action="store_true",
+                       help="old keyword spellings, bed_info resolved here "
+                            "(also SANDSWIM_LEGACY_NAMES=1)")
+    p = sub.add_parser("run", help="write the engine's file next to the scene and run it")
+    p.add_argument("--engine", choices=("lammps", "edmd"), required=True)
+    p.add_argument("--np", type=int, default=1, help="MPI ranks (LAMMPS)")
+    p.add_argument("--legacy", action="store_true")
+    p.add_argument("--dry-run", action="store_true", help="print the command only")
+    p.add_argument("scene")
+    p.add_argument("args", nargs=argparse.REMAINDER,
+                   help="passed to the engine (e.g. -var strokes 1, --run-time 6)")
+    a = ap.parse_args(argv)
+    legacy = True if a.legacy else None
+    try:
+        scene = Scene.from_file(a.scene)
+        if a.cmd == "deck":
+            sys.stdout.write(scene.lammps_deck(legacy))
+        elif a.cmd == "edmd":
+            sys.stdout.write(scene.edmd_scene(legacy))
+        elif a.cmd == "check":
+            scene.lammps_deck(legacy)
+            scene.edmd_scene(legacy)
+            print(f"{a.scene}: ok")
+        else:
+            args = a.args[1:] if a.args[:1] == ["--"] else a.args
+            if a.dry_run:
+                argv, cwd = scene.command(a.engine, a.np, args, legacy)
+                print(f"cd {shlex.quote(str(cwd))} && {shlex.join(argv)}")
+                return 0
+            return scene.run(a.engine, a.np, args, legacy).returncode
+    except SceneError as e:
+        print(f"ERROR: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

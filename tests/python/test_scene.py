@@ -1,0 +1,235 @@
+"""sandswim.scene: one scene description, the LAMMPS deck and the EDMD scene from it.
+
+- The committed examples (examples/bulk/in.bulk, bulk.edmd,
+  examples/free_surface/in.free_surface, free_surface.edmd) are the
+  generator's output of bulk.scene and free_surface.scene, byte for byte.
+  SANDSWIM_REGENERATE=1 rewrites them instead of failing.
+- Bad scenes fail with a message naming file:line, the key and the value;
+  EDMD keys are judged by the EDMD engine's own parser (sandswim._edmd).
+- No number is copied: the EDMD scene names bed_info (or, behind the
+  SANDSWIM_LEGACY_NAMES switch, carries the bed's numbers exactly).
+"""
+
+import os
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+from conftest import SOURCE, env_with_python
+
+pytest.importorskip("sandswim._edmd")
+from sandswim import beds  # noqa: E402
+from sandswim import scene as scn  # noqa: E402
+from sandswim.scene import Scene, SceneError  # noqa: E402
+
+EXAMPLES = SOURCE / "examples"
+GENERATED = [("bulk", "in.bulk", "lammps"), ("bulk", "bulk.edmd", "edmd"),
+             ("free_surface", "in.free_surface", "lammps"),
+             ("free_surface", "free_surface.edmd", "edmd")]
+
+
+def generate(folder, engine):
+    s = Scene.from_file(EXAMPLES / folder / f"{folder}.scene")
+    # the committed files are the design's spelling, whatever the switch says
+    return s.lammps_deck(legacy=False) if engine == "lammps" else s.edmd_scene(legacy=False)
+
+
+@pytest.mark.parametrize("folder,name,engine", GENERATED)
+def test_committed_examples_are_the_generators_output(folder, name, engine):
+    # reference: the generator's text; tolerance: none (byte for byte)
+    text = generate(folder, engine)
+    path = EXAMPLES / folder / name
+    if os.environ.get("SANDSWIM_REGENERATE") == "1":
+        path.write_text(text)
+    assert path.read_text() == text, (
+        f"{path} is not the output of {folder}.scene: regenerate with "
+        f"SANDSWIM_REGENERATE=1 (or python -m sandswim.scene)")
+
+
+def test_frequency_gives_the_period_from_the_beds_dplus():
+    # reference: T = D+/(4F) with D+ = swimmer_dplus of data.bulk.lmp (6), F = 0.125
+    s = Scene.from_file(EXAMPLES / "bulk" / "bulk.scene")
+    info = beds.read_info(EXAMPLES / "bulk" / "data.bulk.lmp")
+    assert s.dplus == info["swimmer_dplus"] == 6.0
+    assert s.period == 12.0 and s.frequency == 0.125
+    keys = s.edmd_keys(legacy=False)
+    assert keys["period"] == "12" and keys["run_time"] == "144"     # 3 strokes of 4T
+
+
+def test_edmd_scene_names_the_bed_info_and_copies_no_number():
+    s = Scene.from_file(EXAMPLES / "bulk" / "bulk.scene")
+    keys = s.edmd_keys(legacy=False)
+    assert keys["bed_info"] == "data.bulk.lmp" and keys["data"] == "data.bulk"
+    for key in ("anterior", "posterior", "lid_height", "lid_density", "dplus"):
+        assert key not in keys, key
+    # the files both engines write differ by extension only
+    assert keys["strokes"] == "strokes.edmd" and "strokes strokes.txt" in s.lammps_deck(False)
+
+
+def test_legacy_switch_resolves_bed_info_exactly():
+    # reference: the values of data.bulk.lmp; tolerance: none (the text reads back equal)
+    s = Scene.from_file(EXAMPLES / "bulk" / "bulk.scene")
+    info = beds.read_info(EXAMPLES / "bulk" / "data.bulk.lmp")
+    keys = s.edmd_keys(legacy=True)
+    assert "bed_info" not in keys
+    assert int(keys["anterior"]) == info["swimmer_anterior"]
+    assert int(keys["posterior"]) == info["swimmer_posterior"]
+    assert float(keys["lid_height"]) == info["bed_lid_height"]
+    assert float(keys["lid_density"]) == info["bed_lid_density"]
+
+
+def test_deck_uses_canonical_keywords_and_the_switch_the_aliases():
+    s = Scene.from_file(EXAMPLES / "bulk" / "bulk.scene")
+    s.set("bond_k", 2.0e4).set("swimmer_density", 0.5).set("restitution_swimmer", 0.9)
+    s.set("swimmer_mass", "fixed").set("lid_restitution", 0.8)
+    deck = s.lammps_deck(legacy=False)
+    fix = [ln for ln in deck.splitlines() if "anterior ${swimmer_anterior}" in ln][0]
+    for word in ("bond_k 20000", "swimmer_density 0.5", "restitution_swimmer 0.9",
+                 "swimmer_mass fixed", "strokes strokes.txt"):
+        assert word in fix, (word, fix)
+    assert "restitution 0.8" in [ln for ln in deck.splitlines() if "height " in ln][0]
+    old = s.lammps_deck(legacy=True)
+    fix = [ln for ln in old.splitlines() if "anterior ${swimmer_anterior}" in ln][0]
+    for word in ("K 20000", "density 0.5", "restitution 0.9", "mass fixed", "file strokes.txt"):
+        assert word in fix, (word, fix)
+    # the EDMD side: lid_restitution (canonical) or restitution_lid (the switch)
+    assert s.edmd_keys(legacy=False)["lid_restitution"] == "0.8"
+    assert s.edmd_keys(legacy=True)["restitution_lid"] == "0.8"
+
+
+def test_scene_values_become_the_decks_index_defaults():
+    s = Scene.from_file(EXAMPLES / "free_surface" / "free_surface.scene")
+    s.set("run_strokes", 5).set("frequency", 0.25).set("deflate", 0.5).set("preset", "stiff")
+    s.set("timestep", 2e-5).set("frames", 2).set("image", "no")
+    deck = s.lammps_deck(legacy=False)
+    for line in ("variable        strokes index 5", "variable        frequency index 0.25",
+                 "variable        deflate index 0.5", "variable        contacts index stiff",
+                 "variable        timestep index 2e-05", "variable        frames index 2",
+                 "variable        image index no"):
+        assert line in deck, line
+    assert "wall/lid" not in deck and "far_surface" in deck     # a free surface
+
+
+def test_start_and_checkpoint_reach_both_engines():
+    s = Scene.from_file(EXAMPLES / "bulk" / "bulk.scene")
+    s.set("start", 1.5).set("checkpoint_every", 24).set("checkpoint", "state.restart")
+    deck = s.lammps_deck(legacy=False)
+    assert "start ${start}" in deck and "variable        start index 1.5" in deck
+    assert "restart         ${restart_steps} state.restart" in deck
+    keys = s.edmd_keys(legacy=False)
+    assert keys["start"] == "1.5" and keys["run_time"] == "145.5"
+    assert keys["checkpoint"] == "state.edmd" and keys["checkpoint_every"] == "24"
+    assert s.edmd_keys(legacy=True)["swimmer_start"] == "1.5"
+    # the documented alias is read as the canonical name
+    t = Scene.from_text("swimmer_start 2\nrestitution_lid 0.5\n")
+    assert t.get("start") == "2" and t.get("lid_restitution") == "0.5"
+
+
+def write_scene(tmp_path, text):
+    p = tmp_path / "x.scene"
+    p.write_text(text)
+    return p
+
+
+@pytest.mark.parametrize("text,message", [
+    ("gravity 1\nbogus 3\n", "x.scene:2: unknown key 'bogus'"),
+    ("gravity 1\n\ntc -1\n", "x.scene:3: key 'tc' must not be negative, got -1"),
+    ("restitution_grain 1.5\n", "x.scene:1: key 'restitution_grain'"),
+    ("preset rubber\n", "x.scene:1: key 'preset' is soft, medium, stiff or hard, got 'rubber'"),
+    ("timestep -1e-4\n", "x.scene:1: key 'timestep' must be 0 (the preset's) or positive, "
+                         "got '-1e-4'"),
+    ("frames 0\n", "x.scene:1: key 'frames' must be at least 1, got '0'"),
+    ("run_strokes two\n", "x.scene:1: key 'run_strokes' needs a whole number, got 'two'"),
+    ("image maybe\n", "x.scene:1: key 'image' is yes or no, got 'maybe'"),
+    ("kn 0\n", "x.scene:1: key 'kn' must be positive, got '0'"),
+    ("frequency 0.1\nperiod 2\n", "x.scene:1: key 'frequency' and key 'period' (at "),
+    ("gravity 1\ngravity 2\n", "x.scene:2: key 'gravity' given twice (first at "),
+    ("start 1\nswimmer_start 2\n", "x.scene:2: key 'start' given twice"),
+    ("run_time 10\n", "x.scene:1: key 'run_time' is set by the scene from run_strokes"),
+    ("dplus\n", "x.scene:1: key 'dplus' has no value"),
+    ("dplus 6 8\n", "x.scene:1: key 'dplus' takes one value, got also '8'"),
+])
+def test_bad_scene_names_file_line_key_and_value(tmp_path, text, message):
+    with pytest.raises(SceneError) as err:
+        Scene.from_file(write_scene(tmp_path, text))
+    assert message in str(err.value)
+
+
+def test_deck_refuses_what_it_cannot_honour(tmp_path):
+    base = (EXAMPLES / "bulk" / "bulk.scene").read_text()
+    for extra, message in (("restitution_grain 0.5\n", "the DEM's preset medium gives 0.7"),
+                           ("boundary_y periodic\n", "'boundary_y' periodic has no counterpart"),
+                           ("mass_rule area\n", None)):
+        text = base.replace("mass_rule volume", "") + extra if extra.startswith("mass_rule") \
+            else base + extra
+        s = Scene.from_text(text, base=EXAMPLES / "bulk", source="b.scene")
+        with pytest.raises(SceneError) as err:
+            s.lammps_deck(legacy=False)
+        assert (message or "'mass_rule' area has no counterpart") in str(err.value)
+
+
+def test_python_object_round_trips_through_a_file(tmp_path):
+    s = Scene(data="data.bulk", gravity=1.0, lid=True, swimmer=True, frequency=0.125,
+              run_strokes=2, bond_k=2e4, name="mine", base=EXAMPLES / "bulk")
+    assert s.keys() == {"data": "data.bulk", "gravity": "1", "lid": "on", "swimmer": "on",
+                        "frequency": "0.125", "run_strokes": "2", "bond_k": "20000"}
+    s.to_file(tmp_path / "mine.scene")
+    t = Scene.from_file(tmp_path / "mine.scene")
+    assert t.keys() == s.keys() and t.name == "mine"
+    with pytest.raises(SceneError, match=r"Scene\(\): key 'deflate' must be in \(0, 1\]"):
+        s.set("deflate", 2)
+    # the same scene, from Python or from the file, gives the same EDMD keys
+    t.base = s.base
+    assert t.edmd_keys(legacy=True) == s.edmd_keys(legacy=True)
+
+
+def run_cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "sandswim.scene", *args], cwd=cwd,
+                          capture_output=True, text=True, env=env_with_python(), timeout=120)
+
+
+def test_cli_writes_both_files_and_fails_cleanly(tmp_path):
+    folder = EXAMPLES / "bulk"
+    deck = run_cli("deck", "bulk.scene", cwd=folder)
+    assert deck.returncode == 0, deck.stderr
+    assert deck.stdout == Scene.from_file(folder / "bulk.scene").lammps_deck()
+    edmd = run_cli("edmd", "bulk.scene", cwd=folder)
+    assert edmd.returncode == 0 and edmd.stdout.startswith("# The paper's")
+    bad = run_cli("deck", str(write_scene(tmp_path, "tc nope\n")))
+    assert bad.returncode == 1
+    assert "ERROR: " in bad.stderr and "x.scene:1: key 'tc' needs a number, got 'nope'" in \
+        bad.stderr
+    dry = run_cli("run", "--engine", "lammps", "--np", "2", "--dry-run",
+                  str(folder / "bulk.scene"), "--", "-var", "strokes", "1")
+    assert dry.returncode == 0, dry.stderr
+    assert f"cd {folder}" in dry.stdout
+    assert "mpirun -np 2" in dry.stdout and "lmp_sandswim -in in.bulk -var strokes 1" in dry.stdout
+
+
+def test_generated_edmd_scene_loads_with_the_beds_numbers(tmp_path):
+    """The EDMD engine reads the generated scene and takes the lid height and the
+    swimmer's IDs from the bed (bed_info; with SANDSWIM_LEGACY_NAMES=1, from the
+    numbers the generator wrote).  Needs the EDMD branch's bed_info key unless
+    the switch is on."""
+    from sandswim import edmd
+    src = EXAMPLES / "bulk"
+    for f in ("bulk.scene", "data.bulk", "data.bulk.lmp"):
+        (tmp_path / f).write_bytes((src / f).read_bytes())
+    s = Scene.from_file(tmp_path / "bulk.scene")
+    path = s.write_engine_file("edmd")
+    sim = edmd.from_scene_file(path)
+    text = dict(ln.split(None, 1) for ln in sim.scene_text.splitlines() if ln.strip())
+    info = beds.read_info(src / "data.bulk.lmp")
+    assert int(text["anterior"]) == info["swimmer_anterior"]
+    assert int(text["posterior"]) == info["swimmer_posterior"]
+    assert float(text["period"]) == 12.0 and float(text["dplus"]) == 6.0
+    # relax raises the lid from the bed's height (docs/edmd.md): not below it
+    assert sim.lid_height >= info["bed_lid_height"]
+
+
+def test_module_doctest():
+    import doctest
+    failures, _ = doctest.testmod(scn)
+    assert failures == 0
