@@ -1,6 +1,13 @@
 """The example decks: examples/bulk/in.bulk and examples/free_surface/in.free_surface.
 
-- Shortened (-var steps), each deck runs to completion on 1 and 2 MPI ranks
+Both decks and both EDMD scenes are generated from examples/*/*.scene
+(sandswim.scene; tests/python/test_scene.py checks the committed files are
+current).  With SANDSWIM_LEGACY_NAMES=1 (the one switch of sandswim.scene)
+these tests run the scene's output in the old keyword spellings instead of
+the committed files: for a build without the canonical fix keywords and the
+EDMD bed_info key.
+
+- Shortened (-var strokes 1 -var frequency 1), each deck runs to completion on 1 and 2 MPI ranks
   with its committed bed, and writes its dump, its per-stroke file and a PNG
   in which the swimmer is coloured apart.
 - Physics (Shimada et al., Fig. 4): a swimmer in a stiff bulk bed (medium
@@ -18,9 +25,21 @@ from conftest import SOURCE, run_lammps
 
 sandswim = pytest.importorskip("sandswim")
 from sandswim import beds  # noqa: E402
+from sandswim.scene import Scene, legacy_names  # noqa: E402
 from sandswim.strokes import read_strokes  # noqa: E402
 
 DECKS = {"bulk": ("in.bulk", "data.bulk"), "free_surface": ("in.free_surface", "data.free_surface")}
+
+
+def scene(name):
+    return Scene.from_file(SOURCE / "examples" / name / f"{name}.scene")
+
+
+def deck_text(name):
+    """The committed deck, or (SANDSWIM_LEGACY_NAMES=1) the scene's deck in the old spellings."""
+    if legacy_names():
+        return scene(name).lammps_deck(legacy=True)
+    return (SOURCE / "examples" / name / DECKS[name][0]).read_text()
 
 
 def deck_args(name, bed=None, **var):
@@ -30,7 +49,7 @@ def deck_args(name, bed=None, **var):
             "-var", "bed", str(bed or src / data)]
     for k, v in var.items():
         args += ["-var", k, str(v)]
-    return (src / deck).read_text(), args
+    return deck_text(name), args
 
 
 RANK_RTOL_W, RANK_RTOL_DX, RANK_ATOL = 0.05, 0.30, 1e-3
@@ -139,8 +158,9 @@ def test_stiff_preset_swimmer_moves_forward_below_no_slip(tmp_path):
     assert np.all(rows[:, col["V"]] < 1.25 * frequency)
 
 
-EDMD_SCENES = {"bulk": ("bulk.edmd", "data.bulk"),
-               "free_surface": ("free_surface.edmd", "data.free_surface")}
+EDMD_SCENES = {"bulk": ("bulk.edmd", "data.bulk", "data.bulk.lmp"),
+               "free_surface": ("free_surface.edmd", "data.free_surface",
+                                "data.free_surface.lmp")}
 
 
 @pytest.mark.parametrize("name", sorted(EDMD_SCENES))
@@ -148,15 +168,17 @@ def test_scene_runs_in_the_edmd_engine(tmp_path, name):
     """examples/*/*.edmd: the same bed, swimmer, gravity (and lid) for the
     event-driven engine, one fast stroke (F = 1, as the CI deck runs): the
     DEM bed's overlaps relaxed away with the grain sizes kept, one stroke
-    row in the shared format, the energy balance closed."""
+    row in the shared format, the energy balance closed.  The engine reads
+    the swimmer's IDs and the lid from the bed's info file (bed_info)."""
     import shutil
     import subprocess
     from conftest import EDMD_CLI
-    from sandswim import edmd
 
     src = SOURCE / "examples" / name
     for f in EDMD_SCENES[name]:
         shutil.copy(src / f, tmp_path / f)
+    if legacy_names():
+        (tmp_path / EDMD_SCENES[name][0]).write_text(scene(name).edmd_scene(legacy=True))
     proc = subprocess.run([str(EDMD_CLI), EDMD_SCENES[name][0], "--set", "period=1.5",
                            "--set", "dump_every=0", "--run-time", "6"],
                           cwd=tmp_path, capture_output=True, text=True, timeout=600)
@@ -164,10 +186,36 @@ def test_scene_runs_in_the_edmd_engine(tmp_path, name):
     # the engine's log (stderr): the relaxation left no overlap
     assert "initial_overlap relax: " in proc.stderr and "-> none" in proc.stderr, proc.stderr
     assert "1 strokes completed" in proc.stdout, proc.stdout
-    rows = edmd.read_strokes(tmp_path / "strokes.edmd")
-    assert rows["engine"] == "edmd" and list(rows["stroke"]) == [1.0]
-    assert rows["params"]["dplus"] == 6.0
+    rows = read_strokes(tmp_path / "strokes.edmd")
+    assert rows.engine == "edmd" and list(rows["stroke"]) == [1.0]
+    assert rows.params["dplus"] == 6.0
     assert rows["F"][0] == pytest.approx(1.0)
     assert rows["V"][0] == pytest.approx(rows["dx"][0] / 6.0)
     residual, total = map(float, re.search(r"energy residual (\S+) of (\S+)", proc.stdout).groups())
     assert abs(residual) < 1e-12 * total, proc.stdout
+
+
+@pytest.mark.parametrize("engine", ["edmd", "lammps"])
+def test_the_scene_runs_in_both_engines_from_the_cli(tmp_path, engine):
+    """python -m sandswim.scene run --engine E bulk.scene: the README's lines; one
+    stroke at F = 1 (T = 1.5) in each engine, one row each, read by the one reader."""
+    import shutil
+    import subprocess
+    import sys
+    from conftest import env_with_python
+
+    src = SOURCE / "examples" / "bulk"
+    for f in ("bulk.scene", "data.bulk", "data.bulk.lmp"):
+        shutil.copy(src / f, tmp_path / f)
+    extra = (["--", "--set", "period=1.5", "--run-time", "6", "--set", "dump_every=0"]
+             if engine == "edmd" else
+             ["--", "-var", "strokes", "1", "-var", "frequency", "1", "-var", "image", "no",
+              "-var", "potentials", str(SOURCE / "potentials"), "-log", "log.lammps"])
+    proc = subprocess.run([sys.executable, "-m", "sandswim.scene", "run", "--engine", engine,
+                           "bulk.scene", *extra], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=900, env=env_with_python())
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    rows = read_strokes(tmp_path / ("strokes.edmd" if engine == "edmd" else "strokes.txt"))
+    assert rows.engine == engine and list(rows["stroke"]) == [1.0]
+    assert rows.params["dplus"] == 6.0 and rows.params["period"] == 1.5
+    assert rows["W"][0] > 0.0
