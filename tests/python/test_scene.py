@@ -11,7 +11,6 @@
 """
 
 import os
-import pathlib
 import subprocess
 import sys
 
@@ -21,7 +20,6 @@ from conftest import SOURCE, env_with_python
 
 pytest.importorskip("sandswim._edmd")
 from sandswim import beds  # noqa: E402
-from sandswim import scene as scn  # noqa: E402
 from sandswim.scene import Scene, SceneError  # noqa: E402
 
 EXAMPLES = SOURCE / "examples"
@@ -229,7 +227,9 @@ def test_generated_edmd_scene_loads_with_the_beds_numbers(tmp_path):
     assert sim.lid_height >= info["bed_lid_height"]
 
 
-def test_module_doctest():
+@pytest.mark.parametrize("module", ["sandswim.scene", "sandswim.scene_deck"])
+def test_module_doctest(module):
     import doctest
-    failures, _ = doctest.testmod(scn)
-    assert failures == 0
+    import importlib
+    failures, tried = doctest.testmod(importlib.import_module(module))
+    assert failures == 0 and tried > 0

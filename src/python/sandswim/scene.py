@@ -150,6 +150,14 @@ def _source_dir():
         return pathlib.Path(presets.source_dir()).resolve()
 
 
+def _rel_to(base, path):
+    """path relative to base when both are in one tree (below /), else absolute."""
+    path, base = pathlib.Path(path).resolve(), pathlib.Path(base).resolve()
+    if os.path.commonpath([path, base]) == os.sep:
+        return str(path)
+    return os.path.relpath(path, base)
+
+
 class Scene:
     """One scene for both engines.
 
@@ -214,7 +222,7 @@ class Scene:
         """Set one key (a Python value or its text); checked at once."""
         self._set(key, _text(value), f"{self.source} (set)" if self.source != "Scene()"
                   else "Scene()", comment, replace=True)
-        return self
+        return self.check()
 
     def _set(self, key, text, where, comment="", replace=False):
         key = ALIASES.get(key, key)
@@ -501,20 +509,8 @@ class Scene:
         return pathlib.Path(self.source).name if self.source != "Scene()" else \
             f"{self.name}.scene"
 
-    def _rel(self, path):
-        """path relative to the scene's folder when both are in one tree, else absolute."""
-        path = pathlib.Path(path).resolve()
-        base = self.base.resolve()
-        try:
-            common = os.path.commonpath([path, base])
-        except ValueError:
-            return str(path)
-        if common == os.sep:
-            return str(path)
-        return os.path.relpath(path, base)
-
     def _bin(self, exe):
-        return os.path.join(self._rel(_source_dir() / "build"), exe)
+        return os.path.join(_rel_to(self.base, _source_dir() / "build"), exe)
 
     def _preset_values(self):
         from .presets import read_preset
@@ -541,233 +537,10 @@ class Scene:
             raise SceneError(f"{self.source}: no data file: set 'data FILE'")
 
     def lammps_deck(self, legacy=None):
-        """The LAMMPS deck: plain input a user can read and edit."""
-        legacy = legacy_names() if legacy is None else legacy
+        """The LAMMPS deck: plain input a user can read and edit (sandswim.scene_deck)."""
+        from .scene_deck import Deck
         self._deck_checks()
-        kw = (lambda k: FIX_ALIASES.get(k, k)) if legacy else (lambda k: k)
-        name, src = self.name, self._src_name()
-        label = name.replace("_", " ")
-        deck_file = f"in.{name}"
-        lmp = self._bin("lmp_sandswim")
-        data = self.get("data")
-        pot = self._rel(_source_dir() / "potentials")
-        lid = self.lid
-        gravity = _number(self.get("gravity", "0"))
-        paper = self.get("paper_bed")
-        start = self.start
-        V = []    # lines
-
-        def add(*lines):
-            V.extend(lines)
-
-        add(*[f"# {d}".rstrip() for d in self.description])
-        add("#",
-            f"# The LAMMPS deck of {src}, written by",
-            f"#   python -m sandswim.scene deck {src} > {deck_file}",
-            f"# (edit {src} and regenerate, or edit this deck; tests/python/test_scene.py",
-            "# checks that the committed one is current).",
-            "#",
-            f"#   {lmp} -in {deck_file}"
-            f"{' ' * max(1, 28 - len(deck_file))}# D+ = {_fmt(self.dplus)}, "
-            f"{self.run_strokes} strokes at F = {_fmt(self.frequency)}",
-            f"#   {lmp} -in {deck_file} -var deflate 0.25  # fast deflation (direction trick)"
-            if self.has("deflate") else
-            f"#   {lmp} -in {deck_file} -var strokes 6 -var frequency 0.25")
-        if paper:
-            add(f"#   mpirun -np 8 {lmp} -in {deck_file} -var scale paper   # D+ = 20 "
-                "(see README.md)")
-        add(f"#   {lmp} -in {deck_file} -var strokes 1 -var frequency 1 -var image no"
-            "   # CI: one fast stroke",
-            "#",
-            f"# One row per stroke on screen and in {self.output('strokes', 'lammps')}: dx, W, "
-            "V = dx/4T, E = S dx/W.",
-            "",
-            "units           lj",
-            "dimension       2",
-            "atom_style      sphere",
-            "atom_modify     map array",
-            "boundary        p fm p",
-            "comm_modify     vel yes",
-            "",
-            "# ---- knobs (override with -var NAME VALUE) ---------------------------------",
-            f"variable        potentials index {pot}")
-        if paper:
-            p = paper[2:] if paper.startswith("~/") else paper
-            add(f"variable        scale index small              # small: {data} "
-                f"(D+ = {_fmt(self.dplus)}); paper: D+ = 20",
-                "variable        home getenv HOME",
-                f"variable        paper_bed index {'${home}/' + p if paper.startswith('~/') else p}")
-        def knob(name, value, comment=""):
-            line = f"variable        {name} index {value}"
-            return f"{line:<47}# {comment}" if comment else line
-
-        add(knob("bed", data, "a bed with a swimmer (python -m sandswim.beds)"))
-        bed_info = self.bed_info_file
-        own_info = bed_info != data + ".lmp"
-        if own_info:
-            add(knob("bed_info", bed_info, "its numbers (the bed tool's FILE.lmp)"))
-        add(knob("contacts", self.get("preset", "medium"),
-                 "contact preset: soft, medium, stiff, hard (potentials/)"),
-            knob("strokes", self.run_strokes),
-            knob("frequency", _fmt(self.frequency), "F = D+/4T"),
-            knob("deflate", self.get("deflate", "1"),
-                 "deflation time / T; < 1 is the fast-deflation stroke"),
-            knob("steps", 0, "> 0: this many steps instead of the strokes"),
-            knob("timestep", self.get("timestep", "0"),
-                 "0: the preset's dt_preset; rounded to whole steps a stroke"),
-            knob("image", "yes" if _switch(self.get("image", "yes")) else "no",
-                 "PNG pictures from dump image"),
-            knob("frames", self.frames, "dump/image frames per phase T"))
-        if start:
-            add(knob("start", self.get("start"), "the stroke clock starts at this time"))
-        if paper:
-            add('if "${scale} == paper" then "variable bed delete" '
-                '"variable bed index ${paper_bed}"')
-        add("",
-            "# ---- the bed, its numbers, and its contact preset --------------------------",
-            "read_data       ${bed}",
-            "include         ${bed_info}" if own_info else "include         ${bed}.lmp",
-            "include         ${potentials}/${contacts}.lmp",
-            "group           grains type 1",
-            "group           swimmer type 2",
-            "",
-            "pair_style      granular",
-            "pair_coeff      * * hooke ${kn_grain} ${tsuji_grain} damping tsuji tangential "
-            "linear_nohistory 0 0",
-            "# swimmer pairs are excluded by fix swimmer, which owns those contacts; the",
-            "# small cutoff keeps the neighbor bins the bed's",
-            "pair_coeff      * 2 hooke ${kn_swimmer} 0.0 damping velocity tangential "
-            "linear_nohistory 0 0 cutoff 0.5",
-            "neighbor        0.3 bin",
-            "neigh_modify    every 1 delay 0 check yes",
-            "",
-            "# ---- stroke timing: a whole number of steps per stroke ---------------------")
-        add("variable        dplus equal " +
-            (self.get("dplus") if self.has("dplus") else "${swimmer_dplus}"),
-            "variable        period equal v_dplus/(4.0*${frequency})",
-            'if "${timestep} == 0" then "variable dt_max equal ${dt_preset}" &',
-            '  else "variable dt_max equal ${timestep}"',
-            "# a multiple of 4 x frames, so that every dump frame falls on a phase end",
-            "# or a whole fraction of a phase, and the last frame is the final state",
-            "variable        stroke_steps equal "
-            "ceil(4.0*v_period/${dt_max}/(4.0*${frames}))*4*${frames}",
-            "variable        phase_steps equal v_stroke_steps/4",
-            "variable        dt equal 4.0*v_period/v_stroke_steps",
-            "timestep        ${dt}")
-        if start:
-            add("# the clock starts after start_steps steps (start rounded to whole steps)",
-                "variable        start_steps equal round(${start}/v_dt)",
-                'if "${steps} == 0" then "variable nrun equal '
-                '${start_steps}+${strokes}*${stroke_steps}" &',
-                '  else "variable nrun equal ${steps}"')
-        else:
-            add('if "${steps} == 0" then "variable nrun equal ${strokes}*${stroke_steps}" &',
-                '  else "variable nrun equal ${steps}"')
-        add("variable        frame_steps equal v_phase_steps/${frames}",
-            "",
-            "# ---- the scene: swimmer, integrator, gravity, walls -------------------------")
-        anterior = self.get("anterior") if self.has("anterior") else "${swimmer_anterior}"
-        kn = self.get("kn") if self.has("kn") else "${kn_swimmer}"
-        extra = []
-        for key in FIX_SWIMMER_OPTIONAL:
-            if self.has(key):
-                extra.append(f"{kw(key)} {self.get(key)}")
-        if start:
-            extra.append("start ${start}")
-        extra.append(f"{kw('strokes')} {self.output('strokes', 'lammps')}")
-        add("fix             sw swimmer swimmer dplus ${dplus} period ${period} "
-            f"kn {kn} &",
-            f"                anterior {anterior} deflate ${{deflate}} " + " ".join(extra))
-        add("fix             integrate all nve/sphere disc",
-            "fix             twod all enforce2d")
-        if gravity > 0.0:
-            add(f"fix             gravity all gravity {self.get('gravity')} vector 0 -1 0")
-        add("fix             bottom all wall/gran granular hooke ${kn_wall} 0.0 damping "
-            "velocity &",
-            "                tangential linear_nohistory 0 0 yplane 0.0 NULL")
-        if lid:
-            dens = self.get("lid_density", "${bed_lid_density}")
-            height = self.get("lid_height", "${bed_lid_height}")
-            vel = self.get("lid_velocity", "${bed_lid_velocity}")
-            rest = f" restitution {self.get('lid_restitution')}" \
-                if self.has("lid_restitution") else ""
-            add(f"fix             lid all wall/lid kn ${{kn_wall}} density {dens} &",
-                f"                height {height} velocity {vel}{rest}")
-        if self.has("tc"):
-            add(f"# tc {self.get('tc')}: the TC model is the EDMD engine's; the DEM has no "
-                "counterpart")
-        if not lid:
-            add(*FREE_SURFACE_BLOCK)
-        add("",
-            "# ---- output -----------------------------------------------------------------",
-            "# f_sw: [1] stroke [2] phase [3] L [5] D_A [6] D_P; last stroke [23] dx [24] W "
-            "[25] V [26] E [27] F")
-        if lid:
-            add("# f_lid: [1] height [2] velocity [4] pressure")
-        add("# the stroke number from the step count (fix swimmer's f_sw[1] may still read",
-            "# the last stroke at its final step: its clock step*dt can fall short by "
-            "round-off)")
-        s0 = "${start_steps}+" if start else ""
-        sstep = "(step-v_start_steps)" if start else "step"
-        stroke_no = f"floor({sstep}/v_stroke_steps)"
-        if start:
-            add("variable        next_stroke equal ${start_steps}+"
-                "(floor((step-${start_steps})/${stroke_steps})+1)*${stroke_steps}")
-        else:
-            add("variable        next_stroke equal (floor(step/${stroke_steps})+1)*"
-                "${stroke_steps}")
-        row = (f'"stroke $({stroke_no}:%3.0f)  dx $(f_sw[23]:%9.5f)  W $(f_sw[24]:%11.4f)  '
-               'V $(f_sw[25]:%9.6f)  E $(f_sw[26]:%9.5f)  ')
-        if lid:
-            row += '(F $(f_sw[27]:%.4f))"'
-        else:
-            row += ('y $(v_swimmer_height:%.3f)  burial $(v_burial:%6.3f)  '
-                    'dip $(v_dip:%6.3f)"')
-        add("fix             report all print v_next_stroke &",
-            f"  {row} &",
-            "  screen yes")
-        if lid:
-            add("thermo_style    custom step time f_sw[1] f_sw[2] f_sw[3] f_sw[5] f_sw[6] "
-                "f_lid[1] f_lid[4] ke")
-        else:
-            add("thermo_style    custom step time f_sw[1] f_sw[2] f_sw[3] f_sw[5] f_sw[6] "
-                "v_swimmer_height v_burial v_dip ke")
-        add("thermo_modify   norm no flush yes")
-        if self.has("thermo_every"):
-            add(f"variable        thermo_every equal round({self.get('thermo_every')}/v_dt)")
-        else:
-            add("variable        thermo_every index ${phase_steps}")
-        add("thermo          ${thermo_every}")
-        dump = self.output("dump", "lammps")
-        if dump:
-            add(f"dump            traj all custom ${{frame_steps}} {dump} id type radius "
-                "x y vx vy")
-        add("# the picture: disks at their real diameters, the swimmer red, framed on the box",
-            "variable        img_h equal 2*ceil(600*ly/lx)",
-            "variable        img_zoom equal 1150*sqrt(lx*lx+ly*ly+lz*lz)/(0.63*lx*v_img_h)",
-            'if "${image} == yes" then &',
-            f'  "dump img all image ${{frame_steps}} {name}.*.png type diameter size 1200 '
-            '${img_h} zoom ${img_zoom} box no 0.0" &',
-            '  "dump_modify img acolor 1 tan acolor 2 red backcolor white pad 6"')
-        if self.has("checkpoint"):
-            every = self.get("checkpoint_every", "0")
-            add(f"# a restart file every {every} time units (read_restart continues the "
-                "stroke file)",
-                f"variable        restart_steps equal round({every}/v_dt)",
-                f"restart         ${{restart_steps}} {self.output('checkpoint', 'lammps')}")
-        add("",
-            f'print           "{label}: D+ ${{dplus}}, T ${{period}}, F ${{frequency}}, '
-            'dt ${dt}, ${nrun} steps, preset ${preset}, phi ${bed_phi}, deflate ${deflate}"',
-            "run             ${nrun}")
-        if lid:
-            add(f'print           "{label}: done after $({stroke_no}:%.0f) strokes; '
-                'no-slip line V = 1.25 F = $(1.25*v_frequency:%.5f)"')
-        else:
-            add(f'print           "{label}: done after $({stroke_no}:%.0f) strokes; '
-                'swimmer height $(v_swimmer_height:%.3f), burial $(v_burial:%.3f), '
-                'surface dip $(v_dip:%.3f)"')
-        del s0
-        return "\n".join(V) + "\n"
+        return Deck(self, legacy_names() if legacy is None else legacy).text()
 
     # ---- running --------------------------------------------------------------
 
@@ -805,52 +578,6 @@ class Scene:
     def run(self, engine, np=1, args=(), legacy=None, **kw):
         argv, cwd = self.command(engine, np, args, legacy)
         return subprocess.run(argv, cwd=cwd, **kw)
-
-
-# the free surface: h(x) and its dip over the swimmer (the deck of a scene without lid)
-FREE_SURFACE_BLOCK = [
-    "",
-    "# ---- the free surface and its dip over the swimmer ---------------------------",
-    "# h(x): the top of the highest grain in each column 2 wide",
-    "compute         radius grains property/atom radius",
-    "variable        top atom y+c_radius",
-    "# stored each step by a fix, so that no atom-style variable runs inside the",
-    "# vector-style formulas below (this LAMMPS then refuses global vectors)",
-    "fix             top grains ave/atom 1 1 1 v_top",
-    "compute         columns grains chunk/atom bin/1d x lower 2.0 units box",
-    "compute         surface grains reduce/chunk columns max f_top",
-    "# column centres, from the leftmost grain centre of each column (each holds some)",
-    "compute         grain_x grains property/atom x",
-    "compute         column_min_x grains reduce/chunk columns min c_grain_x",
-    "# the swimmer: bond midpoint (minimum image in x), horizontal reach, highest top",
-    "variable        gap equal x[${swimmer_anterior}]-x[${swimmer_posterior}]",
-    "variable        mid_x equal x[${swimmer_posterior}]+0.5*(v_gap-lx*round(v_gap/lx))",
-    "variable        reach equal 0.5*abs(v_gap-lx*round(v_gap/lx))+0.25*(f_sw[5]+f_sw[6]+"
-    "abs(f_sw[5]-f_sw[6]))+2.0",
-    "variable        top_a equal y[${swimmer_anterior}]+0.5*f_sw[5]",
-    "variable        top_p equal y[${swimmer_posterior}]+0.5*f_sw[6]",
-    "variable        swimmer_top equal 0.5*(v_top_a+v_top_p+abs(v_top_a-v_top_p))",
-    "variable        swimmer_height equal (xcm(swimmer,y))",
-    "# columns over the swimmer (its reach, padded by one column) and the far field",
-    "variable        column_x vector 0*c_column_min_x[1]+2.0*floor(c_column_min_x/2.0)+1.0",
-    "variable        column_dx vector v_column_x-v_mid_x-lx*round((v_column_x-v_mid_x)/lx)",
-    "variable        near vector abs(v_column_dx)<=v_reach",
-    "# (an indexed reference first invokes a chunk compute whose length is not known before)",
-    "variable        h_near vector 0*c_surface[1]+c_surface+1.0e6*(1-v_near)",
-    "variable        h_far vector (1-v_near)*c_surface",
-    "variable        far vector 1-v_near",
-    "variable        far_surface equal sum(v_h_far)/sum(v_far)",
-    "# burial: how far the swimmer's top lies below the far-field surface; the dip",
-    "# (far-field mean minus the lowest column over the swimmer) is reported only",
-    "# while the swimmer is buried by at least one grain diameter, -1 otherwise:",
-    "# a disk sticking out leaves missing grains, not a dip made by voids",
-    "variable        burial equal v_far_surface-v_swimmer_top",
-    "variable        buried equal v_burial>=1.0",
-    "variable        dip equal v_buried*(v_far_surface-min(v_h_near))-(1-v_buried)",
-    "fix             profile grains ave/time ${phase_steps} 1 ${phase_steps} c_surface "
-    "mode vector &",
-    "                file surface.txt",
-]
 
 
 def main(argv=None):

@@ -1,0 +1,333 @@
+"""The LAMMPS deck of a scene (sandswim.scene): plain input a user can read and edit.
+
+``Deck(scene, legacy).text()`` writes the deck section by section, each a
+method: the header and its usage lines, the knobs (``variable ... index``,
+the scene's values as defaults), the bed and its contact preset, the stroke
+timing (a whole number of steps a stroke), the fixes (swimmer, integrator,
+gravity, floor, lid), the free surface's measurements (a scene without lid),
+the output and the run.  The model deck is examples/bulk/in.bulk.
+
+Example:
+    >>> from sandswim.scene import Scene
+    >>> s = Scene(data="bed.data", swimmer=True, gravity=1, lid=True, frequency=0.125,
+    ...           bed_info_values={"swimmer_dplus": 6.0})
+    >>> deck = s.lammps_deck(legacy=False)
+    >>> [ln for ln in deck.splitlines() if ln.startswith("variable        frequency")]
+    ['variable        frequency index 0.125          # F = D+/4T']
+"""
+
+from .scene import FIX_ALIASES, FIX_SWIMMER_OPTIONAL, _fmt, _number, _rel_to, _source_dir, \
+    _switch
+
+__all__ = ["Deck"]
+
+
+def knob(name, value, comment=""):
+    """A ``-var`` knob: ``variable NAME index VALUE   # comment``."""
+    line = f"variable        {name} index {value}"
+    return f"{line:<47}# {comment}" if comment else line
+
+
+class Deck:
+    """The deck of one scene; ``legacy`` writes fix swimmer's old keyword spellings."""
+
+    def __init__(self, scene, legacy=False):
+        self.s = scene
+        self.kw = (lambda k: FIX_ALIASES.get(k, k)) if legacy else (lambda k: k)
+        self.name = scene.name
+        self.label = scene.name.replace("_", " ")
+        self.file = f"in.{scene.name}"
+        self.lmp = scene._bin("lmp_sandswim")
+        self.data = scene.get("data")
+        self.lid = scene.lid
+        self.start = scene.start
+        self.paper = scene.get("paper_bed")
+        self.own_info = scene.bed_info_file != self.data + ".lmp"
+        self.anterior = scene.get("anterior", "${swimmer_anterior}")
+        self.posterior = scene.get("posterior", "${swimmer_posterior}")
+        # the stroke number from the step count, after the start's steps
+        step = "(step-v_start_steps)" if self.start else "step"
+        self.stroke_no = f"floor({step}/v_stroke_steps)"
+
+    def text(self):
+        lines = []
+        for section in (self.header, self.setup, self.knobs, self.bed, self.timing, self.fixes,
+                        self.free_surface, self.output, self.run):
+            lines += section()
+        return "\n".join(lines) + "\n"
+
+    # ---- sections -------------------------------------------------------------
+
+    def header(self):
+        s, f, lmp = self.s, self.file, self.lmp
+        src = s._src_name()
+        lines = [f"# {d}".rstrip() for d in s.description]
+        lines += [
+            "#",
+            f"# The LAMMPS deck of {src}, written by",
+            f"#   python -m sandswim.scene deck {src} > {f}",
+            f"# (edit {src} and regenerate, or edit this deck; tests/python/test_scene.py",
+            "# checks that the committed one is current).",
+            "#",
+            f"#   {lmp} -in {f}{' ' * max(1, 28 - len(f))}# D+ = {_fmt(s.dplus)}, "
+            f"{s.run_strokes} strokes at F = {_fmt(s.frequency)}",
+            f"#   {lmp} -in {f} -var deflate 0.25  # fast deflation (direction trick)"
+            if s.has("deflate") else f"#   {lmp} -in {f} -var strokes 6 -var frequency 0.25"]
+        if self.paper:
+            lines.append(f"#   mpirun -np 8 {lmp} -in {f} -var scale paper   # D+ = 20 "
+                         "(see README.md)")
+        lines += [
+            f"#   {lmp} -in {f} -var strokes 1 -var frequency 1 -var image no"
+            "   # CI: one fast stroke",
+            "#",
+            f"# One row per stroke on screen and in {s.output('strokes', 'lammps')}: dx, W, "
+            "V = dx/4T, E = S dx/W.",
+            ""]
+        return lines
+
+    def setup(self):
+        return ["units           lj",
+                "dimension       2",
+                "atom_style      sphere",
+                "atom_modify     map array",
+                "boundary        p fm p",
+                "comm_modify     vel yes",
+                ""]
+
+    def knobs(self):
+        s = self.s
+        lines = ["# ---- knobs (override with -var NAME VALUE) ---------------------------------",
+                 f"variable        potentials index {_rel_to(s.base, _source_dir() / 'potentials')}"]
+        if self.paper:
+            home = self.paper.startswith("~/")
+            path = "${home}/" + self.paper[2:] if home else self.paper
+            lines += [f"variable        scale index small              # small: {self.data} "
+                      f"(D+ = {_fmt(s.dplus)}); paper: D+ = 20",
+                      "variable        home getenv HOME",
+                      f"variable        paper_bed index {path}"]
+        lines.append(knob("bed", self.data, "a bed with a swimmer (python -m sandswim.beds)"))
+        if self.own_info:
+            lines.append(knob("bed_info", s.bed_info_file,
+                              "its numbers (the bed tool's FILE.lmp)"))
+        lines += [
+            knob("contacts", s.get("preset", "medium"),
+                 "contact preset: soft, medium, stiff, hard (potentials/)"),
+            knob("strokes", s.run_strokes),
+            knob("frequency", _fmt(s.frequency), "F = D+/4T"),
+            knob("deflate", s.get("deflate", "1"),
+                 "deflation time / T; < 1 is the fast-deflation stroke"),
+            knob("steps", 0, "> 0: this many steps instead of the strokes"),
+            knob("timestep", s.get("timestep", "0"),
+                 "0: the preset's dt_preset; rounded to whole steps a stroke"),
+            knob("image", "yes" if _switch(s.get("image", "yes")) else "no",
+                 "PNG pictures from dump image"),
+            knob("frames", s.frames, "dump/image frames per phase T")]
+        if self.start:
+            lines.append(knob("start", s.get("start"), "the stroke clock starts at this time"))
+        if self.paper:
+            lines.append('if "${scale} == paper" then "variable bed delete" '
+                         '"variable bed index ${paper_bed}"')
+        return lines + [""]
+
+    def bed(self):
+        return [
+            "# ---- the bed, its numbers, and its contact preset --------------------------",
+            "read_data       ${bed}",
+            "include         ${bed_info}" if self.own_info else "include         ${bed}.lmp",
+            "include         ${potentials}/${contacts}.lmp",
+            "group           grains type 1",
+            "group           swimmer type 2",
+            "",
+            "pair_style      granular",
+            "pair_coeff      * * hooke ${kn_grain} ${tsuji_grain} damping tsuji tangential "
+            "linear_nohistory 0 0",
+            "# swimmer pairs are excluded by fix swimmer, which owns those contacts; the",
+            "# small cutoff keeps the neighbor bins the bed's",
+            "pair_coeff      * 2 hooke ${kn_swimmer} 0.0 damping velocity tangential "
+            "linear_nohistory 0 0 cutoff 0.5",
+            "neighbor        0.3 bin",
+            "neigh_modify    every 1 delay 0 check yes",
+            ""]
+
+    def timing(self):
+        s = self.s
+        lines = [
+            "# ---- stroke timing: a whole number of steps per stroke ---------------------",
+            "variable        dplus equal " + s.get("dplus", "${swimmer_dplus}"),
+            "variable        period equal v_dplus/(4.0*${frequency})",
+            'if "${timestep} == 0" then "variable dt_max equal ${dt_preset}" &',
+            '  else "variable dt_max equal ${timestep}"',
+            "# a multiple of 4 x frames, so that every dump frame falls on a phase end",
+            "# or a whole fraction of a phase, and the last frame is the final state",
+            "variable        stroke_steps equal "
+            "ceil(4.0*v_period/${dt_max}/(4.0*${frames}))*4*${frames}",
+            "variable        phase_steps equal v_stroke_steps/4",
+            "variable        dt equal 4.0*v_period/v_stroke_steps",
+            "timestep        ${dt}"]
+        if self.start:
+            lines += ["# the clock starts after start_steps steps (start rounded to whole steps)",
+                      "variable        start_steps equal round(${start}/v_dt)",
+                      'if "${steps} == 0" then "variable nrun equal '
+                      '${start_steps}+${strokes}*${stroke_steps}" &']
+        else:
+            lines.append('if "${steps} == 0" then "variable nrun equal '
+                         '${strokes}*${stroke_steps}" &')
+        return lines + ['  else "variable nrun equal ${steps}"',
+                        "variable        frame_steps equal v_phase_steps/${frames}",
+                        ""]
+
+    def fixes(self):
+        s, kw = self.s, self.kw
+        extra = [f"{kw(key)} {s.get(key)}" for key in FIX_SWIMMER_OPTIONAL if s.has(key)]
+        if self.start:
+            extra.append("start ${start}")
+        extra.append(f"{kw('strokes')} {s.output('strokes', 'lammps')}")
+        lines = [
+            "# ---- the scene: swimmer, integrator, gravity, walls -------------------------",
+            "fix             sw swimmer swimmer dplus ${dplus} period ${period} "
+            f"kn {s.get('kn', '${kn_swimmer}')} &",
+            f"                anterior {self.anterior} deflate ${{deflate}} " + " ".join(extra),
+            "fix             integrate all nve/sphere disc",
+            "fix             twod all enforce2d"]
+        if _number(s.get("gravity", "0")) > 0.0:
+            lines.append(f"fix             gravity all gravity {s.get('gravity')} vector 0 -1 0")
+        lines += ["fix             bottom all wall/gran granular hooke ${kn_wall} 0.0 damping "
+                  "velocity &",
+                  "                tangential linear_nohistory 0 0 yplane 0.0 NULL"]
+        if self.lid:
+            # lid_X of the scene is fix wall/lid's keyword X
+            rest = f" restitution {s.get('lid_restitution')}" if s.has("lid_restitution") else ""
+            lines += [f"fix             lid all wall/lid kn ${{kn_wall}} "
+                      f"density {s.get('lid_density', '${bed_lid_density}')} &",
+                      f"                height {s.get('lid_height', '${bed_lid_height}')} "
+                      f"velocity {s.get('lid_velocity', '${bed_lid_velocity}')}{rest}"]
+        if s.has("tc"):
+            lines.append(f"# tc {s.get('tc')}: the TC model is the EDMD engine's; the DEM has "
+                         "no counterpart")
+        return lines
+
+    def free_surface(self):
+        if self.lid:
+            return []
+        return [ln.replace("${swimmer_anterior}", self.anterior)
+                .replace("${swimmer_posterior}", self.posterior) for ln in FREE_SURFACE]
+
+    def output(self):
+        s = self.s
+        lines = [
+            "",
+            "# ---- output -----------------------------------------------------------------",
+            "# f_sw: [1] stroke [2] phase [3] L [5] D_A [6] D_P; last stroke [23] dx [24] W "
+            "[25] V [26] E [27] F"]
+        if self.lid:
+            lines.append("# f_lid: [1] height [2] velocity [4] pressure")
+        lines += ["# the stroke number from the step count (fix swimmer's f_sw[1] may still read",
+                  "# the last stroke at its final step: its clock step*dt can fall short by "
+                  "round-off)"]
+        if self.start:
+            lines.append("variable        next_stroke equal ${start_steps}+"
+                         "(floor((step-${start_steps})/${stroke_steps})+1)*${stroke_steps}")
+        else:
+            lines.append("variable        next_stroke equal (floor(step/${stroke_steps})+1)*"
+                         "${stroke_steps}")
+        row = (f'"stroke $({self.stroke_no}:%3.0f)  dx $(f_sw[23]:%9.5f)  W $(f_sw[24]:%11.4f)  '
+               'V $(f_sw[25]:%9.6f)  E $(f_sw[26]:%9.5f)  ')
+        if self.lid:
+            row += '(F $(f_sw[27]:%.4f))"'
+            columns = "f_lid[1] f_lid[4] ke"
+        else:
+            row += 'y $(v_swimmer_height:%.3f)  burial $(v_burial:%6.3f)  dip $(v_dip:%6.3f)"'
+            columns = "v_swimmer_height v_burial v_dip ke"
+        lines += ["fix             report all print v_next_stroke &",
+                  f"  {row} &",
+                  "  screen yes",
+                  f"thermo_style    custom step time f_sw[1] f_sw[2] f_sw[3] f_sw[5] f_sw[6] "
+                  f"{columns}",
+                  "thermo_modify   norm no flush yes"]
+        if s.has("thermo_every"):
+            lines.append(f"variable        thermo_every equal round({s.get('thermo_every')}/v_dt)")
+        else:
+            lines.append("variable        thermo_every index ${phase_steps}")
+        lines.append("thermo          ${thermo_every}")
+        dump = s.output("dump", "lammps")
+        if dump:
+            lines.append(f"dump            traj all custom ${{frame_steps}} {dump} id type radius "
+                         "x y vx vy")
+        lines += [
+            "# the picture: disks at their real diameters, the swimmer red, framed on the box",
+            "variable        img_h equal 2*ceil(600*ly/lx)",
+            "variable        img_zoom equal 1150*sqrt(lx*lx+ly*ly+lz*lz)/(0.63*lx*v_img_h)",
+            'if "${image} == yes" then &',
+            f'  "dump img all image ${{frame_steps}} {self.name}.*.png type diameter size 1200 '
+            '${img_h} zoom ${img_zoom} box no 0.0" &',
+            '  "dump_modify img acolor 1 tan acolor 2 red backcolor white pad 6"']
+        every = s.get("checkpoint_every", "0")
+        if s.has("checkpoint") and _number(every) > 0.0:
+            lines += [f"# a restart file every {every} time units (read_restart continues the "
+                      "stroke file)",
+                      f"variable        restart_steps equal round({every}/v_dt)",
+                      f"restart         ${{restart_steps}} {s.output('checkpoint', 'lammps')}"]
+        return lines
+
+    def run(self):
+        label, n = self.label, self.stroke_no
+        lines = ["",
+                 f'print           "{label}: D+ ${{dplus}}, T ${{period}}, F ${{frequency}}, '
+                 'dt ${dt}, ${nrun} steps, preset ${preset}, phi ${bed_phi}, deflate ${deflate}"',
+                 "run             ${nrun}"]
+        if self.lid:
+            lines.append(f'print           "{label}: done after $({n}:%.0f) strokes; '
+                         'no-slip line V = 1.25 F = $(1.25*v_frequency:%.5f)"')
+        else:
+            lines.append(f'print           "{label}: done after $({n}:%.0f) strokes; '
+                         'swimmer height $(v_swimmer_height:%.3f), burial $(v_burial:%.3f), '
+                         'surface dip $(v_dip:%.3f)"')
+        return lines
+
+
+# the free surface: h(x) and its dip over the swimmer (the deck of a scene without lid)
+FREE_SURFACE = [
+    "",
+    "# ---- the free surface and its dip over the swimmer ---------------------------",
+    "# h(x): the top of the highest grain in each column 2 wide",
+    "compute         radius grains property/atom radius",
+    "variable        top atom y+c_radius",
+    "# stored each step by a fix, so that no atom-style variable runs inside the",
+    "# vector-style formulas below (this LAMMPS then refuses global vectors)",
+    "fix             top grains ave/atom 1 1 1 v_top",
+    "compute         columns grains chunk/atom bin/1d x lower 2.0 units box",
+    "compute         surface grains reduce/chunk columns max f_top",
+    "# column centres, from the leftmost grain centre of each column (each holds some)",
+    "compute         grain_x grains property/atom x",
+    "compute         column_min_x grains reduce/chunk columns min c_grain_x",
+    "# the swimmer: bond midpoint (minimum image in x), horizontal reach, highest top",
+    "variable        gap equal x[${swimmer_anterior}]-x[${swimmer_posterior}]",
+    "variable        mid_x equal x[${swimmer_posterior}]+0.5*(v_gap-lx*round(v_gap/lx))",
+    "variable        reach equal 0.5*abs(v_gap-lx*round(v_gap/lx))+0.25*(f_sw[5]+f_sw[6]+"
+    "abs(f_sw[5]-f_sw[6]))+2.0",
+    "variable        top_a equal y[${swimmer_anterior}]+0.5*f_sw[5]",
+    "variable        top_p equal y[${swimmer_posterior}]+0.5*f_sw[6]",
+    "variable        swimmer_top equal 0.5*(v_top_a+v_top_p+abs(v_top_a-v_top_p))",
+    "variable        swimmer_height equal (xcm(swimmer,y))",
+    "# columns over the swimmer (its reach, padded by one column) and the far field",
+    "variable        column_x vector 0*c_column_min_x[1]+2.0*floor(c_column_min_x/2.0)+1.0",
+    "variable        column_dx vector v_column_x-v_mid_x-lx*round((v_column_x-v_mid_x)/lx)",
+    "variable        near vector abs(v_column_dx)<=v_reach",
+    "# (an indexed reference first invokes a chunk compute whose length is not known before)",
+    "variable        h_near vector 0*c_surface[1]+c_surface+1.0e6*(1-v_near)",
+    "variable        h_far vector (1-v_near)*c_surface",
+    "variable        far vector 1-v_near",
+    "variable        far_surface equal sum(v_h_far)/sum(v_far)",
+    "# burial: how far the swimmer's top lies below the far-field surface; the dip",
+    "# (far-field mean minus the lowest column over the swimmer) is reported only",
+    "# while the swimmer is buried by at least one grain diameter, -1 otherwise:",
+    "# a disk sticking out leaves missing grains, not a dip made by voids",
+    "variable        burial equal v_far_surface-v_swimmer_top",
+    "variable        buried equal v_burial>=1.0",
+    "variable        dip equal v_buried*(v_far_surface-min(v_h_near))-(1-v_buried)",
+    "fix             profile grains ave/time ${phase_steps} 1 ${phase_steps} c_surface "
+    "mode vector &",
+    "                file surface.txt",
+]
+
+
