@@ -178,6 +178,11 @@ def test_python_object_round_trips_through_a_file(tmp_path):
     assert t.keys() == s.keys() and t.name == "mine"
     with pytest.raises(SceneError, match=r"Scene\(\): key 'deflate' must be in \(0, 1\]"):
         s.set("deflate", 2)
+    # one of period and frequency: unset the one to set the other
+    with pytest.raises(SceneError, match="are one choice"):
+        t.set("period", 12)
+    assert t.unset("frequency").set("period", 12).period == 12.0
+    t.unset("period").set("frequency", 0.125)
     # the same scene, from Python or from the file, gives the same EDMD keys
     t.base = s.base
     assert t.edmd_keys(legacy=True) == s.edmd_keys(legacy=True)

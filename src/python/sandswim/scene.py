@@ -176,6 +176,7 @@ class Scene:
         self.description = []          # the scene file's leading comment lines
         self._keys = {}                # key -> [text, where, comment]
         self._bed_info = dict(bed_info_values) if bed_info_values is not None else None
+        self._bed_info_given = bed_info_values is not None
         for key, value in keys.items():
             self.set(key, value)
         self.check()
@@ -196,7 +197,7 @@ class Scene:
     def from_text(cls, text, name="scene", base=".", source="scene"):
         s = cls.__new__(cls)
         s.name, s.base, s.source = name, pathlib.Path(base), source
-        s.description, s._keys, s._bed_info = [], {}, None
+        s.description, s._keys, s._bed_info, s._bed_info_given = [], {}, None, False
         leading = True
         for lineno, line in enumerate(text.splitlines(), start=1):
             body, _, comment = line.partition("#")
@@ -231,6 +232,15 @@ class Scene:
                              f"{self._keys[key][1]})")
         self._check_key(key, text, where)
         self._keys[key] = [text, where, comment]
+        if key in ("data", "bed_info") and not self._bed_info_given:
+            self._bed_info = None          # read again from the new file
+
+    def unset(self, key):
+        """Remove a key (its default applies again); e.g. period before frequency."""
+        self._keys.pop(ALIASES.get(key, key), None)
+        if key in ("data", "bed_info") and not self._bed_info_given:
+            self._bed_info = None
+        return self
 
     def _check_key(self, key, text, where):
         def bad(msg):
