@@ -195,6 +195,7 @@ def run_cli(*args, cwd=None):
 
 def test_cli_writes_both_files_and_fails_cleanly(tmp_path):
     folder = EXAMPLES / "bulk"
+    committed = (folder / "in.bulk").read_text()
     deck = run_cli("deck", "bulk.scene", cwd=folder)
     assert deck.returncode == 0, deck.stderr
     assert deck.stdout == Scene.from_file(folder / "bulk.scene").lammps_deck()
@@ -209,6 +210,8 @@ def test_cli_writes_both_files_and_fails_cleanly(tmp_path):
     assert dry.returncode == 0, dry.stderr
     assert f"cd {folder}" in dry.stdout
     assert "mpirun -np 2" in dry.stdout and "lmp_sandswim -in in.bulk -var strokes 1" in dry.stdout
+    # a dry run writes nothing (the committed deck stays as it is)
+    assert (folder / "in.bulk").read_text() == committed
 
 
 def test_generated_edmd_scene_loads_with_the_beds_numbers(tmp_path):

@@ -566,15 +566,19 @@ class Scene:
             raise SceneError(f"engine '{engine}' is lammps or edmd")
         return path
 
-    def command(self, engine, np=1, args=(), legacy=None):
-        """(argv, cwd) that runs this scene in an engine; writes the engine's file."""
+    def command(self, engine, np=1, args=(), legacy=None, write=True):
+        """(argv, cwd) that runs this scene in an engine; writes the engine's file
+        (in.<name> or <name>.edmd, next to the scene) unless write=False."""
         build = _source_dir() / "build"
         try:
             from . import _paths
             build = pathlib.Path(_paths.BUILD_DIR)
         except ImportError:
             pass
-        path = self.write_engine_file(engine, legacy)
+        if engine not in ("lammps", "edmd"):
+            raise SceneError(f"engine '{engine}' is lammps or edmd")
+        path = self.write_engine_file(engine, legacy) if write else \
+            self.base / (f"in.{self.name}" if engine == "lammps" else f"{self.name}.edmd")
         if engine == "lammps":
             argv = [str(build / "lmp_sandswim"), "-in", path.name, *args]
             if np > 1:
@@ -607,7 +611,8 @@ def main(argv=None):
     p.add_argument("--engine", choices=("lammps", "edmd"), required=True)
     p.add_argument("--np", type=int, default=1, help="MPI ranks (LAMMPS)")
     p.add_argument("--legacy", action="store_true")
-    p.add_argument("--dry-run", action="store_true", help="print the command only")
+    p.add_argument("--dry-run", action="store_true",
+                   help="print the command only (writes nothing)")
     p.add_argument("scene")
     p.add_argument("args", nargs=argparse.REMAINDER,
                    help="passed to the engine (e.g. -var strokes 1, --run-time 6)")
@@ -626,7 +631,7 @@ def main(argv=None):
         else:
             args = a.args[1:] if a.args[:1] == ["--"] else a.args
             if a.dry_run:
-                argv, cwd = scene.command(a.engine, a.np, args, legacy)
+                argv, cwd = scene.command(a.engine, a.np, args, legacy, write=False)
                 print(f"cd {shlex.quote(str(cwd))} && {shlex.join(argv)}")
                 return 0
             return scene.run(a.engine, a.np, args, legacy).returncode
