@@ -28,7 +28,7 @@ import subprocess
 import numpy as np
 
 from . import _edmd
-from .datafile import read_data_file, write_data_file
+from .datafile import density_column, read_data_file, write_data_file
 from .strokes import read_strokes
 
 Engine = _edmd.Engine
@@ -81,7 +81,9 @@ def from_arrays(system=None, *, positions=None, diameters=None, densities=None, 
     if densities is None:
         densities = system.get("densities")
     if densities is None:
-        densities = 1.0 if scene.get("mass_rule", "volume") == "area" else 1.5 / diameters
+        # area density 1 under either rule (the volume rule: the model's 1.5 rho/d)
+        densities = (1.0 if scene.get("mass_rule", "volume") == "area"
+                     else density_column(1.0, diameters))
     densities = np.broadcast_to(np.asarray(densities, float), (n,)).copy()
     box = tuple(box if box is not None else system["box"])
     if velocities is None and "velocities" in system and np.any(system["velocities"]):
