@@ -151,7 +151,7 @@ def edmd_series(tmp_path, dt, start, times):
         sim.run_until(t)
         s, u = sim.swimmer(), sim.unwrapped()
         mid = 0.5 * (u[ids.index(1)] + u[ids.index(2)])
-        rows.append([sim.time, s["length"], s["da"], s["dp"], mid[0], mid[1]])
+        rows.append([sim.time, s["L"], s["D_A"], s["D_P"], mid[0], mid[1]])
     sim.run_until(start + STROKES_A * 4 * PERIOD + 0.5 * dt)
     del sim                          # closes the stroke file
     return np.array(rows), stroke_table(tmp_path / "strokes.edmd")
