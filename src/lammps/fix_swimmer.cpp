@@ -291,7 +291,7 @@ void FixSwimmer::parse_args(int narg, char **arg)
   density = sandswim::PaperDefaults::SWIMMER_DENSITY;
   kn = DEFAULT_KN;
   restitution = sandswim::PaperDefaults::SWIMMER_RESTITUTION;
-  mass_rule = static_cast<int>(SwimmerMass::AREA);
+  mass_rule = SwimmerMass::AREA;
   start_time = 0.0;
   start_set = 0;
   anterior_tag = 0;
@@ -355,7 +355,7 @@ void FixSwimmer::parse_args(int narg, char **arg)
       SwimmerMass rule;
       if (!sandswim::parse_swimmer_mass(val, rule))
         error->all(FLERR, "Fix swimmer: {} {} must be area or fixed", key, val);
-      mass_rule = static_cast<int>(rule);
+      mass_rule = rule;
     } else if (name == "deflate") {
       deflate = finite();
       if (!(deflate > 0.0 && deflate <= 1.0))
@@ -583,7 +583,7 @@ void FixSwimmer::remove_exclusion()
 void FixSwimmer::check_timestep()
 {
   const StrokeParams &p = params();
-  const auto rule = static_cast<SwimmerMass>(mass_rule);
+  const SwimmerMass rule = mass_rule;
   const int dim = domain->dimension;
   double mu;
   if (rule == SwimmerMass::FIXED)
@@ -668,7 +668,7 @@ void FixSwimmer::set_shape(double t, int setup_flag)
   diam_now[1] = s.dp;
   const double rate[NDISK] = {running ? s.da_rate : 0.0, running ? s.dp_rate : 0.0};
   const int dim = domain->dimension;
-  const auto rule = static_cast<SwimmerMass>(mass_rule);
+  const SwimmerMass rule = mass_rule;
 
   double *radius = atom->radius;
   double *rmass = atom->rmass;

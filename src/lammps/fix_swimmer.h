@@ -20,6 +20,7 @@ FixStyle(swimmer,FixSwimmer);
 namespace sandswim {
 class Stroke;
 struct StrokeParams;
+enum class SwimmerMass;
 class StrokeLedger;
 class StrokeFileWriter;
 }    // namespace sandswim
@@ -67,9 +68,9 @@ class FixSwimmer : public Fix {
   double dplus, period;
   double dminus_set, lminus_set, lplus_set, deflate;    // NaN = the paper's proportion
   double bond_k, density, kn, restitution, eta;
-  int mass_rule;        // sandswim::SwimmerMass
-  double start_time;    // simulation time at which the stroke clock is zero (keyword)
-  int start_set;        // 1 if the start keyword was given
+  sandswim::SwimmerMass mass_rule;    // area or fixed
+  double start_time;                  // simulation time at which the stroke clock is zero (keyword)
+  int start_set;                      // 1 if the start keyword was given
   // stroke clock = clock_base + (step - step_base) * dt_base, rebased when dt changes
   int clock_set;
   double clock_base, dt_base;

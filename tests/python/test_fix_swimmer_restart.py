@@ -173,3 +173,32 @@ def test_a_corrupted_restart_header_is_refused(tmp_path, offset, value, pattern)
     proc = run_lammps(deck, tmp_path, check=False)
     assert proc.returncode != 0
     assert re.search(pattern, error_line(proc)), error_line(proc)
+
+
+@pytest.mark.parametrize("nprocs", [1, pytest.param(2, marks=pytest.mark.mpi)])
+def test_restart_table_and_resume_on_ranks(tmp_path, nprocs):
+    """The restart table is read on every rank (rank 0 reads the file, LAMMPS
+    broadcasts the fix's data) and the stroke file is resumed by rank 0: on 1
+    and 2 ranks, 500 steps + restart + 400 steps give the rows of one run of
+    900, times included, after a killed run went past the restart point
+    (rows 3 and 4 written, a torn line left): no row twice."""
+    ref_dir, cut_dir = tmp_path / "ref", tmp_path / "cut"
+    ref_dir.mkdir()
+    cut_dir.mkdir()
+    deck = _empty_swimmer("strokes.txt").replace("create_box 2 box",
+                                                  "processors * 1 1\ncreate_box 2 box")
+    run_lammps(deck + "run 900\n", ref_dir, nprocs=nprocs)
+    run_lammps(deck + "run 500\nwrite_restart r.restart\nrun 400\n", cut_dir, nprocs=nprocs)
+    with open(cut_dir / "strokes.txt", "a") as fh:
+        fh.write("5 1.03 0.0")    # a torn row, as kill -9 leaves it
+    run_lammps("read_restart r.restart\n" + EMPTY_REDECLARE.format(path="strokes.txt")
+               + "run 400\n", cut_dir, nprocs=nprocs, name="in.resume")
+    ref = read_strokes(ref_dir / "strokes.txt")
+    got = read_strokes(cut_dir / "strokes.txt")
+    text = (cut_dir / "strokes.txt").read_text()
+    rows = [int(l.split()[0]) for l in text.splitlines() if l and not l.startswith("#")]
+    assert rows == [1, 2, 3, 4]
+    assert text.count("# restart after stroke 2\n") == 1 and text.endswith("\n")
+    assert list(ref["stroke"]) == [1, 2, 3, 4]
+    for name in ref.columns:
+        assert np.array_equal(got[name], ref[name]), name
