@@ -440,6 +440,11 @@ void FixSwimmer::init()
     if (fs->igroup == igroup)
       error->all(FLERR, "Fix swimmer: group {} is already driven by fix {}", group->names[igroup],
                  fs->id);
+    for (int d = 0; d < NDISK; d++)
+      for (int e = 0; e < NDISK; e++)
+        if (fs->tags[e] == tags[d])
+          error->all(FLERR, "Fix swimmer: atom {} is a disk of fix {} and of fix {}", tags[d], id,
+                     fs->id);
     other[n] = fs;
     other_law_mine[n] = me_index < i ? 1 : 0;
     skipbits |= fs->groupbit;

@@ -149,3 +149,11 @@ def test_neighbor_settings_without_a_displacement_bound_warn(tmp_path):
     proc = run_lammps(BASE.format(args="dplus 4 period 1", group="sw", pre=pre, dt=1e-4),
                       tmp_path)
     assert "bounds no atom's displacement" not in proc.stdout
+
+
+def test_two_swimmers_sharing_a_disk_is_an_error(tmp_path):
+    # atoms 1, 2 and 1, 3: atom 1 would be driven by both fixes
+    pre = "group other id 1 3\nfix s2 other swimmer dplus 4 period 1"
+    proc, line = run_bad(tmp_path, "dplus 4 period 1", pre=pre)
+    assert proc.returncode != 0
+    assert re.search(r"Fix swimmer: atom 1 is a disk of fix s\d? and of fix s\d?", line), line
