@@ -55,6 +55,7 @@ namespace {
 // restart data: 2 = one table of fields (visit_restart), the ledger's included
 constexpr double RESTART_VERSION = 2.0;
 constexpr double BOND_WARN_FRACTION = 0.1;     // warn above this fraction of 2/omega
+constexpr double MIN_STEPS_PER_PHASE = 4.0;    // a phase of fewer timesteps is refused
 constexpr double CUTOFF_WARN_FACTOR = 1.05;    // warn if disk pair cutoffs exceed the bed's by more
 // swimmer-grain stiffness when kn is not given: kn_swimmer of the medium
 // preset (potentials/medium.lmp), not a number of the paper
@@ -596,6 +597,13 @@ void FixSwimmer::check_timestep()
                                   sandswim::swimmer_disk_mass(rule, density, p, 1, p.dplus, dim));
   else
     mu = 0.5 * sandswim::swimmer_disk_mass(rule, density, p, 0, p.dminus, dim);
+  // each phase of the stroke spans several steps (a step is booked to the
+  // phase of its midpoint; a shorter phase would be skipped)
+  if (p.period < MIN_STEPS_PER_PHASE * update->dt)
+    error->all(FLERR,
+               "Fix swimmer: period {} is shorter than {} timesteps of {}: each phase of the "
+               "stroke needs several steps",
+               p.period, MIN_STEPS_PER_PHASE, update->dt);
   const double omega = sqrt(bond_k / mu);
   const double limit = 2.0 / omega;
   const double dt = update->dt;

@@ -157,3 +157,14 @@ def test_two_swimmers_sharing_a_disk_is_an_error(tmp_path):
     proc, line = run_bad(tmp_path, "dplus 4 period 1", pre=pre)
     assert proc.returncode != 0
     assert re.search(r"Fix swimmer: atom 1 is a disk of fix s\d? and of fix s\d?", line), line
+
+
+def test_a_period_of_a_few_timesteps_is_an_error(tmp_path):
+    # period 1e-300 once overflowed the stroke counter; a phase needs 4 steps at least
+    for period, shown in (("1e-300", "1e-300"), ("3e-4", "0.0003")):
+        proc, line = run_bad(tmp_path, f"dplus 4 period {period}")
+        assert proc.returncode != 0
+        assert re.search(rf"Fix swimmer: period {shown} is shorter than 4 timesteps of 0\.0001: "
+                         r"each phase of the stroke needs several steps", line), line
+    proc, line = run_bad(tmp_path, "dplus 4 period 4e-4")
+    assert proc.returncode == 0 and not line, line
