@@ -55,6 +55,7 @@ namespace {
 // restart data: 2 = one table of fields (visit_restart), the ledger's included
 constexpr double RESTART_VERSION = 2.0;
 constexpr double BOND_WARN_FRACTION = 0.1;     // warn above this fraction of 2/omega
+constexpr double MIN_STEPS_PER_PHASE = 4.0;    // a phase of fewer timesteps is refused
 constexpr double CUTOFF_WARN_FACTOR = 1.05;    // warn if disk pair cutoffs exceed the bed's by more
 // swimmer-grain stiffness when kn is not given: kn_swimmer of the medium
 // preset (potentials/medium.lmp), not a number of the paper
@@ -291,7 +292,7 @@ void FixSwimmer::parse_args(int narg, char **arg)
   density = sandswim::PaperDefaults::SWIMMER_DENSITY;
   kn = DEFAULT_KN;
   restitution = sandswim::PaperDefaults::SWIMMER_RESTITUTION;
-  mass_rule = static_cast<int>(SwimmerMass::AREA);
+  mass_rule = SwimmerMass::AREA;
   start_time = 0.0;
   start_set = 0;
   anterior_tag = 0;
@@ -355,7 +356,7 @@ void FixSwimmer::parse_args(int narg, char **arg)
       SwimmerMass rule;
       if (!sandswim::parse_swimmer_mass(val, rule))
         error->all(FLERR, "Fix swimmer: {} {} must be area or fixed", key, val);
-      mass_rule = static_cast<int>(rule);
+      mass_rule = rule;
     } else if (name == "deflate") {
       deflate = finite();
       if (!(deflate > 0.0 && deflate <= 1.0))
@@ -440,6 +441,11 @@ void FixSwimmer::init()
     if (fs->igroup == igroup)
       error->all(FLERR, "Fix swimmer: group {} is already driven by fix {}", group->names[igroup],
                  fs->id);
+    for (int d = 0; d < NDISK; d++)
+      for (int e = 0; e < NDISK; e++)
+        if (fs->tags[e] == tags[d])
+          error->all(FLERR, "Fix swimmer: atom {} is a disk of fix {} and of fix {}", tags[d], id,
+                     fs->id);
     other[n] = fs;
     other_law_mine[n] = me_index < i ? 1 : 0;
     skipbits |= fs->groupbit;
@@ -583,7 +589,7 @@ void FixSwimmer::remove_exclusion()
 void FixSwimmer::check_timestep()
 {
   const StrokeParams &p = params();
-  const auto rule = static_cast<SwimmerMass>(mass_rule);
+  const SwimmerMass rule = mass_rule;
   const int dim = domain->dimension;
   double mu;
   if (rule == SwimmerMass::FIXED)
@@ -591,6 +597,13 @@ void FixSwimmer::check_timestep()
                                   sandswim::swimmer_disk_mass(rule, density, p, 1, p.dplus, dim));
   else
     mu = 0.5 * sandswim::swimmer_disk_mass(rule, density, p, 0, p.dminus, dim);
+  // each phase of the stroke spans several steps (a step is booked to the
+  // phase of its midpoint; a shorter phase would be skipped)
+  if (p.period < MIN_STEPS_PER_PHASE * update->dt)
+    error->all(FLERR,
+               "Fix swimmer: period {} is shorter than {} timesteps of {}: each phase of the "
+               "stroke needs several steps",
+               p.period, MIN_STEPS_PER_PHASE, update->dt);
   const double omega = sqrt(bond_k / mu);
   const double limit = 2.0 / omega;
   const double dt = update->dt;
@@ -668,7 +681,7 @@ void FixSwimmer::set_shape(double t, int setup_flag)
   diam_now[1] = s.dp;
   const double rate[NDISK] = {running ? s.da_rate : 0.0, running ? s.dp_rate : 0.0};
   const int dim = domain->dimension;
-  const auto rule = static_cast<SwimmerMass>(mass_rule);
+  const SwimmerMass rule = mass_rule;
 
   double *radius = atom->radius;
   double *rmass = atom->rmass;
