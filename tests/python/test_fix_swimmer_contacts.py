@@ -185,7 +185,7 @@ def test_pair_style_excludes_the_disks():
     grain = int(np.nonzero(tag == 3)[0][0])
     f = np.array(lmp.numpy.extract_atom("f", nelem=3, dim=3))[grain].copy()
     v = fix_vector(lmp)
-    assert v[V["n_contact"]] == 1.0
+    assert v[V["contacts"]] == 1.0
     assert f[0] == pytest.approx(KN * 0.1, rel=1.0e-9)
     assert v[V["E_contact"]] == pytest.approx(0.5 * KN * 0.01, rel=1.0e-9)
     # control: unfix removes the exclusion, and the pair style alone gives the

@@ -32,7 +32,7 @@ def balance_residuals(dt, tend, nsample, dim=2, **scene):
         e = kinetic_energy(a) + v[V["E_contact"]] + v[V["E_bond"]] - v[V["E_mass"]]
         if grains:
             e += grain_pair_energy(a, prd, dim, KN)
-        return e, v[V["W_actuator"]], v
+        return e, v[V["W_actuator_total"]], v
 
     e0, w0, _ = energy()
     nstep = int(round(tend / dt / nsample))

@@ -44,7 +44,7 @@ def test_one_two_four_ranks_agree(tmp_path):
     # the run did something: strokes completed (period 0.05: a stroke is 400 steps)
     # and the swimmer touched the bed
     assert len(ref_strokes) == 1
-    assert np.abs(ref[:, 1 + V["n_contact"]]).max() > 0
+    assert np.abs(ref[:, 1 + V["contacts"]]).max() > 0
     scale = np.maximum(np.abs(ref).max(axis=0), 1.0e-30)
     for nprocs in (2, 4):
         out, strokes = outputs(tmp_path, nprocs)

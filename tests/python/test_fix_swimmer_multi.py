@@ -40,7 +40,7 @@ def test_two_swimmers_collide_momentum_and_energy():
             va, vb = fix_vector(lmp, "a"), fix_vector(lmp, "b")
             ke = 0.5 * float((a["rmass"][:, None] * a["v"] ** 2).sum())
             e = ke + sum(v[V["E_bond"]] + v[V["E_contact"]] for v in (va, vb))
-            return e, va[V["W_actuator"]] + vb[V["W_actuator"]], va, vb, a
+            return e, va[V["W_actuator_total"]] + vb[V["W_actuator_total"]], va, vb, a
 
         e0, w0, _, _, _ = energy()
         touched, worst = 0, 0.0
@@ -53,10 +53,10 @@ def test_two_swimmers_collide_momentum_and_energy():
             p = (a["rmass"][:, None] * a["v"]).sum(axis=0)
             assert np.abs(p - p0).max() < 1.0e-9 * max(1.0, np.abs(a["rmass"][:, None] *
                                                                  a["v"]).max())
-            if va[V["n_contact"]] > 0:
+            if va[V["contacts"]] > 0:
                 touched += 1
                 # one law (the first fix's kn = 1e4), energy reported half by each
-                assert vb[V["n_contact"]] == va[V["n_contact"]]
+                assert vb[V["contacts"]] == va[V["contacts"]]
                 assert va[V["E_contact"]] == pytest.approx(vb[V["E_contact"]], rel=1e-12)
         lmp.close()
         assert touched >= 3
@@ -83,6 +83,6 @@ def test_two_swimmers_in_a_bed_keep_their_own_strokes():
     va, vb = fix_vector(lmp, "a"), fix_vector(lmp, "b")
     lmp.close()
     assert va[V["phase"]] == 1 and va[V["L0"]] == pytest.approx(5.0 + 5.0 * 0.35 / 0.5)
-    assert vb[V["phase"]] == 2 and vb[V["DA"]] == pytest.approx(2.0 + 2.0 * 0.05 / 0.3)
+    assert vb[V["phase"]] == 2 and vb[V["D_A"]] == pytest.approx(2.0 + 2.0 * 0.05 / 0.3)
     assert vb[V["F"]] == pytest.approx(4.0 / (4 * 0.3))
     assert va[V["F"]] == pytest.approx(4.0 / (4 * 0.5))

@@ -59,8 +59,8 @@ def test_shape_and_mass_follow_eq1(dim):
         phase, stroke, l0, da, dp = eq1(t, dplus, period)
         assert v[V["phase"]] == phase + 1 and v[V["stroke"]] == stroke, t
         assert v[V["L0"]] == pytest.approx(l0, abs=1e-12)
-        assert v[V["DA"]] == pytest.approx(da, abs=1e-12)
-        assert v[V["DP"]] == pytest.approx(dp, abs=1e-12)
+        assert v[V["D_A"]] == pytest.approx(da, abs=1e-12)
+        assert v[V["D_P"]] == pytest.approx(dp, abs=1e-12)
         a = atoms(lmp)
         area = (lambda d: math.pi * d * d / 4.0) if dim == 2 else (lambda d: math.pi * d ** 3 / 6)
         assert a["radius"][ant] == pytest.approx(da / 2, abs=1e-12)
@@ -85,8 +85,8 @@ def test_fast_deflation_keyword():
         t = steps * dt
         v = fix_vector(lmp)
         _, _, l0, da, dp = eq1(t, dplus, period, deflate=0.25)
-        assert v[V["DA"]] == pytest.approx(da, abs=1e-12), t
-        assert v[V["DP"]] == pytest.approx(dp, abs=1e-12), t
+        assert v[V["D_A"]] == pytest.approx(da, abs=1e-12), t
+        assert v[V["D_P"]] == pytest.approx(dp, abs=1e-12), t
     lmp.close()
 
 
@@ -152,7 +152,7 @@ def test_start_keyword_holds_the_initial_shape():
     lmp.command("run 0 post no")
     run_quiet(lmp, 250)
     v = fix_vector(lmp)
-    assert v[V["phase"]] == 0 and v[V["L0"]] == 5.0 and v[V["DA"]] == 2.0
+    assert v[V["phase"]] == 0 and v[V["L0"]] == 5.0 and v[V["D_A"]] == 2.0
     run_quiet(lmp, 150)    # t = 0.4: clock 0.1, half way through phase A
     v = fix_vector(lmp)
     _, _, l0, da, dp = eq1(0.1, dplus, period)
@@ -197,16 +197,16 @@ def test_stroke_file_rows_and_observables(tmp_path):
     last = rows[-1]
     # the vector's last-stroke entries are the file's last row
     for name, col in (("dx", "dx"), ("W", "W"), ("V", "V"), ("E", "E"), ("F", "F"),
-                      ("W_actuator_last", "W_actuator")):
+                      ("W_actuator", "W_actuator")):
         assert v[V[name]] == pytest.approx(last[col], rel=1e-12), name
     for k, c in enumerate(phases):
-        assert v[V["last_" + c]] == pytest.approx(last[c], rel=1e-12, abs=1e-12)
+        assert v[V[c]] == pytest.approx(last[c], rel=1e-12, abs=1e-12)
         # cumulative per-phase work = sum over the strokes (the run ends on a stroke end)
-        assert v[V[c]] == pytest.approx(sum(r[c] for r in rows), rel=1e-9, abs=1e-9)
+        assert v[V[c + "_total"]] == pytest.approx(sum(r[c] for r in rows), rel=1e-9, abs=1e-9)
     # totals: the disks' work splits into translation and inflation
     total = sum(v[V[c]] for c in phases)
     assert total == pytest.approx(v[V["W_translate"]] + v[V["W_inflate"]], rel=1e-9)
-    assert v[V["W_actuator"]] == pytest.approx(sum(r["W_actuator"] for r in rows), rel=1e-9)
+    assert v[V["W_actuator_total"]] == pytest.approx(sum(r["W_actuator"] for r in rows), rel=1e-9)
     # the swimmer touched the bed in every phase
     assert all(abs(last[c]) > 0 for c in ("WA_B", "WP_D"))
 
@@ -231,12 +231,12 @@ def test_power_is_force_times_velocity_plus_inflation():
     r = float(np.sqrt(d @ d))
     n = d / r
     delta = a["radius"][ant] + a["radius"][grain] - r
-    assert v[V["n_contact"]] == 1.0 and delta > 0
+    assert v[V["contacts"]] == 1.0 and delta > 0
     fn = 1.0e4 * delta
     # P_A = F.v_A + Fn dR/dt, dR/dt = (D+ - D-)/(2T) = 1
     expect = fn * float(n @ a["v"][ant]) + fn * 1.0
-    assert v[V["PA"]] == pytest.approx(expect, rel=1e-9)
-    assert v[V["vAx"]] == pytest.approx(a["v"][ant][0], rel=1e-12, abs=1e-15)
+    assert v[V["P_A"]] == pytest.approx(expect, rel=1e-9)
+    assert v[V["vA_x"]] == pytest.approx(a["v"][ant][0], rel=1e-12, abs=1e-15)
 
 
 def test_virial_of_bond_and_contacts():
@@ -285,6 +285,6 @@ def test_restitution_of_a_grain_disk_collision(e):
     lmp.close()
     grain = int(np.nonzero(a["id"] == 3)[0][0])
     ant = int(np.nonzero(a["id"] == 1)[0][0])
-    assert v[V["n_contact"]] == 0
+    assert v[V["contacts"]] == 0
     vrel = a["v"][grain][0] - a["v"][ant][0]
     assert vrel == pytest.approx(e, abs=0.005)

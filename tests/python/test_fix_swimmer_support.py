@@ -10,16 +10,11 @@ import math
 import numpy as np
 
 import conftest
+from sandswim import _model
 
-# vector layout of fix swimmer, 0-based as lammps.extract_fix takes it
-# (f_ID[n] in an input is index + 1); the table in docs/fix_swimmer.rst
-V = {name: i for i, name in enumerate(
-    ["stroke", "phase", "L", "L0", "DA", "DP", "vAx", "vAy", "vAz", "vPx", "vPy", "vPz",
-     "PA", "PP", "WA_A", "WA_B", "WA_C", "WA_D", "WP_A", "WP_B", "WP_C", "WP_D",
-     "dx", "W", "V", "E", "F", "W_actuator", "E_mass", "E_bond", "E_contact", "n_contact",
-     "W_translate", "W_inflate", "W_actuator_last", "tension",
-     "last_WA_A", "last_WA_B", "last_WA_C", "last_WA_D",
-     "last_WP_A", "last_WP_B", "last_WP_C", "last_WP_D", "time_spent"])}
+# fix swimmer's global vector: f_ID[n] is SWIMMER_OUTPUTS[n - 1], the model's one
+# table of output names (src/model/outputs.h)
+V = {name: i for i, name in enumerate(_model.SWIMMER_OUTPUTS)}
 SIZE_VECTOR = len(V)
 # outputs that are physics (the last element, the fix's wall time, is a diagnostic)
 PHYSICS = [i for name, i in V.items() if name != "time_spent"]

@@ -1,4 +1,4 @@
-"""Review tests of fix swimmer (issue 2): attempts to break its claims.
+"""fix swimmer's documented claims, attacked (the review of issue 2).
 
 Each test states the claim it checks.  Four of them (candidate lists built
 between reneighborings, ``run ... pre no``, ``neigh_modify once``/``include``,
@@ -286,8 +286,8 @@ def test_restart_keeps_the_clock_when_the_timestep_changes(tmp_path):
     v = fix_vector(lmp)
     lmp.close()
     assert v[V["phase"]] == 4 and v[V["stroke"]] == 0
-    assert v[V["DA"]] == pytest.approx(4.0 - 2.0 * 0.03 / 0.05, abs=1e-9)
-    assert v[V["DP"]] == pytest.approx(2.0 + 2.0 * 0.03 / 0.05, abs=1e-9)
+    assert v[V["D_A"]] == pytest.approx(4.0 - 2.0 * 0.03 / 0.05, abs=1e-9)
+    assert v[V["D_P"]] == pytest.approx(2.0 + 2.0 * 0.03 / 0.05, abs=1e-9)
 
 
 # ---------------------------------------------------------------------------
@@ -315,7 +315,7 @@ def _single_grain_balance(dt, restitution=1.0):
         a = atoms(lmp)
         v = fix_vector(lmp)
         ke = 0.5 * float((a["rmass"][:, None] * a["v"] ** 2).sum())
-        return ke + v[V["E_contact"]] + v[V["E_bond"]] - v[V["E_mass"]], v[V["W_actuator"]], v
+        return ke + v[V["E_contact"]] + v[V["E_bond"]] - v[V["E_mass"]], v[V["W_actuator_total"]], v
 
     e0, w0, _ = energy()
     worst = 0.0
@@ -361,5 +361,5 @@ def test_per_disk_work_is_the_bed_energy_change():
                                       "WP_A", "WP_B", "WP_C", "WP_D"))
         assert ke > 1.0
         # the grain is free again after the stroke: no contact energy left
-        assert v[V["n_contact"]] == 0
+        assert v[V["contacts"]] == 0
         assert wdisk == pytest.approx(ke, rel=1e-4)
