@@ -15,9 +15,12 @@
 #include <cinttypes>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <type_traits>
 #include <utility>
+
+#include <unistd.h>
 
 namespace sandswim {
 namespace edmd {
@@ -107,6 +110,64 @@ namespace edmd {
   }
 
   /* ----------------------------------------------------------------------
+   what a resumed run keeps of its dump and thermo files: the bytes before
+   frame `frames` (0-based; frames start with an "ITEM: TIME" line), and
+   before data row `rows` (0-based; '#' lines are comments) or a torn last
+   line
+------------------------------------------------------------------------- */
+
+  namespace {
+
+    std::size_t dump_keep(const std::string &text, long frames)
+    {
+      long seen = 0;
+      for (std::size_t pos = 0; pos < text.size();) {
+        const std::size_t nl = text.find('\n', pos);
+        const bool frame = text.compare(pos, 10, "ITEM: TIME") == 0 &&
+            (pos + 10 == text.size() || text[pos + 10] == '\n');    // not ITEM: TIMESTEP
+        if (frame && seen++ == frames) return pos;
+        // a torn line after the kept frames starts a frame a kill cut short
+        if (nl == std::string::npos) return seen == frames ? pos : text.size();
+        pos = nl + 1;
+      }
+      return text.size();
+    }
+
+    std::size_t thermo_keep(const std::string &text, long rows)
+    {
+      long seen = 0;
+      for (std::size_t pos = 0; pos < text.size();) {
+        const std::size_t nl = text.find('\n', pos);
+        if (nl == std::string::npos) return pos;    // torn by a kill
+        if (text[pos] != '#' && seen++ == rows) return pos;
+        pos = nl + 1;
+      }
+      return text.size();
+    }
+
+    void empty_output(const std::string &path, const char *what)
+    {
+      std::FILE *fp = std::fopen(path.c_str(), "w");
+      if (!fp || std::fclose(fp) != 0)
+        throw IOError(std::string("cannot write ") + what + " file '" + path +
+                      "': " + std::strerror(errno));
+    }
+
+    template <class Keep> void cut_output(const std::string &path, const char *what, Keep keep)
+    {
+      std::ifstream in(path, std::ios::binary);
+      if (!in) return;    // nothing written yet
+      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      in.close();
+      const std::size_t n = keep(text);
+      if (n < text.size() && ::truncate(path.c_str(), static_cast<off_t>(n)) != 0)
+        throw IOError(std::string("cannot cut ") + what + " file '" + path +
+                      "': " + std::strerror(errno));
+    }
+
+  }    // namespace
+
+  /* ----------------------------------------------------------------------
    output files named by the scene
 ------------------------------------------------------------------------- */
 
@@ -125,15 +186,28 @@ namespace edmd {
                    : s.strokes_out.open(path, "edmd", s.sw.params);
       if (!why.empty()) throw IOError(why);
     }
-    if (!append && !sc.dump_file.empty() && sc.dump_every > 0.0) {
+    // a fresh run empties the dump and thermo files; a resumed one cuts
+    // them back to what the run had written at its checkpoint (the frames
+    // and rows after it, written by a run that went on, and a frame or
+    // line torn by a kill), so they continue as one history, byte for byte
+    // the uninterrupted run's
+    if (!sc.dump_file.empty() && sc.dump_every > 0.0) {
       const std::string path = sc.resolve(sc.dump_file);
-      std::FILE *fp = std::fopen(path.c_str(), "w");
-      if (!fp || std::fclose(fp) != 0) throw IOError("cannot write dump file '" + path + "'");
+      if (append)
+        cut_output(path, "dump", [&](const std::string &text) {
+          return dump_keep(text, s.dump_frames);
+        });
+      else
+        empty_output(path, "dump");
     }
-    if (!append && !sc.thermo_file.empty() && sc.thermo_every > 0.0) {
+    if (!sc.thermo_file.empty() && sc.thermo_every > 0.0) {
       const std::string path = sc.resolve(sc.thermo_file);
-      std::FILE *fp = std::fopen(path.c_str(), "w");
-      if (!fp || std::fclose(fp) != 0) throw IOError("cannot write thermo file '" + path + "'");
+      if (append)
+        cut_output(path, "thermo", [&](const std::string &text) {
+          return thermo_keep(text, s.next_thermo - 1);
+        });
+      else
+        empty_output(path, "thermo");
     }
   }
 

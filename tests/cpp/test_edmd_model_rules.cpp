@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -385,6 +386,56 @@ TEST(EdmdModelRules, ResumedStrokeFileEqualsUninterrupted)
   for (std::string line; std::getline(in, line);)
     if (!line.empty() && line[0] != '#') ++rows;
   EXPECT_EQ(rows, 3);
+}
+
+/* ----------------------------------------------------------------------
+   the same kill for the dump and thermo files: the resumed run cuts the
+   frames and rows written after the checkpoint and the torn ones, so both
+   files are byte for byte the uninterrupted run's (issue 9: they repeated)
+------------------------------------------------------------------------- */
+
+TEST(EdmdModelRules, ResumedDumpAndThermoEqualUninterrupted)
+{
+  const DataFile bed = swimmer_bed(16, 8, 4.0, 5);
+  Scene sc = with_swimmer(lid_bed_scene(0.3), 4.0, 1.0);
+  sc.dump_every = 1.0;
+  sc.thermo_every = 0.5;
+  auto outputs = [&](const std::string &tag) {
+    sc.dump_file = tmp_path(tag + "_dump.txt");
+    sc.thermo_file = tmp_path(tag + "_thermo.txt");
+  };
+  outputs("straight");
+  {
+    Engine straight(sc, bed);
+    straight.run(13.0);
+  }
+  outputs("killed");
+  const std::string ck = tmp_path("outputs_checkpoint.bin");
+  {
+    Engine first(sc, bed);
+    first.run(6.0);
+    first.save_checkpoint(ck);
+    first.run(4.0);    // frames 7..10 and rows to t = 10 after the checkpoint
+  }
+  std::ofstream(sc.dump_file, std::ios::app) << "ITEM: TIME\n11\nITEM: TIMESTEP\n1";
+  std::ofstream(sc.thermo_file, std::ios::app) << "10.5 123";
+  ASSERT_NE(slurp(sc.thermo_file).find("\n10 "), std::string::npos);
+  {
+    Engine resumed = Engine::load_checkpoint(ck);
+    resumed.run(7.0);
+  }
+  const std::string dump_a = slurp(tmp_path("straight_dump.txt"));
+  const std::string dump_b = slurp(tmp_path("killed_dump.txt"));
+  EXPECT_GT(dump_a.size(), 1000u);
+  EXPECT_TRUE(dump_a == dump_b) << dump_a.size() << " vs " << dump_b.size() << " bytes";
+  std::size_t frames = 0;
+  for (std::size_t at = dump_b.find("ITEM: TIME\n"); at != std::string::npos;
+       at = dump_b.find("ITEM: TIME\n", at + 1))
+    ++frames;
+  EXPECT_EQ(frames, 13u);
+  const std::string thermo_a = slurp(tmp_path("straight_thermo.txt"));
+  EXPECT_TRUE(thermo_a == slurp(tmp_path("killed_thermo.txt")));
+  EXPECT_EQ(std::count(thermo_a.begin(), thermo_a.end(), '\n'), 1 + 26);    // header + rows
 }
 
 /* ----------------------------------------------------------------------
