@@ -10,7 +10,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -34,8 +37,20 @@ namespace edmd {
     static constexpr const char *CHECKPOINT_MAGIC_V3 = "sandswim-edmd-checkpoint v3";
     static constexpr const char *CHECKPOINT_MAGIC_V2 = "sandswim-edmd-checkpoint v2";
 
+    // FNV-1a, 64 bit: v4 files end in the hash of every byte before it, so
+    // a corrupted or truncated file is refused before anything is parsed
+    uint64_t checksum(const char *p, std::size_t n)
+    {
+      uint64_t h = 1469598103934665603ull;
+      for (std::size_t k = 0; k < n; ++k) {
+        h ^= static_cast<unsigned char>(p[k]);
+        h *= 1099511628211ull;
+      }
+      return h;
+    }
+
     struct Writer {
-      std::ofstream out;
+      std::ostringstream out;
       template <class T> void pod(T &v)
       {
         out.write(reinterpret_cast<const char *>(&v), sizeof(T));
@@ -55,7 +70,7 @@ namespace edmd {
     };
 
     struct Reader {
-      std::ifstream in;
+      std::istringstream in;
       std::string name;
       void check()
       {
@@ -312,31 +327,41 @@ namespace edmd {
 
   void Engine::save_checkpoint(const std::string &path) const
   {
+    Writer w;
+    std::string magic = CHECKPOINT_MAGIC;
+    w.str(magic);
+    std::string scene = s_->scene.to_text();
+    std::string base = s_->scene.base_dir;
+    w.str(scene);
+    w.str(base);
+    serialize(w, *s_, CHECKPOINT_VERSION);
+    const std::string payload = w.out.str();
+    const uint64_t sum = checksum(payload.data(), payload.size());
     const std::string tmp = path + ".tmp";
     {
-      Writer w;
-      w.out.open(tmp, std::ios::binary | std::ios::trunc);
-      if (!w.out) throw InputError("cannot write checkpoint '" + path + "'");
-      std::string magic = CHECKPOINT_MAGIC;
-      w.str(magic);
-      std::string scene = s_->scene.to_text();
-      std::string base = s_->scene.base_dir;
-      w.str(scene);
-      w.str(base);
-      serialize(w, *s_, CHECKPOINT_VERSION);
-      w.out.flush();
-      if (!w.out) throw InputError("writing checkpoint '" + path + "' failed");
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) throw IOError("cannot write checkpoint '" + path + "'");
+      out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+      out.write(reinterpret_cast<const char *>(&sum), sizeof sum);
+      out.close();
+      if (!out) throw IOError("writing checkpoint '" + path + "' failed");
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
-      throw InputError("cannot move checkpoint into place at '" + path + "'");
+      throw IOError("cannot move checkpoint into place at '" + path + "'");
   }
 
   Engine Engine::load_checkpoint(const std::string &path)
   {
+    std::string bytes;
+    {
+      std::ifstream file(path, std::ios::binary);
+      if (!file) throw InputError("cannot open checkpoint '" + path + "'");
+      bytes.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+      if (file.bad()) throw InputError("checkpoint '" + path + "' is unreadable");
+    }
     Reader r;
     r.name = path;
-    r.in.open(path, std::ios::binary);
-    if (!r.in) throw InputError("cannot open checkpoint '" + path + "'");
+    r.in.str(bytes);
     std::string magic, scene_text, base;
     r.str(magic);
     const int version = magic == CHECKPOINT_MAGIC ? CHECKPOINT_VERSION
@@ -349,6 +374,22 @@ namespace edmd {
                          "'; this build reads '" + CHECKPOINT_MAGIC + "', v3 and v2 only");
       throw InputError("'" + path + "' is not a sandswim-edmd checkpoint");
     }
+    if (version >= 4) {
+      // the checksum first: nothing of a damaged file is parsed
+      uint64_t sum = 0;
+      if (bytes.size() < sizeof sum)
+        throw InputError("checkpoint '" + path + "' is truncated or unreadable");
+      const std::size_t n = bytes.size() - sizeof sum;
+      std::memcpy(&sum, bytes.data() + n, sizeof sum);
+      if (sum != checksum(bytes.data(), n))
+        throw InputError("checkpoint '" + path +
+                         "' is corrupt or truncated: its checksum does not match its contents");
+      const std::streampos at = r.in.tellg();
+      bytes.resize(n);
+      r.in.str(bytes);
+      r.in.clear();
+      r.in.seekg(at);
+    }
     r.str(scene_text);
     r.str(base);
     Engine e;
@@ -356,6 +397,8 @@ namespace edmd {
     e.s_->scene.base_dir = base;
     State &st = *e.s_;
     serialize(r, st, version);
+    if (r.in.peek() != std::char_traits<char>::eof())
+      throw InputError("checkpoint '" + path + "' is corrupt: bytes left over after its state");
     // block size, rate and stall from the scene; the running average from
     // the file (v3) or started afresh (v2)
     const uint64_t left = st.gw_left;

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -480,6 +481,45 @@ TEST(EdmdCheckpoint, ResumedRunEqualsUninterrupted)
                 .find("has format 'sandswim-edmd-checkpoint v1'; this build reads "
                       "'sandswim-edmd-checkpoint v4', v3 and v2 only"),
             std::string::npos);
+}
+
+/* ----------------------------------------------------------------------
+   a corrupted or truncated checkpoint is refused with a message, never
+   loaded (issue 9: one-byte corruptions crashed, hung or loaded): a
+   byte changed at 200 seeded offsets, and cuts at 20, is an InputError
+------------------------------------------------------------------------- */
+
+TEST(EdmdCheckpoint, CorruptedCheckpointsAreRefused)
+{
+  Engine e(with_swimmer(lid_bed_scene(0.3), 4.0, 1.0), swimmer_bed(12, 6, 4.0, 3));
+  e.run_until(2.5);
+  const std::string path = tmp_path("fuzz.bin");
+  e.save_checkpoint(path);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(bytes.size(), 1000u);
+  EXPECT_NO_THROW(Engine::load_checkpoint(path));
+  std::mt19937_64 rng(20261215);
+  const std::string bad = tmp_path("fuzz_bad.bin");
+  int refused = 0;
+  for (int k = 0; k < 220; ++k) {
+    std::string b = bytes;
+    const std::size_t at = rng() % b.size();
+    if (k < 200)
+      b[at] = static_cast<char>(b[at] ^ static_cast<char>(1 + rng() % 255));    // a changed byte
+    else
+      b.resize(at);    // a cut
+    std::ofstream(bad, std::ios::binary | std::ios::trunc) << b;
+    const std::string msg = error_of([&] {
+      Engine::load_checkpoint(bad);
+    });
+    EXPECT_FALSE(msg.empty()) << (k < 200 ? "byte " : "cut at ") << at << " loaded";
+    if (!msg.empty()) ++refused;
+  }
+  EXPECT_EQ(refused, 220);
 }
 
 /* ----------------------------------------------------------------------
