@@ -213,6 +213,14 @@ namespace edmd {
         have_atoms = true;
       } else if (title == "Velocities") {
         if (!have_atoms) throw fail(title_line, "Velocities must come after Atoms");
+        // as LAMMPS' read_data: one line per atom (a file cut inside the
+        // section would otherwise leave the missing atoms at rest)
+        if (static_cast<long>(body.size()) != natoms)
+          throw fail(title_line,
+                     "the header says " + std::to_string(natoms) +
+                         " atoms but the Velocities section has " + std::to_string(body.size()) +
+                         " lines");
+        std::vector<char> seen(d.id.size(), 0);
         for (std::size_t k : body) {
           const auto w = split(strip(lines[k]));
           if (w.size() != 4 && w.size() != 7)
@@ -223,6 +231,7 @@ namespace edmd {
           const auto it = index.find(aid);
           if (it == index.end())
             throw fail(k, "Velocities names atom ID " + w[0] + " not in Atoms");
+          if (seen[it->second]++) throw fail(k, "Velocities names atom ID " + w[0] + " twice");
           d.vx[it->second] = num(k, w[1]);
           d.vy[it->second] = num(k, w[2]);
           (void) num(k, w[3]);

@@ -182,6 +182,20 @@ TEST(EdmdData, ErrorsNameFileAndLine)
               DataFile::parse(bad, "data.bad");
             }).find("point particles"),
             std::string::npos);
+  // a file cut inside its Velocities section (issue 9: the missing atoms
+  // ran at rest), or one naming an atom twice, is refused as read_data does
+  bad = GOOD_DATA;
+  bad.resize(bad.find("3 0.0 -1.0"));
+  EXPECT_EQ(error_of([&] {
+              DataFile::parse(bad, "data.cut");
+            }),
+            "data.cut:16: the header says 3 atoms but the Velocities section has 2 lines");
+  bad = GOOD_DATA;
+  bad.replace(bad.find("3 0.0 -1.0"), 1, "1");
+  EXPECT_EQ(error_of([&] {
+              DataFile::parse(bad, "data.twice");
+            }),
+            "data.twice:20: Velocities names atom ID 1 twice");
   EXPECT_NE(error_of([] {
               DataFile::read("/nonexistent/data.x");
             }).find("cannot open data file"),
