@@ -212,5 +212,27 @@ namespace edmd {
     return sc;
   }
 
+  /* ---------------------------------------------------------------------- */
+
+  DataFile lone_swimmer(double dplus, double height_per_dplus)
+  {
+    const StrokeParams p = StrokeParams::paper(dplus, 1.0);
+    DataFile d;
+    d.xlo = 0.0;
+    d.xhi = 20.0 * dplus;
+    d.ylo = 0.0;
+    d.yhi = height_per_dplus * dplus;
+    d.id = {1, 2};
+    d.type = {2, 2};
+    d.diameter = {p.dminus, p.dplus};
+    d.density = {sphere_density(PaperDefaults::SWIMMER_DENSITY, p.dminus),
+                 sphere_density(PaperDefaults::SWIMMER_DENSITY, p.dplus)};
+    d.x = {0.5 * d.xhi + 0.5 * p.lminus, 0.5 * d.xhi - 0.5 * p.lminus};
+    d.y = {0.5 * d.yhi, 0.5 * d.yhi};
+    d.vx = {0.0, 0.0};
+    d.vy = {0.0, 0.0};
+    return d;
+  }
+
 }    // namespace edmd
 }    // namespace sandswim

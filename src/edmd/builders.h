@@ -26,7 +26,7 @@ namespace edmd {
 
   inline double sphere_density(double area_density, double diameter)
   {
-    return 1.5 * area_density / diameter;
+    return data_density_for_area(area_density, diameter);    // src/model/stroke.h
   }
 
   /* ----------------------------------------------------------------------
@@ -67,6 +67,11 @@ namespace edmd {
 
   // lattice_bed with a swimmer of diameter dplus (the other fields default)
   DataFile swimmer_bed(int columns, int layers, double dplus, uint64_t seed);
+
+  // the two swimmer disks alone (IDs 1, 2, type 2, density 0.68), at rest in
+  // the initial shape along +x at the centre of a box 20 D+ wide and
+  // height_per_dplus D+ high
+  DataFile lone_swimmer(double dplus, double height_per_dplus = 4.0);
 
   /* ----------------------------------------------------------------------
    scenes for these configurations (the paper's defaults otherwise)

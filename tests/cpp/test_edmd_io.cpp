@@ -4,6 +4,7 @@
 
 #include "builders.h"
 #include "edmd.h"
+#include "edmd_test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -17,30 +18,14 @@
 
 using namespace sandswim::edmd;
 
+using sandswim::edmd::test::error_of;
+using sandswim::edmd::test::slurp;
+
 namespace {
 
 std::string tmp_path(const std::string &name)
 {
   return std::string(SANDSWIM_BUILD_DIR) + "/edmd_test_" + name;
-}
-
-std::string slurp(const std::string &path)
-{
-  std::ifstream in(path);
-  std::stringstream b;
-  b << in.rdbuf();
-  return b.str();
-}
-
-// the message of the InputError that f throws ("" if none)
-template <class F> std::string error_of(F f)
-{
-  try {
-    f();
-  } catch (const InputError &e) {
-    return e.what();
-  }
-  return "";
 }
 
 const char *GOOD_DATA = R"(LAMMPS data file for a test

@@ -9,6 +9,7 @@
 
 #include "builders.h"
 #include "edmd.h"
+#include "edmd_test_support.h"
 #include "outputs.h"
 #include "stroke.h"
 
@@ -27,50 +28,14 @@
 using namespace sandswim;
 using namespace sandswim::edmd;
 
+using sandswim::edmd::test::error_of;
+using sandswim::edmd::test::slurp;
+
 namespace {
 
 std::string tmp_path(const std::string &name)
 {
   return std::string(SANDSWIM_BUILD_DIR) + "/edmd_rules_" + name;
-}
-
-std::string slurp(const std::string &path)
-{
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream b;
-  b << in.rdbuf();
-  return b.str();
-}
-
-// the message of the InputError that f throws ("" if none)
-template <class F> std::string error_of(F f)
-{
-  try {
-    f();
-  } catch (const InputError &e) {
-    return e.what();
-  }
-  return "";
-}
-
-// the two swimmer disks alone along +x in a box periodic in x and y
-DataFile lone_swimmer(double dplus)
-{
-  const StrokeParams p = StrokeParams::paper(dplus, 1.0);
-  DataFile d;
-  d.xlo = 0.0;
-  d.xhi = 20.0 * dplus;
-  d.ylo = 0.0;
-  d.yhi = 20.0 * dplus;
-  d.id = {1, 2};
-  d.type = {2, 2};
-  d.diameter = {p.dminus, p.dplus};
-  d.density = {sphere_density(0.68, p.dminus), sphere_density(0.68, p.dplus)};
-  d.x = {0.5 * d.xhi + 0.5 * p.lminus, 0.5 * d.xhi - 0.5 * p.lminus};
-  d.y = {0.5 * d.yhi, 0.5 * d.yhi};
-  d.vx = {0.0, 0.0};
-  d.vy = {0.0, 0.0};
-  return d;
 }
 
 Scene lone_scene(double dplus, double period)
@@ -100,7 +65,7 @@ std::array<double, 4> swimmer_xy(const Engine &e)
 TEST(EdmdModelRules, DirectionTakenWhenTheClockStarts)
 {
   const double dplus = 4.0, period = 1.0, start = 2.0;
-  DataFile d = lone_swimmer(dplus);
+  DataFile d = lone_swimmer(dplus, 20.0);
   const StrokeParams p = StrokeParams::paper(dplus, period);
   const double ma = disk_mass(0.68, p.dminus, 2), mp = disk_mass(0.68, p.dplus, 2);
   d.vy = {2.0, -2.0 * ma / mp};    // no net momentum: the pair spins
@@ -135,7 +100,7 @@ TEST(EdmdModelRules, PhaseNumbersZeroThenOneToFour)
 {
   Scene sc = lone_scene(4.0, 1.0);
   sc.start = 1.5;
-  Engine e(sc, lone_swimmer(4.0));
+  Engine e(sc, lone_swimmer(4.0, 20.0));
   e.run_until(1.0);
   EXPECT_EQ(e.swimmer().phase, PHASE_BEFORE_START);
   EXPECT_EQ(e.swimmer().phase, 0);
@@ -159,14 +124,14 @@ TEST(EdmdModelRules, StartBeforeTheSetupIsRefused)
     sc.set(key, "-1");
     EXPECT_EQ(sc.start, -1.0);
     EXPECT_EQ(error_of([&] {
-                Engine(sc, lone_swimmer(4.0));
+                Engine(sc, lone_swimmer(4.0, 20.0));
               }),
               "swimmer: start -1 is before the current time 0: the stroke clock cannot start in "
               "the past");
   }
   Scene sc = lone_scene(4.0, 1.0);
   sc.start = 0.0;
-  EXPECT_NO_THROW(Engine(sc, lone_swimmer(4.0)));
+  EXPECT_NO_THROW(Engine(sc, lone_swimmer(4.0, 20.0)));
 }
 
 /* ----------------------------------------------------------------------
@@ -196,7 +161,7 @@ TEST(EdmdModelRules, RestitutionZeroIsRefused)
   // set in the struct directly: refused by the engine's scene check
   sc.restitution_swimmer = 0.0;
   EXPECT_EQ(error_of([&] {
-              Engine(sc, lone_swimmer(4.0));
+              Engine(sc, lone_swimmer(4.0, 20.0));
             }),
             "scene: restitution_swimmer 0 must be in (0, 1]");
 }
@@ -266,7 +231,7 @@ TEST(EdmdModelRules, BedInfoIsRead)
   std::ofstream(dir + "/lone.edmd") << "bed_info lone.lmp\nswimmer on\nperiod 1\n"
                                        "boundary_y periodic\n";
   {
-    Engine e(Scene::from_file(dir + "/lone.edmd"), lone_swimmer(4.0));
+    Engine e(Scene::from_file(dir + "/lone.edmd"), lone_swimmer(4.0, 20.0));
     EXPECT_EQ(e.stroke_params().dplus, 4.0);
     EXPECT_EQ(e.scene().anterior, 1);
     EXPECT_EQ(e.scene().posterior, 2);
@@ -307,7 +272,7 @@ TEST(EdmdModelRules, BedInfoIsRead)
 
 TEST(EdmdModelRules, FixedMassIsTheModelsRule)
 {
-  DataFile d = lone_swimmer(4.0);
+  DataFile d = lone_swimmer(4.0, 20.0);
   d.density = {5.0, 7.0};    // not the swimmer's density: the file's masses are ignored
   d.id.push_back(3);
   d.type.push_back(1);
@@ -452,7 +417,7 @@ TEST(EdmdModelRules, FullDiskIsAnErrorNamingTheFile)
   sc.strokes_file = "/dev/full";
   std::string msg;
   try {
-    Engine e(sc, lone_swimmer(4.0));
+    Engine e(sc, lone_swimmer(4.0, 20.0));
   } catch (const IOError &err) {
     msg = err.what();
   }
@@ -462,7 +427,7 @@ TEST(EdmdModelRules, FullDiskIsAnErrorNamingTheFile)
   sc.thermo_file = "/dev/full";
   msg.clear();
   try {
-    Engine e(sc, lone_swimmer(4.0));
+    Engine e(sc, lone_swimmer(4.0, 20.0));
     e.run(2.0);
   } catch (const IOError &err) {
     msg = err.what();
@@ -504,7 +469,7 @@ TEST(EdmdModelRules, CliRefusesNonFiniteRunTime)
   // a full disk: exit 1 with the file's name
   const std::string dir = tmp_path("cli");
   std::system(("mkdir -p '" + dir + "'").c_str());
-  lone_swimmer(4.0).write(dir + "/lone.data", "two disks");
+  lone_swimmer(4.0, 20.0).write(dir + "/lone.data", "two disks");
   std::ofstream(dir + "/lone.edmd") << "data lone.data\nboundary_y periodic\nswimmer on\n"
                                        "anterior 1\nposterior 2\ndplus 4\nperiod 1\n"
                                        "run_time 1\nstrokes /dev/full\n";

@@ -3,6 +3,7 @@
 
 #include "builders.h"
 #include "edmd.h"
+#include "edmd_test_support.h"
 #include "stroke.h"
 
 #include <gtest/gtest.h>
@@ -13,27 +14,10 @@
 using namespace sandswim;
 using namespace sandswim::edmd;
 
-namespace {
+using sandswim::edmd::test::error_of;
+using sandswim::edmd::test::slurp;
 
-// the two swimmer disks alone, at rest along +x, in a wide gravity-free box
-DataFile lone_swimmer(double dplus)
-{
-  const StrokeParams p = StrokeParams::paper(dplus, 1.0);
-  DataFile d;
-  d.xlo = 0.0;
-  d.xhi = 20.0 * dplus;
-  d.ylo = 0.0;
-  d.yhi = 4.0 * dplus;
-  d.id = {1, 2};
-  d.type = {2, 2};
-  d.diameter = {p.dminus, p.dplus};
-  d.density = {sphere_density(0.68, p.dminus), sphere_density(0.68, p.dplus)};
-  d.x = {0.5 * d.xhi + 0.5 * p.lminus, 0.5 * d.xhi - 0.5 * p.lminus};
-  d.y = {0.5 * d.yhi, 0.5 * d.yhi};
-  d.vx = {0.0, 0.0};
-  d.vy = {0.0, 0.0};
-  return d;
-}
+namespace {
 
 Scene swimmer_scene(double dplus, double period)
 {

@@ -1,0 +1,42 @@
+/* ----------------------------------------------------------------------
+   sandswim - small helpers the EDMD unit tests share
+------------------------------------------------------------------------- */
+
+#ifndef SANDSWIM_TESTS_EDMD_TEST_SUPPORT_H
+#define SANDSWIM_TESTS_EDMD_TEST_SUPPORT_H
+
+#include "scene.h"
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace sandswim {
+namespace edmd {
+  namespace test {
+
+    // a file's bytes
+    inline std::string slurp(const std::string &path)
+    {
+      std::ifstream in(path, std::ios::binary);
+      std::stringstream b;
+      b << in.rdbuf();
+      return b.str();
+    }
+
+    // the message of the InputError that f throws ("" if none)
+    template <class F> std::string error_of(F f)
+    {
+      try {
+        f();
+      } catch (const InputError &e) {
+        return e.what();
+      }
+      return "";
+    }
+
+  }    // namespace test
+}    // namespace edmd
+}    // namespace sandswim
+
+#endif
