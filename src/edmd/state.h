@@ -490,7 +490,7 @@ namespace edmd {
       const int k = s.sw_index(i);
       d.r = s.sw_radius(k, s.now);
       if (s.sw.mass_area) {
-        const double m = s.sw.density * M_PI * d.r * d.r;
+        const double m = disk_mass(s.sw.density, 2.0 * d.r, 2);    // src/model/stroke.h
         const double v2 = d.vx * d.vx + d.vy * d.vy;
         Cold &c = s.cold[i];
         s.sw.total_mass += (m - c.m) * (0.5 * v2 + s.g * d.y);
