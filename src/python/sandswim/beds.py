@@ -32,13 +32,37 @@ first, then posterior).  ``FILE.lmp`` is a LAMMPS include file with the
 bed's numbers as variables (``bed_lid_height``, ``bed_surface``, ...); both
 files start with comments stating the seed, the preset and the measured
 packing fraction and overlaps.
+
+Nothing silent, nothing half-written:
+
+- Every argument is checked in Python before LAMMPS starts; a bad one raises
+  :class:`BedInputError` (a ``ValueError``) naming the argument and its value,
+  and the command line prints it as one line naming the option
+  (``sandswim.beds: --lid-density 0 must be positive``) and exits 2.
+- ``swimmer`` refuses a bed that already holds a swimmer (``--replace-swimmer``
+  removes the old disks first) and an ``--out`` that is the ``--bed`` itself
+  (``--overwrite-bed`` allows it).
+- The pinned LAMMPS has no C++ exceptions: an ERROR ends the process.  The
+  command line therefore runs the LAMMPS part in a child process with a log
+  file, and when LAMMPS stops it prints LAMMPS' ERROR line and exits 1.
+- Both files are written in a hidden folder next to FILE and renamed into
+  place at the end, FILE first and FILE.lmp last (any old FILE.lmp is removed
+  before): a FILE without its FILE.lmp is incomplete, and ``swimmer`` refuses it.
 """
 
 import argparse
+import contextlib
 import dataclasses
 import math
+import os
 import pathlib
+import re
+import shutil
+import signal
+import stat
 import sys
+import tempfile
+import traceback
 
 import numpy as np
 
@@ -59,6 +83,88 @@ GRAVITY = _PAPER["GRAVITY"]
 PACKING_GUESS = 0.80             # to size the grain count from the target depth
 SPACING = 1.25                   # initial lattice spacing (> DMAX): no overlaps
 SETTLED_KE = 1.0e-6              # settled: kinetic energy per grain / (m g d) below this
+MAX_GRAINS = 1_000_000           # a bed larger than this is a typo, not a plan
+PROG = "sandswim.beds"           # the prefix of the command line's messages
+
+
+# ---------------------------------------------------------------------------
+# bad arguments: one message that names the argument and its value
+# ---------------------------------------------------------------------------
+
+def _value_text(value):
+    """A value as a message shows it: numbers as their shortest round-trip text."""
+    if isinstance(value, bool):
+        return str(value)
+    if isinstance(value, float):
+        return _model.number_text(value)
+    text = os.fspath(value) if isinstance(value, os.PathLike) else str(value)
+    return text if text else "''"
+
+
+class BedInputError(ValueError):
+    """A bad argument of the bed tool, named with its value.
+
+    ``named`` is a list of (argument, value); ``reason`` may refer to other
+    arguments as ``{name}``.  ``text(spelling)`` spells the arguments as the
+    command line does (``--lid-density``); ``str()`` uses the Python names.
+
+    Example:
+        >>> e = BedInputError([("lid_density", 0.0)], "must be positive")
+        >>> str(e), e.text({"lid_density": "--lid-density"})
+        ('lid_density 0 must be positive', '--lid-density 0 must be positive')
+    """
+
+    def __init__(self, named, reason):
+        self.named = list(named)
+        self.reason = reason
+        super().__init__(self.text())
+
+    def text(self, spelling=None):
+        spell = (lambda n: spelling.get(n, n)) if spelling else (lambda n: n)
+        head = " and ".join(f"{spell(n)} {_value_text(v)}" for n, v in self.named)
+        reason = re.sub(r"\{(\w+)\}", lambda m: spell(m.group(1)), self.reason)
+        return f"{head} {reason}" if head else reason
+
+
+def _number(name, value, positive=False, nonnegative=False):
+    """value as a float: finite, and positive or non-negative if asked."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise BedInputError([(name, value)], "must be a number") from None
+    if not math.isfinite(v):
+        raise BedInputError([(name, v)], "must be a finite number")
+    if positive and not v > 0.0:
+        raise BedInputError([(name, v)], "must be positive")
+    if nonnegative and not v >= 0.0:
+        raise BedInputError([(name, v)], "must not be negative")
+    return v
+
+
+def check_out(out, bed=None, overwrite_bed=False):
+    """Refuse an output path that cannot be written, or that is the input bed.
+
+    OUT and OUT.lmp may not be the bed or its BED.lmp (resolved paths) unless
+    ``overwrite_bed``.  Returns OUT as a path.
+    """
+    text = os.fspath(out)
+    if not text or text.endswith(os.sep):
+        raise BedInputError([("out", text)], "is not a file name")
+    out = pathlib.Path(text)
+    if out.is_dir():
+        raise BedInputError([("out", text)], "is a folder, not a file name")
+    folder = out.parent
+    if not folder.is_dir():
+        raise BedInputError([("out", text)], f"is in a folder that does not exist ({folder})")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise BedInputError([("out", text)], f"is in a folder this user cannot write ({folder})")
+    if bed is not None and not overwrite_bed:
+        mine = {out.resolve(), info_path(out).resolve()}
+        theirs = {pathlib.Path(bed).resolve(), info_path(bed).resolve()}
+        if mine & theirs:
+            raise BedInputError([("out", text)], f"would overwrite the input {{bed}} {bed} "
+                                "({overwrite_bed} allows it)")
+    return out
 
 
 @dataclasses.dataclass
@@ -86,6 +192,19 @@ class BedSpec:
     max_time: float = 400.0
 
 
+def check_spec(spec):
+    """Refuse a BedSpec that cannot make a bed (raises :class:`BedInputError`)."""
+    for name in ("width", "depth", "lid_density", "damp", "max_time"):
+        _number(name, getattr(spec, name), positive=True)
+    if spec.preset not in _presets.ORDER:
+        raise BedInputError([("preset", spec.preset)],
+                            f"is not a preset: one of {', '.join(_presets.ORDER)}")
+    if isinstance(spec.seed, bool) or not isinstance(spec.seed, (int, np.integer)):
+        raise BedInputError([("seed", spec.seed)], "must be an integer")
+    if spec.seed < 0:
+        raise BedInputError([("seed", spec.seed)], "must not be negative")
+
+
 def sphere_density(area_density, diameter):
     """Density column value so that read_data's sphere formula gives the disk mass.
 
@@ -100,9 +219,52 @@ def sphere_density(area_density, diameter):
     return _datafile.density_column(area_density, diameter)
 
 
-def _lammps():
+def _lammps(log=None):
+    """A LAMMPS instance with the sandswim styles, quiet, logging to ``log``."""
     from . import _lammps as loader
-    return loader.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    return loader.lammps(cmdargs=["-log", os.fspath(log) if log else "none", "-screen", "none",
+                                  "-nocite"])
+
+
+@contextlib.contextmanager
+def _work_folder(out, workdir=None):
+    """The folder of a run's intermediate files: ``workdir``, or a fresh hidden
+    folder next to OUT (same file system, so the results rename into place),
+    removed at the end."""
+    if workdir is not None:
+        yield pathlib.Path(workdir)
+        return
+    folder = pathlib.Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp",
+                                           dir=out.parent))
+    try:
+        yield folder
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def _fsync(path):
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _commit(work_data, work_info, out):
+    """Rename a finished bed into place: FILE, then FILE.lmp (the completion mark).
+
+    An old FILE.lmp goes first, so that no moment shows a new FILE with an
+    old FILE.lmp.
+    """
+    for path in (work_data, work_info):
+        _fsync(path)
+    final_info = info_path(out)
+    with contextlib.suppress(FileNotFoundError):
+        final_info.unlink()
+    os.replace(work_data, out)
+    os.replace(work_info, final_info)
+    with contextlib.suppress(OSError):
+        _fsync(out.parent)
 
 
 # ---------------------------------------------------------------------------
@@ -159,7 +321,12 @@ def read_data(path):
 def read_info(path):
     """The variables of a bed's include file FILE.lmp, as floats (strings kept)."""
     out = {}
-    for ln in pathlib.Path(path).read_text().splitlines():
+    try:
+        text = pathlib.Path(path).read_text(encoding="utf-8")
+    except UnicodeDecodeError as e:
+        raise BedInputError([("info", path)], f"is not a text file (byte "
+                            f"{e.object[e.start]:#04x} at offset {e.start})") from None
+    for ln in text.splitlines():
         parts = ln.split()
         if len(parts) == 4 and parts[0] == "variable":
             try:
@@ -173,13 +340,14 @@ def info_path(data_path):
     return pathlib.Path(str(data_path) + ".lmp")
 
 
-def _write_info(data_path, values, comments):
+def _write_info(data_path, values, comments, path=None):
+    """Write FILE.lmp of the bed DATA_PATH (to ``path`` if given)."""
     lines = [f"# {c}" for c in comments]
     lines.append(f"# the numbers of bed {pathlib.Path(data_path).name}: include after read_data")
     for k, v in values.items():
         style = "string" if isinstance(v, str) else "equal"
         lines.append(f"variable {k} {style} {v if isinstance(v, str) else repr(float(v))}")
-    info_path(data_path).write_text("\n".join(lines) + "\n")
+    pathlib.Path(path or info_path(data_path)).write_text("\n".join(lines) + "\n")
 
 
 # ---------------------------------------------------------------------------
@@ -287,16 +455,24 @@ def _settle(lmp, ngrains, max_time, lid, chunk=1.0, quiet_chunks=2):
                        f"lid speed {lid_v:.3g}")
 
 
-def make_bed(spec, out):
-    """Prepare, settle and write a bed; returns the info dict written to OUT.lmp."""
-    out = pathlib.Path(out)
+def _lattice(spec):
+    """The seeded initial lattice of a bed: (n, box, atoms); checks the spec."""
+    check_spec(spec)
     rng = np.random.default_rng(spec.seed)
     # mean disk area: pi/4 <d^2>, d uniform on [DMIN, DMAX]
     area_per_grain = math.pi / 4.0 * (_PAPER["GRAIN_DIAMETER"] ** 2 + (DMAX - DMIN) ** 2 / 12.0)
     n = int(round(PACKING_GUESS * spec.width * spec.depth / area_per_grain))
     ncol = int(spec.width // SPACING)
     if ncol < 2:
-        raise ValueError(f"width {spec.width} holds fewer than 2 grains across")
+        raise BedInputError([("width", spec.width)], f"holds fewer than 2 grains across "
+                            f"(the initial lattice needs at least {2 * SPACING:g})")
+    if n > MAX_GRAINS:
+        raise BedInputError([("width", spec.width), ("depth", spec.depth)],
+                            f"make {n:.3g} grains, more than the tool's limit {MAX_GRAINS}")
+    if n < 1:
+        raise BedInputError([("depth", spec.depth)], f"holds no grain at {{width}} "
+                            f"{spec.width:g} (one grain per {area_per_grain / PACKING_GUESS:.3g} "
+                            "of area)")
     nrow = int(math.ceil(n / ncol))
     dx = spec.width / ncol
     ix, iy = np.meshgrid(np.arange(ncol), np.arange(nrow))
@@ -308,12 +484,31 @@ def make_bed(spec, out):
     atoms = {"id": np.arange(1, n + 1), "type": np.full(n, GRAIN_TYPE), "diameter": diam,
              "area_density": np.full(n, SAND_DENSITY), "x": np.column_stack([pos, np.zeros(n)]),
              "v": None}
-    work = out.with_suffix(out.suffix + ".initial")
-    write_data(work, box, atoms, title="sandswim bed, initial lattice")
+    return n, box, atoms
+
+
+def make_bed(spec, out, workdir=None):
+    """Prepare, settle and write a bed; returns the info dict written to OUT.lmp.
+
+    Raises :class:`BedInputError` for a bad spec or OUT before LAMMPS starts.
+    The intermediate files and LAMMPS' log (``log.lammps``) live in
+    ``workdir``, by default a hidden folder next to OUT that is removed at
+    the end; OUT and OUT.lmp are renamed into place when both are complete.
+    """
+    out = check_out(out)
+    n, box, atoms = _lattice(spec)
+    with _work_folder(out, workdir) as work:
+        return _settle_bed(spec, out, n, box, atoms, work)
+
+
+def _settle_bed(spec, out, n, box, atoms, work):
+    """Settle a lattice in LAMMPS and write the bed (make_bed's LAMMPS part)."""
+    initial = work / "initial.data"
+    write_data(initial, box, atoms, title="sandswim bed, initial lattice")
     preset_file = _presets.preset_path(spec.preset)
 
-    lmp = _lammps()
-    _scene(lmp, work, preset_file, lid=False, lid_density=spec.lid_density)
+    lmp = _lammps(work / "log.lammps")
+    _scene(lmp, initial, preset_file, lid=False, lid_density=spec.lid_density)
     lmp.command(f"fix drag grains viscous {spec.damp}")
     t_settle = _settle(lmp, n, spec.max_time, lid=False)
     if spec.lid:
@@ -332,14 +527,14 @@ def make_bed(spec, out):
     lid_height = lmp.extract_fix("lid", 0, 1, 0) if spec.lid else None
     lid_velocity = lmp.extract_fix("lid", 0, 1, 1) if spec.lid else 0.0
     lmp.close()
-    work.unlink()
 
-    return _finish(out, spec.preset, spec.seed, spec.width, tag, typ, x, v, r, lid_height,
+    return _finish(out, work, spec.preset, spec.seed, spec.width, tag, typ, x, v, r, lid_height,
                    lid_velocity, spec.lid_density, t_settle, swimmer=None)
 
 
-def _finish(out, preset, seed, width, tag, typ, x, v, r, lid_height, lid_velocity, lid_density,
-            t_settle, swimmer):
+def _finish(out, work, preset, seed, width, tag, typ, x, v, r, lid_height, lid_velocity,
+            lid_density, t_settle, swimmer):
+    """Measure the state, write OUT and OUT.lmp in ``work``, then rename them into place."""
     grains = typ == GRAIN_TYPE
     gg, bottom, lid_ov = overlaps(x[grains], r[grains], width, lid_height)
     surface = lid_height if lid_height is not None else surface_height(x[grains], r[grains],
@@ -365,7 +560,9 @@ def _finish(out, preset, seed, width, tag, typ, x, v, r, lid_height, lid_velocit
             f"swimmer: anterior {swimmer['anterior']} (D- {swimmer['dminus']:g}) and posterior "
             f"{swimmer['posterior']} (D+ {swimmer['dplus']:g}), axis at y {swimmer['y']:.6g}, "
             f"relaxed for {swimmer['relax']:g}")
-    write_data(out, box, atoms, comments, title="sandswim bed")
+    work_data = work / out.name
+    work_info = work / info_path(out).name
+    write_data(work_data, box, atoms, comments, title="sandswim bed")
     info = {
         "bed_preset": preset,
         "bed_seed": float(seed),
@@ -390,11 +587,178 @@ def _finish(out, preset, seed, width, tag, typ, x, v, r, lid_height, lid_velocit
             "swimmer_y": swimmer["y"],
             "swimmer_depth": swimmer["depth"],
         })
-    _write_info(out, info, comments[:1])
+    _write_info(out, info, comments[:1], path=work_info)
+    _commit(work_data, work_info, out)
     return info
 
 
-def insert_swimmer(bed, out, dplus, depth, x=None, relax_time=20.0, max_time=400.0, damp=0.5):
+# ---------------------------------------------------------------------------
+# a swimmer in a bed
+# ---------------------------------------------------------------------------
+
+# what swimmer needs from a bed's FILE.lmp (numbers unless said)
+BED_INFO_KEYS = ("bed_preset", "bed_seed", "bed_lid", "bed_surface", "bed_lid_height",
+                 "bed_lid_velocity", "bed_lid_density")
+
+
+def _atom_list(ids, limit=6):
+    ids = [int(i) for i in ids]
+    text = ", ".join(str(i) for i in ids[:limit])
+    return text + (f" ... ({len(ids)} atoms)" if len(ids) > limit else "")
+
+
+def load_bed(bed):
+    """A bed made by this tool, checked: (box, atoms, info).
+
+    Raises :class:`BedInputError` naming ``bed`` for a missing, empty, binary
+    or malformed file, a missing or incomplete BED.lmp, or atoms of a type
+    other than grains (1) and swimmer disks (2).
+    """
+    where = os.fspath(bed)
+    bed = pathlib.Path(where)
+
+    def refuse(reason):
+        return BedInputError([("bed", where)], reason)
+
+    if not bed.exists():
+        raise refuse("does not exist")
+    if bed.is_dir():
+        raise refuse("is a folder, not a data file")
+    try:
+        with open(bed, "rb") as fh:
+            head = fh.read(4096)
+    except OSError as e:
+        raise refuse(f"cannot be read ({e.strerror})") from None
+    if not head:
+        raise refuse("is empty")
+    if b"\0" in head:
+        raise refuse("is a binary file, not a LAMMPS data file")
+    try:
+        box, atoms, _ = read_data(bed)
+    except UnicodeDecodeError as e:
+        raise refuse(f"is not a text file (byte {e.object[e.start]:#04x} at offset "
+                     f"{e.start})") from None
+    except ValueError as e:    # the engines' reader: sandswim._edmd.InputError
+        raise refuse(f"is not a data file the engines read ({e})") from None
+    if not len(atoms["id"]):
+        raise refuse("holds no atoms")
+    other = ~np.isin(atoms["type"], (GRAIN_TYPE, SWIMMER_TYPE))
+    if other.any():
+        raise refuse(f"holds atoms of type {int(atoms['type'][other][0])} "
+                     f"(atom IDs {_atom_list(atoms['id'][other])}): a bed holds grains (type "
+                     f"{GRAIN_TYPE}) and a swimmer's disks (type {SWIMMER_TYPE})")
+    ipath = info_path(bed)
+    if not ipath.is_file():
+        raise refuse(f"has no info file {ipath.name} next to it (the bed tool writes it last; "
+                     "without it the bed is not complete)")
+    try:
+        info = read_info(ipath)
+    except BedInputError as e:
+        raise refuse(f"has an info file {ipath.name} that {e.reason}") from None
+    missing = [k for k in BED_INFO_KEYS if k not in info]
+    if missing:
+        raise refuse(f"has an info file {ipath.name} without {', '.join(missing)}")
+    for k in BED_INFO_KEYS[1:]:
+        if not isinstance(info[k], float) or not math.isfinite(info[k]):
+            raise refuse(f"has an info file {ipath.name} with {k} {_value_text(info[k])}, "
+                         "not a finite number")
+    if info["bed_preset"] not in _presets.ORDER:
+        raise refuse(f"has an info file {ipath.name} with bed_preset "
+                     f"{_value_text(info['bed_preset'])}, not one of {', '.join(_presets.ORDER)}")
+    if not info["bed_surface"] > 0.0:
+        raise refuse(f"has an info file {ipath.name} with bed_surface "
+                     f"{_value_text(info['bed_surface'])}, not positive")
+    if info["bed_lid"] > 0.5 and not info["bed_lid_density"] > 0.0:
+        raise refuse(f"has an info file {ipath.name} with bed_lid_density "
+                     f"{_value_text(info['bed_lid_density'])}, not positive")
+    return box, atoms, info
+
+
+def _carve_plan(bed, out, dplus, depth, x, relax_time, max_time, damp, replace_swimmer,
+                overwrite_bed):
+    """Check every argument of insert_swimmer and carve the swimmer in (no LAMMPS)."""
+    dplus = _number("dplus", dplus)
+    shape = _model.StrokeParams.paper(dplus, 1.0)    # D- and L0- from D+ (stroke.h)
+    why = shape.problem()
+    if why:    # "dplus -4 must be positive": the model names D+ and its value
+        raise BedInputError([], re.sub(r"^dplus", "{dplus}", why).lstrip())
+    depth = _number("depth", depth)
+    if x is not None:
+        x = _number("x", x)
+    relax_time = _number("relax_time", relax_time, nonnegative=True)
+    max_time = _number("max_time", max_time, positive=True)
+    damp = _number("damp", damp, positive=True)
+    out = check_out(out, bed=bed, overwrite_bed=overwrite_bed)
+    box, atoms, info = load_bed(bed)
+    where = os.fspath(bed)
+
+    # an existing swimmer: refuse, or remove its disks first
+    old = atoms["type"] == SWIMMER_TYPE
+    if old.any() and not replace_swimmer:
+        raise BedInputError([("bed", where)], f"already holds a swimmer: atoms "
+                            f"{_atom_list(atoms['id'][old])} (type {SWIMMER_TYPE}, diameters "
+                            f"{', '.join(f'{d:g}' for d in atoms['diameter'][old][:6])}); "
+                            "{replace_swimmer} removes it first")
+    if replace_swimmer and not old.any():
+        raise BedInputError([("bed", where)], f"holds no swimmer (no atom of type "
+                            f"{SWIMMER_TYPE}) for {{replace_swimmer}} to replace")
+    if old.any():
+        atoms = {k: (v[~old] if v is not None else None) for k, v in atoms.items()}
+
+    width = box[1][0] - box[0][0]
+    lid = info["bed_lid"] > 0.5
+    if x is None:
+        x = 0.5 * width
+    elif not box[0][0] <= x <= box[1][0]:
+        raise BedInputError([("x", x)], f"is outside the bed's box, x from "
+                            f"{box[0][0]:g} to {box[1][0]:g}")
+    dminus, lminus = shape.dminus, shape.lminus
+    span = lminus + 0.5 * (dminus + dplus)
+    if not span < width:
+        raise BedInputError([("dplus", dplus)], f"does not fit across the bed's width "
+                            f"{width:g}: the swimmer spans L0- + (D- + D+)/2 = {span:g}")
+    surface = info["bed_surface"]
+    y = surface - depth
+    if y - 0.5 * dplus < 0.0 or y + 0.5 * dplus > surface:
+        if dplus > surface:
+            raise BedInputError([("dplus", dplus)], f"is larger than the bed is deep (surface "
+                                f"{surface:.6g}): no {{depth}} fits the swimmer")
+        raise BedInputError([("depth", depth)], f"puts the swimmer of {{dplus}} {dplus:g} "
+                            f"outside the bed: the depth of its axis must be between "
+                            f"{0.5 * dplus:g} and {surface - 0.5 * dplus:.6g} (surface "
+                            f"{surface:.6g})")
+    xa = np.array([x + 0.5 * lminus, y, 0.0])
+    xp = np.array([x - 0.5 * lminus, y, 0.0])
+
+    # carve: drop every grain that overlaps a disk (periodic in x)
+    keep = np.ones(len(atoms["id"]), dtype=bool)
+    for centre, d in ((xa, dminus), (xp, dplus)):
+        dx = atoms["x"][:, 0] - centre[0]
+        dx -= width * np.round(dx / width)
+        dist = np.hypot(dx, atoms["x"][:, 1] - centre[1])
+        keep &= dist >= 0.5 * d + 0.5 * atoms["diameter"]
+    ngrain = int(keep.sum())
+    if ngrain == 0:
+        raise BedInputError([("dplus", dplus)], "leaves no grain in the bed")
+    grains = {k: (v[keep] if v is not None else None) for k, v in atoms.items()}
+    grains["id"] = np.arange(1, ngrain + 1)
+    anterior, posterior = ngrain + 1, ngrain + 2
+    new = {
+        "id": np.concatenate([grains["id"], [anterior, posterior]]),
+        "type": np.concatenate([np.full(ngrain, GRAIN_TYPE), [SWIMMER_TYPE, SWIMMER_TYPE]]),
+        "diameter": np.concatenate([grains["diameter"], [dminus, dplus]]),
+        "area_density": np.concatenate([grains["area_density"], [SWIMMER_DENSITY] * 2]),
+        "x": np.vstack([grains["x"], xa, xp]),
+        "v": np.vstack([grains["v"], np.zeros((2, 3))]),
+    }
+    return {"out": out, "box": box, "atoms": new, "info": info, "width": width, "lid": lid,
+            "dplus": dplus, "dminus": dminus, "ngrain": ngrain, "anterior": anterior,
+            "posterior": posterior, "relax_time": relax_time, "max_time": max_time,
+            "damp": damp}
+
+
+def insert_swimmer(bed, out, dplus, depth, x=None, relax_time=20.0, max_time=400.0, damp=0.5,
+                   replace_swimmer=False, overwrite_bed=False, workdir=None):
     """Carve a swimmer into a settled bed and relax the bed around it.
 
     The swimmer takes the paper's initial shape (L0-, D-, D+) = (2.5 D-, D+/2,
@@ -409,48 +773,29 @@ def insert_swimmer(bed, out, dplus, depth, x=None, relax_time=20.0, max_time=400
     swimmer are at rest together; last without any drag.  The swimmer's axis
     may turn slightly while free; fix swimmer takes the swimming direction
     from the disks' positions when its clock starts.
-    """
-    bed = pathlib.Path(bed)
-    out = pathlib.Path(out)
-    box, atoms, _ = read_data(bed)
-    info = read_info(info_path(bed))
-    width = box[1][0] - box[0][0]
-    lid = info["bed_lid"] > 0.5
-    if x is None:
-        x = 0.5 * width
-    shape = _model.StrokeParams.paper(dplus, 1.0)    # D- and L0- from D+ (stroke.h)
-    dminus, lminus = shape.dminus, shape.lminus
-    y = info["bed_surface"] - depth
-    if y - 0.5 * dplus < 0.0 or y + 0.5 * dplus > info["bed_surface"]:
-        raise ValueError(f"swimmer of D+ {dplus} at depth {depth} does not fit in the bed "
-                         f"(surface {info['bed_surface']:.3f})")
-    xa = np.array([x + 0.5 * lminus, y, 0.0])
-    xp = np.array([x - 0.5 * lminus, y, 0.0])
 
-    # carve: drop every grain that overlaps a disk (periodic in x)
-    keep = np.ones(len(atoms["id"]), dtype=bool)
-    for centre, d in ((xa, dminus), (xp, dplus)):
-        dx = atoms["x"][:, 0] - centre[0]
-        dx -= width * np.round(dx / width)
-        dist = np.hypot(dx, atoms["x"][:, 1] - centre[1])
-        keep &= dist >= 0.5 * d + 0.5 * atoms["diameter"]
-    ngrain = int(keep.sum())
-    grains = {k: (v[keep] if v is not None else None) for k, v in atoms.items()}
-    grains["id"] = np.arange(1, ngrain + 1)
-    anterior, posterior = ngrain + 1, ngrain + 2
-    new = {
-        "id": np.concatenate([grains["id"], [anterior, posterior]]),
-        "type": np.concatenate([np.full(ngrain, GRAIN_TYPE), [SWIMMER_TYPE, SWIMMER_TYPE]]),
-        "diameter": np.concatenate([grains["diameter"], [dminus, dplus]]),
-        "area_density": np.concatenate([grains["area_density"], [SWIMMER_DENSITY] * 2]),
-        "x": np.vstack([grains["x"], xa, xp]),
-        "v": np.vstack([grains["v"], np.zeros((2, 3))]),
-    }
-    work = out.with_suffix(out.suffix + ".carved")
-    write_data(work, box, new, title="sandswim bed, carved")
+    Every argument is checked first (:class:`BedInputError`): a bed that
+    already holds a swimmer is refused unless ``replace_swimmer`` (its disks
+    are removed first), and OUT may be BED only with ``overwrite_bed``.
+    """
+    plan = _carve_plan(bed, out, dplus, depth, x, relax_time, max_time, damp, replace_swimmer,
+                       overwrite_bed)
+    with _work_folder(plan["out"], workdir) as work:
+        return _relax_swimmer(plan, work)
+
+
+def _relax_swimmer(plan, work):
+    """Relax a carved bed in LAMMPS and write it (insert_swimmer's LAMMPS part)."""
+    out, info, width, lid = plan["out"], plan["info"], plan["width"], plan["lid"]
+    dplus, ngrain, anterior = plan["dplus"], plan["ngrain"], plan["anterior"]
+    posterior, relax_time, max_time = plan["posterior"], plan["relax_time"], plan["max_time"]
+    damp = plan["damp"]
+    carved = work / "carved.data"
+    write_data(carved, plan["box"], plan["atoms"], title="sandswim bed, carved")
     preset = info["bed_preset"]
-    lmp = _lammps()
-    _scene(lmp, work, _presets.preset_path(preset), lid=lid, lid_density=info["bed_lid_density"],
+    lmp = _lammps(work / "log.lammps")
+    _scene(lmp, carved, _presets.preset_path(preset), lid=lid,
+           lid_density=info["bed_lid_density"],
            lid_height=info["bed_lid_height"] if lid else None,
            lid_velocity=info["bed_lid_velocity"] if lid else 0.0, grains="grains")
     dt = lmp.extract_global("dt")
@@ -482,7 +827,6 @@ def insert_swimmer(bed, out, dplus, depth, x=None, relax_time=20.0, max_time=400
     lid_height = lmp.extract_fix("lid", 0, 1, 0) if lid else None
     lid_velocity = lmp.extract_fix("lid", 0, 1, 1) if lid else 0.0
     lmp.close()
-    work.unlink()
     # where the relaxed swimmer sits: its bond midpoint (minimum image in x)
     xa, xp = xs[tag == anterior][0], xs[tag == posterior][0]
     gap = xa[0] - xp[0] - width * round((xa[0] - xp[0]) / width)
@@ -492,15 +836,37 @@ def insert_swimmer(bed, out, dplus, depth, x=None, relax_time=20.0, max_time=400
     # re-measured after carving and relaxing (grains only)
     grains = typ == GRAIN_TYPE
     surface = lid_height if lid else surface_height(xs[grains], r[grains], width)
-    swimmer = {"anterior": anterior, "posterior": posterior, "dplus": dplus, "dminus": dminus,
-               "x": mid_x, "y": mid_y, "depth": surface - mid_y, "relax": t}
-    return _finish(out, preset, int(info["bed_seed"]), width, tag, typ, xs, v, r, lid_height,
-                   lid_velocity, info["bed_lid_density"], t, swimmer)
+    swimmer = {"anterior": anterior, "posterior": posterior, "dplus": dplus,
+               "dminus": plan["dminus"], "x": mid_x, "y": mid_y, "depth": surface - mid_y,
+               "relax": t}
+    return _finish(out, work, preset, int(info["bed_seed"]), width, tag, typ, xs, v, r,
+                   lid_height, lid_velocity, info["bed_lid_density"], t, swimmer)
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m sandswim.beds",
-                                     description="Prepare settled 2D beds (LAMMPS data files).")
+# ---------------------------------------------------------------------------
+# command line
+# ---------------------------------------------------------------------------
+
+# the command line's spelling of each argument the checks name
+OPTIONS = {"width": "--width", "depth": "--depth", "lid_density": "--lid-density",
+           "seed": "--seed", "preset": "--preset", "out": "--out", "bed": "--bed",
+           "dplus": "--dplus", "x": "--x", "relax_time": "--relax",
+           "replace_swimmer": "--replace-swimmer", "overwrite_bed": "--overwrite-bed"}
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, with its mistakes said in one line (and exit status 2)."""
+
+    def error(self, message):
+        self.exit(2, f"{PROG}: {message} (see {self.prog} --help)\n")
+
+
+def _parser():
+    parser = _Parser(prog="python -m sandswim.beds",
+                     description="Prepare settled 2D beds (LAMMPS data files).",
+                     epilog="Exit status: 0 done, 2 a bad option or input file (nothing "
+                            "written), 1 a failure while making the bed (LAMMPS' ERROR line "
+                            "is printed; nothing written).")
     sub = parser.add_subparsers(dest="action", required=True)
     b = sub.add_parser("bed", help="settle a new bed")
     b.add_argument("--width", type=float, default=BedSpec.width)
@@ -517,18 +883,121 @@ def main(argv=None):
                    help="depth of the swimmer's axis below the surface (lid or free surface)")
     s.add_argument("--x", type=float, default=None, help="bond midpoint x (default: mid-box)")
     s.add_argument("--relax", type=float, default=20.0, help="minimum relaxation time")
+    s.add_argument("--replace-swimmer", action="store_true",
+                   help="remove the bed's swimmer first (without it, a bed that holds a "
+                        "swimmer is refused)")
+    s.add_argument("--overwrite-bed", action="store_true",
+                   help="allow --out to be --bed itself (without it, that is refused)")
     s.add_argument("--out", required=True)
-    args = parser.parse_args(argv)
+    return parser
+
+
+def _plan(args):
+    """Check every option (no LAMMPS); returns (out, stage, job(work) -> info)."""
     if args.action == "bed":
-        info = make_bed(BedSpec(width=args.width, depth=args.depth, lid=not args.free,
-                                preset=args.preset, seed=args.seed,
-                                lid_density=args.lid_density), args.out)
-    else:
-        info = insert_swimmer(args.bed, args.out, args.dplus, args.depth, x=args.x,
-                              relax_time=args.relax)
+        spec = BedSpec(width=args.width, depth=args.depth, lid=not args.free,
+                       preset=args.preset, seed=args.seed, lid_density=args.lid_density)
+        out = check_out(args.out)
+        n, box, atoms = _lattice(spec)
+        return out, "settling the bed", lambda work: _settle_bed(spec, out, n, box, atoms, work)
+    plan = _carve_plan(args.bed, args.out, args.dplus, args.depth, args.x, args.relax,
+                       max_time=400.0, damp=0.5, replace_swimmer=args.replace_swimmer,
+                       overwrite_bed=args.overwrite_bed)
+    return plan["out"], "relaxing the bed around the swimmer", \
+        lambda work: _relax_swimmer(plan, work)
+
+
+def _say(text):
+    sys.stderr.write(f"{PROG}: {text}\n")
+    sys.stderr.flush()
+
+
+def _error_line(log):
+    """LAMMPS' first ERROR line in its log, or ''."""
+    try:
+        with open(log, encoding="utf-8", errors="replace") as fh:
+            for line in fh:
+                if line.startswith("ERROR"):
+                    return line.strip()
+    except OSError:
+        pass
+    return ""
+
+
+def _child(job, work):
+    """The LAMMPS part, in the child process: returns its exit status."""
+    try:
+        info = job(work)
+    except BedInputError as e:
+        _say(e.text(OPTIONS))
+        return 2
+    except (RuntimeError, OSError) as e:
+        _say(str(e))
+        return 1
     for k, v in info.items():
         print(f"{k} {v}")
     return 0
+
+
+def _run_forked(out, stage, job):
+    """Run job(work) in a child process and report how it ended.
+
+    An ERROR in LAMMPS (no C++ exceptions in the pinned version) ends the
+    process that runs it: the child, whose log this parent then reads.
+    """
+    work = pathlib.Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
+    err = work / "stderr.txt"
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:
+            code = 1
+            try:
+                fd = os.open(err, os.O_WRONLY | os.O_CREAT | os.O_TRUNC,
+                             stat.S_IRUSR | stat.S_IWUSR)
+                os.dup2(fd, 2)
+                os.close(fd)
+                code = _child(job, work)
+            except BaseException:
+                traceback.print_exc()
+            finally:
+                sys.stdout.flush()
+                sys.stderr.flush()
+                os._exit(code)
+        while True:
+            try:
+                _, status = os.waitpid(pid, 0)
+                break
+            except KeyboardInterrupt:
+                os.kill(pid, signal.SIGINT)
+        code = os.waitstatus_to_exitcode(status)
+        said = err.read_text(encoding="utf-8", errors="replace") if err.exists() else ""
+        if code == 0:
+            sys.stderr.write(said)
+            return 0
+        lammps_error = _error_line(work / "log.lammps")
+        if lammps_error:
+            _say(f"LAMMPS stopped while {stage}, nothing written: {lammps_error}")
+            return 1
+        if code < 0:
+            _say(f"{stage} ended by signal {signal.Signals(-code).name}, nothing written")
+            sys.stderr.write(said)
+            return 1
+        sys.stderr.write(said)
+        return code
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+def main(argv=None):
+    args = _parser().parse_args(argv)
+    try:
+        out, stage, job = _plan(args)
+    except BedInputError as e:
+        _say(e.text(OPTIONS))
+        return 2
+    return _run_forked(out, stage, job)
 
 
 if __name__ == "__main__":
