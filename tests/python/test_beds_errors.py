@@ -165,11 +165,13 @@ def test_bed_mistakes_are_sentences(args, said, tmp_path):
 
 
 @pytest.mark.parametrize("out,said", [
-    ("missing/o.data", "--out missing/o.data is in a folder that does not exist"),
+    ("missing/o.data", "--out missing/o.data is in missing, which does not exist"),
+    ("o.data/o.data", "--out o.data/o.data is in o.data, which is not a folder"),
     (".", "--out . is a folder"),                  # IsADirectoryError, after settling
     ("", "--out '' is not a file name"),           # ValueError: empty name
 ])
 def test_bad_out_is_refused_before_settling(out, said, tmp_path):
+    (tmp_path / "o.data").write_text("a file\n")
     line = one_line(run_beds(["bed", "--width", "8", "--depth", "3", "--out", out], tmp_path), 2)
     assert said in line
 

@@ -155,9 +155,10 @@ def check_out(out, bed=None, overwrite_bed=False):
         raise BedInputError([("out", text)], "is a folder, not a file name")
     folder = out.parent
     if not folder.is_dir():
-        raise BedInputError([("out", text)], f"is in a folder that does not exist ({folder})")
+        what = "is not a folder" if folder.exists() else "does not exist"
+        raise BedInputError([("out", text)], f"is in {folder}, which {what}")
     if not os.access(folder, os.W_OK | os.X_OK):
-        raise BedInputError([("out", text)], f"is in a folder this user cannot write ({folder})")
+        raise BedInputError([("out", text)], f"is in {folder}, which this user cannot write")
     if bed is not None and not overwrite_bed:
         mine = {out.resolve(), info_path(out).resolve()}
         theirs = {pathlib.Path(bed).resolve(), info_path(bed).resolve()}
@@ -931,8 +932,11 @@ def _child(job, work):
     except BedInputError as e:
         _say(e.text(OPTIONS))
         return 2
-    except (RuntimeError, OSError) as e:
-        _say(str(e))
+    except (RuntimeError, OSError) as e:    # did not settle, a file not written
+        _say(f"{e}; nothing written")
+        return 1
+    except KeyboardInterrupt:
+        _say("interrupted; nothing written")
         return 1
     for k, v in info.items():
         print(f"{k} {v}")
@@ -997,7 +1001,11 @@ def main(argv=None):
     except BedInputError as e:
         _say(e.text(OPTIONS))
         return 2
-    return _run_forked(out, stage, job)
+    try:
+        return _run_forked(out, stage, job)
+    except OSError as e:    # the work folder could not be made
+        _say(f"{e}; nothing written")
+        return 1
 
 
 if __name__ == "__main__":
