@@ -231,6 +231,8 @@ def test_broken_bed_files_are_sentences(kind, small_bed, tmp_path):
 
 SWIMMER_TRACEBACKS = [
     (["--dplus", "inf", "--depth", "2"], "--dplus inf must be a finite number"),
+    (["--dplus", "1e308", "--depth", "2"], "--dplus 1e+308 gives a stroke the model refuses: "
+     "lplus inf must be a finite number"),
     (["--dplus", "2", "--depth", "inf"], "--depth inf must be a finite number"),
     (["--dplus", "2", "--depth", "0"], "--depth 0 puts the swimmer of --dplus 2 outside the bed"),
     (["--dplus", "2", "--depth", "-4"], "--depth -4 puts the swimmer"),

@@ -681,8 +681,10 @@ def _carve_plan(bed, out, dplus, depth, x, relax_time, max_time, damp, replace_s
     dplus = _number("dplus", dplus)
     shape = _model.StrokeParams.paper(dplus, 1.0)    # D- and L0- from D+ (stroke.h)
     why = shape.problem()
-    if why:    # "dplus -4 must be positive": the model names D+ and its value
-        raise BedInputError([], re.sub(r"^dplus", "{dplus}", why).lstrip())
+    if why.startswith("dplus "):    # "dplus -4 must be positive": names D+ and its value
+        raise BedInputError([], "{dplus}" + why[len("dplus"):])
+    if why:    # a shape derived from D+ (D- = D+/2, L0- = 2.5 D-, L0+ = 2 L0-)
+        raise BedInputError([("dplus", dplus)], f"gives a stroke the model refuses: {why}")
     depth = _number("depth", depth)
     if x is not None:
         x = _number("x", x)
