@@ -20,8 +20,8 @@ every assertion can fail:
     sandswim.strokes.read_strokes reads both.
 
 The LAMMPS side runs on 1 and 2 MPI ranks (conftest.run_lammps).  Keyword
-spellings follow the design (fix swimmer ``strokes FILE``; EDMD ``start``);
-SANDSWIM_LEGACY_NAMES=1 (sandswim.scene's one switch) uses the old ones.
+spellings are the design's canonical ones (fix swimmer ``strokes FILE``; EDMD
+``start``).
 """
 
 import math
@@ -34,21 +34,11 @@ from conftest import EDMD_CLI, run_lammps, SOURCE
 pytest.importorskip("sandswim._edmd")
 from sandswim import _edmd, edmd  # noqa: E402
 from sandswim.presets import read_preset  # noqa: E402
-from sandswim.scene import FIX_ALIASES, legacy_names  # noqa: E402
 from sandswim.strokes import read_strokes  # noqa: E402
 
 DPLUS, DMINUS, LMINUS, PERIOD = 4.0, 2.0, 5.0, 0.5      # the paper's proportions, T = 0.5
 BOX = [0.0, 100.0, 0.0, 100.0]
 CENTRE = np.array([50.0, 50.0])
-
-
-def fix_kw(name):
-    """fix swimmer's keyword: canonical, or its documented alias behind the switch."""
-    return FIX_ALIASES.get(name, name) if legacy_names() else name
-
-
-def edmd_key(name):
-    return {"start": "swimmer_start"}.get(name, name) if legacy_names() else name
 
 
 def swimmer_disks(theta=0.0, spin=0.0):
@@ -80,7 +70,7 @@ group swimmer type 2
 {pair}
 neighbor 0.3 bin
 neigh_modify every 1 delay 0 check yes
-fix sw swimmer swimmer dplus {dplus} period {period} kn {kn} anterior 1 {extra} {file_kw} {strokes}
+fix sw swimmer swimmer dplus {dplus} period {period} kn {kn} anterior 1 {extra} strokes {strokes}
 fix nve all nve/sphere disc
 fix twod all enforce2d
 timestep {dt}
@@ -96,7 +86,7 @@ PAIR_HARD = ("include {pot}/hard.lmp\npair_style granular\n"
 
 def deck(data, dt, strokes="strokes.txt", kn=1.0e4, extra="", pair=PAIR_NONE):
     return DECK.format(data=data, pair=pair, dplus=DPLUS, period=PERIOD, kn=kn, extra=extra,
-                       file_kw=fix_kw("strokes"), strokes=strokes, dt=dt)
+                       strokes=strokes, dt=dt)
 
 
 def stroke_table(path):
@@ -144,7 +134,7 @@ def edmd_series(tmp_path, dt, start, times):
     sim = edmd.from_data_file(tmp_path / "swim.data", boundary_y="periodic", swimmer=True,
                               anterior=1, posterior=2, dplus=DPLUS, period=PERIOD,
                               bond_dt=dt, strokes=str(tmp_path / "strokes.edmd"),
-                              **{edmd_key("start"): start})
+                              start=start)
     rows = []
     ids = list(sim.ids())
     for t in times:

@@ -2,10 +2,7 @@
 
 Both decks and both EDMD scenes are generated from examples/*/*.scene
 (sandswim.scene; tests/python/test_scene.py checks the committed files are
-current).  With SANDSWIM_LEGACY_NAMES=1 (the one switch of sandswim.scene)
-these tests run the scene's output in the old keyword spellings instead of
-the committed files: for a build without the canonical fix keywords and the
-EDMD bed_info key.
+current); these tests run the committed files.
 
 - Shortened (-var strokes 1 -var frequency 1), each deck runs to completion on 1 and 2 MPI ranks
   with its committed bed, and writes its dump, its per-stroke file and a PNG
@@ -25,20 +22,13 @@ from conftest import SOURCE, run_lammps
 
 sandswim = pytest.importorskip("sandswim")
 from sandswim import beds  # noqa: E402
-from sandswim.scene import Scene, legacy_names  # noqa: E402
 from sandswim.strokes import read_strokes  # noqa: E402
 
 DECKS = {"bulk": ("in.bulk", "data.bulk"), "free_surface": ("in.free_surface", "data.free_surface")}
 
 
-def scene(name):
-    return Scene.from_file(SOURCE / "examples" / name / f"{name}.scene")
-
-
 def deck_text(name):
-    """The committed deck, or (SANDSWIM_LEGACY_NAMES=1) the scene's deck in the old spellings."""
-    if legacy_names():
-        return scene(name).lammps_deck(legacy=True)
+    """The committed deck."""
     return (SOURCE / "examples" / name / DECKS[name][0]).read_text()
 
 
@@ -177,8 +167,6 @@ def test_scene_runs_in_the_edmd_engine(tmp_path, name):
     src = SOURCE / "examples" / name
     for f in EDMD_SCENES[name]:
         shutil.copy(src / f, tmp_path / f)
-    if legacy_names():
-        (tmp_path / EDMD_SCENES[name][0]).write_text(scene(name).edmd_scene(legacy=True))
     proc = subprocess.run([str(EDMD_CLI), EDMD_SCENES[name][0], "--set", "period=1.5",
                            "--set", "dump_every=0", "--run-time", "6"],
                           cwd=tmp_path, capture_output=True, text=True, timeout=600)
@@ -219,3 +207,73 @@ def test_the_scene_runs_in_both_engines_from_the_cli(tmp_path, engine):
     assert rows.engine == engine and list(rows["stroke"]) == [1.0]
     assert rows.params["dplus"] == 6.0 and rows.params["period"] == 1.5
     assert rows["W"][0] > 0.0
+
+
+def dump_frames(path):
+    """A LAMMPS text dump as {step: frame text} (the deck sorts each frame by atom id)."""
+    frames = {}
+    for block in path.read_text().split("ITEM: TIMESTEP\n")[1:]:
+        frames[int(block.split("\n", 1)[0])] = block
+    return frames
+
+
+@pytest.mark.parametrize("bed", ["damped", "elastic"])
+def test_killed_deck_resumes_from_its_restart_file(tmp_path, bed):
+    """The deck's restart files and -var resume (issue 9: the shipped decks wrote
+    none).  One fast stroke (F = 1, N steps) with a restart file every half
+    stroke; the killed run stops at 3N/4 (past the restart point at N/2, its
+    dump holding a frame after it), and -var resume restart.bulk.<N/2> runs up
+    to step N.  Reference: the uninterrupted run.  Tolerance: none (byte for
+    byte): the deck runs in segments that end at the restart points, so the
+    uninterrupted run goes through the same setup (sorted atoms, new neighbour
+    lists, forces from full-step velocities) that a resumed run starts with.
+    That holds for the damped bed (grain restitution 0.7) as for an elastic
+    variant (grain-grain damping 0).  Checked as well: the killed run's dump and
+    restart file are left as they were; the resumed dump is a new file whose
+    frames continue the killed one's to the uninterrupted run's dump."""
+    script, args = deck_args("bulk", strokes=1, frequency=CI_FREQUENCY, image="no",
+                             restart_every=0.5)
+    if bed == "elastic":
+        assert script.count("${tsuji_grain} damping tsuji") == 1
+        script = script.replace("${tsuji_grain} damping tsuji", "0.0 damping velocity")
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    whole.mkdir()
+    cut.mkdir()
+    run_lammps(script, whole, args=args, name="in.bulk")
+    first, last = map(int, re.search(r"steps (\d+) to (\d+)",
+                                     (whole / "log.lammps").read_text()).groups())
+    assert first == 0 and last % 4 == 0
+    half = last // 2
+    assert sorted(p.name for p in whole.glob("restart.bulk.*")) == \
+        sorted([f"restart.bulk.{half}", f"restart.bulk.{last}"])
+
+    # the killed run: stops a phase past the restart point
+    run_lammps(script, cut, args=args + ["-var", "steps", str(3 * last // 4)], name="in.bulk")
+    assert [p.name for p in cut.glob("restart.bulk.*")] == [f"restart.bulk.{half}"]
+    killed_dump = (cut / "dump.bulk.lammpstrj").read_bytes()
+    killed_restart = (cut / f"restart.bulk.{half}").read_bytes()
+    assert sorted(dump_frames(cut / "dump.bulk.lammpstrj")) == [0, half // 2, half, 3 * half // 2]
+
+    proc = run_lammps(script, cut, args=args + ["-var", "resume", f"restart.bulk.{half}"],
+                      name="in.bulk")
+    assert "WARNING" not in proc.stdout, proc.stdout[-3000:]
+    log = (cut / "log.lammps").read_text()
+    assert f"steps {half} to {last}" in log and "done after 1 strokes" in log
+
+    # the stroke file: the marker, then the uninterrupted run's row, byte for byte
+    resumed_lines = (cut / "strokes.txt").read_text().splitlines()
+    assert "# restart after stroke 0" in resumed_lines
+    assert [ln for ln in resumed_lines if ln != "# restart after stroke 0"] == \
+        (whole / "strokes.txt").read_text().splitlines()
+    assert list(read_strokes(cut / "strokes.txt")["stroke"]) == [1.0]      # the one reader
+
+    # nothing of the killed run overwritten; the resumed dump continues it
+    assert (cut / "dump.bulk.lammpstrj").read_bytes() == killed_dump
+    assert (cut / f"restart.bulk.{half}").read_bytes() == killed_restart
+    assert (cut / f"restart.bulk.{last}").exists()
+    killed = dump_frames(cut / "dump.bulk.lammpstrj")
+    resumed = dump_frames(cut / f"dump.bulk.resumed-{half}.lammpstrj")
+    assert sorted(resumed) == [half, 3 * half // 2, last]
+    assert resumed[half] == killed[half]              # the join: the restart point's frame
+    history = {**{s: f for s, f in killed.items() if s <= half}, **resumed}
+    assert history == dump_frames(whole / "dump.bulk.lammpstrj")

@@ -6,8 +6,9 @@
   SANDSWIM_REGENERATE=1 rewrites them instead of failing.
 - Bad scenes fail with a message naming file:line, the key and the value;
   EDMD keys are judged by the EDMD engine's own parser (sandswim._edmd).
-- No number is copied: the EDMD scene names bed_info (or, behind the
-  SANDSWIM_LEGACY_NAMES switch, carries the bed's numbers exactly).
+- No number is copied: the EDMD scene names bed_info.
+- One knob, restart_every (strokes), gives both engines their restart
+  files: the deck's restart/resume lines and the EDMD checkpoint keys.
 """
 
 import os
@@ -30,8 +31,7 @@ GENERATED = [("bulk", "in.bulk", "lammps"), ("bulk", "bulk.edmd", "edmd"),
 
 def generate(folder, engine):
     s = Scene.from_file(EXAMPLES / folder / f"{folder}.scene")
-    # the committed files are the design's spelling, whatever the switch says
-    return s.lammps_deck(legacy=False) if engine == "lammps" else s.edmd_scene(legacy=False)
+    return s.lammps_deck() if engine == "lammps" else s.edmd_scene()
 
 
 @pytest.mark.parametrize("folder,name,engine", GENERATED)
@@ -52,56 +52,41 @@ def test_frequency_gives_the_period_from_the_beds_dplus():
     info = beds.read_info(EXAMPLES / "bulk" / "data.bulk.lmp")
     assert s.dplus == info["swimmer_dplus"] == 6.0
     assert s.period == 12.0 and s.frequency == 0.125
-    keys = s.edmd_keys(legacy=False)
+    keys = s.edmd_keys()
     assert keys["period"] == "12" and keys["run_time"] == "144"     # 3 strokes of 4T
 
 
 def test_edmd_scene_names_the_bed_info_and_copies_no_number():
     s = Scene.from_file(EXAMPLES / "bulk" / "bulk.scene")
-    keys = s.edmd_keys(legacy=False)
+    keys = s.edmd_keys()
     assert keys["bed_info"] == "data.bulk.lmp" and keys["data"] == "data.bulk"
     for key in ("anterior", "posterior", "lid_height", "lid_density", "dplus"):
         assert key not in keys, key
     # the files both engines write differ by extension only
-    assert keys["strokes"] == "strokes.edmd" and "strokes strokes.txt" in s.lammps_deck(False)
+    assert keys["strokes"] == "strokes.edmd" and "strokes strokes.txt" in s.lammps_deck()
 
 
-def test_legacy_switch_resolves_bed_info_exactly():
-    # reference: the values of data.bulk.lmp; tolerance: none (the text reads back equal)
-    s = Scene.from_file(EXAMPLES / "bulk" / "bulk.scene")
-    info = beds.read_info(EXAMPLES / "bulk" / "data.bulk.lmp")
-    keys = s.edmd_keys(legacy=True)
-    assert "bed_info" not in keys
-    assert int(keys["anterior"]) == info["swimmer_anterior"]
-    assert int(keys["posterior"]) == info["swimmer_posterior"]
-    assert float(keys["lid_height"]) == info["bed_lid_height"]
-    assert float(keys["lid_density"]) == info["bed_lid_density"]
-
-
-def test_deck_uses_canonical_keywords_and_the_switch_the_aliases():
+def test_deck_and_edmd_scene_use_the_canonical_names():
+    """fix keyword == scene key (the engines' aliases are tested with the engines)."""
     s = Scene.from_file(EXAMPLES / "bulk" / "bulk.scene")
     s.set("bond_k", 2.0e4).set("swimmer_density", 0.5).set("restitution_swimmer", 0.9)
     s.set("swimmer_mass", "fixed").set("lid_restitution", 0.8)
-    deck = s.lammps_deck(legacy=False)
+    deck = s.lammps_deck()
     fix = [ln for ln in deck.splitlines() if "anterior ${swimmer_anterior}" in ln][0]
     for word in ("bond_k 20000", "swimmer_density 0.5", "restitution_swimmer 0.9",
                  "swimmer_mass fixed", "strokes strokes.txt"):
         assert word in fix, (word, fix)
     assert "restitution 0.8" in [ln for ln in deck.splitlines() if "height " in ln][0]
-    old = s.lammps_deck(legacy=True)
-    fix = [ln for ln in old.splitlines() if "anterior ${swimmer_anterior}" in ln][0]
-    for word in ("K 20000", "density 0.5", "restitution 0.9", "mass fixed", "file strokes.txt"):
-        assert word in fix, (word, fix)
-    # the EDMD side: lid_restitution (canonical) or restitution_lid (the switch)
-    assert s.edmd_keys(legacy=False)["lid_restitution"] == "0.8"
-    assert s.edmd_keys(legacy=True)["restitution_lid"] == "0.8"
+    keys = s.edmd_keys()
+    assert keys["lid_restitution"] == "0.8" and keys["bond_k"] == "20000"
+    assert "restitution_lid" not in keys
 
 
 def test_scene_values_become_the_decks_index_defaults():
     s = Scene.from_file(EXAMPLES / "free_surface" / "free_surface.scene")
     s.set("run_strokes", 5).set("frequency", 0.25).set("deflate", 0.5).set("preset", "stiff")
     s.set("timestep", 2e-5).set("frames", 2).set("image", "no")
-    deck = s.lammps_deck(legacy=False)
+    deck = s.lammps_deck()
     for line in ("variable        strokes index 5", "variable        frequency index 0.25",
                  "variable        deflate index 0.5", "variable        contacts index stiff",
                  "variable        timestep index 2e-05", "variable        frames index 2",
@@ -110,19 +95,47 @@ def test_scene_values_become_the_decks_index_defaults():
     assert "wall/lid" not in deck and "far_surface" in deck     # a free surface
 
 
-def test_start_and_checkpoint_reach_both_engines():
+def test_start_reaches_both_engines():
     s = Scene.from_file(EXAMPLES / "bulk" / "bulk.scene")
-    s.set("start", 1.5).set("checkpoint_every", 24).set("checkpoint", "state.restart")
-    deck = s.lammps_deck(legacy=False)
+    s.set("start", 1.5)
+    deck = s.lammps_deck()
     assert "start ${start}" in deck and "variable        start index 1.5" in deck
-    assert "restart         ${restart_steps} state.restart" in deck
-    keys = s.edmd_keys(legacy=False)
+    keys = s.edmd_keys()
     assert keys["start"] == "1.5" and keys["run_time"] == "145.5"
-    assert keys["checkpoint"] == "state.edmd" and keys["checkpoint_every"] == "24"
-    assert s.edmd_keys(legacy=True)["swimmer_start"] == "1.5"
     # the documented alias is read as the canonical name
     t = Scene.from_text("swimmer_start 2\nrestitution_lid 0.5\n")
     assert t.get("start") == "2" and t.get("lid_restitution") == "0.5"
+
+
+def test_restart_every_gives_both_engines_their_restart_files():
+    """restart_every N (strokes): the deck writes restart.bulk.<step> every N
+    strokes and resumes from -var resume; the EDMD scene checkpoints every 4TN
+    time units to restart.bulk.edmd; 0 turns both off."""
+    s = Scene.from_file(EXAMPLES / "bulk" / "bulk.scene")
+    assert s.restart_every == 1.0                     # the committed scene: once a stroke
+    s.set("restart_every", 0.5)
+    deck = s.lammps_deck()
+    assert "variable        restart_every index 0.5" in deck
+    assert "variable        resumed equal is_defined(variable,resume)" in deck
+    assert 'if "${restart_steps} > 0" then "restart ${restart_steps} restart.bulk.*"' in deck
+    assert 'if "${resumed}" then "read_restart ${resume}" else "read_data ${bed}"' in deck
+    assert "dump.bulk.resumed-$(step).lammpstrj" in deck
+    # the run in segments that end at the restart points, up to the same final step
+    assert "run             $(v_segment_end) upto" in deck and "jump SELF segment" in deck
+    keys = s.edmd_keys()
+    assert keys["checkpoint_every"] == "24"           # half a stroke of 4T = 48
+    assert keys["checkpoint"] == "restart.bulk.edmd"
+    s.set("checkpoint", "state")
+    assert s.edmd_keys()["checkpoint"] == "state.edmd" and '"restart ${restart_steps} state.*"' \
+        in s.lammps_deck()
+    s.set("restart_every", 0)
+    deck = s.lammps_deck()
+    assert "restart" not in deck.split("# ---- knobs")[1] and "segment" not in deck
+    assert "run             ${nrun} upto" in deck
+    assert "checkpoint" not in s.edmd_keys() and "checkpoint_every" not in s.edmd_keys()
+    # the free surface's profile, like the dump, goes to a new file on resume
+    f = Scene.from_file(EXAMPLES / "free_surface" / "free_surface.scene").lammps_deck()
+    assert "surface.resumed-$(step).txt" in f and "file ${surface_file}" in f
 
 
 def write_scene(tmp_path, text):
@@ -146,6 +159,12 @@ def write_scene(tmp_path, text):
     ("gravity 1\ngravity 2\n", "x.scene:2: key 'gravity' given twice (first at "),
     ("start 1\nswimmer_start 2\n", "x.scene:2: key 'start' given twice"),
     ("run_time 10\n", "x.scene:1: key 'run_time' is set by the scene from run_strokes"),
+    ("checkpoint_every 10\n", "x.scene:1: key 'checkpoint_every' is set by the scene from "
+                              "restart_every"),
+    ("restart_every -1\n", "x.scene:1: key 'restart_every' must be 0 (no restart files) or a "
+                           "positive number of strokes, got '-1'"),
+    ("restart_every often\n", "x.scene:1: key 'restart_every' needs a number (strokes), "
+                              "got 'often'"),
     ("dplus\n", "x.scene:1: key 'dplus' has no value"),
     ("dplus 6 8\n", "x.scene:1: key 'dplus' takes one value, got also '8'"),
 ])
@@ -164,7 +183,7 @@ def test_deck_refuses_what_it_cannot_honour(tmp_path):
             else base + extra
         s = Scene.from_text(text, base=EXAMPLES / "bulk", source="b.scene")
         with pytest.raises(SceneError) as err:
-            s.lammps_deck(legacy=False)
+            s.lammps_deck()
         assert (message or "'mass_rule' area has no counterpart") in str(err.value)
 
 
@@ -185,7 +204,7 @@ def test_python_object_round_trips_through_a_file(tmp_path):
     t.unset("period").set("frequency", 0.125)
     # the same scene, from Python or from the file, gives the same EDMD keys
     t.base = s.base
-    assert t.edmd_keys(legacy=True) == s.edmd_keys(legacy=True)
+    assert t.edmd_keys() == s.edmd_keys()
 
 
 def run_cli(*args, cwd=None):
@@ -216,9 +235,7 @@ def test_cli_writes_both_files_and_fails_cleanly(tmp_path):
 
 def test_generated_edmd_scene_loads_with_the_beds_numbers(tmp_path):
     """The EDMD engine reads the generated scene and takes the lid height and the
-    swimmer's IDs from the bed (bed_info; with SANDSWIM_LEGACY_NAMES=1, from the
-    numbers the generator wrote).  Needs the EDMD branch's bed_info key unless
-    the switch is on."""
+    swimmer's IDs from the bed (bed_info)."""
     from sandswim import edmd
     src = EXAMPLES / "bulk"
     for f in ("bulk.scene", "data.bulk", "data.bulk.lmp"):

@@ -35,8 +35,13 @@ a scene key and is checked by the EDMD engine's own parser,
   phase (dump frames and pictures, default 1), ``strokes FILE`` (default
   strokes.txt), ``dump FILE`` (default ``dump.<name>.lammpstrj``; ``none``:
   no dump), ``thermo_every`` (time; default one phase), ``thermo FILE``
-  (EDMD's; the DEM's thermo goes to log.lammps), ``checkpoint_every`` (time)
-  and ``checkpoint FILE`` (the DEM writes a LAMMPS restart file there).
+  (EDMD's; the DEM's thermo goes to log.lammps), ``restart_every`` N
+  (strokes, may be a fraction; default 1; 0: none) and ``checkpoint STEM``
+  (default ``restart.<name>``): the DEM writes a LAMMPS restart file
+  ``STEM.<step>`` every N strokes (none is overwritten; the deck's
+  ``-var resume FILE`` continues from one), the EDMD engine a checkpoint
+  ``STEM.edmd`` every 4TN time units (``checkpoint_every``, set from
+  ``restart_every``; ``sandswim-edmd --resume STEM.edmd``).
   Where both engines write a file the DEM takes the name as given and the
   EDMD engine the same name with the extension ``.edmd`` (strokes.txt and
   strokes.edmd), so both can run in one folder.
@@ -44,13 +49,6 @@ a scene key and is checked by the EDMD engine's own parser,
 Names are the canonical ones of both engines (fix keyword == scene key;
 ``docs/fix_swimmer.rst``); the documented aliases ``swimmer_start`` and
 ``restitution_lid`` are read as ``start`` and ``lid_restitution``.
-
-Until the canonical fix keywords and the EDMD ``bed_info``/``start`` keys are
-in every build, one switch, ``SANDSWIM_LEGACY_NAMES=1`` (or ``legacy=True``),
-makes both generators write the old spellings (fix swimmer ``K``, ``density``,
-``mass``, ``restitution``, ``file``; EDMD ``swimmer_start``,
-``restitution_lid``) and resolve ``bed_info`` in Python (the EDMD scene then
-carries the bed's numbers, written by this generator, not by hand).
 
 Example:
     >>> from sandswim.scene import Scene
@@ -74,23 +72,19 @@ import shlex
 import subprocess
 import sys
 
-__all__ = ["Scene", "SceneError", "legacy_names", "main"]
+__all__ = ["Scene", "SceneError", "main"]
 
 PRESETS = ("soft", "medium", "stiff", "hard")
 
 # keys only this module knows (the EDMD engine never sees them)
 DEM_KEYS = ("preset", "timestep", "kn", "image", "paper_bed")
-SCENE_KEYS = ("frequency", "run_strokes", "frames")
-# canonical EDMD names that a build may not know yet, and their old spelling
-CANONICAL_EDMD = {"start": "swimmer_start", "lid_restitution": "restitution_lid",
-                  "bed_info": None}
+SCENE_KEYS = ("frequency", "run_strokes", "frames", "restart_every")
 ALIASES = {"swimmer_start": "start", "restitution_lid": "lid_restitution"}
 # EDMD keys this module sets itself from the scene's other keys
 DERIVED_EDMD = {"run_time": "run_strokes (whole strokes, in both engines)",
-                "dump_every": "frames (dump frames per phase, in both engines)"}
-# fix swimmer keywords: canonical -> the old spelling (documented alias)
-FIX_ALIASES = {"bond_k": "K", "swimmer_density": "density", "swimmer_mass": "mass",
-               "restitution_swimmer": "restitution", "strokes": "file"}
+                "dump_every": "frames (dump frames per phase, in both engines)",
+                "checkpoint_every": "restart_every (strokes between restart files, in both "
+                                    "engines)"}
 # optional swimmer keys passed to fix swimmer when the scene sets them
 FIX_SWIMMER_OPTIONAL = ("dminus", "lminus", "lplus", "bond_k", "swimmer_density",
                         "swimmer_mass", "restitution_swimmer")
@@ -105,11 +99,6 @@ FROM_BED_INFO = {"anterior": "swimmer_anterior", "posterior": "swimmer_posterior
 
 class SceneError(ValueError):
     """A bad scene: the message names file:line (or ``Scene()``), the key and the value."""
-
-
-def legacy_names():
-    """The one switch: True when SANDSWIM_LEGACY_NAMES=1 (old spellings, bed_info in Python)."""
-    return os.environ.get("SANDSWIM_LEGACY_NAMES", "") == "1"
 
 
 def _edmd():
@@ -258,6 +247,13 @@ class Scene:
                 bad("needs a number")
             if not (v >= 0.0 and math.isfinite(v)):
                 bad("must be 0 (the preset's) or positive")
+        elif key == "restart_every":
+            try:
+                v = _number(text)
+            except ValueError:
+                bad("needs a number (strokes)")
+            if not (v >= 0.0 and math.isfinite(v)):
+                bad("must be 0 (no restart files) or a positive number of strokes")
         elif key in ("kn", "frequency"):
             try:
                 v = _number(text)
@@ -280,17 +276,11 @@ class Scene:
         else:
             # every other key is the EDMD engine's: its own parser decides
             mod = _edmd()
-            known = set(mod.scene_keys())
-            edmd_key = key
-            if key in CANONICAL_EDMD and key not in known:
-                edmd_key = CANONICAL_EDMD[key]
-                if edmd_key is None:        # bed_info, before the EDMD engine reads it
-                    return
-            if edmd_key not in known:
+            if key not in mod.scene_keys():
                 raise SceneError(f"{where}: unknown key '{key}' (scene keys: docs/edmd.md "
                                  f"and sandswim.scene)")
             try:
-                mod.scene_text({edmd_key: text})
+                mod.scene_text({key: text})
             except mod.InputError as e:
                 raise SceneError(f"{where}: {e}") from None
 
@@ -383,6 +373,11 @@ class Scene:
         return int(self.get("frames", "1"))
 
     @property
+    def restart_every(self):
+        """Strokes between restart files (LAMMPS) and checkpoints (EDMD); 0: none."""
+        return _number(self.get("restart_every", "1"))
+
+    @property
     def lid(self):
         return _switch(self.get("lid", "off"))
 
@@ -395,12 +390,20 @@ class Scene:
         return _number(self.get("start", "0"))
 
     def output(self, key, engine):
-        """The file an engine writes for an output key (None: off)."""
+        """The file an engine writes for an output key (None: off).
+
+        ``checkpoint`` is a stem: LAMMPS writes ``STEM.*`` (one restart file per
+        restart point, ``*`` the step: none is overwritten), the EDMD engine
+        ``STEM.edmd`` (one checkpoint, replaced whole each time)."""
         defaults = {"strokes": "strokes.txt", "dump": f"dump.{self.name}.lammpstrj",
-                    "thermo": "thermo.edmd"}
+                    "thermo": "thermo.edmd", "checkpoint": f"restart.{self.name}"}
         name = self.get(key, defaults.get(key))
         if name is None or name == "none":
             return None
+        if key == "checkpoint":
+            if not self.swimmer or self.restart_every == 0.0:
+                return None
+            return name + (".edmd" if engine == "edmd" else ".*")
         if engine == "edmd" and key != "thermo":
             stem, ext = os.path.splitext(name)
             return stem + ".edmd"
@@ -423,34 +426,20 @@ class Scene:
     def to_file(self, path):
         pathlib.Path(path).write_text(self.to_text())
 
-    def edmd_keys(self, legacy=None):
+    def edmd_keys(self):
         """The EDMD scene as an ordered dict key -> text (validated by sandswim._edmd)."""
-        return {k: v[0] for k, v in self._edmd_items(legacy)}
+        return {k: v[0] for k, v in self._edmd_items()}
 
-    def _edmd_items(self, legacy=None):
-        legacy = legacy_names() if legacy is None else legacy
+    def _edmd_items(self):
         items = []
         for key, (text, _, comment) in self._keys.items():
             if key in DEM_KEYS or key in SCENE_KEYS or key in ("strokes", "dump", "thermo",
                                                                "checkpoint"):
                 continue
-            if key == "bed_info" and legacy:
-                continue
-            name = CANONICAL_EDMD.get(key, key) if legacy and key in CANONICAL_EDMD else key
-            items.append((name, (text, comment)))
-            if key == "data" and not self.has("bed_info") and not legacy:
+            items.append((key, (text, comment)))
+            if key == "data" and not self.has("bed_info"):
                 items.append(("bed_info", (self.bed_info_file,
                                            "the bed's numbers: lid, swimmer IDs and D+")))
-        if legacy:
-            # bed_info resolved here, as the EDMD engine does from the design on
-            wanted = ["anterior", "posterior", "dplus"] if self.swimmer else []
-            if self.lid:
-                wanted += ["lid_height", "lid_density"]
-            for key in wanted:
-                if not self.has(key) and FROM_BED_INFO[key] in self.bed_info:
-                    v = self.bed_info[FROM_BED_INFO[key]]
-                    items.append((key, (_fmt(v), f"{FROM_BED_INFO[key]} of "
-                                                 f"{self.bed_info_file} (bed_info)")))
         if self.swimmer and not self.has("period"):
             src = "dplus" if self.has("dplus") else \
                 f"bed_info swimmer_dplus {_fmt(self.dplus)}"
@@ -472,26 +461,21 @@ class Scene:
             items.append(("dump_every", (_fmt(self.period / self.frames),
                                          f"{self.frames} frame(s) a phase")))
             items.append(("dump", (dump, "LAMMPS text dump")))
-        if self.has("checkpoint"):
-            items.append(("checkpoint", (self.output("checkpoint", "edmd"), "")))
-        # the one parser: every key, together (a canonical name this build does not
-        # know yet is checked under its old spelling; bed_info was checked above)
+        checkpoint = self.output("checkpoint", "edmd")
+        if checkpoint:
+            every = self.restart_every
+            items.append(("checkpoint_every", (_fmt(every * 4.0 * self.period),
+                                               f"restart_every {_fmt(every)} stroke(s) of 4T")))
+            items.append(("checkpoint", (checkpoint, "resume: --resume " + checkpoint)))
+        # the one parser: every key, together
         mod = _edmd()
-        known = set(mod.scene_keys())
-        check = {}
-        for k, v in items:
-            if k not in known and k in CANONICAL_EDMD:
-                if CANONICAL_EDMD[k] is None:
-                    continue
-                k = CANONICAL_EDMD[k]
-            check[k] = v[0]
         try:
-            mod.scene_text(check)
+            mod.scene_text({k: v[0] for k, v in items})
         except mod.InputError as e:
             raise SceneError(f"{self.source}: the EDMD scene: {e}") from None
         return items
 
-    def edmd_scene(self, legacy=None):
+    def edmd_scene(self):
         """The EDMD scene file text (docs/edmd.md)."""
         src = self._src_name()
         edmd_file = f"{self.name}.edmd"
@@ -508,7 +492,7 @@ class Scene:
             f"#   {self._bin('sandswim-edmd')} {edmd_file} --set period=6",
             "",
         ]
-        for key, (text, comment) in self._edmd_items(legacy):
+        for key, (text, comment) in self._edmd_items():
             line = f"{key} {text}"
             if comment:
                 line = f"{line:<27} # {comment}"
@@ -546,27 +530,27 @@ class Scene:
         if not self.has("data"):
             raise SceneError(f"{self.source}: no data file: set 'data FILE'")
 
-    def lammps_deck(self, legacy=None):
+    def lammps_deck(self):
         """The LAMMPS deck: plain input a user can read and edit (sandswim.scene_deck)."""
         from .scene_deck import Deck
         self._deck_checks()
-        return Deck(self, legacy_names() if legacy is None else legacy).text()
+        return Deck(self).text()
 
     # ---- running --------------------------------------------------------------
 
-    def write_engine_file(self, engine, legacy=None):
+    def write_engine_file(self, engine):
         """Write in.<name> or <name>.edmd into the scene's folder; returns its path."""
         if engine == "lammps":
             path = self.base / f"in.{self.name}"
-            path.write_text(self.lammps_deck(legacy))
+            path.write_text(self.lammps_deck())
         elif engine == "edmd":
             path = self.base / f"{self.name}.edmd"
-            path.write_text(self.edmd_scene(legacy))
+            path.write_text(self.edmd_scene())
         else:
             raise SceneError(f"engine '{engine}' is lammps or edmd")
         return path
 
-    def command(self, engine, np=1, args=(), legacy=None, write=True):
+    def command(self, engine, np=1, args=(), write=True):
         """(argv, cwd) that runs this scene in an engine; writes the engine's file
         (in.<name> or <name>.edmd, next to the scene) unless write=False."""
         build = _source_dir() / "build"
@@ -577,7 +561,7 @@ class Scene:
             pass
         if engine not in ("lammps", "edmd"):
             raise SceneError(f"engine '{engine}' is lammps or edmd")
-        path = self.write_engine_file(engine, legacy) if write else \
+        path = self.write_engine_file(engine) if write else \
             self.base / (f"in.{self.name}" if engine == "lammps" else f"{self.name}.edmd")
         if engine == "lammps":
             argv = [str(build / "lmp_sandswim"), "-in", path.name, *args]
@@ -589,8 +573,8 @@ class Scene:
             argv = [str(build / "sandswim-edmd"), path.name, *args]
         return argv, self.base
 
-    def run(self, engine, np=1, args=(), legacy=None, **kw):
-        argv, cwd = self.command(engine, np, args, legacy)
+    def run(self, engine, np=1, args=(), **kw):
+        argv, cwd = self.command(engine, np, args)
         return subprocess.run(argv, cwd=cwd, **kw)
 
 
@@ -604,37 +588,32 @@ def main(argv=None):
                       ("check", "only check the scene")):
         p = sub.add_parser(cmd, help=f"print {what}")
         p.add_argument("scene")
-        p.add_argument("--legacy", action="store_true",
-                       help="old keyword spellings, bed_info resolved here "
-                            "(also SANDSWIM_LEGACY_NAMES=1)")
     p = sub.add_parser("run", help="write the engine's file next to the scene and run it")
     p.add_argument("--engine", choices=("lammps", "edmd"), required=True)
     p.add_argument("--np", type=int, default=1, help="MPI ranks (LAMMPS)")
-    p.add_argument("--legacy", action="store_true")
     p.add_argument("--dry-run", action="store_true",
                    help="print the command only (writes nothing)")
     p.add_argument("scene")
     p.add_argument("args", nargs=argparse.REMAINDER,
                    help="passed to the engine (e.g. -var strokes 1, --run-time 6)")
     a = ap.parse_args(argv)
-    legacy = True if a.legacy else None
     try:
         scene = Scene.from_file(a.scene)
         if a.cmd == "deck":
-            sys.stdout.write(scene.lammps_deck(legacy))
+            sys.stdout.write(scene.lammps_deck())
         elif a.cmd == "edmd":
-            sys.stdout.write(scene.edmd_scene(legacy))
+            sys.stdout.write(scene.edmd_scene())
         elif a.cmd == "check":
-            scene.lammps_deck(legacy)
-            scene.edmd_scene(legacy)
+            scene.lammps_deck()
+            scene.edmd_scene()
             print(f"{a.scene}: ok")
         else:
             args = a.args[1:] if a.args[:1] == ["--"] else a.args
             if a.dry_run:
-                argv, cwd = scene.command(a.engine, a.np, args, legacy, write=False)
+                argv, cwd = scene.command(a.engine, a.np, args, write=False)
                 print(f"cd {shlex.quote(str(cwd))} && {shlex.join(argv)}")
                 return 0
-            return scene.run(a.engine, a.np, args, legacy).returncode
+            return scene.run(a.engine, a.np, args).returncode
     except SceneError as e:
         print(f"ERROR: {e}", file=sys.stderr)
         return 1

@@ -1,23 +1,33 @@
 """The LAMMPS deck of a scene (sandswim.scene): plain input a user can read and edit.
 
-``Deck(scene, legacy).text()`` writes the deck section by section, each a
+``Deck(scene).text()`` writes the deck section by section, each a
 method: the header and its usage lines, the knobs (``variable ... index``,
-the scene's values as defaults), the bed and its contact preset, the stroke
-timing (a whole number of steps a stroke), the fixes (swimmer, integrator,
-gravity, floor, lid), the free surface's measurements (a scene without lid),
-the output and the run.  The model deck is examples/bulk/in.bulk.
+the scene's values as defaults), the bed (or a killed run's restart file) and
+its contact preset, the stroke timing (a whole number of steps a stroke), the
+fixes (swimmer, integrator, gravity, floor, lid), the free surface's
+measurements (a scene without lid), the output (restart files included) and
+the run.  The model deck is examples/bulk/in.bulk.
+
+Resuming (``-var resume FILE``): the deck reads the restart file instead of
+the bed, declares the pair style and every fix again with the same IDs (fix
+swimmer and fix wall/lid take their state from the file; the stroke file
+continues after a ``# restart after stroke K`` marker) and runs up to the
+same final step as the killed run (``run N upto``).  The dump (and the free
+surface's profile) go to new files, ``dump.NAME.resumed-STEP.lammpstrj``:
+appending to the killed run's dump would repeat the frames it wrote past the
+restart point and continue after a frame torn by the kill, so the killed
+run's dump is left as it was and the two files together are the history.
 
 Example:
     >>> from sandswim.scene import Scene
     >>> s = Scene(data="bed.data", swimmer=True, gravity=1, lid=True, frequency=0.125,
     ...           bed_info_values={"swimmer_dplus": 6.0})
-    >>> deck = s.lammps_deck(legacy=False)
+    >>> deck = s.lammps_deck()
     >>> [ln for ln in deck.splitlines() if ln.startswith("variable        frequency")]
     ['variable        frequency index 0.125          # F = D+/4T']
 """
 
-from .scene import FIX_ALIASES, FIX_SWIMMER_OPTIONAL, _fmt, _number, _rel_to, _source_dir, \
-    _switch
+from .scene import FIX_SWIMMER_OPTIONAL, _fmt, _number, _rel_to, _source_dir, _switch
 
 __all__ = ["Deck"]
 
@@ -29,11 +39,10 @@ def knob(name, value, comment=""):
 
 
 class Deck:
-    """The deck of one scene; ``legacy`` writes fix swimmer's old keyword spellings."""
+    """The deck of one scene."""
 
-    def __init__(self, scene, legacy=False):
+    def __init__(self, scene):
         self.s = scene
-        self.kw = (lambda k: FIX_ALIASES.get(k, k)) if legacy else (lambda k: k)
         self.name = scene.name
         self.label = scene.name.replace("_", " ")
         self.file = f"in.{scene.name}"
@@ -78,7 +87,14 @@ class Deck:
                          "(see README.md)")
         lines += [
             f"#   {lmp} -in {f} -var strokes 1 -var frequency 1 -var image no"
-            "   # CI: one fast stroke",
+            "   # CI: one fast stroke"]
+        restart = s.output("checkpoint", "lammps")
+        if restart:
+            stem = restart[:-2]
+            lines += [
+                f"#   {lmp} -in {f} -var resume {stem}.<step> -log log.resumed.lammps",
+                f"#       # continue a killed run from its last {stem}.<step> (same -var knobs)"]
+        lines += [
             "#",
             f"# One row per stroke on screen and in {s.output('strokes', 'lammps')}: dx, W, "
             "V = dx/4T, E = S dx/W.",
@@ -116,12 +132,20 @@ class Deck:
             knob("frequency", _fmt(s.frequency), "F = D+/4T"),
             knob("deflate", s.get("deflate", "1"),
                  "deflation time / T; < 1 is the fast-deflation stroke"),
-            knob("steps", 0, "> 0: this many steps instead of the strokes"),
+            knob("steps", 0, "> 0: run to this step instead of the strokes' end"),
             knob("timestep", s.get("timestep", "0"),
                  "0: the preset's dt_preset; rounded to whole steps a stroke"),
             knob("image", "yes" if _switch(s.get("image", "yes")) else "no",
                  "PNG pictures from dump image"),
             knob("frames", s.frames, "dump/image frames per phase T")]
+        restart = s.output("checkpoint", "lammps")
+        if restart:
+            lines += [
+                knob("restart_every", _fmt(s.restart_every),
+                     f"strokes between restart files {restart[:-2]}.<step>; 0: none"),
+                "# -var resume FILE (no default): a restart file of a killed run; continue",
+                "# that run to its final step (give it the killed run's other -var knobs)",
+                "variable        resumed equal is_defined(variable,resume)"]
         if self.start:
             lines.append(knob("start", s.get("start"), "the stroke clock starts at this time"))
         if self.paper:
@@ -130,9 +154,17 @@ class Deck:
         return lines + [""]
 
     def bed(self):
-        return [
-            "# ---- the bed, its numbers, and its contact preset --------------------------",
-            "read_data       ${bed}",
+        lines = ["# ---- the bed, its numbers, and its contact preset --------------------------"]
+        if self.s.output("checkpoint", "lammps"):
+            lines += [
+                "# -var resume FILE: the killed run's restart file instead of the bed (atoms,",
+                "# box, groups, the stroke clock and ledger of fix swimmer" +
+                (", the lid's state);" if self.lid else ");"),
+                "# the pair style and the fixes are declared again below, with the same IDs",
+                'if "${resumed}" then "read_restart ${resume}" else "read_data ${bed}"']
+        else:
+            lines.append("read_data       ${bed}")
+        return lines + [
             "include         ${bed_info}" if self.own_info else "include         ${bed}.lmp",
             "include         ${potentials}/${contacts}.lmp",
             "group           grains type 1",
@@ -177,11 +209,11 @@ class Deck:
                         ""]
 
     def fixes(self):
-        s, kw = self.s, self.kw
-        extra = [f"{kw(key)} {s.get(key)}" for key in FIX_SWIMMER_OPTIONAL if s.has(key)]
+        s = self.s
+        extra = [f"{key} {s.get(key)}" for key in FIX_SWIMMER_OPTIONAL if s.has(key)]
         if self.start:
             extra.append("start ${start}")
-        extra.append(f"{kw('strokes')} {s.output('strokes', 'lammps')}")
+        extra.append(f"strokes {s.output('strokes', 'lammps')}")
         lines = [
             "# ---- the scene: swimmer, integrator, gravity, walls -------------------------",
             "fix             sw swimmer swimmer dplus ${dplus} period ${period} "
@@ -209,8 +241,16 @@ class Deck:
     def free_surface(self):
         if self.lid:
             return []
-        return [ln.replace("${swimmer_anterior}", self.anterior)
-                .replace("${swimmer_posterior}", self.posterior) for ln in FREE_SURFACE]
+        lines = [ln.replace("${swimmer_anterior}", self.anterior)
+                 .replace("${swimmer_posterior}", self.posterior) for ln in FREE_SURFACE]
+        if self.s.output("checkpoint", "lammps"):
+            # a resumed run's profile is a new file, as its dump (fix ave/time truncates)
+            assert lines[-1].endswith("file surface.txt")
+            lines[-1] = lines[-1].replace("surface.txt", "${surface_file}")
+            lines[-2:-2] = ['if "${resumed}" then "variable surface_file string '
+                            f'{resumed_name("surface.txt")}" &',
+                            '  else "variable surface_file string surface.txt"']
+        return lines
 
     def output(self):
         s = self.s
@@ -250,9 +290,17 @@ class Deck:
             lines.append("variable        thermo_every index ${phase_steps}")
         lines.append("thermo          ${thermo_every}")
         dump = s.output("dump", "lammps")
+        restart = s.output("checkpoint", "lammps")
+        if dump and restart:
+            lines += ["# a resumed run's dump is a new file, named after its first step: the killed",
+                      "# run's (frames past the restart point, maybe a torn last one) is kept as it is",
+                      f'if "${{resumed}}" then "variable dump_file string {resumed_name(dump)}" &',
+                      f'  else "variable dump_file string {dump}"']
+            dump = "${dump_file}"
         if dump:
-            lines.append(f"dump            traj all custom ${{frame_steps}} {dump} id type radius "
-                         "x y vx vy")
+            lines += [f"dump            traj all custom ${{frame_steps}} {dump} id type radius "
+                      "x y vx vy",
+                      "dump_modify     traj sort id"]
         lines += [
             "# the picture: disks at their real diameters, the swimmer red, framed on the box",
             "variable        img_h equal 2*ceil(600*ly/lx)",
@@ -261,20 +309,36 @@ class Deck:
             f'  "dump img all image ${{frame_steps}} {self.name}.*.png type diameter size 1200 '
             '${img_h} zoom ${img_zoom} box no 0.0" &',
             '  "dump_modify img acolor 1 tan acolor 2 red backcolor white pad 6"']
-        every = s.get("checkpoint_every", "0")
-        if s.has("checkpoint") and _number(every) > 0.0:
-            lines += [f"# a restart file every {every} time units (read_restart continues the "
-                      "stroke file)",
-                      f"variable        restart_steps equal round({every}/v_dt)",
-                      f"restart         ${{restart_steps}} {s.output('checkpoint', 'lammps')}"]
+        if restart:
+            lines += ["# a restart file every restart_every strokes, named after its step (none is",
+                      "# overwritten); -var resume FILE continues from one",
+                      "variable        restart_steps equal round(${restart_every}*${stroke_steps})",
+                      f'if "${{restart_steps}} > 0" then "restart ${{restart_steps}} {restart}"']
         return lines
 
     def run(self):
         label, n = self.label, self.stroke_no
         lines = ["",
                  f'print           "{label}: D+ ${{dplus}}, T ${{period}}, F ${{frequency}}, '
-                 'dt ${dt}, ${nrun} steps, preset ${preset}, phi ${bed_phi}, deflate ${deflate}"',
-                 "run             ${nrun}"]
+                 'dt ${dt}, steps $(step) to ${nrun}, preset ${preset}, phi ${bed_phi}, '
+                 'deflate ${deflate}"',
+                 "# up to the final step: a resumed run ends where the killed one would have"]
+        if self.s.output("checkpoint", "lammps"):
+            lines += [
+                "# in segments that end at the restart points: each segment starts with the",
+                "# setup (sorted atoms, new neighbor lists, forces from full-step velocities)",
+                "# that a run resumed there starts with, so a resume repeats the run exactly",
+                'if "${restart_steps} == 0" then "variable restart_steps delete" &',
+                '  "variable restart_steps equal ${nrun}"',
+                "variable        next_restart equal (floor(step/${restart_steps})+1)*"
+                "${restart_steps}",
+                "variable        segment_end equal "
+                "0.5*(${nrun}+v_next_restart-abs(${nrun}-v_next_restart))",
+                "label           segment",
+                "run             $(v_segment_end) upto",
+                'if "$(step) < ${nrun}" then "jump SELF segment"']
+        else:
+            lines.append("run             ${nrun} upto")
         if self.lid:
             lines.append(f'print           "{label}: done after $({n}:%.0f) strokes; '
                          'no-slip line V = 1.25 F = $(1.25*v_frequency:%.5f)"')
@@ -283,6 +347,13 @@ class Deck:
                          'swimmer height $(v_swimmer_height:%.3f), burial $(v_burial:%.3f), '
                          'surface dip $(v_dip:%.3f)"')
         return lines
+
+
+def resumed_name(name):
+    """The name of a resumed run's copy of an output file: dump.x.lammpstrj ->
+    dump.x.resumed-$(step).lammpstrj (the step at which the run resumed)."""
+    stem, dot, ext = name.rpartition(".")
+    return f"{stem}.resumed-$(step).{ext}" if dot and stem else f"{name}.resumed-$(step)"
 
 
 # the free surface: h(x) and its dip over the swimmer (the deck of a scene without lid)
