@@ -277,3 +277,36 @@ def test_killed_deck_resumes_from_its_restart_file(tmp_path, bed):
     assert resumed[half] == killed[half]              # the join: the restart point's frame
     history = {**{s: f for s, f in killed.items() if s <= half}, **resumed}
     assert history == dump_frames(whole / "dump.bulk.lammpstrj")
+
+
+def test_edmd_scene_resumes_from_its_checkpoint(tmp_path):
+    """The same knob in the EDMD engine: bulk.edmd checkpoints to restart.bulk.edmd
+    (checkpoint_every = restart_every strokes of 4T, here set to half a stroke of
+    the fast stroke, T = 1.5).  A run stopped at 3/4 of the stroke and resumed with
+    --resume writes the uninterrupted run's stroke file, marker aside, byte for
+    byte (a checkpoint holds the whole state: docs/edmd.md)."""
+    import shutil
+    import subprocess
+    from conftest import EDMD_CLI
+
+    src = SOURCE / "examples" / "bulk"
+    fast = ["--set", "period=1.5", "--set", "dump_every=0", "--set", "checkpoint_every=3"]
+    assert "checkpoint restart.bulk.edmd" in (src / "bulk.edmd").read_text()
+
+    def cli(d, *args):
+        proc = subprocess.run([str(EDMD_CLI), *args], cwd=d, capture_output=True, text=True,
+                              timeout=600)
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+
+    for d in ("whole", "cut"):
+        (tmp_path / d).mkdir()
+        for f in ("bulk.edmd", "data.bulk", "data.bulk.lmp"):
+            shutil.copy(src / f, tmp_path / d / f)
+    cli(tmp_path / "whole", "bulk.edmd", *fast, "--run-time", "6")
+    cli(tmp_path / "cut", "bulk.edmd", *fast, "--run-time", "4.5")
+    cli(tmp_path / "cut", "bulk.edmd", "--resume", "restart.bulk.edmd", "--run-time", "6")
+    resumed = (tmp_path / "cut" / "strokes.edmd").read_text().splitlines()
+    assert "# restart after stroke 0" in resumed
+    assert [ln for ln in resumed if ln != "# restart after stroke 0"] == \
+        (tmp_path / "whole" / "strokes.edmd").read_text().splitlines()
+    assert list(read_strokes(tmp_path / "cut" / "strokes.edmd")["stroke"]) == [1.0]
