@@ -292,9 +292,10 @@ class Deck:
         dump = s.output("dump", "lammps")
         restart = s.output("checkpoint", "lammps")
         if dump and restart:
-            lines += ["# a resumed run's dump is a new file, named after its first step: the killed",
-                      "# run's (frames past the restart point, maybe a torn last one) is kept as it is",
-                      f'if "${{resumed}}" then "variable dump_file string {resumed_name(dump)}" &',
+            lines += ["# a resumed run's dump is a new file, named after its first step: the",
+                      "# killed run's (frames past the restart point, maybe a torn last one) stays",
+                      'if "${resumed}" then '
+                      f'"variable dump_file string {resumed_name(dump)}" &',
                       f'  else "variable dump_file string {dump}"']
             dump = "${dump_file}"
         if dump:
