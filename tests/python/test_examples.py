@@ -217,8 +217,9 @@ def dump_frames(path):
     return frames
 
 
-@pytest.mark.parametrize("bed", ["damped", "elastic"])
-def test_killed_deck_resumes_from_its_restart_file(tmp_path, bed):
+@pytest.mark.parametrize("bed,nprocs", [("damped", 1), ("elastic", 1),
+                                        pytest.param("damped", 2, marks=pytest.mark.mpi)])
+def test_killed_deck_resumes_from_its_restart_file(tmp_path, bed, nprocs):
     """The deck's restart files and -var resume (issue 9: the shipped decks wrote
     none).  One fast stroke (F = 1, N steps) with a restart file every half
     stroke; the killed run stops at 3N/4 (past the restart point at N/2, its
@@ -228,9 +229,10 @@ def test_killed_deck_resumes_from_its_restart_file(tmp_path, bed):
     uninterrupted run goes through the same setup (sorted atoms, new neighbour
     lists, forces from full-step velocities) that a resumed run starts with.
     That holds for the damped bed (grain restitution 0.7) as for an elastic
-    variant (grain-grain damping 0).  Checked as well: the killed run's dump and
-    restart file are left as they were; the resumed dump is a new file whose
-    frames continue the killed one's to the uninterrupted run's dump."""
+    variant (grain-grain damping 0), on 1 rank as on 2 (all three runs on 2).
+    Checked as well: the killed run's dump and restart file are left as they
+    were; the resumed dump is a new file whose frames continue the killed
+    one's to the uninterrupted run's dump."""
     script, args = deck_args("bulk", strokes=1, frequency=CI_FREQUENCY, image="no",
                              restart_every=0.5)
     if bed == "elastic":
@@ -239,7 +241,7 @@ def test_killed_deck_resumes_from_its_restart_file(tmp_path, bed):
     whole, cut = tmp_path / "whole", tmp_path / "cut"
     whole.mkdir()
     cut.mkdir()
-    run_lammps(script, whole, args=args, name="in.bulk")
+    run_lammps(script, whole, args=args, name="in.bulk", nprocs=nprocs)
     first, last = map(int, re.search(r"steps (\d+) to (\d+)",
                                      (whole / "log.lammps").read_text()).groups())
     assert first == 0 and last % 4 == 0
@@ -248,14 +250,15 @@ def test_killed_deck_resumes_from_its_restart_file(tmp_path, bed):
         sorted([f"restart.bulk.{half}", f"restart.bulk.{last}"])
 
     # the killed run: stops a phase past the restart point
-    run_lammps(script, cut, args=args + ["-var", "steps", str(3 * last // 4)], name="in.bulk")
+    run_lammps(script, cut, args=args + ["-var", "steps", str(3 * last // 4)], name="in.bulk",
+               nprocs=nprocs)
     assert [p.name for p in cut.glob("restart.bulk.*")] == [f"restart.bulk.{half}"]
     killed_dump = (cut / "dump.bulk.lammpstrj").read_bytes()
     killed_restart = (cut / f"restart.bulk.{half}").read_bytes()
     assert sorted(dump_frames(cut / "dump.bulk.lammpstrj")) == [0, half // 2, half, 3 * half // 2]
 
     proc = run_lammps(script, cut, args=args + ["-var", "resume", f"restart.bulk.{half}"],
-                      name="in.bulk")
+                      name="in.bulk", nprocs=nprocs)
     assert "WARNING" not in proc.stdout, proc.stdout[-3000:]
     log = (cut / "log.lammps").read_text()
     assert f"steps {half} to {last}" in log and "done after 1 strokes" in log
