@@ -329,6 +329,7 @@ class Deck:
                 "# in segments that end at the restart points: each segment starts with the",
                 "# setup (sorted atoms, new neighbor lists, forces from full-step velocities)",
                 "# that a run resumed there starts with, so a resume repeats the run exactly",
+                "# (the loop jumps back in this file: run the deck with -in, not from stdin)",
                 'if "${restart_steps} == 0" then "variable restart_steps delete" &',
                 '  "variable restart_steps equal ${nrun}"',
                 "variable        next_restart equal (floor(step/${restart_steps})+1)*"
