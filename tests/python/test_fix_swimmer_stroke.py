@@ -204,7 +204,7 @@ def test_stroke_file_rows_and_observables(tmp_path):
         # cumulative per-phase work = sum over the strokes (the run ends on a stroke end)
         assert v[V[c + "_total"]] == pytest.approx(sum(r[c] for r in rows), rel=1e-9, abs=1e-9)
     # totals: the disks' work splits into translation and inflation
-    total = sum(v[V[c]] for c in phases)
+    total = sum(v[V[c + "_total"]] for c in phases)
     assert total == pytest.approx(v[V["W_translate"]] + v[V["W_inflate"]], rel=1e-9)
     assert v[V["W_actuator_total"]] == pytest.approx(sum(r["W_actuator"] for r in rows), rel=1e-9)
     # the swimmer touched the bed in every phase
