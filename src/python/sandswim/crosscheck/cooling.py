@@ -296,12 +296,84 @@ def gather(out, dem_presets=DEM_PRESETS, seeds=SEEDS):
     return table
 
 
+def contact_time(preset, e=E_GRAIN, d=1.0):
+    """Duration of a collision of two disks of diameter d at the preset's kn and e."""
+    return _model.HookeContact.with_restitution(presets.STIFFNESS[preset], e).contact_time(
+        0.5 * disk_mass(d))
+
+
+def enskog_frequency(T=T0, phi=PHI, d=1.0):
+    """omega_E = 2 n sigma g(sigma) sqrt(pi T / m) (2D), Henderson's g."""
+    n = phi / (math.pi * d * d / 4.0)
+    g = (1.0 - 7.0 * phi / 16.0) / (1.0 - phi) ** 2
+    return 2.0 * n * d * g * math.sqrt(math.pi * T / disk_mass(d))
+
+
+T0_COLUMNS = ("engine", "kn", "t_c", "t_c_omega_E", "seeds", "t0_fit", "t0_fit_sem",
+              "t0_fit_from_E", "t0_fit_from_E_sem", "ratio_to_edmd", "ratio_to_edmd_sem",
+              "ratio_to_kinetic_theory", "ratio_to_kinetic_theory_sem")
+
+
+def _mean_sem(x):
+    x = np.asarray(x, float)
+    return float(x.mean()), (float(x.std(ddof=1) / math.sqrt(len(x))) if len(x) > 1 else
+                             float("nan"))
+
+
+def gather_t0(out, dem_presets=DEM_PRESETS, seeds=SEEDS):
+    """Write ``cooling_t0.csv``: Haff's t0 fitted per engine and seed (t <= t0 of
+    kinetic theory), mean +- SEM over seeds, and the ratio to EDMD paired by seed
+    (the same initial state).  DEM: t0 from T = KE/N and from E (spring energy in)."""
+    out = pathlib.Path(out)
+    t0_kt = haff_t0()
+    t_fit = T_FIT_MAX * t0_kt
+
+    def load(engine):
+        got = {}
+        for s in seeds:
+            p = out / "runs" / f"cooling_{engine}_seed{s}.csv"
+            if p.exists():
+                rows = read_csv(p)
+                t = np.array([r["t"] for r in rows])
+                got[s] = (fit_t0(t, np.array([r["T"] for r in rows]), t_fit),
+                          fit_t0(t, np.array([r["E"] for r in rows]), t_fit))
+        return got
+
+    edmd = load("edmd")
+    if not edmd:
+        return None
+    rows = []
+    for engine in ["edmd"] + [f"dem_{p}" for p in dem_presets]:
+        fits = edmd if engine == "edmd" else load(engine)
+        if not fits:
+            continue
+        preset = engine.split("_", 1)[1] if engine != "edmd" else None
+        kn = presets.STIFFNESS[preset] if preset else float("inf")
+        tc = contact_time(preset) if preset else 0.0
+        paired = [fits[s][1] / edmd[s][0] for s in fits if s in edmd]
+        rows.append((engine, kn, tc, tc * enskog_frequency(), len(fits),
+                     *_mean_sem([f[0] for f in fits.values()]),
+                     *_mean_sem([f[1] for f in fits.values()]),
+                     *_mean_sem(paired),
+                     *_mean_sem([f[1] / t0_kt for f in fits.values()])))
+    table = out / "cooling_t0.csv"
+    write_csv(table, T0_COLUMNS, rows, [
+        f"rung 2: Haff's t0 fitted on t <= {t_fit:.6g} (the kinetic-theory t0 = {t0_kt!r}), "
+        f"N = {NX * NY}, phi = {PHI}, e = {E_GRAIN}, T0 = {T0}",
+        "t_c: contact time of a d = 1 pair at the preset's kn and e = 0.9; t_c_omega_E: "
+        "times the Enskog collision frequency at T0",
+        "ratio_to_edmd: t0 (from E) / EDMD's t0, paired by seed (one initial state); "
+        "ratio_to_kinetic_theory: t0 (from E) / t0 of kinetic theory; mean +- SEM over seeds",
+        "regenerate: python -m sandswim.crosscheck cooling --out results/crosscheck"])
+    return table
+
+
 def sweep(out, dem_presets=DEM_PRESETS, seeds=SEEDS, progress=True):
-    """EDMD for every seed, the DEM presets for the first seed, then the table.
+    """EDMD and every DEM preset for every seed, then the tables.
 
     All runs sample the same log grid of times."""
     t_end = T_END_OVER_T0 * haff_t0()
-    jobs = [("edmd", s) for s in seeds] + [(f"dem_{p}", seeds[0]) for p in dem_presets]
+    jobs = [("edmd", s) for s in seeds] + [(f"dem_{p}", s) for p in dem_presets for s in seeds]
     bar = None
     if progress:
         try:
@@ -318,4 +390,5 @@ def sweep(out, dem_presets=DEM_PRESETS, seeds=SEEDS, progress=True):
             print(f"{path}: {'written' if ran else 'exists, skipped'}", flush=True)
     if bar is not None:
         bar.close()
+    gather_t0(out, dem_presets, seeds)
     return gather(out, dem_presets, seeds)
