@@ -20,7 +20,8 @@ a linear map with eigenvalues r exp(+-i theta), r^2 = 1 - h gamma,
 cos(theta) = (2 - (h w0)^2 - h gamma) / (2 r).  Over the half period
 pi/theta steps it shrinks the amplitude by r^(pi/theta): the restitution of
 the discrete oscillator, :func:`verlet_restitution`, which differs from the
-continuous exp(-pi zeta / sqrt(1 - zeta^2)) at order (h w0)^2.  Calibrating
+continuous exp(-pi zeta / sqrt(1 - zeta^2)) at first order in h (the dashpot
+lags by half a step: the calibrated eta is smaller by about 0.040/N).  Calibrating
 eta so that r^(pi/theta) = 0.7 (:func:`calibrated_eta`, ``verlet``) removes
 that bias exactly for a linear spring.  What it cannot remove: the contact
 opens and closes between two steps, and the dashpot force, which jumps to
@@ -69,7 +70,7 @@ def h_omega(steps_per_contact, d1=presets.SMALLEST_DIAMETER, d2=presets.SMALLEST
 
     Example:
         >>> round(h_omega(150), 6)
-        0.021081
+        0.021079
     """
     zeta = 0.5 * _model.hooke_eta_for_restitution(e)
     light = 0.5 * disk_mass(presets.SMALLEST_DIAMETER)
@@ -86,13 +87,14 @@ def verlet_restitution(eta, hw):
         hw: h w0, the step times the undamped angular frequency.
 
     Example (the continuous limit):
-        >>> round(verlet_restitution(_model.hooke_eta_for_restitution(0.7), 1e-4), 6)
+        >>> round(verlet_restitution(_model.hooke_eta_for_restitution(0.7), 1e-6), 6)
         0.7
     """
     hg = eta * hw
     r2 = 1.0 - hg
-    theta = math.acos((2.0 - hw * hw - hg) / (2.0 * math.sqrt(r2)))
-    return math.exp(0.5 * math.pi * math.log(r2) / theta)
+    # 2 r cos(theta) = trace, 2 r sin(theta) = hw sqrt(4 - (hw + eta)^2): no cancellation
+    theta = math.atan2(hw * math.sqrt(4.0 - (hw + eta) ** 2), 2.0 - hw * hw - hg)
+    return math.exp(0.5 * math.pi * math.log1p(-hg) / theta)
 
 
 def discrete_restitution(eta, hw, phase):

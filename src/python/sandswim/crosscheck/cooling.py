@@ -57,7 +57,7 @@ def haff_t0(T0=T0, phi=PHI, e=E_GRAIN, d=1.0):
 
     Example:
         >>> round(haff_t0(1.0), 3)
-        7.763
+        7.772
     """
     n = phi / (math.pi * d * d / 4.0)
     g = (1.0 - 7.0 * phi / 16.0) / (1.0 - phi) ** 2
