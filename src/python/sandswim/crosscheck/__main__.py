@@ -24,6 +24,8 @@ def main(argv=None):
                         help="binary: none verlet phase_mean (default all)")
     parser.add_argument("--seeds", nargs="+", type=int, default=None,
                         help="cooling: EDMD seeds (default 1 2 3 4 5; DEM: the first)")
+    parser.add_argument("--figure", default=None,
+                        help="also draw the rung's figure to this PNG (matplotlib, Agg)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
     if args.rung == "binary":
@@ -31,10 +33,14 @@ def main(argv=None):
         table = binary.sweep(args.out, args.presets or presets.ORDER,
                              args.steps or binary.STEPS_PER_CONTACT,
                              args.calibrations or binary.CALIBRATIONS, progress=not args.quiet)
+        if args.figure:
+            print(binary.plot(args.out, args.figure))
     else:
         from . import cooling
         table = cooling.sweep(args.out, args.presets or cooling.DEM_PRESETS,
                               tuple(args.seeds or cooling.SEEDS), progress=not args.quiet)
+        if args.figure:
+            print(cooling.plot(args.out, args.figure))
     print(table)
     return 0
 

@@ -339,3 +339,49 @@ def sweep(out, preset_names=presets.ORDER, steps=STEPS_PER_CONTACT, calibrations
     if bar is not None:
         bar.close()
     return gather(out)
+
+
+def plot(out, path):
+    """Figure: e against the step (mean, min-max over the phases) per calibration,
+    and e against the phase at t_c/20 (LAMMPS points, the exact map as a line)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    rows = [r for r in read_csv(pathlib.Path(out) / "binary.csv") if r["preset"] == "stiff"]
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    for k, cal in enumerate(CALIBRATIONS):
+        sel = sorted((r for r in rows if r["calibration"] == cal),
+                     key=lambda r: r["steps_per_contact"])
+        n = np.array([r["steps_per_contact"] for r in sel]) * (1.0 + 0.04 * (k - 1))
+        mean = np.array([r["mean"] for r in sel])
+        lo = mean - np.array([r["min"] for r in sel])
+        hi = np.array([r["max"] for r in sel]) - mean
+        ax.errorbar(n, mean, yerr=[lo, hi], marker="os^"[k], capsize=3, label=cal)
+    ax.axhline(TARGET, color="k", lw=0.8)
+    ax.axhspan(TARGET - 0.005, TARGET + 0.005, color="0.9", zorder=0)
+    ax.set_xscale("log")
+    ax.set_xlabel("steps per contact time t_c / dt")
+    ax.set_ylabel("restitution e (mean, min..max)")
+    ax.set_title("stiff preset (all four agree to 1e-11)")
+    ax.legend()
+    for cal, style, color in (("none", "o", "C0"), ("verlet", "s", "C1")):
+        run = read_csv(pathlib.Path(out) / "runs" / run_name("stiff", 20, cal))
+        light = [r for r in run if (r["d1"], r["d2"]) == (0.85, 0.85)]
+        bx.plot([r["phase"] for r in light], [r["e"] for r in light], style, color=color,
+                label=f"LAMMPS, {cal}")
+        eta = _model.tsuji_polynomial(float(_comments(
+            pathlib.Path(out) / "runs" / run_name("stiff", 20, cal))["tsuji_input"]))
+        ph = np.linspace(0.001, 0.999, 400)
+        bx.plot(ph, [discrete_restitution(eta, h_omega(20), p) for p in ph], "-", color=color,
+                lw=0.8)
+    bx.plot(ph, [discrete_restitution(0.0, h_omega(20), p) - (1.0 - TARGET) for p in ph], "k:",
+            lw=0.8, label="elastic spring, e - 0.3")
+    bx.axhline(TARGET, color="k", lw=0.8)
+    bx.set_xlabel("phase of the contact's start against the step")
+    bx.set_ylabel("e")
+    bx.set_title("(0.85, 0.85) at t_c/20: lines = exact Verlet map")
+    bx.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -239,7 +239,8 @@ def gather(out, dem_presets=DEM_PRESETS, seeds=SEEDS):
     Columns: t; T_dem and E_dem (the stiff preset, seed 1: KE/N and
     (KE + spring energy)/N); T_edmd (seed 1, the same initial state); T_haff
     (kinetic-theory t0); T_haff_fit (t0 fitted to EDMD); T_edmd_mean and
-    T_edmd_sem over the seeds; T_dem_NAME, E_dem_NAME for the other presets.
+    T_edmd_sem over the seeds; T_dem_NAME, E_dem_NAME for the other presets;
+    E_dem_mean/sem, E_dem_NAME_mean/sem over the seeds.
     The fitted t0 values are in the header comments.
     """
     out = pathlib.Path(out)
@@ -252,12 +253,16 @@ def gather(out, dem_presets=DEM_PRESETS, seeds=SEEDS):
     first = seeds[0]
     t = np.array([r["t"] for r in edmd_runs[0]])
     allT = np.array([[r["T"] for r in run] for run in edmd_runs])
-    dem = {}
+    dem, dem_e = {}, {}
     for name in dem_presets:
         p = out / "runs" / f"cooling_dem_{name}_seed{first}.csv"
         if p.exists():
             rows = read_csv(p)
             dem[name] = (np.array([r["T"] for r in rows]), np.array([r["E"] for r in rows]))
+        runs = [read_csv(q) for q in (out / "runs" / f"cooling_dem_{name}_seed{s}.csv"
+                                      for s in seeds) if q.exists()]
+        if runs:
+            dem_e[name] = np.array([[r["E"] for r in run] for run in runs])
     main = "stiff" if "stiff" in dem else None
     cols = {"t": t}
     if main:
@@ -274,13 +279,18 @@ def gather(out, dem_presets=DEM_PRESETS, seeds=SEEDS):
     for name, (T, E) in dem.items():
         if name != main:
             cols[f"T_dem_{name}"], cols[f"E_dem_{name}"] = T, E
+    for name, E in dem_e.items():
+        key = "E_dem" if name == main else f"E_dem_{name}"
+        cols[f"{key}_mean"] = E.mean(axis=0)
+        cols[f"{key}_sem"] = (E.std(axis=0, ddof=1) / math.sqrt(len(E)) if len(E) > 1
+                              else np.full(len(t), float("nan")))
     comments = [
         f"rung 2: homogeneous cooling, N = {NX * NY} equal disks (d = 1), phi = {PHI}, "
         f"e = {E_GRAIN}, no TC, periodic, g = 0; T = KE/N, T0 = {T0}",
         "DEM: preset kn and dt_preset, Tsuji damping for e = 0.9; E_dem = (KE + spring "
         "energy)/N; EDMD: restitution_grain 0.9, tc 0",
         f"T_dem*, E_dem*, T_edmd: seed {first} (one initial state, both engines); "
-        f"T_edmd_mean/sem: {len(allT)} seeds",
+        f"*_mean/*_sem: mean and SEM over the seeds {', '.join(map(str, seeds))}",
         f"T_haff: t0 = {t0_kt!r} from kinetic theory (2D Enskog, Henderson g)",
         f"T_haff_fit: t0 fitted to EDMD on t <= {t_fit:.6g}, mean of {len(fits)} seeds: "
         f"t0_fit_edmd {t0_fit!r} sem {t0_fit_sem!r}",
@@ -392,3 +402,37 @@ def sweep(out, dem_presets=DEM_PRESETS, seeds=SEEDS, progress=True):
         bar.close()
     gather_t0(out, dem_presets, seeds)
     return gather(out, dem_presets, seeds)
+
+
+def plot(out, path):
+    """Figure: T(t)/T0 of both engines against Haff's law, and the ratio to Haff."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    rows = read_csv(pathlib.Path(out) / "cooling.csv")
+    col = {k: np.array([r[k] for r in rows]) for k in rows[0]}
+    t, t0 = col["t"][1:], haff_t0()
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    series = [("T_edmd_mean", "EDMD", "k-"), ("E_dem_medium_mean", "DEM medium", "C0--"),
+              ("E_dem_mean", "DEM stiff", "C1--"), ("E_dem_hard_mean", "DEM hard", "C2--")]
+    for key, label, style in series:
+        if key in col:
+            ax.loglog(t / t0, col[key][1:] / T0, style, label=label)
+            bx.semilogx(t / t0, col[key][1:] / col["T_haff"][1:], style, label=label)
+    ax.loglog(t / t0, col["T_haff"][1:] / T0, "k:", label="Haff, kinetic-theory t0")
+    ax.set_xlabel("t / t0 (kinetic theory)")
+    ax.set_ylabel("T / T0")
+    ax.legend()
+    bx.fill_between(t / t0, (col["T_edmd_mean"] - col["T_edmd_sem"])[1:] / col["T_haff"][1:],
+                    (col["T_edmd_mean"] + col["T_edmd_sem"])[1:] / col["T_haff"][1:],
+                    color="0.8")
+    bx.axhline(1.0, color="k", lw=0.8)
+    bx.set_xlabel("t / t0 (kinetic theory)")
+    bx.set_ylabel("T / T_Haff (DEM: E = (KE + spring)/N)")
+    bx.legend(fontsize=8)
+    fig.suptitle(f"homogeneous cooling, N = {NX * NY}, phi = {PHI}, e = {E_GRAIN}, no TC; "
+                 f"mean of {len(SEEDS)} seeds (band: EDMD +- SEM)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
