@@ -106,6 +106,22 @@ def test_edmd_cooling_follows_haff_early_on(tmp_path):
     np.testing.assert_allclose(T, cooling.haff(times, fitted, T[0]), rtol=0.025)
 
 
+def test_dem_medium_cools_slower_than_edmd(tmp_path):
+    """One initial state in both engines: at t = 0.39 (0.2 t0) the medium
+    preset's E = (KE + spring energy)/N is above EDMD's T by more than 3 %
+    (rung 2 measured +6.2 % over 5 seeds, SEM 0.8 %), and the DEM's own
+    restitution at its step is 0.9 to 3e-5 (the exact map), so the gap is not
+    the step's: it is the contact's duration."""
+    data = tmp_path / "data.gas"
+    cooling.initial_state(data, seed=1)
+    times = np.array([0.0, 0.2 * cooling.haff_t0()])
+    T_edmd = cooling.run_edmd(data, times)
+    T_dem, E_dem = cooling.run_dem(data, times, "medium").T
+    assert E_dem[0] == pytest.approx(cooling.T0, rel=1e-12)
+    assert E_dem[1] > 1.03 * T_edmd[1]
+    assert E_dem[1] < 1.10 * T_edmd[1]
+
+
 def test_dem_cools_slower_as_contacts_last_longer():
     """The committed rung-2 table: DEM's fitted t0 exceeds EDMD's, and the
     excess shrinks with the contact time (medium > stiff > hard)."""

@@ -261,6 +261,7 @@ def run_one(out, preset, steps_per_contact, calibration, speeds=SPEEDS, nphase=N
     comments = [f"preset {preset}", f"steps_per_contact {steps_per_contact}",
                 f"calibration {calibration}", f"tsuji_input {tsuji_input!r}", f"eta {eta!r}",
                 f"dt {dt!r}", f"kn {values['kn_grain']!r}", f"tc_grain {values['tc_grain']!r}",
+                f"speeds {' '.join(map(repr, speeds))}", f"nphase {nphase}",
                 "sandswim.crosscheck.binary: one head-on collision a row, e = -dv_after/dv_before"]
     write_csv(path, RUN_COLUMNS, [(*c, float(x)) for c, x in zip(cases, e)], comments)
     return path, True
