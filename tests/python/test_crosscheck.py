@@ -5,8 +5,6 @@ Each test states its claim; the references are the presets' calibration
 (sandswim.crosscheck.binary) and Haff's law (sandswim.crosscheck.cooling).
 """
 
-import math
-import os
 import signal
 import subprocess
 import sys

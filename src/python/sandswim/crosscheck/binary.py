@@ -91,8 +91,8 @@ def verlet_restitution(eta, hw):
         0.7
     """
     hg = eta * hw
-    r2 = 1.0 - hg
-    # 2 r cos(theta) = trace, 2 r sin(theta) = hw sqrt(4 - (hw + eta)^2): no cancellation
+    # 2 r cos(theta) = trace, 2 r sin(theta) = hw sqrt(4 - (hw + eta)^2): no cancellation;
+    # r^(pi/theta) = exp(pi ln(r^2) / (2 theta)), r^2 = 1 - h gamma
     theta = math.atan2(hw * math.sqrt(4.0 - (hw + eta) ** 2), 2.0 - hw * hw - hg)
     return math.exp(0.5 * math.pi * math.log1p(-hg) / theta)
 
