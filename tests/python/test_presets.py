@@ -13,6 +13,7 @@ import pytest
 
 sandswim = pytest.importorskip("sandswim")
 from sandswim import presets  # noqa: E402
+from sandswim.crosscheck import binary  # noqa: E402
 
 TOLERANCE = 0.005        # the issue's calibration band
 SPEEDS = (0.1, 0.3, 1.0, 3.0, 10.0)
@@ -58,60 +59,11 @@ def test_presets_span_three_decades_and_resolve_the_contact():
 
 
 def measure_restitution(name):
-    """Restitution of every (pair, speed, phase) collision, in one LAMMPS run."""
-    path = presets.preset_path(name)
-    values = presets.read_preset(path)
-    dt = values["dt_preset"]
-    lmp = sandswim.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
-    lmp.commands_string(f"""
-        dimension 2
-        units lj
-        atom_style sphere
-        atom_modify map array
-        boundary s s p
-        region box block -20 20 -5 {10 * len(PAIRS) * len(SPEEDS) * NPHASE} -0.5 0.5
-        create_box 1 box
-        include {path}
-    """)
-    cases = []
-    row = 0
-    t_end = 0.0
-    for (d1, d2) in PAIRS:
-        for v in SPEEDS:
-            for k in range(NPHASE):
-                # the gap closes after a whole number of steps plus k/NPHASE of one
-                gap = 0.002 + (20 + k / NPHASE) * v * dt
-                y = 10.0 * row
-                x1 = -0.5 * d1 - 0.5 * gap
-                x2 = 0.5 * d2 + 0.5 * gap
-                lmp.command(f"create_atoms 1 single {x1} {y} 0 units box")
-                lmp.command(f"create_atoms 1 single {x2} {y} 0 units box")
-                i = 2 * row + 1
-                lmp.command(f"set atom {i} diameter {d1} density/disc 1.0 vx {0.5 * v}")
-                lmp.command(f"set atom {i + 1} diameter {d2} density/disc 1.0 vx {-0.5 * v}")
-                cases.append((d1, d2, v, k))
-                t_end = max(t_end, gap / v)
-                row += 1
-    # long enough for the heaviest pair's contact to close, twice over
-    meff_max = math.pi * 1.15 ** 2 / 8.0
-    t_end += 2.0 * math.pi * math.sqrt(meff_max / values["kn_grain"])
-    lmp.commands_string(f"""
-        comm_modify vel yes
-        pair_style granular
-        pair_coeff * * hooke ${{kn_grain}} ${{tsuji_grain}} damping tsuji tangential linear_nohistory 0 0
-        neighbor 0.5 bin
-        neigh_modify every 1 delay 0 check yes
-        fix nve all nve/sphere disc
-        fix 2d all enforce2d
-        timestep {dt}
-        run {int(math.ceil(t_end / dt)) + 10}
-    """)
-    n = lmp.extract_global("nlocal")
-    tag = np.array(lmp.numpy.extract_atom("id", nelem=n))
-    v = np.array(lmp.numpy.extract_atom("v", nelem=n, dim=3))[np.argsort(tag)]
-    lmp.close()
-    e = np.array([(v[2 * r + 1][0] - v[2 * r][0]) / c[2] for r, c in enumerate(cases)])
-    return cases, e
+    """Restitution of every (pair, speed, phase) collision at the preset's own
+    dt and Tsuji input, in one LAMMPS run (the cross-check's rung 1 code)."""
+    values = presets.read_preset(presets.preset_path(name))
+    return binary.measure(name, values["dt_preset"], values["tsuji_grain"], pairs=PAIRS,
+                          speeds=SPEEDS, nphase=NPHASE)
 
 
 @pytest.mark.parametrize("name", presets.ORDER)
