@@ -319,7 +319,10 @@ inline std::string stroke_start_problem(double start, double now)
 }
 
 /* ----------------------------------------------------------------------
-   per-stroke observables (paper: V = dx/4T, E = S dx / W, F = D+/4T)
+   per-stroke observables (paper: V = dx/4T, E = S dx / W, F = D+/4T).
+   E is reported as 0 when W = 0 (a stroke that did no net work, e.g. a
+   swimmer alone in an empty box, or one resting on the floor): the
+   efficiency is undefined there, and 0 keeps files and outputs numeric.
 ------------------------------------------------------------------------- */
 
 struct StrokeObservables {
