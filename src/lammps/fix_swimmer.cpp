@@ -16,6 +16,7 @@
 ------------------------------------------------------------------------- */
 
 #include "fix_swimmer.h"
+#include "fix_wall_lid.h"
 
 #include "contact.h"
 #include "ledger.h"
@@ -57,6 +58,19 @@ constexpr double RESTART_VERSION = 2.0;
 constexpr double BOND_WARN_FRACTION = 0.1;     // warn above this fraction of 2/omega
 constexpr double MIN_STEPS_PER_PHASE = 4.0;    // a phase of fewer timesteps is refused
 constexpr double CUTOFF_WARN_FACTOR = 1.05;    // warn if disk pair cutoffs exceed the bed's by more
+// the swimmer-grain contact: an error past the stability limit 2/omega of
+// velocity Verlet, a warning below this many steps per contact time (the
+// presets resolve the grain-grain contact in 150, potentials/README.md)
+constexpr double MIN_STEPS_PER_CONTACT = 20.0;
+// the first run's start: a bond length off L0 by more than this fraction
+// warns; beyond this factor outside [L0-, L0+] it is refused
+constexpr double BOND_START_WARN = 0.05;
+constexpr double BOND_START_FACTOR = 1.5;
+// a grain overlapping a disk at the start by more than this fraction of its
+// diameter warns (a loaded contact of the medium preset: about 3 %)
+constexpr double OVERLAP_WARN_FRACTION = 0.05;
+// a disk diameter this close to the stroke's start shape (relative) matches it
+constexpr double DIAMETER_MATCH = 1.0e-6;
 // swimmer-grain stiffness when kn is not given: kn_swimmer of the medium
 // preset (potentials/medium.lmp), not a number of the paper
 constexpr double DEFAULT_KN = 1.0e4;
@@ -238,6 +252,7 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   ncontact = 0;
   unwrap_set = 0;
   work_bond_actuate = work_actuator = energy_mass = 0.0;
+  grain_mass_min = 0.0;
   for (double &c : restart_params) c = 0.0;
   const int dim = domain->dimension;
   for (int d = 0; d < NDISK; d++) {
@@ -467,6 +482,7 @@ void FixSwimmer::init()
   // geometry: one image per contact and per bond in periodic directions
   const int nlocal = atom->nlocal;
   double rmax = 0.0;
+  double mmin = std::numeric_limits<double>::max();
   int *type = atom->type;
   const int ntypes = atom->ntypes;
   std::vector<int> type_shared(ntypes + 1, 0), type_disk(ntypes + 1, 0), all_shared(ntypes + 1),
@@ -476,11 +492,15 @@ void FixSwimmer::init()
       type_disk[type[i]] = 1;
     } else {
       rmax = MAX(rmax, atom->radius[i]);
+      if (atom->radius[i] > 0.0) mmin = MIN(mmin, atom->rmass[i]);
       type_shared[type[i]] = 1;
     }
   }
-  double rmax_all;
+  double rmax_all, mmin_all;
   MPI_Allreduce(&rmax, &rmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(&mmin, &mmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
+  grain_mass_min = mmin_all < std::numeric_limits<double>::max() ? mmin_all : 0.0;
+  check_contact_timestep();
   MPI_Allreduce(type_shared.data(), all_shared.data(), ntypes + 1, MPI_INT, MPI_MAX, world);
   MPI_Allreduce(type_disk.data(), all_disk.data(), ntypes + 1, MPI_INT, MPI_MAX, world);
   const int ndim = domain->dimension;
@@ -588,6 +608,8 @@ void FixSwimmer::remove_exclusion()
 
 void FixSwimmer::check_timestep()
 {
+  if (!(update->dt > 0.0))
+    error->all(FLERR, "Fix swimmer: timestep {} must be positive", update->dt);
   const StrokeParams &p = params();
   const SwimmerMass rule = mass_rule;
   const int dim = domain->dimension;
@@ -619,11 +641,181 @@ void FixSwimmer::check_timestep()
                    dt, 100.0 * BOND_WARN_FRACTION, limit, bond_k, mu);
 }
 
+/* ----------------------------------------------------------------------
+   velocity Verlet on the swimmer-grain contact, as on the bond: error past
+   dt = 2/omega, omega = sqrt(kn/meff), warning below MIN_STEPS_PER_CONTACT
+   steps per contact time (HookeContact::contact_time), meff of the lightest
+   disk (at D-) and the lightest grain
+------------------------------------------------------------------------- */
+
+void FixSwimmer::check_contact_timestep()
+{
+  if (!(grain_mass_min > 0.0)) return;
+  const StrokeParams &p = params();
+  const double mdisk =
+      sandswim::swimmer_disk_mass(mass_rule, density, p, 0, p.dminus, domain->dimension);
+  const double meff = sandswim::effective_mass(mdisk, grain_mass_min);
+  const double omega = sqrt(kn / meff);
+  const double limit = 2.0 / omega;
+  const double contact_time = sandswim::HookeContact{kn, eta}.contact_time(meff);
+  const double dt_advised = contact_time / MIN_STEPS_PER_CONTACT;
+  const double dt = update->dt;
+  if (dt >= limit)
+    error->all(FLERR,
+               "Fix swimmer: timestep {} exceeds the stability limit {} of the swimmer-grain "
+               "contact (2/omega, omega = sqrt(kn/meff), kn = {}, meff = {} of the lightest "
+               "disk, mass {}, and the lightest grain, mass {}): use a timestep of at most {} "
+               "(contact time {} / {}) or a smaller kn",
+               dt, limit, kn, meff, mdisk, grain_mass_min, dt_advised, contact_time,
+               MIN_STEPS_PER_CONTACT);
+  if (contact_time < MIN_STEPS_PER_CONTACT * dt && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix swimmer: timestep {} resolves the swimmer-grain contact time {} in "
+                   "{} steps, fewer than {} (kn = {}, meff = {} of the lightest disk, mass {}, "
+                   "and the lightest grain, mass {}): use a timestep of at most {} or a "
+                   "smaller kn",
+                   dt, contact_time, contact_time / dt, MIN_STEPS_PER_CONTACT, kn, meff, mdisk,
+                   grain_mass_min, dt_advised);
+}
+
+/* ----------------------------------------------------------------------
+   the first run's start (not a restart): the diameters the data file gave
+   the disks against the stroke's start shape (the fix sets them anyway)
+------------------------------------------------------------------------- */
+
+void FixSwimmer::check_start_shape(const double *given)
+{
+  const char *role[NDISK] = {"anterior", "posterior"};
+  const StrokeParams &p = params();
+  if (comm->me == 0)
+    for (int d = 0; d < NDISK; d++) {
+      const double want = diam_now[d];
+      if (fabs(given[d] - want) <= DIAMETER_MATCH * want) continue;
+      const char *name = want == p.dminus ? "D-" : (want == p.dplus ? "D+" : "D");
+      error->warning(FLERR,
+                     "Fix swimmer: atom {} ({} disk) has diameter {}, the stroke starts it at "
+                     "{} {}; the fix sets {} at setup",
+                     tags[d], role[d], given[d], name, want, want);
+    }
+}
+
+/* ----------------------------------------------------------------------
+   the first run's start: the bond's length against its natural length now
+   (a warning) and against the stroke's range [L0-, L0+] (an error beyond a
+   factor BOND_START_FACTOR)
+------------------------------------------------------------------------- */
+
+void FixSwimmer::check_start_bond()
+{
+  const StrokeParams &p = params();
+  double del[3];
+  for (int k = 0; k < 3; k++) del[k] = disk[0].x[k] - disk[1].x[k];
+  MinimumImage(domain).apply(del);
+  const double distance = sqrt(dot3(del, del));
+  const double l0 = l0_now;
+  if (distance > BOND_START_FACTOR * p.lplus || distance < p.lminus / BOND_START_FACTOR)
+    error->all(FLERR,
+               "Fix swimmer: disks {} and {} start {} apart, the bond's natural length is "
+               "L0- {} at the start (L0+ {}); a start outside [L0-/{}, {} L0+] is refused: "
+               "place the disks L0- apart",
+               tags[0], tags[1], distance, p.lminus, p.lplus, BOND_START_FACTOR, BOND_START_FACTOR);
+  if (fabs(distance - l0) > BOND_START_WARN * l0 && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix swimmer: disks {} and {} start {} apart, {}% off the bond's natural "
+                   "length {} at the start (L0- {}): the bond's tension K (L - L0) = {} "
+                   "pulls them to it within a few bond periods",
+                   tags[0], tags[1], distance, 100.0 * fabs(distance - l0) / l0, l0, p.lminus,
+                   bond_k * (distance - l0));
+}
+
+/* ----------------------------------------------------------------------
+   the first run's start: grains overlapping a disk of the start shape by
+   more than OVERLAP_WARN_FRACTION of their diameter (a warning: a soft
+   contact pushes them out, releasing kn delta^2/2 each)
+------------------------------------------------------------------------- */
+
+void FixSwimmer::check_start_overlaps()
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const MinimumImage image(domain);
+
+  // local count, and the deepest relative overlap with its grain, disk and depth
+  double count = 0.0, deepest = 0.0, depth = 0.0, grain = 0.0, which = 0.0, energy = 0.0;
+  for (int j = 0; j < nlocal; j++) {
+    if ((mask[j] & skipbits) || radius[j] <= 0.0) continue;
+    for (int d = 0; d < NDISK; d++) {
+      double del[3] = {x[j][0] - disk[d].x[0], x[j][1] - disk[d].x[1], x[j][2] - disk[d].x[2]};
+      image.apply(del);
+      const double delta = disk[d].radius + radius[j] - sqrt(dot3(del, del));
+      const double relative = delta / (2.0 * radius[j]);
+      if (relative <= OVERLAP_WARN_FRACTION) continue;
+      count += 1.0;
+      energy += 0.5 * kn * delta * delta;
+      if (relative > deepest) {
+        deepest = relative;
+        depth = delta;
+        grain = static_cast<double>(tag[j]);
+        which = static_cast<double>(d);
+      }
+    }
+  }
+  double sums[2] = {count, energy}, sums_all[2], deepest_all;
+  MPI_Allreduce(sums, sums_all, 2, MPI_DOUBLE, MPI_SUM, world);
+  if (sums_all[0] == 0.0) return;
+  MPI_Allreduce(&deepest, &deepest_all, 1, MPI_DOUBLE, MPI_MAX, world);
+  double best[3] = {0.0, 0.0, 0.0}, best_all[3];
+  if (deepest == deepest_all) {
+    best[0] = depth;
+    best[1] = grain;
+    best[2] = which;
+  }
+  MPI_Allreduce(best, best_all, 3, MPI_DOUBLE, MPI_MAX, world);
+  const int d = static_cast<int>(best_all[2]);
+  if (comm->me == 0)
+    error->warning(FLERR,
+                   "Fix swimmer: {} grains overlap the disks at the start by more than {}% of "
+                   "their diameter (elastic energy {}); the deepest, atom {}, overlaps {} disk "
+                   "{} (diameter {}) by {}, {}% of the grain's diameter: carve the disks' holes in "
+                   "the bed at the start shape (D_A {}, D_P {})",
+                   static_cast<bigint>(sums_all[0]), 100.0 * OVERLAP_WARN_FRACTION, sums_all[1],
+                   static_cast<tagint>(best_all[1]), d == 0 ? "the anterior" : "the posterior",
+                   tags[d], diam_now[d], best_all[0], 100.0 * deepest_all, diam_now[0],
+                   diam_now[1]);
+}
+
+/* ----------------------------------------------------------------------
+   with fix wall/lid: D+ must fit between the floor (the box bottom) and the
+   lid, or the inflating disk drives grains through the lid
+------------------------------------------------------------------------- */
+
+void FixSwimmer::check_lid_gap()
+{
+  const char *axis_name = "xyz";
+  for (int i = 0; i < modify->nfix; i++) {
+    auto lid = dynamic_cast<FixWallLid *>(modify->fix[i]);
+    if (!lid) continue;
+    const int axis = lid->vertical_axis();
+    const double height = lid->start_height();
+    const double gap = height - domain->boxlo[axis];
+    if (params().dplus >= gap)
+      error->all(FLERR,
+                 "Fix swimmer: dplus {} does not fit between the floor (the box bottom, {} {}) "
+                 "and the lid of fix {} at {} {}: the gap {} must exceed dplus",
+                 params().dplus, axis_name[axis], domain->boxlo[axis], lid->id, axis_name[axis],
+                 height, gap);
+  }
+}
+
 /* ---------------------------------------------------------------------- */
 
 void FixSwimmer::reset_dt()
 {
   check_timestep();
+  check_contact_timestep();
 }
 
 /* ----------------------------------------------------------------------
@@ -754,8 +946,25 @@ void FixSwimmer::setup_pre_force(int /*vflag*/)
     dt_base = update->dt;
   }
   mass_change_step = 0.0;
+
+  // the first run (not one continued from a restart): the diameters the disks
+  // come with, checked against the start shape once it is set
+  const int first = !unwrap_set;
+  double given[NDISK] = {0.0, 0.0};
+  if (first) {
+    double local[NDISK] = {0.0, 0.0};
+    for (int d = 0; d < NDISK; d++)
+      if (ilocal[d] >= 0) local[d] = 2.0 * atom->radius[ilocal[d]];
+    MPI_Allreduce(local, given, NDISK, MPI_DOUBLE, MPI_SUM, world);
+  }
   set_shape(clock_at(update->ntimestep), 1);
   share_state();
+  if (first) {
+    check_start_shape(given);
+    check_start_overlaps();
+  }
+  check_lid_gap();
+  if (first) check_start_bond();
 
   // unwrapped positions: the bond vector is followed continuously, never by
   // minimum image, so the bond may stretch to any length

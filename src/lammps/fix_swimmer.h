@@ -126,6 +126,7 @@ class FixSwimmer : public Fix {
   double work_bond_actuate;
   double work_actuator;    // since the first run, before the clock start included
   double energy_mass;
+  double grain_mass_min;       // lightest grain (init), 0 if there is none
   double restart_params[6];    // the stroke parameters a restart file was written with
 
   void parse_args(int, char **);
@@ -143,6 +144,11 @@ class FixSwimmer : public Fix {
   void close_stroke(double);
   void midpoint(double *) const;
   void check_timestep();
+  void check_contact_timestep();
+  void check_start_shape(const double *);
+  void check_start_overlaps();
+  void check_start_bond();
+  void check_lid_gap();
   int displacement_bounded() const;
   void open_file();
   void add_exclusion();

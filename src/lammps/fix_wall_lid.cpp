@@ -47,6 +47,9 @@ static constexpr double DEFAULT_DENSITY = sandswim::PaperDefaults::LID_LINE_DENS
 // (before: the four fields alone, which this version refuses)
 static constexpr double RESTART_VERSION = 1.0;
 static constexpr double BIG_TOP = 1.0e300;    // "no atom" marker in max reductions
+// the lid-atom contact: an error past the stability limit 2/omega of velocity
+// Verlet, a warning below this many steps per contact time (as fix swimmer's)
+static constexpr double MIN_STEPS_PER_CONTACT = 20.0;
 
 /* ---------------------------------------------------------------------- */
 
@@ -278,13 +281,67 @@ void FixWallLid::init()
     if (!gvec)
       error->all(FLERR, "Fix wall/lid: fix {} gives no gravity vector", modify->fix[ifix]->id);
   }
+  check_timestep();
+}
+
+/* ----------------------------------------------------------------------
+   velocity Verlet on the lid-atom contact: error past dt = 2/omega,
+   omega = sqrt(kn/meff), warning below MIN_STEPS_PER_CONTACT steps per
+   contact time (HookeContact::contact_time), meff of the lightest atom of
+   the group and the lid (the atom's mass alone for a fixed lid)
+------------------------------------------------------------------------- */
+
+void FixWallLid::check_timestep()
+{
+  const double dt = update->dt;
+  if (!(dt > 0.0)) error->all(FLERR, "Fix wall/lid: timestep {} must be positive", dt);
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  double mmin = BIG_TOP;
+  for (int i = 0; i < nlocal; i++)
+    if ((mask[i] & groupbit) && radius[i] > 0.0) mmin = std::min(mmin, rmass[i]);
+  double mmin_all;
+  MPI_Allreduce(&mmin, &mmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
+  if (mmin_all == BIG_TOP) return;
+  const double meff = mode == FIXED ? mmin_all : sandswim::effective_mass(mmin_all, mass);
+  const double omega = sqrt(kn / meff);
+  const double limit = 2.0 / omega;
+  const double contact_time = sandswim::HookeContact{kn, eta}.contact_time(meff);
+  const double dt_advised = contact_time / MIN_STEPS_PER_CONTACT;
+  if (dt >= limit)
+    error->all(FLERR,
+               "Fix wall/lid: timestep {} exceeds the stability limit {} of the lid contact "
+               "(2/omega, omega = sqrt(kn/meff), kn = {}, meff = {} of the lightest atom, mass "
+               "{}, and the lid): use a timestep of at most {} (contact time {} / {}) or a "
+               "smaller kn",
+               dt, limit, kn, meff, mmin_all, dt_advised, contact_time, MIN_STEPS_PER_CONTACT);
+  if (contact_time < MIN_STEPS_PER_CONTACT * dt && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix wall/lid: timestep {} resolves the lid contact time {} in {} steps, "
+                   "fewer than {} (kn = {}, meff = {} of the lightest atom, mass {}, and the "
+                   "lid): use a timestep of at most {} or a smaller kn",
+                   dt, contact_time, contact_time / dt, MIN_STEPS_PER_CONTACT, kn, meff, mmin_all,
+                   dt_advised);
 }
 
 /* ---------------------------------------------------------------------- */
 
 void FixWallLid::setup(int vflag)
 {
-  // first run without a height: rest the lid on the highest atom
+  start_height();
+  check_atoms_below();
+  post_force(vflag);
+}
+
+/* ----------------------------------------------------------------------
+   the lid's height at the start of a run; on the first run without a
+   height, the lid rests on the highest atom (fix swimmer asks for it too)
+------------------------------------------------------------------------- */
+
+double FixWallLid::start_height()
+{
   if (!height_set) {
     double *const *x = atom->x;
     const double *radius = atom->radius;
@@ -300,8 +357,7 @@ void FixWallLid::setup(int vflag)
     height = top_all;
     height_set = 1;
   }
-  check_atoms_below();
-  post_force(vflag);
+  return height;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -367,6 +423,7 @@ void FixWallLid::reset_dt()
 {
   dtv = update->dt;
   dtf = 0.5 * update->dt * force->ftm2v;
+  check_timestep();
 }
 
 /* ----------------------------------------------------------------------

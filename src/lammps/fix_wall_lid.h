@@ -37,6 +37,9 @@ class FixWallLid : public Fix {
   void restart(char *) override;
   void *extract(const char *, int &) override;
 
+  int vertical_axis() const { return axis; }
+  double start_height();
+
   // layout of the global vector (0-based here, f_ID[n] = index + 1)
   enum Output {
     HEIGHT,
@@ -94,6 +97,7 @@ class FixWallLid : public Fix {
   double external_potential() const;
   void lid_contacts(int accumulate);
   void check_atoms_below();
+  void check_timestep();
   template <class V> void visit_restart(V &&);
 };
 
