@@ -127,7 +127,7 @@ struct MinimumImage {
 
 FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), stroke(nullptr), ledger(nullptr), stroke_file(nullptr), filename(nullptr),
-    other(nullptr), other_law_mine(nullptr)
+    resume_state(nullptr), other(nullptr), other_law_mine(nullptr)
 {
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "Fix swimmer requires atom_style sphere (per-atom radius and rmass)");
@@ -223,6 +223,17 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   // whether restart() restored the state (a continued run resumes it)
   restored = 0;
 
+  // per-atom values for an exact resume, carried with the atoms
+  restart_peratom = 1;
+  create_attribute = 1;
+  resume_capture = 1;
+  capture_step = -1;
+  resume_pending = resume_swapped = 0;
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
+
   // state
   nother = 0;
   skipbits = groupbit;
@@ -277,6 +288,11 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
 
 FixSwimmer::~FixSwimmer()
 {
+  if (atom) {
+    atom->delete_callback(id, Atom::GROW);
+    atom->delete_callback(id, Atom::RESTART);
+  }
+  memory->destroy(resume_state);
   remove_exclusion();
   delete stroke;
   delete ledger;
@@ -445,6 +461,7 @@ void FixSwimmer::init()
   other = new FixSwimmer *[nother > 0 ? nother : 1];
   other_law_mine = new int[nother > 0 ? nother : 1];
   skipbits = groupbit;
+  resume_capture = 1;    // unless an earlier swimmer fix does
   int me_index = modify->find_fix(id);
   int n = 0;
   for (int i = 0; i < modify->nfix; i++) {
@@ -463,6 +480,7 @@ void FixSwimmer::init()
                      fs->id);
     other[n] = fs;
     other_law_mine[n] = me_index < i ? 1 : 0;
+    if (i < me_index) resume_capture = 0;
     skipbits |= fs->groupbit;
     n++;
   }
@@ -926,6 +944,7 @@ void FixSwimmer::share_state()
 void FixSwimmer::setup_pre_force(int /*vflag*/)
 {
   find_local();
+  if (resume_pending) swap_in_half_step();
 
   // the stroke clock: zero at simulation time start (default: now) on the
   // first run, then counted in timesteps; a changed timestep starts a new base
@@ -994,6 +1013,7 @@ void FixSwimmer::setup(int vflag)
   mass_change_step = 0.0;
   start_origin();
   remember_step();
+  if (resume_swapped) swap_back_full_step();
   end_of_step();
 }
 
@@ -1020,6 +1040,7 @@ void FixSwimmer::pre_force(int /*vflag*/)
   }
   set_shape(clock_at(update->ntimestep), 0);
   share_state();
+  capture_half_step();
   time_spent += MPI_Wtime() - t0;
 }
 
@@ -1393,6 +1414,7 @@ void FixSwimmer::end_of_step()
     for (int k = 0; k < 3; k++) buf[3 * d + k] = v[i][k];
   }
   MPI_Allreduce(buf, &vend[0][0], NDISK * 3, MPI_DOUBLE, MPI_SUM, world);
+  capture_full_step();
   for (int d = 0; d < NDISK; d++)
     power[d] = dot3(fdisk[d], vend[d]) + fnsum[d] * disk[d].radius_rate;
   time_spent += MPI_Wtime() - t0;
@@ -1580,5 +1602,6 @@ void *FixSwimmer::extract(const char *name, int &dim)
 double FixSwimmer::memory_usage()
 {
   return static_cast<double>(sizeof(FixSwimmer)) +
-      static_cast<double>(maxcandidate[0] + maxcandidate[1]) * sizeof(int);
+      static_cast<double>(maxcandidate[0] + maxcandidate[1]) * sizeof(int) +
+      static_cast<double>(atom->nmax) * NRESUME * sizeof(double);
 }

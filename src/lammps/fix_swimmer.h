@@ -57,6 +57,18 @@ class FixSwimmer : public Fix {
   void *extract(const char *, int &) override;
   double memory_usage() override;
 
+  // per atom: the half-step velocities of the step a restart file is written
+  // at, so that a resumed run's setup sees what the single run saw
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+
   const DiskState &disk_state(int d) const { return disk[d]; }
   double contact_kn() const { return kn; }
   double contact_eta() const { return eta; }
@@ -80,6 +92,15 @@ class FixSwimmer : public Fix {
   tagint anterior_tag;    // from the anterior keyword, 0 if not given
   char *filename;
   int restored;    // 1 if restart() restored this fix's state
+
+  // an exact resume (fix_swimmer_resume.cpp): per atom v(n-1/2), v(n) and a
+  // valid flag, captured at the steps a restart file may be written at
+  static constexpr int NRESUME = 7;
+  double **resume_state;
+  int resume_capture;     // 1 if this fix captures (the first swimmer fix)
+  bigint capture_step;    // the step of the last capture, -1 if none
+  int resume_pending;     // 1 after a restart file gave per-atom values
+  int resume_swapped;     // 1 while v holds v(n-1/2) during a setup
 
   // disk state shared by all ranks, and the local index on the owner (-1 elsewhere)
   DiskState disk[NDISK];
@@ -154,6 +175,10 @@ class FixSwimmer : public Fix {
   void add_exclusion();
   void remove_exclusion();
   template <class V> void visit_restart(V &&);
+  void capture_half_step();
+  void capture_full_step();
+  void swap_in_half_step();
+  void swap_back_full_step();
 };
 
 }    // namespace LAMMPS_NS
