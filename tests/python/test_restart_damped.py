@@ -15,6 +15,7 @@ builds its neighbor lists afresh, which reorders the force sums).
 import re
 
 import numpy as np
+import pytest
 
 from conftest import run_lammps
 from test_fix_swimmer_support import PHYSICS, V, atoms, bed_script, fix_vector, make_lammps
@@ -123,3 +124,27 @@ def test_velocities_changed_before_write_restart_resume_as_lammps_does(tmp_path)
     lmp.close()
     proc = run_lammps(script, tmp_path)
     assert "half-step velocities" not in proc.stdout, proc.stdout[-2000:]
+
+
+@pytest.mark.mpi
+def test_damped_resume_on_two_ranks(tmp_path):
+    # the kept velocities travel with their atoms (read_restart spreads them over
+    # the ranks, the setup's exchange moves them): 4.1e-9 measured, as on one rank
+    scene = dict(SCENE)
+    scene["swimmer"] = "file s.txt"
+    base = bed_script(**scene)
+    dump = "write_dump all custom {} id x y vx vy modify sort id format float %.17g\n"
+    run_lammps(base + f"run {2 * N}\n" + dump.format("ref.dump"), tmp_path, nprocs=2,
+               name="in.ref")
+    run_lammps(base + f"run {N}\nwrite_restart r.restart\n", tmp_path, nprocs=2,
+               name="in.first")
+    proc = run_lammps("read_restart r.restart\n" + REDECLARE.format(path="s2.txt")
+                      + f"run {N}\n" + dump.format("res.dump"), tmp_path, nprocs=2,
+                      name="in.second")
+    assert "half-step velocities" not in proc.stdout
+    ref = np.loadtxt(tmp_path / "ref.dump", skiprows=9)
+    res = np.loadtxt(tmp_path / "res.dump", skiprows=9)
+    assert np.all(ref[:, 0] == res[:, 0])
+    assert np.abs(min_image(res[:, 1:3] - ref[:, 1:3])).max() < 1.0e-9
+    vmax = np.abs(ref[:, 3:5]).max()
+    assert np.abs(res[:, 3:5] - ref[:, 3:5]).max() < 1.0e-9 * max(1.0, vmax)
