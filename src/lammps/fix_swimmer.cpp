@@ -1564,6 +1564,7 @@ void FixSwimmer::restart(char *buf)
                      now[m], restart_params[m]);
   find_local();
   restored = 1;
+  resume_pending = 1;    // the per-atom half-step velocities, at the next setup
 }
 
 /* ----------------------------------------------------------------------

@@ -107,7 +107,6 @@ void FixSwimmer::unpack_restart(int nlocal, int nth)
     s[VALID] = extra[nlocal][m + 1];
     for (int k = 0; k < 3; k++) s[VHALF + k] = extra[nlocal][m + 2 + k];
   }
-  resume_pending = 1;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -157,8 +156,9 @@ void FixSwimmer::capture_full_step()
 }
 
 /* ----------------------------------------------------------------------
-   the first setup after read_restart: v(n-1/2) in place, on ghosts too, if
-   every atom has it (else LAMMPS' own resume, with a warning)
+   the first setup after restart() (on every rank; an atom whose restart
+   record was missing or not valid has flag 0): v(n-1/2) in place, on ghosts
+   too, if every atom has it (else LAMMPS' own resume, with a warning)
 ------------------------------------------------------------------------- */
 
 void FixSwimmer::swap_in_half_step()
