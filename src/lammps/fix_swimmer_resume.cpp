@@ -164,6 +164,7 @@ void FixSwimmer::capture_full_step()
 void FixSwimmer::swap_in_half_step()
 {
   resume_pending = 0;
+  if (!resume_capture) return;    // the first swimmer fix swaps for the whole bed
   const int nlocal = atom->nlocal;
   int valid = 1;
   for (int i = 0; i < nlocal; i++)

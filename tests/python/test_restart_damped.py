@@ -148,3 +148,24 @@ def test_damped_resume_on_two_ranks(tmp_path):
     assert np.abs(min_image(res[:, 1:3] - ref[:, 1:3])).max() < 1.0e-9
     vmax = np.abs(ref[:, 3:5]).max()
     assert np.abs(res[:, 3:5] - ref[:, 3:5]).max() < 1.0e-9 * max(1.0, vmax)
+
+
+def test_damped_resume_with_two_swimmers(tmp_path):
+    # the first swimmer fix keeps and restores the bed's velocities, the second
+    # neither (nor warns): both swimmers continue as in the single run
+    two = dict(SCENE)
+    del two["swimmer"]
+    two["swimmers"] = [("sw", [12.0, 6.0, 0.0], 0, ""), ("sw2", [12.0, 18.0, 0.0], 0, "")]
+    base = bed_script(**two)
+    redeclare = REDECLARE.replace(" file {path}", "") + (
+        "fix sw2 g_sw2 swimmer dplus 4.0 period 0.25 kn 10000.0\n")
+    dump = "write_dump all custom {} id x y vx vy modify sort id format float %.17g\n"
+    run_lammps(base + f"run {N + 10}\n" + dump.format("ref.dump"), tmp_path, name="in.ref")
+    run_lammps(base + f"run {N}\nwrite_restart r.restart\n", tmp_path, name="in.first")
+    proc = run_lammps("read_restart r.restart\n" + redeclare + "run 10\n" + dump.format("res.dump"),
+                      tmp_path, name="in.second")
+    assert "half-step velocities" not in proc.stdout, proc.stdout[-2000:]
+    ref = np.loadtxt(tmp_path / "ref.dump", skiprows=9)
+    res = np.loadtxt(tmp_path / "res.dump", skiprows=9)
+    assert np.all(ref[:, 0] == res[:, 0])
+    assert np.abs(res[:, 3:5] - ref[:, 3:5]).max() < 1.0e-11 * np.abs(ref[:, 3:5]).max()
