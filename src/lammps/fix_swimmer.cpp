@@ -944,7 +944,7 @@ void FixSwimmer::share_state()
 void FixSwimmer::setup_pre_force(int /*vflag*/)
 {
   find_local();
-  if (resume_pending) swap_in_half_step();
+  if (capture_step == update->ntimestep) swap_in_half_step();
 
   // the stroke clock: zero at simulation time start (default: now) on the
   // first run, then counted in timesteps; a changed timestep starts a new base
@@ -1564,7 +1564,9 @@ void FixSwimmer::restart(char *buf)
                      now[m], restart_params[m]);
   find_local();
   restored = 1;
-  resume_pending = 1;    // the per-atom half-step velocities, at the next setup
+  // the per-atom half-step velocities of this step, for the next setup
+  capture_step = update->ntimestep;
+  resume_pending = 1;
 }
 
 /* ----------------------------------------------------------------------

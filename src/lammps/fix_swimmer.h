@@ -99,7 +99,7 @@ class FixSwimmer : public Fix {
   double **resume_state;
   int resume_capture;     // 1 if this fix captures (the first swimmer fix)
   bigint capture_step;    // the step of the last capture, -1 if none
-  int resume_pending;     // 1 after a restart file gave per-atom values
+  int resume_pending;     // 1 from restart() to the next setup
   int resume_swapped;     // 1 while v holds v(n-1/2) during a setup
 
   // disk state shared by all ranks, and the local index on the owner (-1 elsewhere)

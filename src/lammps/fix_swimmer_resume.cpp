@@ -8,15 +8,17 @@
    evaluates the forces again, the pair style's velocity-dependent damping
    at v(n), and so starts from other forces than the single run had: a
    damped bed drifts off the uninterrupted run (an elastic one does not).
-   The first swimmer fix keeps, per atom, v(n-1/2) (pre_force) and v(n)
-   (end_of_step) on every step a restart file can be written at (a restart
+   The same holds for a second run command in one input.  The first
+   swimmer fix keeps, per atom, v(n-1/2) (pre_force) and v(n) (end_of_step)
+   on every step a restart file can be written at or a run ends (a restart
    step of the restart command, the last step of a run), writes v(n-1/2)
-   with a valid flag into the restart file, and on the resumed run's setup
-   puts v(n-1/2) in place for the force evaluation (setup_pre_force, ghosts
-   too) and v(n) back at the end of its setup.  The flag is valid only if
-   the atom's velocity is still v(n) when the file is written (a velocity
-   command in between invalidates it); a file with any atom not valid
-   resumes as LAMMPS does.
+   with a valid flag into the restart file, and on the setup of a run that
+   starts at that step (the next run, or the run after read_restart) puts
+   v(n-1/2) in place for the force evaluation (setup_pre_force, ghosts too)
+   and v(n) back at the end of its setup.  Only if every atom's velocity is
+   still v(n): a velocity or set command in between, a new atom, or a
+   restart file written so (or by an earlier version) leaves LAMMPS' own
+   setup at v(n), with a warning after read_restart.
 ------------------------------------------------------------------------- */
 
 #include "fix_swimmer.h"
@@ -103,6 +105,7 @@ void FixSwimmer::unpack_restart(int nlocal, int nth)
   for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
   double *s = resume_state[nlocal];
   set_arrays(nlocal);
+  for (int k = 0; k < 3; k++) s[VFULL + k] = atom->v[nlocal][k];
   if (static_cast<int>(extra[nlocal][m]) == NRECORD) {
     s[VALID] = extra[nlocal][m + 1];
     for (int k = 0; k < 3; k++) s[VHALF + k] = extra[nlocal][m + 2 + k];
@@ -156,37 +159,38 @@ void FixSwimmer::capture_full_step()
 }
 
 /* ----------------------------------------------------------------------
-   the first setup after restart() (on every rank; an atom whose restart
-   record was missing or not valid has flag 0): v(n-1/2) in place, on ghosts
-   too, if every atom has it (else LAMMPS' own resume, with a warning)
+   the setup of a run that starts at the step of the last capture (on every
+   rank; an atom whose restart record was missing or not valid has flag 0):
+   v(n-1/2) in place, on ghosts too, if every atom still has v(n) (else
+   LAMMPS' own setup, with a warning after read_restart)
 ------------------------------------------------------------------------- */
 
 void FixSwimmer::swap_in_half_step()
 {
+  const int from_restart = resume_pending;
   resume_pending = 0;
   if (!resume_capture) return;    // the first swimmer fix swaps for the whole bed
+  double **v = atom->v;
   const int nlocal = atom->nlocal;
   int valid = 1;
-  for (int i = 0; i < nlocal; i++)
-    if (resume_state[i][VALID] != 1.0) valid = 0;
+  for (int i = 0; i < nlocal; i++) {
+    const double *s = resume_state[i];
+    if (s[VALID] != 1.0 || v[i][0] != s[VFULL] || v[i][1] != s[VFULL + 1] ||
+        v[i][2] != s[VFULL + 2])
+      valid = 0;
+  }
   int valid_all;
   MPI_Allreduce(&valid, &valid_all, 1, MPI_INT, MPI_MIN, world);
   if (!valid_all) {
-    if (comm->me == 0)
+    if (from_restart && comm->me == 0)
       error->warning(FLERR,
                      "Fix swimmer: the restart file holds no half-step velocities for some "
                      "atoms (written by another version, or the velocities changed after the "
                      "last step): a damped bed resumes as LAMMPS does, not exactly");
     return;
   }
-  double **v = atom->v;
-  for (int i = 0; i < nlocal; i++) {
-    double *s = resume_state[i];
-    for (int k = 0; k < 3; k++) {
-      s[VFULL + k] = v[i][k];
-      v[i][k] = s[VHALF + k];
-    }
-  }
+  for (int i = 0; i < nlocal; i++)
+    for (int k = 0; k < 3; k++) v[i][k] = resume_state[i][VHALF + k];
   comm->forward_comm();
   resume_swapped = 1;
 }

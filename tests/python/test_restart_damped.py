@@ -169,3 +169,17 @@ def test_damped_resume_with_two_swimmers(tmp_path):
     res = np.loadtxt(tmp_path / "res.dump", skiprows=9)
     assert np.all(ref[:, 0] == res[:, 0])
     assert np.abs(res[:, 3:5] - ref[:, 3:5]).max() < 1.0e-11 * np.abs(ref[:, 3:5]).max()
+
+
+def test_two_run_commands_continue_as_one(tmp_path):
+    # the same setup at v(n) between two run commands of one input: run N + 10
+    # equals run N, run 10 (2.8e-6 apart before, measured; now round-off)
+    _, ref_a = straight(tmp_path, N + 10)
+    lmp = make_lammps()
+    lmp.commands_string(deck(tmp_path / "split.txt"))
+    lmp.command(f"run {N}")
+    lmp.command("run 10")
+    new_a = atoms(lmp)
+    lmp.close()
+    assert np.all(ref_a["id"] == new_a["id"])
+    assert np.abs(new_a["v"] - ref_a["v"]).max() < 1.0e-11 * np.abs(ref_a["v"]).max()
