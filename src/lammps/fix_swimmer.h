@@ -57,6 +57,18 @@ class FixSwimmer : public Fix {
   void *extract(const char *, int &) override;
   double memory_usage() override;
 
+  // per atom: the half-step velocities of the step a restart file is written
+  // at, so that a resumed run's setup sees what the single run saw
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+
   const DiskState &disk_state(int d) const { return disk[d]; }
   double contact_kn() const { return kn; }
   double contact_eta() const { return eta; }
@@ -80,6 +92,15 @@ class FixSwimmer : public Fix {
   tagint anterior_tag;    // from the anterior keyword, 0 if not given
   char *filename;
   int restored;    // 1 if restart() restored this fix's state
+
+  // an exact resume (fix_swimmer_resume.cpp): per atom v(n-1/2), v(n) and a
+  // valid flag, captured at the steps a restart file may be written at
+  static constexpr int NRESUME = 7;
+  double **resume_state;
+  int resume_capture;     // 1 if this fix captures (the first swimmer fix)
+  bigint capture_step;    // the step of the last capture, -1 if none
+  int resume_pending;     // 1 from restart() to the next setup
+  int resume_swapped;     // 1 while v holds v(n-1/2) during a setup
 
   // disk state shared by all ranks, and the local index on the owner (-1 elsewhere)
   DiskState disk[NDISK];
@@ -126,6 +147,7 @@ class FixSwimmer : public Fix {
   double work_bond_actuate;
   double work_actuator;    // since the first run, before the clock start included
   double energy_mass;
+  double grain_mass_min;       // lightest grain (init), 0 if there is none
   double restart_params[6];    // the stroke parameters a restart file was written with
 
   void parse_args(int, char **);
@@ -143,11 +165,20 @@ class FixSwimmer : public Fix {
   void close_stroke(double);
   void midpoint(double *) const;
   void check_timestep();
+  void check_contact_timestep();
+  void check_start_shape(const double *);
+  void check_start_overlaps();
+  void check_start_bond();
+  void check_lid_gap();
   int displacement_bounded() const;
   void open_file();
   void add_exclusion();
   void remove_exclusion();
   template <class V> void visit_restart(V &&);
+  void capture_half_step();
+  void capture_full_step();
+  void swap_in_half_step();
+  void swap_back_full_step();
 };
 
 }    // namespace LAMMPS_NS
