@@ -13,12 +13,18 @@ current); these tests run the committed files.
 """
 
 
+import os
 import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
 
-from conftest import SOURCE, run_lammps
+from conftest import LAUNCHER, SOURCE, env_with_python, run_lammps
 
 sandswim = pytest.importorskip("sandswim")
 from sandswim import beds  # noqa: E402
@@ -160,8 +166,6 @@ def test_scene_runs_in_the_edmd_engine(tmp_path, name):
     DEM bed's overlaps relaxed away with the grain sizes kept, one stroke
     row in the shared format, the energy balance closed.  The engine reads
     the swimmer's IDs and the lid from the bed's info file (bed_info)."""
-    import shutil
-    import subprocess
     from conftest import EDMD_CLI
 
     src = SOURCE / "examples" / name
@@ -187,9 +191,6 @@ def test_scene_runs_in_the_edmd_engine(tmp_path, name):
 def test_the_scene_runs_in_both_engines_from_the_cli(tmp_path, engine):
     """python -m sandswim.scene run --engine E bulk.scene: the README's lines; one
     stroke at F = 1 (T = 1.5) in each engine, one row each, read by the one reader."""
-    import shutil
-    import subprocess
-    import sys
     from conftest import env_with_python
 
     src = SOURCE / "examples" / "bulk"
@@ -257,6 +258,14 @@ def test_killed_deck_resumes_from_its_restart_file(tmp_path, bed, nprocs):
     killed_restart = (cut / f"restart.bulk.{half}").read_bytes()
     assert sorted(dump_frames(cut / "dump.bulk.lammpstrj")) == [0, half // 2, half, 3 * half // 2]
 
+    resume_and_compare(script, args, whole, cut, half, last, nprocs, killed_dump,
+                       killed_restart)
+
+
+def resume_and_compare(script, args, whole, cut, half, last, nprocs, killed_dump,
+                       killed_restart):
+    """Resume the killed run in `cut` from restart.bulk.<half> up to step `last`;
+    its outputs must read as the uninterrupted run's in `whole`."""
     proc = run_lammps(script, cut, args=args + ["-var", "resume", f"restart.bulk.{half}"],
                       name="in.bulk", nprocs=nprocs)
     assert "WARNING" not in proc.stdout, proc.stdout[-3000:]
@@ -282,14 +291,46 @@ def test_killed_deck_resumes_from_its_restart_file(tmp_path, bed, nprocs):
     assert history == dump_frames(whole / "dump.bulk.lammpstrj")
 
 
+def test_deck_killed_by_sigkill_resumes_from_its_restart_file(tmp_path):
+    """As above, but the run is really killed (kill -9), at a step past the
+    half-stroke restart point (the log's thermo line of step 3N/4, once the
+    restart file is complete): buffers are lost and the dump's last frame may be
+    torn.  Reference and tolerance: the uninterrupted run, byte for byte."""
+    script, args = deck_args("bulk", strokes=1, frequency=CI_FREQUENCY, image="no",
+                             restart_every=0.5)
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    whole.mkdir()
+    cut.mkdir()
+    run_lammps(script, whole, args=args, name="in.bulk")
+    first, last = map(int, re.search(r"steps (\d+) to (\d+)",
+                                     (whole / "log.lammps").read_text()).groups())
+    half = last // 2
+    (cut / "in.bulk").write_text(script)
+    proc = subprocess.Popen([str(LAUNCHER), "-in", "in.bulk", "-log", "log.lammps", *args],
+                            cwd=cut, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            env=env_with_python())
+    mark = re.compile(rf"^\s*{3 * last // 4}\s", re.M)
+    deadline = time.time() + 600
+    while proc.poll() is None and time.time() < deadline:
+        log = cut / "log.lammps"
+        if log.exists() and mark.search(log.read_text()):
+            break
+        time.sleep(0.02)
+    assert proc.poll() is None, "the run ended before it could be killed"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert [p.name for p in cut.glob("restart.bulk.*")] == [f"restart.bulk.{half}"]
+    killed_dump = (cut / "dump.bulk.lammpstrj").read_bytes()
+    killed_restart = (cut / f"restart.bulk.{half}").read_bytes()
+    resume_and_compare(script, args, whole, cut, half, last, 1, killed_dump, killed_restart)
+
+
 def test_edmd_scene_resumes_from_its_checkpoint(tmp_path):
     """The same knob in the EDMD engine: bulk.edmd checkpoints to restart.bulk.edmd
     (checkpoint_every = restart_every strokes of 4T, here set to half a stroke of
     the fast stroke, T = 1.5).  A run stopped at 3/4 of the stroke and resumed with
     --resume writes the uninterrupted run's stroke file, marker aside, byte for
     byte (a checkpoint holds the whole state: docs/edmd.md)."""
-    import shutil
-    import subprocess
     from conftest import EDMD_CLI
 
     src = SOURCE / "examples" / "bulk"
