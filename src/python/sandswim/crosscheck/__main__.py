@@ -1,4 +1,4 @@
-"""``python -m sandswim.crosscheck binary|cooling --out results/crosscheck``."""
+"""``python -m sandswim.crosscheck binary|cooling|settled --out results/crosscheck``."""
 
 import argparse
 import sys
@@ -9,15 +9,16 @@ from .. import presets
 def main(argv=None):
     parser = argparse.ArgumentParser(
         prog="python -m sandswim.crosscheck",
-        description="The DEM/EDMD cross-check ladder, rungs 1 (binary) and 2 (cooling). "
+        description="The DEM/EDMD cross-check ladder, rungs 1 (binary), 2 (cooling) and 3 "
+        "(settled: a settled bed under the lid). "
         "Each run writes one file under OUT/runs (skipped when it exists, renamed into "
-        "place when whole); the rung's table OUT/binary.csv or OUT/cooling.csv is "
-        "gathered from them.")
-    parser.add_argument("rung", choices=["binary", "cooling"])
+        "place when whole); the rung's table OUT/binary.csv, OUT/cooling.csv or "
+        "OUT/settled.csv (and OUT/settled_profile.csv) is gathered from them.")
+    parser.add_argument("rung", choices=["binary", "cooling", "settled"])
     parser.add_argument("--out", default="results/crosscheck", help="results folder")
     parser.add_argument("--presets", nargs="+", default=None, choices=presets.ORDER,
                         help="binary: presets (default all); cooling: DEM presets "
-                        "(default medium stiff)")
+                        "(default medium stiff hard); settled: DEM presets (default all)")
     parser.add_argument("--steps", nargs="+", type=int, default=None,
                         help="binary: steps per contact time (default 20 30 50 100 150)")
     parser.add_argument("--calibrations", nargs="+", default=None,
@@ -35,6 +36,12 @@ def main(argv=None):
                              args.calibrations or binary.CALIBRATIONS, progress=not args.quiet)
         if args.figure:
             print(binary.plot(args.out, args.figure))
+    elif args.rung == "settled":
+        from . import settled
+        table = settled.sweep(args.out, args.presets or settled.DEM_PRESETS,
+                              progress=not args.quiet)
+        if args.figure:
+            print(settled.plot(args.out, args.figure))
     else:
         from . import cooling
         table = cooling.sweep(args.out, args.presets or cooling.DEM_PRESETS,
