@@ -25,6 +25,8 @@ def main(argv=None):
                         help="binary: none verlet phase_mean (default all)")
     parser.add_argument("--seeds", nargs="+", type=int, default=None,
                         help="cooling: EDMD seeds (default 1 2 3 4 5; DEM: the first)")
+    parser.add_argument("--bed-seed", type=int, default=None,
+                        help="settled: seed of the EDMD-made bed (default 1; use another OUT)")
     parser.add_argument("--figure", default=None,
                         help="also draw the rung's figure to this PNG (matplotlib, Agg)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -38,7 +40,8 @@ def main(argv=None):
             print(binary.plot(args.out, args.figure))
     elif args.rung == "settled":
         from . import settled
-        table = settled.sweep(args.out, args.presets or settled.DEM_PRESETS,
+        spec = settled.Spec(seed=args.bed_seed) if args.bed_seed else settled.DEFAULT
+        table = settled.sweep(args.out, args.presets or settled.DEM_PRESETS, spec,
                               progress=not args.quiet)
         if args.figure:
             print(settled.plot(args.out, args.figure))
