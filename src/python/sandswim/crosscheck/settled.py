@@ -441,8 +441,9 @@ def sweep(out, dem_presets=DEM_PRESETS, spec=DEFAULT, progress=True):
         try:
             from tqdm import tqdm
             todo = [e for e in jobs if not run_path(out, e).exists()]
-            bar = tqdm(total=round(sum(_cost(e, spec) for e in todo), 1), desc="settled",
-                       unit="s (est.)")
+            bar = tqdm(total=sum(_cost(e, spec) for e in todo), desc="settled",
+                       bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} s of CPU (estimated) "
+                       "[{elapsed}<{remaining}{postfix}]")
         except ImportError:
             bar = None
     for engine in jobs:
