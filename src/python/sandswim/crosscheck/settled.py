@@ -2,15 +2,15 @@
 
 One hard-disk bed, made by EDMD, is the initial state of every run.
 
-* **The bed** (:func:`make_bed`): ``edmd.lattice_bed`` (COLUMNS x LAYERS
-  sites, spacing 1.2, diameters uniform on 1 +- 0.15, periodic x, a floor
+* **The bed** (:func:`make_bed`): ``edmd.lattice_bed`` (``Spec.columns`` x
+  ``Spec.layers`` sites, spacing 1.2, diameters uniform on 1 +- 0.15, periodic x, a floor
   at y = 0), thermalised at T = 0.1 and dropped under the paper's lid
   (line density 100, g = 1, grain restitution 0.7, TC t_c = 1e-3; floor
-  and lid elastic).  It settles in chunks of SETTLE_CHUNK time units, the
-  lid height sampled SETTLE_SAMPLES times a chunk; the bed counts as
-  settled when the chunk-mean lid height changed by less than SETTLE_TOL
-  (in grain diameters) from the chunk before, after at least
-  SETTLE_MIN_TIME.  SETTLE_TOL = 1e-4 is a tenth of the hard preset's
+  and lid elastic).  It settles in chunks of ``settle_chunk`` time units,
+  the lid height sampled ``settle_samples`` times a chunk; the bed counts
+  as settled when the chunk-mean lid height changed by less than
+  ``settle_tol`` (in grain diameters) from the chunk before, after at
+  least ``settle_min_time``.  ``settle_tol`` = 1e-4 is a tenth of the hard preset's
   expected compaction (layers x p d/kn = 1.4e-3), so the EDMD's own creep
   cannot be taken for a DEM effect.  The state is written with
   :mod:`sandswim.datafile` (positions and velocities at %.17g, the lid
@@ -20,21 +20,22 @@ One hard-disk bed, made by EDMD, is the initial state of every run.
   file's lid height and velocity 0: EDMD continues with the same scene;
   the DEM (LAMMPS, the preset's kn, Tsuji damping for e = 0.7, elastic
   floor ``fix wall/gran`` and ``fix wall/lid``, at ``dt_preset``) as in
-  ``examples/bulk/in.bulk``.  Both relax for RELAX_TIME and are then
-  averaged over WINDOW (BLOCKS blocks).  The DEM's lid relaxes with the
+  ``examples/bulk/in.bulk``.  Both relax for ``relax_time`` and are then
+  averaged over ``window`` (``blocks`` blocks).  The DEM's lid relaxes with the
   drag ``damp`` = DAMP_PER_SQRT_KN sqrt(kn) of fix wall/lid (near critical
   for this bed's lid-on-bed mode, omega ~ 0.02 sqrt(kn); without it the
-  heavy lid rings for hundreds of time units), then the fix is replaced
+  heavy lid rings on the bed, medium: period 3.1, amplitude 0.18, hardly
+  damped over 10 time units), then the fix is replaced
   by one without drag at the lid's height and velocity; the EDMD's lid
   needs none.
-* **Measured** per block: the lid height (time mean: EDMD at SNAPSHOTS
+* **Measured** per block: the lid height (time mean: EDMD at ``snapshots``
   instants, DEM every step through ``fix ave/time``), the lid pressure
   (EDMD: ``pressures()["lid"]``, the lid's momentum transfer over the
   block; DEM: the mean of ``f_lid[4]`` over every step), the lid's
   velocity at the block's ends, and phi(y) in bins of one mean diameter
   from the floor: the area of the disks cut by each bin (exact circular
   segments; in the DEM an overlap is counted twice) over the bin's area,
-  averaged over SNAPSHOTS instants.  phi_bulk is the same estimate over
+  averaged over ``snapshots`` instants.  phi_bulk is the same estimate over
   the slab 2 d above the floor to 2 d below the lid.  Mean +- SEM over the
   blocks.
 
@@ -235,14 +236,17 @@ def _dem_deck(bed, values, damp):
         comm_modify vel yes
         read_data {bed['path']}
         pair_style granular
-        pair_coeff * * hooke {values['kn_grain']!r} {values['tsuji_grain']!r} damping tsuji tangential linear_nohistory 0 0
+        pair_coeff * * hooke {values['kn_grain']!r} {values['tsuji_grain']!r} damping tsuji &
+            tangential linear_nohistory 0 0
         neighbor 0.3 bin
         neigh_modify every 1 delay 0 check yes
         fix integrate all nve/sphere disc
         fix twod all enforce2d
         fix gravity all gravity {GRAVITY!r} vector 0 -1 0
-        fix bottom all wall/gran granular hooke {values['kn_wall']!r} 0.0 damping velocity tangential linear_nohistory 0 0 yplane 0.0 NULL
-        fix lid all wall/lid kn {values['kn_wall']!r} density {LID_DENSITY!r} height {bed['lid_height']!r} velocity 0.0 damp {damp!r}
+        fix bottom all wall/gran granular hooke {values['kn_wall']!r} 0.0 damping velocity &
+            tangential linear_nohistory 0 0 yplane 0.0 NULL
+        fix lid all wall/lid kn {values['kn_wall']!r} density {LID_DENSITY!r} &
+            height {bed['lid_height']!r} velocity 0.0 damp {damp!r}
         timestep {values['dt_preset']!r}
         thermo 0
         run 0
@@ -263,7 +267,8 @@ def _dem_blocks(bed, spec, preset):
         h, v = lmp.extract_fix("lid", 0, 1, 0), lmp.extract_fix("lid", 0, 1, 1)
         lmp.commands_string(f"""
             unfix lid
-            fix lid all wall/lid kn {values['kn_wall']!r} density {LID_DENSITY!r} height {h!r} velocity {v!r}
+            fix lid all wall/lid kn {values['kn_wall']!r} density {LID_DENSITY!r} &
+                height {h!r} velocity {v!r}
             reset_timestep 0
         """)
         yield "relaxed", None
