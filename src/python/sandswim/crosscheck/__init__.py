@@ -1,4 +1,4 @@
-"""The DEM/EDMD cross-check ladder (issue 10): rungs 1 and 2.
+"""The DEM/EDMD cross-check ladder (issue 10): rungs 1 to 3.
 
 Each rung is a sweep of small runs; every run writes one result file, a
 sweep skips the runs whose file exists, and a file appears only whole (it is
@@ -11,6 +11,8 @@ gathered from the run files.
   and without a damping calibrated for the step.
 * :mod:`sandswim.crosscheck.cooling`: rung 2, homogeneous cooling at
   e = 0.9 without TC, DEM against EDMD against Haff's law.
+* :mod:`sandswim.crosscheck.settled`: rung 3, one EDMD-made bed settled under
+  the lid, EDMD against every DEM preset: lid height, lid pressure, phi(y).
 
 Regenerate (``docs/accuracy_cost.md``)::
 
