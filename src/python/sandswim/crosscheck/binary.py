@@ -42,6 +42,7 @@ import pathlib
 import numpy as np
 
 from . import read_csv, write_csv
+from .runs import run_all
 from .. import _model, presets
 
 STEPS_PER_CONTACT = (20, 30, 50, 100, 150)
@@ -323,22 +324,8 @@ def sweep(out, preset_names=presets.ORDER, steps=STEPS_PER_CONTACT, calibrations
           progress=True):
     """Every (preset, step, calibration) run not yet done, then the table."""
     jobs = [(p, n, c) for p in preset_names for n in steps for c in calibrations]
-    bar = None
-    if progress:
-        try:
-            from tqdm import tqdm
-            bar = tqdm(total=len(jobs), desc="binary", unit="run")
-        except ImportError:
-            bar = None
-    for p, n, c in jobs:
-        path, ran = run_one(out, p, n, c)
-        if bar is not None:
-            bar.set_postfix_str(f"{p} t_c/{n} {c}" + ("" if ran else " (done)"))
-            bar.update(1)
-        elif progress:
-            print(f"{path}: {'written' if ran else 'exists, skipped'}", flush=True)
-    if bar is not None:
-        bar.close()
+    run_all(jobs, lambda p, n, c: run_one(out, p, n, c), lambda p, n, c: f"{p} t_c/{n} {c}",
+            "binary", progress)
     return gather(out)
 
 

@@ -33,6 +33,7 @@ import pathlib
 import numpy as np
 
 from . import read_csv, write_csv
+from .runs import run_all
 from .. import _model, presets
 
 E_GRAIN = 0.9
@@ -384,22 +385,8 @@ def sweep(out, dem_presets=DEM_PRESETS, seeds=SEEDS, progress=True):
     All runs sample the same log grid of times."""
     t_end = T_END_OVER_T0 * haff_t0()
     jobs = [("edmd", s) for s in seeds] + [(f"dem_{p}", s) for p in dem_presets for s in seeds]
-    bar = None
-    if progress:
-        try:
-            from tqdm import tqdm
-            bar = tqdm(total=len(jobs), desc="cooling", unit="run")
-        except ImportError:
-            bar = None
-    for engine, seed in jobs:
-        path, ran = run_one(out, engine, seed, t_end)
-        if bar is not None:
-            bar.set_postfix_str(f"{engine} seed {seed}" + ("" if ran else " (done)"))
-            bar.update(1)
-        elif progress:
-            print(f"{path}: {'written' if ran else 'exists, skipped'}", flush=True)
-    if bar is not None:
-        bar.close()
+    run_all(jobs, lambda engine, seed: run_one(out, engine, seed, t_end),
+            lambda engine, seed: f"{engine} seed {seed}", "cooling", progress)
     gather_t0(out, dem_presets, seeds)
     return gather(out, dem_presets, seeds)
 
