@@ -1,0 +1,214 @@
+"""Hard cases stay numerically stable (issue 10): short DEM runs at the edges.
+
+Each case runs in its own Python subprocess (an in-process LAMMPS through the
+``sandswim`` module, measured through its API) so that a LAMMPS ERROR, such as
+``thermo_modify lost error`` when an atom leaves the box, ends that process
+only: the test then fails with the ERROR line.  The case writes its
+measurements to a JSON file; the test asserts on them.  Overlaps are computed
+by brute force from the atom arrays (``max_overlaps``).
+"""
+
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import conftest
+
+HERE = pathlib.Path(__file__).resolve().parent
+POTENTIALS = conftest.SOURCE / "potentials"
+
+
+def run_case(name, tmp_path, timeout=300):
+    """Run CASES[name] in a subprocess; its measurements (a dict)."""
+    out = pathlib.Path(tmp_path) / f"{name}.json"
+    code = (f"import sys, json; sys.path.insert(0, {str(HERE)!r}); import test_stability as t; "
+            f"json.dump(t.CASES[{name!r}](), open({str(out)!r}, 'w'))")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=timeout, env=conftest.env_with_python())
+    if proc.returncode != 0 or not out.exists():
+        raise AssertionError(f"case {name} failed ({proc.returncode}): "
+                             f"{conftest.error_line(proc)}\n{proc.stdout[-3000:]}\n"
+                             f"{proc.stderr[-3000:]}")
+    return json.loads(out.read_text())
+
+
+# ---------------------------------------------------------------------------
+# measurements (run inside the subprocess)
+
+def _atoms(lmp):
+    from test_fix_swimmer_support import atoms
+    return atoms(lmp)
+
+
+def _periodic(lmp):
+    return lmp.extract_box()[5]
+
+
+def max_overlaps(lmp, a=None):
+    """Largest overlaps: grain-grain (type 1 pairs), grain-disk and disk-disk
+    (type 2 = swimmer disks), and of grains with the floor at y = 0 when the box
+    is not periodic in y; periodic directions by the minimum image."""
+    a = _atoms(lmp) if a is None else a
+    boxlo, boxhi = lmp.extract_box()[:2]
+    prd = np.array(boxhi) - np.array(boxlo)
+    periodic = _periodic(lmp)
+    x, r, typ = a["x"][:, :2], a["radius"], a["type"]
+    worst = {"grain": 0.0, "disk_grain": 0.0, "disk_disk": 0.0, "floor": 0.0}
+    for i in range(len(x) - 1):
+        d = x[i + 1:] - x[i]
+        for k in range(2):
+            if periodic[k]:
+                d[:, k] -= prd[k] * np.round(d[:, k] / prd[k])
+        delta = r[i] + r[i + 1:] - np.sqrt((d * d).sum(axis=1))
+        ti, tj = typ[i], typ[i + 1:]
+        for key, sel in (("grain", (ti == 1) & (tj == 1)),
+                         ("disk_grain", (ti == 2) ^ (tj == 2)),
+                         ("disk_disk", (ti == 2) & (tj == 2))):
+            if np.any(sel):
+                worst[key] = max(worst[key], float(delta[sel].max(initial=0.0)))
+    if not periodic[1]:
+        worst["floor"] = max(0.0, float((r - (x[:, 1] - boxlo[1]))[typ == 1].max()))
+    return worst
+
+
+def _merge(acc, new):
+    for k, v in new.items():
+        acc[k] = max(acc.get(k, 0.0), v)
+    return acc
+
+
+def elastic_energy(lmp, a, kn, kn_wall=None):
+    """0.5 kn delta^2 over every grain pair (and the floor at y = 0 with kn_wall)."""
+    from test_fix_swimmer_support import grain_pair_energy
+    boxlo, boxhi = lmp.extract_box()[:2]
+    prd = np.array(boxhi) - np.array(boxlo)
+    e = grain_pair_energy(a, prd, 2, kn)    # min image in y harmless: the box is tall
+    if kn_wall is not None:
+        delta = np.maximum(0.0, a["radius"] - (a["x"][:, 1] - boxlo[1]))
+        e += 0.5 * kn_wall * float((delta * delta).sum())
+    return e
+
+
+def natoms(lmp):
+    return int(lmp.get_natoms())
+
+
+def gravity_bed(preset, width=16, rows=8, spacing=1.2, temperature=0.0, seed=4711,
+                top=None, extra=""):
+    """A 2D bed on a floor (y = 0, fix wall/gran, elastic) under gravity g = 1, periodic
+    in x: ``rows`` rows of a square lattice of ``spacing`` with the presets' grains
+    (d uniform on 0.85..1.15, area density 1, from a hash of the position), the
+    preset's contact law and dt_preset, ``thermo_modify lost error``."""
+    height = top if top is not None else rows * spacing + 20.0
+    return "\n".join([
+        "units lj", "dimension 2", "atom_style sphere", "atom_modify map array",
+        "boundary p f p", "comm_modify vel yes",
+        f"region box block 0 {width * spacing} 0 {height} -0.5 0.5 units box",
+        "create_box 1 box",
+        f"lattice sq {1.0 / spacing ** 2:.17g} origin 0.5 0.5 0.0",
+        f"region bed block 0 {width * spacing} 0 {rows * spacing} -0.5 0.5 units box",
+        "create_atoms 1 region bed",
+        f"variable hash atom abs(sin(12.9898*x+78.233*y+{seed}.0)*43758.5453)",
+        "variable dgrain atom 0.85+0.3*(v_hash-floor(v_hash))",
+        "set type 1 diameter v_dgrain", "set type 1 density/disc 1.0",
+        f"include {POTENTIALS / (preset + '.lmp')}",
+        "pair_style granular",
+        "pair_coeff * * hooke ${kn_grain} ${tsuji_grain} damping tsuji "
+        "tangential linear_nohistory 0 0",
+        "neighbor 0.3 bin", "neigh_modify every 1 delay 0 check yes",
+        "fix bottom all wall/gran granular hooke ${kn_wall} 0.0 damping velocity "
+        "tangential linear_nohistory 0 0 yplane 0.0 NULL",
+        "fix gravity all gravity 1.0 vector 0 -1 0",
+        "fix nve all nve/sphere disc", "fix twod all enforce2d",
+        "timestep ${dt_preset}",
+        "thermo 0", "thermo_modify lost error",
+        (f"velocity all create {temperature} {seed} dist gaussian mom yes rot no"
+         if temperature > 0.0 else ""),
+        extra,
+    ]) + "\n"
+
+
+def _lmp():
+    from test_fix_swimmer_support import make_lammps
+    return make_lammps()
+
+
+def _var(lmp, name):
+    return float(lmp.extract_variable(name, None, 0))
+
+
+# ---------------------------------------------------------------------------
+# 1. the hard preset at dt_preset
+
+HARD_DT = 1.1e-5          # potentials/hard.lmp dt_preset = tc_grain/153
+HARD_OVERLAP = 0.00035    # potentials/README.md: hard, grain-grain under the paper's lid
+HARD_CHECKS, HARD_EVERY = 100, 5000    # 500,000 steps = 5.5 time units: the bed lands and settles
+HARD_WIDTH, HARD_ROWS, HARD_SPACING = 8, 4, 1.2
+
+
+def case_hard_preset():
+    # an 8 x 4 lattice of 32 grains, released at rest 0.025..0.175 above each other and
+    # the floor: the rows land on the floor and on each other, bounce (e = 0.7 between
+    # grains, elastic floor) and settle
+    from test_fix_swimmer_support import kinetic_energy
+    lmp = _lmp()
+    lmp.commands_string(gravity_bed("hard", width=HARD_WIDTH, rows=HARD_ROWS,
+                                    spacing=HARD_SPACING))
+    lmp.command("run 0 post no")
+    kn, kn_wall = _var(lmp, "kn_grain"), _var(lmp, "kn_wall")
+    assert _var(lmp, "dt_preset") == HARD_DT
+
+    def energy(a):
+        grav = float((a["rmass"] * a["x"][:, 1]).sum())    # g = 1
+        return kinetic_energy(a) + grav + elastic_energy(lmp, a, kn, kn_wall)
+
+    a = _atoms(lmp)
+    n0, e0 = natoms(lmp), energy(a)
+    worst, settled, rise, kes = {}, {}, 0.0, []
+    for k in range(HARD_CHECKS):
+        lmp.command(f"run {HARD_EVERY} pre no post no")
+        a = _atoms(lmp)
+        rise = max(rise, energy(a) - e0)
+        kes.append(kinetic_energy(a))
+        o = max_overlaps(lmp, a)
+        _merge(worst, o)
+        if k >= 0.8 * HARD_CHECKS:
+            _merge(settled, o)
+    out = {"n0": n0, "n": natoms(lmp), "e0": e0, "dissipated": e0 - energy(a),
+           "rise": rise, "ke_max": max(kes), "ke_end": kes[-1],
+           "steps": HARD_CHECKS * HARD_EVERY, "worst": worst, "settled": settled,
+           "mass_max": float(a["rmass"].max())}
+    lmp.close()
+    return out
+
+
+def test_hard_preset_at_its_largest_dt_energy_and_overlap_bounded(tmp_path):
+    r = run_case("hard_preset", tmp_path)
+    print(r)
+    assert r["n"] == r["n0"]
+    # dissipative (tsuji dashpot, e = 0.7), no work done on the system (the floor is
+    # elastic and fixed): the total energy (kinetic + m g y + elastic) may not rise
+    # above its start; tolerance 1e-3 of the largest kinetic energy, for Verlet's
+    # O(dt^2) error of contacts that open and close mid-step
+    assert r["rise"] <= 1.0e-3 * r["ke_max"], r
+    # it fell, bounced and settled: most of the energy it gained is gone
+    assert r["dissipated"] > 0.5 * r["ke_max"], r
+    assert r["ke_end"] < 0.01 * r["ke_max"], r
+    # transient overlaps: an elastic impact at speed v overlaps by v sqrt(m / kn); no
+    # grain falls faster than sqrt(2 g H) over the bed's whole initial gap height
+    # H = rows (spacing - 0.85) + 0.175, and a pair closes at twice that at most
+    v = 2.0 * np.sqrt(2.0 * (HARD_ROWS * (HARD_SPACING - 0.85) + 0.175))
+    impact = v * np.sqrt(r["mass_max"] / 1.0e6)
+    assert r["worst"]["grain"] < impact and r["worst"]["floor"] < impact, (r, impact)
+    # settled (last fifth of the run): below the preset's bound, the README's largest
+    # resting overlap under the paper's lid (a heavier load than this bed's own weight)
+    assert r["settled"]["grain"] < HARD_OVERLAP, r
+    assert r["settled"]["floor"] < HARD_OVERLAP, r
+
+
+CASES = {"hard_preset": case_hard_preset}
