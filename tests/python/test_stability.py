@@ -211,4 +211,145 @@ def test_hard_preset_at_its_largest_dt_energy_and_overlap_bounded(tmp_path):
     assert r["settled"]["floor"] < HARD_OVERLAP, r
 
 
-CASES = {"hard_preset": case_hard_preset}
+# 2. fast inflation into a jammed bed
+
+INFLATE_DT = 2.0e-5     # kn = 1e5: contact time pi sqrt(m/2 / kn) = 0.0062 = 310 dt
+INFLATE_KN = 1.0e5      # the stiff preset's stiffness
+
+
+def swimmer_energy(lmp, fixids, kn, grains=True):
+    """Bed energy of the balance (docs/fix_swimmer.rst, test_fix_swimmer_energy.py):
+    kinetic + grain-grain + each fix's E_contact + E_bond - E_mass, and the summed
+    W_actuator_total, in an elastic, gravity-free scene."""
+    from test_fix_swimmer_support import V, fix_vector, kinetic_energy
+    a = _atoms(lmp)
+    e, w = kinetic_energy(a), 0.0
+    if grains:
+        e += elastic_energy(lmp, a, kn)
+    for f in fixids:
+        v = fix_vector(lmp, f)
+        e += v[V["E_contact"]] + v[V["E_bond"]] - v[V["E_mass"]]
+        w += v[V["W_actuator_total"]]
+    return e, w, a
+
+
+def swimmer_run(deck, fixids, kn, checks, every, grains=True):
+    """Run ``checks`` x ``every`` steps; the balance's worst residual, the work, the
+    worst overlaps and the atom counts."""
+    import time
+    from test_fix_swimmer_support import V, fix_vector
+    lmp = _lmp()
+    lmp.commands_string(deck)
+    lmp.command("run 0 post no")
+    n0 = natoms(lmp)
+    e0, w0, a = swimmer_energy(lmp, fixids, kn, grains)
+    worst, res = max_overlaps(lmp, a), 0.0
+    t0 = time.time()
+    for _ in range(checks):
+        lmp.command(f"run {every} pre no post no")
+        e, w, a = swimmer_energy(lmp, fixids, kn, grains)
+        res = max(res, abs((w - w0) - (e - e0)))
+        _merge(worst, max_overlaps(lmp, a))
+    out = {"n0": n0, "n": natoms(lmp), "work": w - w0, "residual": res, "overlap": worst,
+           "wall": time.time() - t0,
+           "vectors": {f: fix_vector(lmp, f).tolist() for f in fixids},
+           "V": dict(V)}
+    lmp.close()
+    return out
+
+
+def case_fast_inflation():
+    # ~530 elastic grains 0.98..1.0 on a square lattice of spacing 1.0 (gaps <= 0.02,
+    # the lattice's contact density) in a periodic box, so the bed cannot give way; a
+    # D+ = 4 swimmer at F = D+ / (4 T) = 10 (T = 0.1), one whole stroke (4 T = 20,000
+    # steps); the bond's natural length changes at (L0+ - L0-) / T = 50 and the
+    # surfaces at dD/dt / 2 = 10
+    from test_fix_swimmer_support import bed_script
+    deck = bed_script(box=24.0, spacing=1.0, dmin=0.98, dmax=1.0, hole=0.52, dplus=4.0,
+                      period=0.1, kn=INFLATE_KN, dt=INFLATE_DT, seed=5,
+                      commands="thermo_modify lost error")
+    return swimmer_run(deck, ["sw"], INFLATE_KN, checks=40, every=500)
+
+
+def test_fast_inflation_into_a_jammed_bed(tmp_path):
+    r = run_case("fast_inflation", tmp_path)
+    v, V = r["vectors"]["sw"], r["V"]
+    print({k: r[k] for k in ("n0", "n", "work", "residual", "overlap", "wall")})
+    assert v[V["F"]] == pytest.approx(10.0)
+    assert r["n"] == r["n0"]
+    # the balance W_actuator = d(bed energy) closes (test_fix_swimmer_energy.py closes it
+    # to 1e-5 |W| at F = 2, kn = 1e4, dt = 5e-5): the same 1e-5 |W| here, at a step
+    # that keeps (v dt) / (contact size) as small (measured 1.7e-6 |W|, W = 8.0e4)
+    assert abs(r["work"]) > 100.0, r["work"]
+    assert r["residual"] < 1.0e-5 * abs(r["work"]), (r["residual"], r["work"])
+    # overlaps bounded: a grain bouncing elastically off a disk driven at v = 50 leaves
+    # at 2 v at most, and an elastic impact at relative speed u overlaps by
+    # u sqrt(meff / kn): 2 * 50 * sqrt((pi/4) / 1e5) = 0.28 bounds both kinds
+    bound = 2.0 * 50.0 * np.sqrt(0.25 * np.pi / INFLATE_KN)
+    assert r["overlap"]["disk_grain"] < bound, r["overlap"]
+    assert r["overlap"]["grain"] < bound, r["overlap"]
+
+
+# ---------------------------------------------------------------------------
+# 3. a lid dropped onto a loose bed
+
+LID_DROP = 2.0      # the lid starts this far above the top grains' centres
+LID_CHECKS, LID_EVERY = 90, 1000    # 90,000 steps of the medium dt_preset = 9.9 time units
+
+
+def case_lid_drop():
+    # a loose 12 x 6 bed (spacing 1.3), medium preset, the paper's lid (line density
+    # 100, elastic), released at rest LID_DROP above the top row's centres
+    from test_fix_swimmer_support import kinetic_energy
+    rows, spacing = 6, 1.3
+    h0 = (rows - 0.5) * spacing + LID_DROP
+    deck = gravity_bed("medium", width=12, rows=rows, spacing=spacing, top=h0 + 10.0,
+                       extra=f"fix lid all wall/lid kn ${{kn_wall}} height {h0} velocity 0.0")
+    lmp = _lmp()
+    lmp.commands_string(deck)
+    lmp.command("run 0 post no")
+
+    def lid(n):
+        return float(lmp.extract_fix("lid", 0, 1, n - 1))
+
+    n0 = natoms(lmp)
+    heights, speeds, above, lid_overlap, worst = [], [], 0, 0.0, {}
+    for _ in range(LID_CHECKS):
+        lmp.command(f"run {LID_EVERY} pre no post no")
+        a = _atoms(lmp)
+        h = lid(1)
+        heights.append(h)
+        speeds.append(abs(lid(2)))
+        # a grain has passed the lid when its centre is above it
+        above = max(above, int((a["x"][:, 1] > h).sum()))
+        lid_overlap = max(lid_overlap, float((a["radius"] - (h - a["x"][:, 1])).max()))
+        _merge(worst, max_overlaps(lmp, a))
+    out = {"n0": n0, "n": natoms(lmp), "h0": h0, "heights": heights, "speeds": speeds,
+           "above": above, "lid_overlap": lid_overlap, "worst": worst,
+           "ke_end": kinetic_energy(_atoms(lmp)), "lid_mass": lid(11)}
+    lmp.close()
+    return out
+
+
+def test_lid_dropped_onto_a_loose_bed(tmp_path):
+    r = run_case("lid_drop", tmp_path)
+    print({k: v for k, v in r.items() if k not in ("heights", "speeds")},
+          "h_end", r["heights"][-1], "v_max", max(r["speeds"]), "v_end", r["speeds"][-1])
+    assert r["n"] == r["n0"]
+    assert r["above"] == 0
+    # it fell and landed: the lid came down by more than the drop
+    assert r["heights"][-1] < r["h0"] - LID_DROP
+    # settled: its speed decayed to below 1% of the largest seen, and its height
+    # changed by less than 1e-3 over the last tenth of the run
+    assert r["speeds"][-1] < 0.01 * max(r["speeds"]), r["speeds"]
+    tail = r["heights"][-LID_CHECKS // 10:]
+    assert max(tail) - min(tail) < 1.0e-3, tail
+    # overlaps: the README's medium preset under the lid gives 0.029 (grain) / 0.027
+    # (lid) in a 12-deep bed; this bed is shallower and the impact is elastic, so the
+    # same bound with a factor 2 for the landing
+    assert r["lid_overlap"] < 2 * 0.027, r
+    assert r["worst"]["grain"] < 2 * 0.029, r
+
+
+CASES = {"hard_preset": case_hard_preset, "fast_inflation": case_fast_inflation,
+         "lid_drop": case_lid_drop}
