@@ -378,6 +378,115 @@ def test_lid_dropped_with_drag_settles(tmp_path):
     assert r["end"]["grain"] < static and r["end"]["floor"] < static, (r, static)
 
 
+# ---------------------------------------------------------------------------
+# 4. a swimmer 40 times the grains
+
+BIG_DT = 2.0e-4    # kn = 1e4, grains 0.9..1.0: contact time 0.02 = 100 dt
+
+
+def case_big_swimmer():
+    # D+ = 40, D- = 20 in ~3500 grains of d = 0.9..1.0 (square lattice of spacing 1.0,
+    # box 72 x 72, periodic); the disks start 32 apart (lminus 32, lplus 40: gap 2),
+    # T = 2 (F = D+ / (4 T) = 5); 2500 steps = t 0.5, a quarter of phase A
+    from test_fix_swimmer_support import bed_script
+    deck = bed_script(box=72.0, spacing=1.0, dmin=0.9, dmax=1.0, hole=0.52, dplus=40.0,
+                      period=2.0, separation=32.0, swimmer="lminus 32 lplus 40",
+                      kn=1.0e4, dt=BIG_DT, seed=9, commands="thermo_modify lost error")
+    return swimmer_run(deck, ["sw"], 1.0e4, checks=5, every=500)
+
+
+def test_swimmer_forty_times_the_grains(tmp_path):
+    r = run_case("big_swimmer", tmp_path)
+    v, V = r["vectors"]["sw"], r["V"]
+    print({k: r[k] for k in ("n0", "n", "work", "residual", "overlap", "wall")},
+          "L", v[V["L"]], "contacts", v[V["contacts"]])
+    assert r["n"] == r["n0"]
+    assert v[V["D_P"]] == pytest.approx(40.0) and v[V["D_A"]] == pytest.approx(20.0)
+    assert v[V["contacts"]] > 10    # the disks push on the bed (measured 27)
+    # the balance closes as in a small bed (1e-5 |W|, test_fix_swimmer_energy.py)
+    assert r["residual"] < 1.0e-5 * abs(r["work"]), r
+    # overlaps bounded.  The impact estimate (the bond opens at (L0+ - L0-) / T = 4, a
+    # grain hit elastically leaves at 8, overlapping by 8 sqrt((pi/4) / 1e4) = 0.071)
+    # does not hold: the disks (masses 854 and 214) are pistons, and the bed's force
+    # chains carry their push quasi-statically (measured 0.142 grain-grain, 0.088
+    # disk-grain).  Bound: a fifth of a diameter, where the grains still keep their
+    # identity (the regime of the README's soft preset, 0.18)
+    assert r["overlap"]["grain"] < 0.2 and r["overlap"]["disk_grain"] < 0.2, r
+
+
+# ---------------------------------------------------------------------------
+# 5. two swimmers that run into each other
+
+def case_two_swimmers():
+    # swimmer a (anterior D- = 2 towards +x) extends into swimmer b's posterior
+    # (D+ = 4), 1 unit away, at F = 10 (T = 0.1: L0 grows at 50) in ~740 elastic
+    # grains, kn = 1e5 (dt as in case 2); one whole stroke
+    from test_fix_swimmer_support import bed_script
+    swimmers = [("a", [8.0, 15.0, 0.0], 0, "mass fixed"),
+                ("b", [17.0, 15.0, 0.0], 0, "mass fixed")]
+    deck = bed_script(box=30.0, spacing=1.1, dmin=0.9, dmax=1.0, hole=0.52, dplus=4.0,
+                      period=0.1, kn=INFLATE_KN, dt=INFLATE_DT, swimmers=swimmers, seed=3,
+                      commands="thermo_modify lost error")
+    return swimmer_run(deck, ["a", "b"], INFLATE_KN, checks=40, every=500)
+
+
+def test_two_swimmers_run_into_each_other(tmp_path):
+    r = run_case("two_swimmers", tmp_path)
+    print({k: r[k] for k in ("n0", "n", "work", "residual", "overlap", "wall")})
+    assert r["n"] == r["n0"]
+    # they met
+    assert r["overlap"]["disk_disk"] > 0.0, r
+    # no blow-up: a disk driven at 50 into another, elastic (restitution_swimmer 1),
+    # overlaps by at most 2 * 50 sqrt(meff / kn) with meff < the anterior's mass
+    # 0.68 pi = 2.1: 0.46; grains as in case 2
+    assert r["overlap"]["disk_disk"] < 2 * 50.0 * np.sqrt(0.68 * np.pi / INFLATE_KN), r
+    # grains squeezed between the two closing disks can gain more than one elastic
+    # bounce's 2 v (measured 0.29 grain-grain, 0.25 disk-grain, above case 2's 0.28):
+    # bound 4 * 50 sqrt((pi/4) / kn) = 0.56, twice that of one bounce
+    bound = 4.0 * 50.0 * np.sqrt(0.25 * np.pi / INFLATE_KN)
+    assert r["overlap"]["grain"] < bound and r["overlap"]["disk_grain"] < bound, r
+    # energy bounded: both fixes' work closes the balance (1e-5 |W|, as in case 2)
+    assert r["residual"] < 1.0e-5 * abs(r["work"]), r
+
+
+# ---------------------------------------------------------------------------
+# 6. a disk shrinking to D- while grains rush into the void
+
+def case_deflation():
+    # ~520 elastic grains 0.98..1.0 on a square lattice of spacing 0.97: every lattice
+    # contact overlaps by 0.01..0.03, a bed under pressure in a periodic box; a D+ = 4
+    # swimmer, T = 0.5, deflate 0.1: in phase B the posterior shrinks from 4 to 2 in
+    # 0.05 (its surface moves at 20), phases A and B = 10,000 steps
+    from test_fix_swimmer_support import bed_script
+    deck = bed_script(box=24.0, spacing=0.97, dmin=0.98, dmax=1.0, hole=0.52, dplus=4.0,
+                      period=0.5, swimmer="deflate 0.1", kn=1.0e4, dt=1.0e-4, seed=6,
+                      commands="thermo_modify lost error")
+    out = swimmer_run(deck, ["sw"], 1.0e4, checks=20, every=500)
+    return out
+
+
+def test_deflation_grains_rush_into_the_void(tmp_path):
+    r = run_case("deflation", tmp_path)
+    v, V = r["vectors"]["sw"], r["V"]
+    print({k: r[k] for k in ("n0", "n", "work", "residual", "overlap", "wall")},
+          "D_P", v[V["D_P"]], "contacts", v[V["contacts"]])
+    assert r["n"] == r["n0"]
+    assert v[V["D_P"]] == pytest.approx(2.0)
+    # the grains followed the shrinking disk: it touches grains again at D-
+    assert v[V["contacts"]] > 0
+    # overlaps bounded: in phase A the bond opens at (L0+ - L0-) / T = 10, a grain hit
+    # elastically leaves at 20 and overlaps by 20 sqrt((pi/4) / 1e4) = 0.177 at most,
+    # on top of the bed's stored overlaps (0.03): bound 0.21 (measured 0.164 grain-grain,
+    # 0.147 disk-grain)
+    bound = 20.0 * np.sqrt(0.25 * np.pi / 1.0e4) + 0.03
+    assert r["overlap"]["grain"] < bound and r["overlap"]["disk_grain"] < bound, r
+    # the balance still closes while the disk's mass and the grains' energy change
+    # fast: test_fix_swimmer_energy.py reaches 1e-5 |W| at dt = 5e-5; at dt = 1e-4 the
+    # O(dt^2) residual is 4 times larger: 1e-4 |W| (measured 1.6e-5 |W|, W = 6.2e3)
+    assert r["residual"] < 1.0e-4 * abs(r["work"]), r
+
+
 CASES = {"hard_preset": case_hard_preset, "fast_inflation": case_fast_inflation,
          "lid_drop": case_lid_drop,
-         "lid_drop_damped": lambda: case_lid_drop(damp=2.0)}
+         "lid_drop_damped": lambda: case_lid_drop(damp=2.0), "big_swimmer": case_big_swimmer,
+         "two_swimmers": case_two_swimmers, "deflation": case_deflation}
