@@ -9,7 +9,6 @@ by brute force from the atom arrays (``max_overlaps``).
 """
 
 import json
-import os
 import pathlib
 import subprocess
 import sys
@@ -384,24 +383,30 @@ def test_lid_dropped_with_drag_settles(tmp_path):
 BIG_DT = 2.0e-4    # kn = 1e4, grains 0.9..1.0: contact time 0.02 = 100 dt
 
 
-def case_big_swimmer():
+def case_big_swimmer(checks=5):
     # D+ = 40, D- = 20 in ~3500 grains of d = 0.9..1.0 (square lattice of spacing 1.0,
     # box 72 x 72, periodic); the disks start 32 apart (lminus 32, lplus 40: gap 2),
-    # T = 2 (F = D+ / (4 T) = 5); 2500 steps = t 0.5, a quarter of phase A
+    # T = 2 (F = D+ / (4 T) = 5); 5 x 500 steps = t 0.5, a quarter of phase A (the
+    # validation variant: 40 x 500 = t 4, phases A and B)
     from test_fix_swimmer_support import bed_script
     deck = bed_script(box=72.0, spacing=1.0, dmin=0.9, dmax=1.0, hole=0.52, dplus=40.0,
                       period=2.0, separation=32.0, swimmer="lminus 32 lplus 40",
                       kn=1.0e4, dt=BIG_DT, seed=9, commands="thermo_modify lost error")
-    return swimmer_run(deck, ["sw"], 1.0e4, checks=5, every=500)
+    return swimmer_run(deck, ["sw"], 1.0e4, checks=checks, every=500)
 
 
-def test_swimmer_forty_times_the_grains(tmp_path):
-    r = run_case("big_swimmer", tmp_path)
+@pytest.mark.parametrize("case", ["big_swimmer",
+                                  pytest.param("big_swimmer_ab", marks=pytest.mark.validation)])
+def test_swimmer_forty_times_the_grains(tmp_path, case):
+    r = run_case(case, tmp_path, timeout=900)
     v, V = r["vectors"]["sw"], r["V"]
     print({k: r[k] for k in ("n0", "n", "work", "residual", "overlap", "wall")},
           "L", v[V["L"]], "contacts", v[V["contacts"]])
     assert r["n"] == r["n0"]
-    assert v[V["D_P"]] == pytest.approx(40.0) and v[V["D_A"]] == pytest.approx(20.0)
+    # the shape at the end: phase A (D- anterior, D+ posterior), or after phase B the
+    # reverse
+    shape = (20.0, 40.0) if case == "big_swimmer" else (40.0, 20.0)
+    assert (v[V["D_A"]], v[V["D_P"]]) == pytest.approx(shape)
     assert v[V["contacts"]] > 10    # the disks push on the bed (measured 27)
     # the balance closes as in a small bed (1e-5 |W|, test_fix_swimmer_energy.py)
     assert r["residual"] < 1.0e-5 * abs(r["work"]), r
@@ -489,4 +494,5 @@ def test_deflation_grains_rush_into_the_void(tmp_path):
 CASES = {"hard_preset": case_hard_preset, "fast_inflation": case_fast_inflation,
          "lid_drop": case_lid_drop,
          "lid_drop_damped": lambda: case_lid_drop(damp=2.0), "big_swimmer": case_big_swimmer,
+         "big_swimmer_ab": lambda: case_big_swimmer(checks=40),
          "two_swimmers": case_two_swimmers, "deflation": case_deflation}
