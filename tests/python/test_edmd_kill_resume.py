@@ -21,7 +21,8 @@ from conftest import EDMD_CLI
 
 edmd = pytest.importorskip("sandswim.edmd")
 datafile = pytest.importorskip("sandswim.datafile")
-read_strokes = pytest.importorskip("sandswim.strokes").read_strokes
+strokes = pytest.importorskip("sandswim.strokes")
+read_strokes, read_strokes_text = strokes.read_strokes, strokes.read_strokes_text
 
 RUN_TIME = 40.0           # ten strokes of T = 1
 CHECKPOINT_EVERY = 3.0    # not a stroke multiple: the kill lands inside strokes
@@ -110,8 +111,9 @@ def kill_and_resume(tmp_path, reference, wall, seed):
                              cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert resumed.returncode == 0, resumed.stderr
     got = outputs(tmp_path)
-    # the stroke file: one marker at most, otherwise the uninterrupted file
-    assert got["strokes.txt"].count("# restart after stroke") <= 1
+    # the stroke file: the resume's one marker (every kill lands after the
+    # first checkpoint), otherwise the uninterrupted file
+    assert got["strokes.txt"].count("# restart after stroke") == 1
     assert without_marker(got["strokes.txt"]) == reference["strokes.txt"]
     assert got["thermo.txt"] == reference["thermo.txt"]
     assert got["dump.txt"] == reference["dump.txt"]
@@ -120,8 +122,3 @@ def kill_and_resume(tmp_path, reference, wall, seed):
     assert list(a["stroke"]) == list(b["stroke"]) == [float(k) for k in range(1, 11)]
     assert not a.partial
     return killed_lines > ckpt_lines + 1
-
-
-def read_strokes_text(text):
-    from sandswim.strokes import read_strokes_text as r
-    return r(text)

@@ -120,9 +120,8 @@ def _number(text):
 
 
 def _fmt(x):
-    """A float as the shortest text that reads back the same (12.0 -> 12)."""
-    x = float(x)
-    return str(int(x)) if x == int(x) and abs(x) < 1e16 else repr(x)
+    """A number as the shortest text that reads back the same (12.0 -> 12)."""
+    return _text(float(x))
 
 
 def _switch(text):
@@ -315,7 +314,8 @@ class Scene:
     def bed_info_file(self):
         if self.has("bed_info"):
             return self.get("bed_info")
-        return self.get("data") + ".lmp" if self.has("data") else None
+        from .beds import info_path
+        return str(info_path(self.get("data"))) if self.has("data") else None
 
     @property
     def bed_info(self):
@@ -507,8 +507,8 @@ class Scene:
         return os.path.join(_rel_to(self.base, _source_dir() / "build"), exe)
 
     def _preset_values(self):
-        from .presets import read_preset
-        p = _source_dir() / "potentials" / f"{self.get('preset', 'medium')}.lmp"
+        from .presets import preset_path, read_preset
+        p = preset_path(self.get("preset", "medium"))
         return read_preset(p) if p.exists() else {}
 
     def _deck_checks(self):
@@ -519,7 +519,9 @@ class Scene:
                                  f"counterpart in the LAMMPS deck (only its default there)")
         if self.has("restitution_grain"):
             e = _number(self.get("restitution_grain"))
-            want = self._preset_values().get("restitution_grain", 0.7)
+            from . import _model
+            want = self._preset_values().get("restitution_grain",
+                                             _model.PAPER["SAND_RESTITUTION"])
             if e != want:
                 raise SceneError(
                     f"{self.where('restitution_grain')}: key 'restitution_grain' "

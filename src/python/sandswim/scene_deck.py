@@ -27,6 +27,8 @@ Example:
     ['variable        frequency index 0.125          # F = D+/4T']
 """
 
+from . import _model
+from .beds import info_path
 from .scene import FIX_SWIMMER_OPTIONAL, _fmt, _number, _rel_to, _source_dir, _switch
 
 __all__ = ["Deck"]
@@ -51,7 +53,7 @@ class Deck:
         self.lid = scene.lid
         self.start = scene.start
         self.paper = scene.get("paper_bed")
-        self.own_info = scene.bed_info_file != self.data + ".lmp"
+        self.own_info = scene.bed_info_file != str(info_path(self.data))
         self.anterior = scene.get("anterior", "${swimmer_anterior}")
         self.posterior = scene.get("posterior", "${swimmer_posterior}")
         # the stroke number from the step count, after the start's steps
@@ -342,8 +344,9 @@ class Deck:
         else:
             lines.append("run             ${nrun} upto")
         if self.lid:
+            k = _fmt(_model.PAPER["NO_SLIP_VELOCITY_PER_F"])
             lines.append(f'print           "{label}: done after $({n}:%.0f) strokes; '
-                         'no-slip line V = 1.25 F = $(1.25*v_frequency:%.5f)"')
+                         f'no-slip line V = {k} F = $({k}*v_frequency:%.5f)"')
         else:
             lines.append(f'print           "{label}: done after $({n}:%.0f) strokes; '
                          'swimmer height $(v_swimmer_height:%.3f), burial $(v_burial:%.3f), '
