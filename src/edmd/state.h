@@ -457,8 +457,7 @@ namespace edmd {
     double mass_at(int i, double t) const
     {
       if (aux[i].kind == GRAIN || !sw.mass_area) return cold[i].m;
-      const double r = radius_at(i, t);
-      return sw.density * M_PI * r * r;
+      return disk_mass(sw.density, 2.0 * radius_at(i, t), 2);    // src/model/stroke.h
     }
     void lid_at(double t, double &y, double &vy) const
     {

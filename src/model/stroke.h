@@ -292,8 +292,8 @@ inline bool parse_data_density(const std::string &word, DataDensity &rule)
 
 inline double data_file_mass(DataDensity rule, double density, double diameter)
 {
-  return rule == DataDensity::AREA ? density * M_PI * diameter * diameter / 4.0
-                                   : density * M_PI * diameter * diameter * diameter / 6.0;
+  // AREA: the 2D disk mass; VOLUME: LAMMPS' sphere rule, the 3D one
+  return disk_mass(density, diameter, rule == DataDensity::AREA ? 2 : 3);
 }
 
 // the density column that gives a disk of area density rho_area its area
