@@ -195,7 +195,9 @@ namespace edmd {
       const std::string path = sc.resolve(sc.dump_file);
       if (append)
         cut_output(path, "dump", [&](const std::string &text) {
-          return dump_keep(text, s.dump_frames);
+          // the scene's own frames (next_dump counts them; dump_frames also
+          // counts write_dump calls of the API to other files)
+          return dump_keep(text, s.next_dump - 1);
         });
       else
         empty_output(path, "dump");
