@@ -150,9 +150,10 @@ def edmd_series(tmp_path, dt, start, times):
 DT_A = 1.0e-4
 # Bounds at DT_A (reference: the other engine; both integrate the same ODE with
 # second-order steps, so the difference is O(dt^2)): measured (start 0) at dt = 1e-4
-# |dL| 4.1e-6, |d mid| 1.7e-5, |d dx| 2.7e-6, |d W_actuator| / W_actuator 1.5e-5, and
-# 4.0 times these at 2 dt.  The bounds are 4 times the measured values.
-BOUND_L, BOUND_MID, BOUND_DX, RTOL_WACT = 2.0e-5, 7.0e-5, 7.0e-5, 1.0e-4
+# |dL| 4.1e-6, |d mid| 1.7e-5, |d dx| 1.9e-5 (stroke 2; 2.7e-6 in stroke 1),
+# |d W_actuator| / W_actuator 1.5e-5, and 4.0 times these at 2 dt.  The bounds are
+# about 4 times the measured values (dx: 3.6 times).
+BOUND_L, BOUND_MID, BOUND_DX, RTOL_WACT = 2.0e-5, 7.0e-5, 7.0e-5, 6.0e-5
 
 
 @pytest.mark.mpi
