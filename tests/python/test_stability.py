@@ -487,8 +487,8 @@ def test_deflation_grains_rush_into_the_void(tmp_path):
     assert r["overlap"]["grain"] < bound and r["overlap"]["disk_grain"] < bound, r
     # the balance still closes while the disk's mass and the grains' energy change
     # fast: test_fix_swimmer_energy.py reaches 1e-5 |W| at dt = 5e-5; at dt = 1e-4 the
-    # O(dt^2) residual is 4 times larger: 1e-4 |W| (measured 1.6e-5 |W|, W = 6.2e3)
-    assert r["residual"] < 1.0e-4 * abs(r["work"]), r
+    # O(dt^2) residual is 4 times larger: 4e-5 |W| (measured 1.6e-5 |W|, W = 6.2e3)
+    assert r["residual"] < 4.0e-5 * abs(r["work"]), r
 
 
 CASES = {"hard_preset": case_hard_preset, "fast_inflation": case_fast_inflation,
