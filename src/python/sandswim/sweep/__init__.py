@@ -1,0 +1,551 @@
+"""The paper's frequency sweeps (issue 11), run by Snakemake.
+
+A *profile* (``profiles/quick.json``, ``profiles/paper.json``, or a JSON file
+of your own) is the grid: cases (bulk, free surface), swimmer sizes D+,
+scaled frequencies F = D+/4T, seeds, strokes per run, and the engines with
+their setting (EDMD: TC's ``tc``; LAMMPS: the contact ``preset`` and MPI
+``ranks``).  The sweep is a Snakemake workflow (``Snakefile`` here, Debian's
+``snakemake`` 7.x): one rule per run with its result file as the target,
+one rule per bed, one gather rule per case.  Snakemake schedules the jobs on
+the local cores, or on a SLURM cluster with ``--cluster slurm``
+(``slurm/config.yaml``); nothing here schedules anything.
+
+Layout under the output folder (``results/sweep/PROFILE`` by default)::
+
+    beds/CASE_D{dplus}_seed{seed}.data (+ .lmp)   the bed tool's bed with a swimmer
+    runs/CASE/ENGINE/D{dplus}/F{F}/seed{seed}/    one run: scene, engine files,
+        run.scene, in.run | run.edmd, strokes.txt | strokes.edmd, restart.*, logs
+        result.csv                                the run's result (the target)
+    tables/CASE.csv                               mean +- SEM per engine, D+, F
+
+A result file appears only whole: it is written under a temporary name and
+renamed once the engine has finished every stroke.  A killed run leaves its
+restart files and a partial stroke file, never a ``result.csv``; the next
+sweep resumes it from its last restart (LAMMPS) or checkpoint (EDMD).  A
+run extended to more strokes (a larger ``strokes``) starts from its last
+restart too: the strokes already done are kept, not recomputed (the stroke
+file's resume rule, ``src/model/stroke_file.h``).
+
+Entry points: ``python3 -m sandswim sweep --profile quick --case bulk``
+(``python3 -m sandswim.sweep`` is the same), or :func:`sweep` from Python.
+"""
+
+import dataclasses
+import json
+import math
+import os
+import pathlib
+import re
+import resource
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from .. import _model
+
+__all__ = ["load_profile", "Point", "points", "bed_file", "make_bed", "run_point",
+           "gather", "sweep", "snakemake_command", "SweepError"]
+
+HERE = pathlib.Path(__file__).resolve().parent
+PROFILES = HERE / "profiles"
+SNAKEFILE = HERE / "Snakefile"
+CLUSTERS = {"slurm": HERE / "slurm"}
+ENGINES = ("edmd", "lammps")
+NAME = "run"                     # the scene's name in each run folder
+RESULT = "result.csv"
+
+
+class SweepError(ValueError):
+    """A bad profile or request; the message names the key and the value."""
+
+
+def _text(x):
+    """A number's text in paths and tables: the shortest round trip.
+
+    Example:
+        >>> _text(0.125), _text(4.0), _text(1e-3)
+        ('0.125', '4', '0.001')
+    """
+    return _model.number_text(float(x))
+
+
+def source_dir():
+    """The source tree (examples/ lives there)."""
+    try:
+        from .. import _paths
+        return pathlib.Path(_paths.SOURCE_DIR)
+    except ImportError:
+        return HERE.parents[3]
+
+
+# ---- the profile --------------------------------------------------------------
+
+def load_profile(profile):
+    """A profile by name (``quick``, ``paper``) or JSON path, checked.
+
+    Example:
+        >>> p = load_profile("quick")
+        >>> p["name"], sorted(p["cases"]), p["strokes"] > p["discard"]
+        ('quick', ['bulk', 'free_surface'], True)
+    """
+    path = pathlib.Path(profile)
+    if not path.suffix:
+        path = PROFILES / f"{profile}.json"
+    try:
+        data = json.loads(path.read_text())
+    except OSError as e:
+        known = ", ".join(sorted(p.stem for p in PROFILES.glob("*.json")))
+        raise SweepError(f"profile '{profile}': cannot read {path} ({e.strerror}); "
+                         f"the profiles here: {known}") from None
+    except json.JSONDecodeError as e:
+        raise SweepError(f"profile '{profile}': {path} is not JSON: {e}") from None
+    data.setdefault("name", path.stem)
+    data["path"] = str(path)
+    _check_profile(data, profile)
+    return data
+
+
+def _check_profile(p, name):
+    def bad(key, value, what):
+        raise SweepError(f"profile '{name}': {key} {value!r} {what}")
+    for key in ("cases", "dplus", "frequencies", "strokes", "seeds", "engines"):
+        if key not in p:
+            bad(key, None, "is missing")
+    for key in ("dplus", "frequencies"):
+        for v in p[key]:
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                bad(key, v, "must hold positive finite numbers")
+    for key in ("strokes", "discard"):
+        v = p.get(key, 0)
+        if not (isinstance(v, int) and v >= 0):
+            bad(key, v, "must be a whole number >= 0")
+    if p["strokes"] <= p.get("discard", 0):
+        bad("strokes", p["strokes"], f"must exceed discard ({p.get('discard', 0)})")
+    for v in p["seeds"]:
+        if not (isinstance(v, int) and v >= 0):
+            bad("seeds", v, "must hold whole numbers >= 0")
+    for engine, setting in p["engines"].items():
+        if engine not in ENGINES:
+            bad("engines", engine, f"is not an engine: {' or '.join(ENGINES)}")
+        if engine == "edmd" and not (float(setting.get("tc", -1)) >= 0):
+            bad("engines.edmd.tc", setting.get("tc"), "must be >= 0")
+        if engine == "lammps":
+            from .. import presets
+            if setting.get("preset") not in presets.ORDER:
+                bad("engines.lammps.preset", setting.get("preset"),
+                    f"is not a preset: one of {', '.join(presets.ORDER)}")
+            if not (isinstance(setting.get("ranks", 1), int) and setting.get("ranks", 1) >= 1):
+                bad("engines.lammps.ranks", setting.get("ranks"), "must be a whole number >= 1")
+    for case, c in p["cases"].items():
+        for key in ("scene", "width_per_dplus", "depth_per_dplus", "swimmer_depth"):
+            if key not in c:
+                bad(f"cases.{case}.{key}", None, "is missing")
+        if not 0 < c["swimmer_depth"] < 1:
+            bad(f"cases.{case}.swimmer_depth", c["swimmer_depth"],
+                "is the swimmer's depth as a fraction of the bed's, in (0, 1)")
+
+
+def setting_name(profile, engine):
+    """The engine's folder name: ``edmd_tc0.001`` or ``lammps_medium``."""
+    s = profile["engines"][engine]
+    return f"edmd_tc{_text(s['tc'])}" if engine == "edmd" else f"lammps_{s['preset']}"
+
+
+def parse_setting(name):
+    """``edmd_tc0.001`` -> ('edmd', {'tc': 0.001}); ``lammps_medium`` -> ('lammps', ...)."""
+    engine, _, rest = name.partition("_")
+    if engine == "edmd" and rest.startswith("tc"):
+        return engine, {"tc": float(rest[2:])}
+    if engine == "lammps" and rest:
+        return engine, {"preset": rest}
+    raise SweepError(f"engine folder '{name}' is edmd_tcT or lammps_PRESET")
+
+
+# ---- the grid -----------------------------------------------------------------
+
+@dataclasses.dataclass(frozen=True)
+class Point:
+    """One run of the grid."""
+    case: str
+    engine: str          # the setting's folder name, e.g. edmd_tc0.001
+    dplus: float
+    frequency: float
+    seed: int
+
+    @property
+    def dir(self):
+        return (pathlib.Path("runs") / self.case / self.engine / f"D{_text(self.dplus)}"
+                / f"F{_text(self.frequency)}" / f"seed{self.seed}")
+
+    @property
+    def result(self):
+        return str(self.dir / RESULT)
+
+    @property
+    def bed(self):
+        return bed_file(self.case, self.dplus, self.seed)
+
+
+def bed_file(case, dplus, seed):
+    return f"beds/{case}_D{_text(dplus)}_seed{seed}.data"
+
+
+def points(profile, case=None, engines=None):
+    """Every run of the profile (optionally one case, some engines).
+
+    Example:
+        >>> ps = points(load_profile("quick"), case="bulk")
+        >>> ps[0].result
+        'runs/bulk/edmd_tc0.001/D4/F0.0125/seed1/result.csv'
+    """
+    cases = [case] if case else list(profile["cases"])
+    for c in cases:
+        if c not in profile["cases"]:
+            raise SweepError(f"--case {c!r} is not a case of profile '{profile['name']}': "
+                             f"{', '.join(profile['cases'])}")
+    engines = engines or profile.get("engines_default") or list(profile["engines"])
+    for e in engines:
+        if e not in profile["engines"]:
+            raise SweepError(f"--engine {e!r} is not an engine of profile "
+                             f"'{profile['name']}': {', '.join(profile['engines'])}")
+    return [Point(c, setting_name(profile, e), float(d), float(f), int(s))
+            for c in cases for e in engines for d in profile["dplus"]
+            for f in profile["frequencies"] for s in profile["seeds"]]
+
+
+# ---- beds ---------------------------------------------------------------------
+
+def make_bed(profile, case, dplus, seed, out):
+    """The bed with a swimmer of the case at D+ (bed tool, ``docs/beds.md``)."""
+    from .. import beds
+    c = profile["cases"][case]
+    lid = _case_scene(profile, case).lid
+    out = pathlib.Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    plain = out.with_name(out.stem + "_plain.data")
+    depth = c["depth_per_dplus"] * dplus
+    spec = beds.BedSpec(width=c["width_per_dplus"] * dplus, depth=depth, lid=lid,
+                        preset=profile.get("bed_preset", "medium"), seed=int(seed))
+    if not plain.exists() or not pathlib.Path(beds.info_path(plain)).exists():
+        beds.make_bed(spec, plain)
+    info = beds.read_info(beds.info_path(plain))
+    surface = info["bed_surface"]
+    return beds.insert_swimmer(plain, out, dplus=dplus, depth=c["swimmer_depth"] * surface)
+
+
+# ---- one run ------------------------------------------------------------------
+
+def _case_scene(profile, case):
+    from ..scene import Scene
+    path = pathlib.Path(profile["cases"][case]["scene"])
+    if not path.is_absolute():
+        path = source_dir() / path
+    return Scene.from_file(path)
+
+
+def run_scene(profile, point, run_dir, strokes):
+    """The run's scene: the case's example scene on the run's bed and stroke."""
+    from ..scene import Scene
+    run_dir = pathlib.Path(run_dir)
+    base = _case_scene(profile, point.case)
+    scene = Scene.from_text(base.to_text(), name=NAME, base=run_dir,
+                            source=f"{base.source} (sweep)")
+    bed = pathlib.Path(point.bed).resolve() if not pathlib.Path(point.bed).is_absolute() \
+        else pathlib.Path(point.bed)
+    engine, setting = parse_setting(point.engine)
+    scene.set("data", os.path.relpath(bed, run_dir.resolve()))
+    scene.set("bed_info", os.path.relpath(str(bed) + ".lmp", run_dir.resolve()))
+    scene.unset("period")
+    scene.set("frequency", point.frequency)
+    scene.set("run_strokes", strokes)
+    scene.set("image", False)
+    scene.set("frames", profile.get("frames", 1))
+    scene.set("strokes", "strokes.txt")
+    scene.set("dump", "dump.run.lammpstrj")
+    scene.set("restart_every", 1)
+    scene.set("checkpoint", "restart")
+    if engine == "edmd":
+        scene.set("tc", setting["tc"])
+    else:
+        scene.set("preset", setting["preset"])
+    return scene
+
+
+def _stroke_file(run_dir, engine):
+    return pathlib.Path(run_dir) / ("strokes.edmd" if engine == "edmd" else "strokes.txt")
+
+
+def _completed(path):
+    from ..strokes import read_strokes
+    try:
+        return len(read_strokes(path)["stroke"])
+    except (OSError, ValueError):
+        return 0
+
+
+def _latest_restart(run_dir):
+    """The LAMMPS restart file restart.<step> with the largest step, or None."""
+    best = None
+    for f in pathlib.Path(run_dir).glob("restart.*"):
+        m = re.fullmatch(r"restart\.(\d+)", f.name)
+        if m and (best is None or int(m.group(1)) > best[0]):
+            best = (int(m.group(1)), f)
+    return best[1] if best else None
+
+
+def _edmd_end_time(scene):
+    for line in scene.edmd_scene().splitlines():
+        words = line.split("#")[0].split()
+        if len(words) == 2 and words[0] == "run_time":
+            return float(words[1])
+    raise SweepError("the EDMD scene has no run_time")
+
+
+def run_point(profile, point, out=".", ranks=None, progress=True, launcher="mpirun"):
+    """Run one point (resuming it where it stopped) and write its result file.
+
+    Returns the result's path.  Raises :class:`SweepError` when the engine
+    fails (its log is named) or stops short of the strokes asked for.
+    """
+    out = pathlib.Path(out)
+    run_dir = out / point.dir
+    run_dir.mkdir(parents=True, exist_ok=True)
+    strokes = int(profile["strokes"])
+    engine, setting = parse_setting(point.engine)
+    cwd = pathlib.Path.cwd()
+    os.chdir(out)                       # bed paths are relative to the output folder
+    try:
+        scene = run_scene(profile, point, point.dir, strokes)
+        scene.to_file(point.dir / f"{NAME}.scene")
+    finally:
+        os.chdir(cwd)
+    scene.base = run_dir
+    strokes_path = _stroke_file(run_dir, engine)
+    if ranks is None:
+        ranks = profile["engines"].get(engine, {}).get("ranks", 1) if engine == "lammps" else 1
+    args, session = [], time.strftime("%Y%m%d-%H%M%S")
+    if engine == "lammps":
+        restart = _latest_restart(run_dir)
+        if restart is not None:
+            args += ["-var", "resume", restart.name]
+        args += ["-var", "strokes", str(strokes), "-log", f"log.{session}.lammps",
+                 "-screen", "none"]
+    else:
+        ckpt = run_dir / "restart.edmd"
+        if ckpt.exists():
+            args += ["--resume", ckpt.name, "--run-time", repr(_edmd_end_time(scene))]
+        args += ["--quiet"]
+    argv, cwd = scene.command(engine, 1, args)
+    if engine == "lammps" and ranks > 1:
+        argv = [launcher, "-np", str(ranks), *argv]
+    log = run_dir / f"engine.{session}.log"
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.monotonic()
+    with open(log, "w") as fh:
+        proc = subprocess.Popen(argv, cwd=cwd, stdout=fh, stderr=subprocess.STDOUT)
+        _watch(proc, strokes_path, strokes, f"{point.dir}", progress)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    with open(run_dir / "cpu_seconds.txt", "a") as fh:
+        fh.write(f"{session} {cpu!r} {time.monotonic() - start!r} rc {proc.returncode}\n")
+    if proc.returncode != 0:
+        raise SweepError(f"{point.dir}: {engine} stopped with exit {proc.returncode}; "
+                         f"see {log}")
+    done = _completed(strokes_path)
+    if done < strokes:
+        raise SweepError(f"{point.dir}: {engine} finished with {done} of {strokes} strokes; "
+                         f"see {log}")
+    return write_result(profile, point, run_dir, strokes)
+
+
+def _watch(proc, strokes_path, total, label, progress):
+    """Wait for the engine; a live line: stroke k of n and the time remaining."""
+    bar = None
+    if progress:
+        try:
+            from tqdm import tqdm
+            bar = tqdm(total=total, desc=label, unit="stroke", file=sys.stderr,
+                       initial=min(_completed(strokes_path), total), mininterval=1.0)
+        except ImportError:
+            bar = None
+    while proc.poll() is None:
+        time.sleep(2.0)
+        if bar is not None:
+            k = min(_completed(strokes_path), total)
+            if k > bar.n:
+                bar.update(k - bar.n)
+    if bar is not None:
+        bar.close()
+
+
+def cpu_seconds(run_dir):
+    """CPU seconds of the sessions of a run (killed sessions are not counted)."""
+    total = 0.0
+    path = pathlib.Path(run_dir) / "cpu_seconds.txt"
+    if path.exists():
+        for line in path.read_text().splitlines():
+            words = line.split()
+            if len(words) >= 5 and words[4] == "0":
+                total += float(words[1])
+    return total
+
+
+def write_result(profile, point, run_dir, strokes):
+    """The result file: the first ``strokes`` rows of the stroke file, with metadata."""
+    from ..crosscheck import write_csv
+    from ..strokes import read_strokes
+    engine, setting = parse_setting(point.engine)
+    s = read_strokes(_stroke_file(run_dir, engine))
+    rows = [[s[c][i] for c in s.columns] for i in range(strokes)]
+    path = pathlib.Path(run_dir) / RESULT
+    comments = [f"sandswim sweep result: profile {profile['name']}",
+                f"case {point.case}", f"engine {engine}", f"setting {point.engine}",
+                f"dplus {_text(point.dplus)}", f"frequency {_text(point.frequency)}",
+                f"seed {point.seed}", f"strokes {strokes}",
+                f"period {_text(s.params['period'])}",
+                f"cpu_seconds {cpu_seconds(run_dir)!r}"]
+    write_csv(path, list(s.columns), rows, comments)
+    return path
+
+
+def read_result(path):
+    """A result file: (metadata dict, rows as a list of dicts)."""
+    from ..crosscheck import read_csv
+    meta = {}
+    with open(path, encoding="utf-8") as fh:
+        for line in fh:
+            if not line.startswith("#"):
+                break
+            key, _, value = line[1:].strip().partition(" ")
+            meta[key] = value
+    return meta, read_csv(path)
+
+
+# ---- gathering ----------------------------------------------------------------
+
+OBSERVABLES = ("dx", "W", "V", "E", "WA_A", "WA_B", "WA_C", "WA_D",
+               "WP_A", "WP_B", "WP_C", "WP_D")
+
+
+def mean_sem(per_seed):
+    """Mean and SEM of a quantity from its per-seed stroke lists.
+
+    Strokes of one run are correlated (the bed carries over), so with two or
+    more seeds the SEM is that of the seeds' means; with one seed it is the
+    strokes' (stated in the table's ``sem_over`` column).
+
+    Example:
+        >>> mean_sem([[1.0, 3.0], [3.0, 5.0]])
+        (3.0, 1.0, 'seeds')
+        >>> m, e, over = mean_sem([[1.0, 2.0, 3.0]]); (m, round(e, 6), over)
+        (2.0, 0.57735, 'strokes')
+    """
+    seeds = [np.asarray(v, float) for v in per_seed if len(v)]
+    allv = np.concatenate(seeds)
+    if len(seeds) >= 2:
+        means = np.array([v.mean() for v in seeds])
+        return float(allv.mean()), float(means.std(ddof=1) / math.sqrt(len(means))), "seeds"
+    sem = float(allv.std(ddof=1) / math.sqrt(len(allv))) if len(allv) > 1 else float("nan")
+    return float(allv.mean()), sem, "strokes"
+
+
+def gather(profile, out=".", case=None, engines=None, allow_missing=False):
+    """The case's table (``tables/CASE.csv``): mean +- SEM per engine, D+ and F.
+
+    The first ``discard`` strokes of each run are dropped (the transient).
+    Missing runs are an error unless ``allow_missing`` (then the table says
+    which are missing and is named ``CASE.partial.csv``).
+    """
+    from ..crosscheck import write_csv
+    out = pathlib.Path(out)
+    discard = int(profile.get("discard", 0))
+    paths = {}
+    for c in ([case] if case else list(profile["cases"])):
+        groups, missing = {}, []
+        for p in points(profile, c, engines):
+            f = out / p.result
+            if not f.exists():
+                missing.append(p.result)
+                continue
+            meta, rows = read_result(f)
+            key = (p.engine, p.dplus, p.frequency)
+            groups.setdefault(key, []).append((p.seed, meta, rows[discard:]))
+        if missing and not allow_missing:
+            raise SweepError(f"{len(missing)} runs of case {c} have no result yet, e.g. "
+                             f"{missing[0]}")
+        header = ["engine", "dplus", "F", "period", "seeds", "strokes", "sem_over",
+                  "cpu_seconds"]
+        for o in OBSERVABLES:
+            header += [o, f"{o}_sem"]
+        table = []
+        for (engine, dplus, f), runs in sorted(groups.items()):
+            meta = runs[0][1]
+            row = [engine, dplus, f, float(meta["period"]), len(runs),
+                   sum(len(r) for _, _, r in runs), None,
+                   sum(float(m["cpu_seconds"]) for _, m, _ in runs)]
+            for o in OBSERVABLES:
+                m, e, over = mean_sem([[r[o] for r in rows] for _, _, rows in runs])
+                row[6] = over
+                row += [m, e]
+            table.append(row)
+        name = f"{c}.partial.csv" if missing else f"{c}.csv"
+        comments = [f"sandswim sweep table: profile {profile['name']}, case {c}",
+                    f"mean +- SEM over strokes {discard + 1}..{profile['strokes']} of each run; "
+                    "sem_over: seeds (SEM of the seeds' means) or strokes (one seed)",
+                    "V = dx / (4T), E = S dx / W (S = the swimmer's largest area), F = D+/4T"]
+        if missing:
+            comments.append(f"PARTIAL: {len(missing)} runs missing: " + " ".join(missing))
+        target = out / "tables" / name
+        write_csv(target, header, table, comments)
+        if not missing:
+            stale = out / "tables" / f"{c}.partial.csv"
+            if stale.exists():
+                stale.unlink()
+        paths[c] = target
+    return paths
+
+
+# ---- the sweep ----------------------------------------------------------------
+
+def default_out(profile):
+    return source_dir() / "results" / "sweep" / profile["name"]
+
+
+def snakemake_command(profile, out, case=None, engines=None, cores=None, cluster=None,
+                      dry_run=False, extra=()):
+    """The snakemake command line of a sweep (argv list)."""
+    config = [f"profile={profile['path']}", f"python={sys.executable}"]
+    if case:
+        config.append(f"case={case}")
+    if engines:
+        config.append(f"engines={','.join(engines)}")
+    argv = ["snakemake", "--snakefile", str(SNAKEFILE), "--directory", str(out),
+            "--config", *config, "--rerun-incomplete"]
+    if cluster:
+        path = CLUSTERS.get(cluster, pathlib.Path(cluster))
+        argv += ["--profile", str(path)]
+    else:
+        argv += ["--cores", str(cores or os.cpu_count() or 1)]
+    if dry_run:
+        argv.append("--dry-run")
+    return argv + list(extra)
+
+
+def sweep(profile="quick", case=None, engines=None, out=None, cores=None, cluster=None,
+          dry_run=False, extra=()):
+    """Run a sweep with Snakemake; returns snakemake's exit status.
+
+    Example (the plan only; runs nothing):
+        ``sandswim.sweep.sweep("quick", case="bulk", dry_run=True)``
+    """
+    profile = load_profile(profile) if isinstance(profile, (str, os.PathLike)) else profile
+    points(profile, case, engines)                      # check case and engines first
+    out = pathlib.Path(out) if out else default_out(profile)
+    out.mkdir(parents=True, exist_ok=True)
+    argv = snakemake_command(profile, out, case, engines, cores, cluster, dry_run, extra)
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(
+        [str(HERE.parents[1])] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
+    return subprocess.run(argv, env=env).returncode

@@ -1,0 +1,80 @@
+"""``python3 -m sandswim.sweep`` (also ``python3 -m sandswim sweep``): the paper's sweeps.
+
+    python3 -m sandswim sweep --profile quick --case bulk            # Snakemake, local cores
+    python3 -m sandswim sweep --profile paper --cluster slurm        # the SLURM profile
+    python3 -m sandswim sweep --profile quick --dry-run              # the plan only
+    python3 -m sandswim.sweep point|bed|gather ...                   # one job (the Snakefile's)
+"""
+
+import argparse
+import sys
+
+from . import (SweepError, Point, bed_file, gather, load_profile, make_bed, run_point, sweep,
+               parse_setting)
+
+
+def _run_parser(p):
+    p.add_argument("--profile", default="quick", help="quick, paper or a JSON file")
+    p.add_argument("--case", default=None, help="one case (default: every case of the profile)")
+    p.add_argument("--engines", nargs="+", default=None,
+                   help="edmd and/or lammps (default: the profile's engines_default)")
+    p.add_argument("--out", default=None, help="results folder (default results/sweep/PROFILE)")
+
+
+def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] not in ("run", "point", "bed", "gather"):
+        argv = ["run", *argv]
+    ap = argparse.ArgumentParser(prog="python3 -m sandswim sweep", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("run", help="run the sweep with Snakemake (the default)")
+    _run_parser(p)
+    p.add_argument("--cores", type=int, default=None, help="local cores (default: all)")
+    p.add_argument("--cluster", default=None,
+                   help="a Snakemake cluster profile: slurm, or a profile folder")
+    p.add_argument("--dry-run", action="store_true", help="print the plan, run nothing")
+    p.add_argument("snakemake_args", nargs=argparse.REMAINDER,
+                   help="after --: passed to snakemake")
+    p = sub.add_parser("point", help="one run (a Snakemake job)")
+    _run_parser(p)
+    p.add_argument("--engine-setting", required=True, help="e.g. edmd_tc0.001, lammps_medium")
+    p.add_argument("--dplus", type=float, required=True)
+    p.add_argument("--frequency", type=float, required=True)
+    p.add_argument("--seed", type=int, required=True)
+    p.add_argument("--ranks", type=int, default=None)
+    p.add_argument("--quiet", action="store_true", help="no progress line")
+    p = sub.add_parser("bed", help="one bed with a swimmer (a Snakemake job)")
+    _run_parser(p)
+    p.add_argument("--dplus", type=float, required=True)
+    p.add_argument("--seed", type=int, required=True)
+    p = sub.add_parser("gather", help="the case's table from the result files")
+    _run_parser(p)
+    p.add_argument("--allow-missing", action="store_true",
+                   help="write CASE.partial.csv when runs are missing")
+    a = ap.parse_args(argv)
+    try:
+        profile = load_profile(a.profile)
+        if a.cmd == "run":
+            extra = a.snakemake_args[1:] if a.snakemake_args[:1] == ["--"] else a.snakemake_args
+            return sweep(profile, a.case, a.engines, a.out, a.cores, a.cluster, a.dry_run, extra)
+        out = a.out or "."
+        if a.cmd == "point":
+            parse_setting(a.engine_setting)
+            point = Point(a.case, a.engine_setting, a.dplus, a.frequency, a.seed)
+            print(run_point(profile, point, out, a.ranks, progress=not a.quiet))
+        elif a.cmd == "bed":
+            info = make_bed(profile, a.case, a.dplus, a.seed,
+                            f"{out}/{bed_file(a.case, a.dplus, a.seed)}")
+            print(info)
+        else:
+            for path in gather(profile, out, a.case, a.engines, a.allow_missing).values():
+                print(path)
+    except SweepError as e:
+        print(f"sandswim sweep: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,173 @@
+"""The sweep on Snakemake (issue 11): plan, resume, extension, skip, gather.
+
+References: the stroke file's resume rule (``src/model/stroke_file.h``: a
+resumed run neither repeats nor drops a stroke) and determinism of the EDMD
+engine (a run extended from its checkpoint equals, in its first strokes, the
+run that stopped there: the same stroke rows byte for byte).  The runs are
+EDMD runs of the committed bulk bed (``examples/bulk/data.bulk``, D+ = 6)
+at F = 2 (a stroke is 3 time units, about a second of CPU each).
+"""
+
+import json
+import os
+import pathlib
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import BUILD, SOURCE, env_with_python
+
+sweep = pytest.importorskip("sandswim.sweep")
+pytest.importorskip("sandswim._edmd")
+
+if shutil.which("snakemake") is None:
+    pytest.skip("snakemake (Debian package) is not installed", allow_module_level=True)
+
+
+def profile_file(tmp_path, strokes=2, frequencies=(2.0,), seeds=(1,), engines=None):
+    p = json.loads((sweep.PROFILES / "quick.json").read_text())
+    p.update(name="tiny", dplus=[6], frequencies=list(frequencies), strokes=strokes,
+             discard=0, seeds=list(seeds))
+    p["cases"] = {"bulk": dict(p["cases"]["bulk"])}
+    if engines:
+        p["engines_default"] = engines
+    path = tmp_path / "tiny.json"
+    path.write_text(json.dumps(p))
+    return path
+
+
+def place_bed(out, seed=1):
+    """The committed example bed stands in for the bed rule's output (D+ = 6)."""
+    beds = out / "beds"
+    beds.mkdir(parents=True, exist_ok=True)
+    for ext in ("", ".lmp"):
+        shutil.copy(SOURCE / "examples/bulk" / f"data.bulk{ext}",
+                    beds / f"bulk_D6_seed{seed}.data{ext}")
+
+
+def run_cli(args, **kw):
+    return subprocess.run([sys.executable, "-m", "sandswim", "sweep", *args],
+                          capture_output=True, text=True, env=env_with_python(), **kw)
+
+
+def test_profiles_load_and_plan():
+    for name in ("quick", "paper"):
+        p = sweep.load_profile(name)
+        pts = sweep.points(p)
+        # one run per case x engine x D+ x F x seed, each its own result file
+        n = (len(p["cases"]) * len(p["engines_default"]) * len(p["dplus"])
+             * len(p["frequencies"]) * len(p["seeds"]))
+        assert len(pts) == n == len({q.result for q in pts})
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("strokes", 0, "strokes 0 must exceed discard"),
+    ("frequencies", [0.1, -1], "frequencies -1 must hold positive finite numbers"),
+    ("engines", {"edmd": {"tc": 0.001}, "gromacs": {}}, "engines 'gromacs' is not an engine"),
+    ("engines", {"lammps": {"preset": "jelly"}}, "engines.lammps.preset 'jelly' is not a preset"),
+])
+def test_bad_profile_names_key_and_value(tmp_path, key, value, message):
+    p = json.loads((sweep.PROFILES / "quick.json").read_text())
+    p[key] = value
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(p))
+    with pytest.raises(sweep.SweepError, match=message):
+        sweep.load_profile(path)
+    proc = run_cli(["--profile", str(path), "--dry-run"])
+    assert proc.returncode == 2 and message in proc.stderr
+
+
+def test_unknown_profile_case_and_engine_are_refused():
+    proc = run_cli(["--profile", "huge", "--dry-run"])
+    assert proc.returncode == 2 and "profile 'huge'" in proc.stderr and "quick" in proc.stderr
+    proc = run_cli(["--profile", "quick", "--case", "moon", "--dry-run"])
+    assert proc.returncode == 2 and "--case 'moon'" in proc.stderr
+
+
+def test_snakemake_runs_skips_and_extends(tmp_path):
+    out = tmp_path / "out"
+    place_bed(out)
+    prof = profile_file(tmp_path, strokes=2)
+    proc = run_cli(["--profile", str(prof), "--case", "bulk", "--out", str(out), "--cores", "1",
+                    "--", "--quiet"], timeout=600)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    point = sweep.points(sweep.load_profile(prof))[0]
+    result = out / point.result
+    meta, rows = sweep.read_result(result)
+    assert [r["stroke"] for r in rows] == [1.0, 2.0]
+    assert meta["engine"] == "edmd" and float(meta["cpu_seconds"]) > 0
+    table = sweep.read_result(out / "tables/bulk.csv")[1]
+    assert len(table) == 1 and table[0]["strokes"] == 2.0
+    # the gathered mean is the mean of the result rows (strokes 1..2, discard 0)
+    assert table[0]["W"] == pytest.approx(sum(r["W"] for r in rows) / 2, rel=1e-12)
+
+    # a second sweep does nothing: every target exists
+    mtime = result.stat().st_mtime_ns
+    proc = run_cli(["--profile", str(prof), "--case", "bulk", "--out", str(out), "--cores", "1"],
+                   timeout=600)
+    assert proc.returncode == 0 and result.stat().st_mtime_ns == mtime
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+    # extended to 3 strokes: resumed from the checkpoint, strokes 1 and 2 kept (not rerun)
+    prof3 = profile_file(tmp_path, strokes=3)
+    proc = run_cli(["--profile", str(prof3), "--case", "bulk", "--out", str(out), "--cores", "1"],
+                   timeout=600)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    meta3, rows3 = sweep.read_result(result)
+    assert [r["stroke"] for r in rows3] == [1.0, 2.0, 3.0]
+    assert rows3[:2] == rows               # the same strokes, bit for bit (%.17g text)
+    text = (out / point.dir / "strokes.edmd").read_text()
+    assert "# restart after stroke 2" in text
+
+
+def test_killed_run_leaves_no_result_and_resumes(tmp_path):
+    out = tmp_path / "out"
+    place_bed(out)
+    prof = profile_file(tmp_path, strokes=4)
+    profile = sweep.load_profile(prof)
+    point = sweep.points(profile)[0]
+    argv = [sys.executable, "-m", "sandswim.sweep", "point", "--profile", str(prof),
+            "--case", "bulk", "--engine-setting", point.engine, "--dplus", "6",
+            "--frequency", "2", "--seed", "1", "--out", str(out), "--quiet"]
+    child = subprocess.Popen(argv, env=env_with_python(), start_new_session=True)
+    strokes_file = out / point.dir / "strokes.edmd"
+    deadline = time.time() + 300
+    while time.time() < deadline:          # kill after the first stroke's checkpoint
+        if strokes_file.exists() and sweep._completed(strokes_file) >= 1 \
+                and (out / point.dir / "restart.edmd").exists():
+            break
+        time.sleep(0.2)
+    os.killpg(child.pid, signal.SIGKILL)
+    child.wait()
+    assert not (out / point.result).exists()     # nothing that could be taken for whole
+    assert not list((out / point.dir).glob("result.csv*"))
+    proc = subprocess.run(argv, env=env_with_python(), capture_output=True, text=True,
+                          timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    meta, rows = sweep.read_result(out / point.result)
+    assert [r["stroke"] for r in rows] == [1.0, 2.0, 3.0, 4.0]   # none repeated, none dropped
+
+
+def test_gather_marks_missing_runs_partial(tmp_path):
+    prof = profile_file(tmp_path, strokes=2, frequencies=(2.0, 1.0))
+    profile = sweep.load_profile(prof)
+    with pytest.raises(sweep.SweepError, match="2 runs of case bulk have no result yet"):
+        sweep.gather(profile, tmp_path)
+    paths = sweep.gather(profile, tmp_path, allow_missing=True)
+    assert paths["bulk"].name == "bulk.partial.csv"
+    assert "PARTIAL: 2 runs missing" in paths["bulk"].read_text()
+
+
+def test_launcher_script_runs_the_package():
+    launcher = BUILD / "sandswim"
+    if not launcher.exists():
+        pytest.skip("build/sandswim is made by CMake")
+    proc = subprocess.run([str(launcher), "sweep", "--profile", "quick", "--case", "bulk",
+                           "--dry-run", "--out", "/tmp/sandswim-dry-run-test"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "result.csv" in proc.stdout
