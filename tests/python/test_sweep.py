@@ -123,6 +123,14 @@ def test_snakemake_runs_skips_and_extends(tmp_path):
     text = (out / point.dir / "strokes.edmd").read_text()
     assert "# restart after stroke 2" in text
 
+    # the figures come from the gathered table alone
+    proc = run_cli(["figures", "--profile", str(prof3), "--out", str(out),
+                    "--to", str(tmp_path / "figs")], timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    for name in ("velocity", "efficiency", "work"):
+        for fmt in ("png", "pdf"):
+            assert (tmp_path / "figs" / f"sweep_bulk_{name}.{fmt}").stat().st_size > 1000
+
 
 def test_killed_run_leaves_no_result_and_resumes(tmp_path):
     out = tmp_path / "out"

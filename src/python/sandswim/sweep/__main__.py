@@ -3,6 +3,7 @@
     python3 -m sandswim sweep --profile quick --case bulk            # Snakemake, local cores
     python3 -m sandswim sweep --profile paper --cluster slurm        # the SLURM profile
     python3 -m sandswim sweep --profile quick --dry-run              # the plan only
+    python3 -m sandswim sweep figures --profile quick                # the figures from the tables
     python3 -m sandswim.sweep point|bed|gather ...                   # one job (the Snakefile's)
 """
 
@@ -23,7 +24,7 @@ def _run_parser(p):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] not in ("run", "point", "bed", "gather"):
+    if not argv or argv[0] not in ("run", "point", "bed", "gather", "figures"):
         argv = ["run", *argv]
     ap = argparse.ArgumentParser(prog="python3 -m sandswim sweep", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -52,6 +53,9 @@ def main(argv=None):
     _run_parser(p)
     p.add_argument("--allow-missing", action="store_true",
                    help="write CASE.partial.csv when runs are missing")
+    p = sub.add_parser("figures", help="the figures from the tables (PNG and PDF)")
+    _run_parser(p)
+    p.add_argument("--to", default="docs/figures", help="folder for the figures")
     a = ap.parse_args(argv)
     try:
         profile = load_profile(a.profile)
@@ -59,6 +63,20 @@ def main(argv=None):
             extra = a.snakemake_args[1:] if a.snakemake_args[:1] == ["--"] else a.snakemake_args
             return sweep(profile, a.case, a.engines, a.out, a.cores, a.cluster, a.dry_run, extra)
         out = a.out or "."
+        if a.cmd == "figures":
+            from . import default_out, figures
+            import pathlib
+            folder = pathlib.Path(a.out) if a.out else default_out(profile)
+            for case in ([a.case] if a.case else list(profile["cases"])):
+                table = folder / "tables" / f"{case}.csv"
+                if not table.exists():
+                    partial = folder / "tables" / f"{case}.partial.csv"
+                    if not partial.exists():
+                        raise SweepError(f"no table {table}: run the sweep (or gather) first")
+                    table = partial
+                for path in figures.draw(table, a.to, case):
+                    print(path)
+            return 0
         if a.cmd == "point":
             parse_setting(a.engine_setting)
             point = Point(a.case, a.engine_setting, a.dplus, a.frequency, a.seed)
