@@ -33,8 +33,8 @@ def profile_file(tmp_path, strokes=2, frequencies=(2.0,), seeds=(1,), engines=No
     p.update(name="tiny", dplus=[6], frequencies=list(frequencies), strokes=strokes,
              discard=0, seeds=list(seeds))
     p["cases"] = {"bulk": dict(p["cases"]["bulk"])}
-    if engines:
-        p["engines_default"] = engines
+    p["engines"] = {"edmd": {"tc": 0.001}, "lammps": {"preset": "medium"}}
+    p["engines_default"] = engines or ["edmd"]
     path = tmp_path / "tiny.json"
     path.write_text(json.dumps(p))
     return path
@@ -58,10 +58,18 @@ def test_profiles_load_and_plan():
     for name in ("quick", "paper"):
         p = sweep.load_profile(name)
         pts = sweep.points(p)
-        # one run per case x engine x D+ x F x seed, each its own result file
-        n = (len(p["cases"]) * len(p["engines_default"]) * len(p["dplus"])
-             * len(p["frequencies"]) * len(p["seeds"]))
+        # one run per case x engine x D+ x F x seed (each list narrowed by the
+        # case's and the engine's own), each its own result file
+        n = sum(len(sweep.grid_values(p, c, e, "dplus")) * len(sweep.grid_values(p, c, e, "seeds"))
+                * len(sweep.grid_values(p, c, e, "frequencies"))
+                for c in p["cases"] for e in p["engines_default"])
         assert len(pts) == n == len({q.result for q in pts})
+    quick = sweep.load_profile("quick")
+    lammps = {(q.dplus, q.frequency) for q in sweep.points(quick, "bulk", ["lammps"])}
+    assert lammps == {(4.0, f) for f in quick["engines"]["lammps"]["frequencies"]}
+    # the fast-deflation case shares the free surface's beds
+    deflate = sweep.points(quick, "free_surface_deflate")[0]
+    assert deflate.bed(quick).startswith("beds/free_surface_D4_seed")
 
 
 @pytest.mark.parametrize("key, value, message", [
@@ -69,6 +77,8 @@ def test_profiles_load_and_plan():
     ("frequencies", [0.1, -1], "frequencies -1 must hold positive finite numbers"),
     ("engines", {"edmd": {"tc": 0.001}, "gromacs": {}}, "engines 'gromacs' is not an engine"),
     ("engines", {"lammps": {"preset": "jelly"}}, "engines.lammps.preset 'jelly' is not a preset"),
+    ("engines", {"lammps": {"preset": "medium", "frequencies": [0.3]}},
+     "engines.lammps.frequencies 0.3 is not in the profile's frequencies"),
 ])
 def test_bad_profile_names_key_and_value(tmp_path, key, value, message):
     p = json.loads((sweep.PROFILES / "quick.json").read_text())

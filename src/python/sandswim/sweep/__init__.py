@@ -138,7 +138,16 @@ def _check_profile(p, name):
                     f"is not a preset: one of {', '.join(presets.ORDER)}")
             if not (isinstance(setting.get("ranks", 1), int) and setting.get("ranks", 1) >= 1):
                 bad("engines.lammps.ranks", setting.get("ranks"), "must be a whole number >= 1")
+    scopes = [(f"cases.{k}", v) for k, v in p["cases"].items()]
+    scopes += [(f"engines.{k}", v) for k, v in p["engines"].items()]
+    for where, scope in scopes:
+        for key in GRID_KEYS:
+            for v in scope.get(key, []):
+                if v not in p[key]:
+                    bad(f"{where}.{key}", v, f"is not in the profile's {key} {p[key]}")
     for case, c in p["cases"].items():
+        if "bed" in c and c["bed"] not in p["cases"]:
+            bad(f"cases.{case}.bed", c["bed"], "is not a case of the profile")
         for key in ("scene", "width_per_dplus", "depth_per_dplus", "swimmer_depth"):
             if key not in c:
                 bad(f"cases.{case}.{key}", None, "is missing")
@@ -183,9 +192,9 @@ class Point:
     def result(self):
         return str(self.dir / RESULT)
 
-    @property
-    def bed(self):
-        return bed_file(self.case, self.dplus, self.seed)
+    def bed(self, profile):
+        """The bed file (a case may share another case's beds: ``cases.X.bed``)."""
+        return bed_file(profile["cases"][self.case].get("bed", self.case), self.dplus, self.seed)
 
 
 def bed_file(case, dplus, seed):
@@ -210,9 +219,36 @@ def points(profile, case=None, engines=None):
         if e not in profile["engines"]:
             raise SweepError(f"--engine {e!r} is not an engine of profile "
                              f"'{profile['name']}': {', '.join(profile['engines'])}")
-    return [Point(c, setting_name(profile, e), float(d), float(f), int(s))
-            for c in cases for e in engines for d in profile["dplus"]
-            for f in profile["frequencies"] for s in profile["seeds"]]
+    out = []
+    for c in cases:
+        for e in engines:
+            grid = {key: grid_values(profile, c, e, key) for key in GRID_KEYS}
+            out += [Point(c, setting_name(profile, e), float(d), float(f), int(s))
+                    for d in grid["dplus"] for f in grid["frequencies"] for s in grid["seeds"]]
+    return out
+
+
+GRID_KEYS = ("dplus", "frequencies", "seeds")
+
+
+def grid_values(profile, case, engine, key):
+    """The values of a grid key for one case and engine.
+
+    An engine's own list (``engines.lammps.frequencies``) wins over the case's
+    (``cases.bulk.dplus``), which wins over the profile's; the lists of one
+    run's case and engine are intersected, so a cheap grid can be given to a
+    costly engine only.
+
+    Example:
+        >>> p = load_profile("quick")
+        >>> grid_values(p, "bulk", "lammps", "frequencies")[0] >= 0.1
+        True
+    """
+    values = list(profile[key])
+    for scope in (profile["cases"][case], profile["engines"][engine]):
+        if key in scope:
+            values = [v for v in values if v in scope[key]]
+    return values
 
 
 # ---- beds ---------------------------------------------------------------------
@@ -252,8 +288,7 @@ def run_scene(profile, point, run_dir, strokes):
     base = _case_scene(profile, point.case)
     scene = Scene.from_text(base.to_text(), name=NAME, base=run_dir,
                             source=f"{base.source} (sweep)")
-    bed = pathlib.Path(point.bed).resolve() if not pathlib.Path(point.bed).is_absolute() \
-        else pathlib.Path(point.bed)
+    bed = pathlib.Path(point.bed(profile)).resolve()
     engine, setting = parse_setting(point.engine)
     scene.set("data", os.path.relpath(bed, run_dir.resolve()))
     scene.set("bed_info", os.path.relpath(str(bed) + ".lmp", run_dir.resolve()))
@@ -266,6 +301,8 @@ def run_scene(profile, point, run_dir, strokes):
     scene.set("dump", "dump.run.lammpstrj")
     scene.set("restart_every", 1)
     scene.set("checkpoint", "restart")
+    for key, value in profile["cases"][point.case].get("set", {}).items():
+        scene.set(key, value)
     if engine == "edmd":
         scene.set("tc", setting["tc"])
     else:
