@@ -9,6 +9,7 @@ at F = 2 (a stroke is 3 time units, about a second of CPU each).
 """
 
 import json
+import math
 import os
 import pathlib
 import shutil
@@ -137,7 +138,7 @@ def test_snakemake_runs_skips_and_extends(tmp_path):
     proc = run_cli(["figures", "--profile", str(prof3), "--out", str(out),
                     "--to", str(tmp_path / "figs")], timeout=300)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    for name in ("velocity", "efficiency", "work"):
+    for name in ("velocity", "efficiency", "work", "drift"):
         for fmt in ("png", "pdf"):
             assert (tmp_path / "figs" / f"sweep_bulk_{name}.{fmt}").stat().st_size > 1000
 
@@ -189,3 +190,33 @@ def test_launcher_script_runs_the_package():
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "result.csv" in proc.stdout
+
+
+def test_free_surface_snapshot_and_drift(tmp_path):
+    """Figure 5 from a free-surface run and its fast-deflation twin (sharing one bed)."""
+    p = json.loads((sweep.PROFILES / "quick.json").read_text())
+    p.update(name="tiny_free", dplus=[6], frequencies=[2.0], strokes=1, discard=0, seeds=[1])
+    for c in ("free_surface", "free_surface_deflate"):
+        p["cases"][c].update(dplus=[6], frequencies=[2.0])
+    del p["cases"]["bulk"]
+    p["engines"] = {"edmd": {"tc": 0.001}}
+    p["engines_default"] = ["edmd"]
+    prof = tmp_path / "free.json"
+    prof.write_text(json.dumps(p))
+    out = tmp_path / "out"
+    (out / "beds").mkdir(parents=True)
+    for ext in ("", ".lmp"):
+        shutil.copy(SOURCE / "examples/free_surface" / f"data.free_surface{ext}",
+                    out / "beds" / f"free_surface_D6_seed1.data{ext}")
+    proc = run_cli(["--profile", str(prof), "--out", str(out), "--cores", "2", "--", "--quiet"],
+                   timeout=600)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    profile = sweep.load_profile(prof)
+    normal, fast = (sweep.read_result(out / q.result)[1][0] for q in sweep.points(profile))
+    # the fast-deflation run is another stroke (deflate 0.25 T), from the same bed
+    assert normal["W"] != fast["W"]
+    assert all(math.isfinite(r["dy"]) for r in (normal, fast))
+    proc = run_cli(["figures", "--profile", str(prof), "--out", str(out),
+                    "--to", str(tmp_path / "figs")], timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert (tmp_path / "figs" / "sweep_free_surface_snapshot.png").stat().st_size > 5000

@@ -429,13 +429,97 @@ def cpu_seconds(run_dir):
     return total
 
 
+def _dump_files(run_dir, engine):
+    run_dir = pathlib.Path(run_dir)
+    if engine == "edmd":
+        return [run_dir / "dump.run.edmd"]
+    resumed = sorted(run_dir.glob("dump.run.resumed-*.lammpstrj"),
+                     key=lambda f: int(re.search(r"resumed-(\d+)", f.name).group(1)))
+    return [run_dir / "dump.run.lammpstrj", *resumed]
+
+
+def swimmer_track(run_dir, engine, ids, phase_time, frames):
+    """{frame number: (x, y) of the swimmer's midpoint} from the run's dumps.
+
+    Frame k is at time k T/frames (the decks and EDMD dump once every
+    T/frames; LAMMPS' steps are turned into frame numbers by the frame
+    spacing, EDMD's times by T/frames).  A resumed LAMMPS run's dump is a
+    file of its own; a frame written twice (the restart step) is one frame.
+    The midpoint is unwrapped in x by the minimum image of the two disks.
+    """
+    from ..edmd import read_dump
+    out, spacing = {}, None
+    for path in _dump_files(run_dir, engine):
+        if not path.exists():
+            continue
+        try:
+            dumps = read_dump(path)
+        except (ValueError, IndexError):
+            dumps = read_dump_complete(path)
+        for f in dumps:
+            if "id" not in f:
+                continue
+            if f.get("time") is not None:
+                k = round(f["time"] / (phase_time / frames))
+            else:
+                steps = [g["step"] for g in dumps]
+                if spacing is None and len(steps) > 1:
+                    spacing = steps[1] - steps[0]
+                if not spacing:
+                    continue
+                k = round(f["step"] / spacing)
+            sel = [int(np.flatnonzero(f["id"] == i)[0]) for i in ids]
+            (xa, xp), (ya, yp) = f["x"][sel], f["y"][sel]
+            width = f["box"][0][1] - f["box"][0][0]
+            d = xp - xa
+            d -= width * round(d / width)
+            out[k] = (xa + 0.5 * d, 0.5 * (ya + yp))
+    return out
+
+
+def read_dump_complete(path):
+    """The whole frames of a dump that a killed run left with a torn last frame."""
+    from ..edmd import read_dump
+    text = pathlib.Path(path).read_text()
+    cut = text.rfind("ITEM: TIMESTEP") if "ITEM: TIME\n" not in text else text.rfind("ITEM: TIME\n")
+    tmp = pathlib.Path(path).with_name(pathlib.Path(path).name + ".whole")
+    tmp.write_text(text[:cut])
+    try:
+        return read_dump(tmp)
+    finally:
+        tmp.unlink()
+
+
+def stroke_drift(track, strokes, frames, start_y=None):
+    """dy of each stroke: the midpoint's height at its end minus at its start.
+
+    ``start_y``: the height at t = 0 when the dump has no frame there (EDMD
+    writes its first frame after one frame interval; the bed file has it).
+    """
+    per = 4 * frames
+    out = []
+    for k in range(1, strokes + 1):
+        a, b = track.get((k - 1) * per), track.get(k * per)
+        ya = a[1] if a is not None else (start_y if k == 1 else None)
+        out.append(b[1] - ya if (b is not None and ya is not None) else float("nan"))
+    return out
+
+
 def write_result(profile, point, run_dir, strokes):
-    """The result file: the first ``strokes`` rows of the stroke file, with metadata."""
+    """The result file: the first ``strokes`` rows of the stroke file, with metadata,
+    and the swimmer's vertical drift dy per stroke (from the dumps)."""
+    from .. import beds
     from ..crosscheck import write_csv
     from ..strokes import read_strokes
     engine, setting = parse_setting(point.engine)
     s = read_strokes(_stroke_file(run_dir, engine))
-    rows = [[s[c][i] for c in s.columns] for i in range(strokes)]
+    frames = int(profile.get("frames", 1))
+    bed = pathlib.Path(run_dir).resolve().parents[5] / point.bed(profile)
+    info = beds.read_info(beds.info_path(bed))
+    ids = [int(info["swimmer_anterior"]), int(info["swimmer_posterior"])]
+    track = swimmer_track(run_dir, engine, ids, s.params["period"], frames)
+    dy = stroke_drift(track, strokes, frames, start_y=info.get("swimmer_y"))
+    rows = [[s[c][i] for c in s.columns] + [dy[i]] for i in range(strokes)]
     path = pathlib.Path(run_dir) / RESULT
     comments = [f"sandswim sweep result: profile {profile['name']}",
                 f"case {point.case}", f"engine {engine}", f"setting {point.engine}",
@@ -443,7 +527,8 @@ def write_result(profile, point, run_dir, strokes):
                 f"seed {point.seed}", f"strokes {strokes}",
                 f"period {_text(s.params['period'])}",
                 f"cpu_seconds {cpu_seconds(run_dir)!r}"]
-    write_csv(path, list(s.columns), rows, comments)
+    comments.append("dy: the swimmer midpoint's vertical drift over the stroke (dumps)")
+    write_csv(path, list(s.columns) + ["dy"], rows, comments)
     return path
 
 
@@ -463,7 +548,7 @@ def read_result(path):
 # ---- gathering ----------------------------------------------------------------
 
 OBSERVABLES = ("dx", "W", "V", "E", "WA_A", "WA_B", "WA_C", "WA_D",
-               "WP_A", "WP_B", "WP_C", "WP_D")
+               "WP_A", "WP_B", "WP_C", "WP_D", "dy")
 
 
 def mean_sem(per_seed):

@@ -76,6 +76,9 @@ def main(argv=None):
                     table = partial
                 for path in figures.draw(table, a.to, case):
                     print(path)
+            if "free_surface" in profile["cases"]:
+                for path in figures.snapshot(profile, folder, a.to):
+                    print(path)
             return 0
         if a.cmd == "point":
             parse_setting(a.engine_setting)

@@ -9,6 +9,11 @@
 3. ``work``: W/S against F (bold), with the posterior disk's per-phase
    works / S as thin lines: anchoring (A), deflating (B), dragged (C),
    inflating (D), as in the paper's Fig. 5.
+6. ``drift``: the swimmer's vertical drift per unit time dy/4T against F
+   (it is buoyant where the bed is denser than about 0.68).
+5. ``snapshot`` (:func:`snapshot`): the free surface over the swimmer at one
+   F and the midpoint's trajectory, beside the same with the fast-deflation
+   stroke (cases ``free_surface`` and ``free_surface_deflate``).
 
 Each figure is drawn from the gathered table only: no run is repeated.
 """
@@ -106,4 +111,95 @@ def draw(table, to, case, formats=("png", "pdf")):
     ax.set_title(f"{case}: work (bold) and the posterior disk's phases (thin)")
     ax.legend(fontsize=7)
     save(fig, "work")
+
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    for (engine, dplus), rs in curves.items():
+        period4 = 4.0 * _col(rs, "period")
+        ax.errorbar(_col(rs, "F"), _col(rs, "dy") / period4, yerr=_col(rs, "dy_sem") / period4,
+                    marker="o", ms=4, capsize=2, label=_label(engine, dplus))
+    ax.axhline(0.0, color="0.6", lw=0.5)
+    ax.set_xscale("log")
+    ax.set_xlabel("scaled frequency F = D+/4T")
+    ax.set_ylabel("vertical drift dy/4T (up > 0)")
+    ax.set_title(f"{case}: the swimmer's vertical drift")
+    ax.legend(fontsize=8)
+    save(fig, "drift")
     return written
+
+
+def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=("png", "pdf")):
+    """Figure 5: the last frame and the trajectory of the swimmer, normal and fast deflation.
+
+    ``frequency``: default the case's F closest to the paper's 0.125 (on a log
+    scale); ``seed``: default the case's first.  A missing run is an error.
+    """
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import EllipseCollection
+    from .. import beds
+    from ..edmd import read_dump
+    from . import Point, _dump_files, parse_setting, setting_name, swimmer_track
+    out, to = pathlib.Path(out), pathlib.Path(to)
+    cases = [c for c in ("free_surface", "free_surface_deflate") if c in profile["cases"]]
+    engine = engine or profile.get("engines_default", ["edmd"])[0]
+    fig, axes = plt.subplots(len(cases), 1, figsize=(8, 3.2 * len(cases)), squeeze=False)
+    for ax, case in zip(axes[:, 0], cases):
+        from . import SweepError, grid_values
+        dplus = grid_values(profile, case, engine, "dplus")[0]
+        fs = grid_values(profile, case, engine, "frequencies")
+        f = frequency if frequency is not None else min(fs, key=lambda v: abs(math.log(v / 0.125)))
+        s = seed if seed is not None else grid_values(profile, case, engine, "seeds")[0]
+        point = Point(case, setting_name(profile, engine), float(dplus), float(f), int(s))
+        run_dir = out / point.dir
+        files = [g for g in _dump_files(run_dir, parse_setting(point.engine)[0]) if g.exists()]
+        if not files or not (run_dir / "result.csv").exists():
+            raise SweepError(f"figure 5 needs the finished run {run_dir} (its dump and result)")
+        frame = read_dump(files[-1])[-1]
+        info = beds.read_info(beds.info_path(out / point.bed(profile)))
+        ids = [int(info["swimmer_anterior"]), int(info["swimmer_posterior"])]
+        d = 2.0 * frame["radius"]
+        swim = np.isin(frame["id"], ids)
+        colors = np.where(swim, "tab:red", "tan")
+        ax.add_collection(EllipseCollection(d, d, np.zeros_like(d), units="xy",
+                                            offsets=np.column_stack([frame["x"], frame["y"]]),
+                                            transOffset=ax.transData, facecolors=colors,
+                                            edgecolors="0.4", linewidths=0.2))
+        meta = read_csv_meta(run_dir / "result.csv")
+        period = float(meta["period"])
+        track = swimmer_track(run_dir, parse_setting(point.engine)[0], ids, period,
+                              int(profile.get("frames", 1)))
+        ks = sorted(track)
+        xs = np.array([track[k][0] for k in ks])
+        ys = np.array([track[k][1] for k in ks])
+        width = frame["box"][0][1] - frame["box"][0][0]
+        ax.plot(np.mod(xs, width), ys, "k.", ms=2, label="swimmer midpoint, every T")
+        ax.set_xlim(*frame["box"][0])
+        ax.set_ylim(0, max(frame["y"] + frame["radius"]) + 1)
+        ax.set_aspect("equal")
+        deflate = profile["cases"][case].get("set", {}).get("deflate", 1)
+        ax.set_title(f"{case}: F = {f:g}, D+ = {dplus:g}, deflate {deflate:g} T, "
+                     f"{engine}, seed {s}", fontsize=9)
+        ax.legend(fontsize=7, loc="lower right")
+    written = []
+    to.mkdir(parents=True, exist_ok=True)
+    for fmt in formats:
+        path = to / f"sweep_free_surface_snapshot.{fmt}"
+        fig.savefig(path, dpi=120, bbox_inches="tight")
+        written.append(path)
+    plt.close(fig)
+    return written
+
+
+def read_csv_meta(path):
+    meta = {}
+    try:
+        with open(path) as fh:
+            for line in fh:
+                if not line.startswith("#"):
+                    break
+                key, _, value = line[1:].strip().partition(" ")
+                meta[key] = value
+    except OSError:
+        pass
+    return meta
