@@ -33,6 +33,7 @@ def profile_file(tmp_path, strokes=2, frequencies=(2.0,), seeds=(1,), engines=No
     p = json.loads((sweep.PROFILES / "quick.json").read_text())
     p.update(name="tiny", dplus=[6], frequencies=list(frequencies), strokes=strokes,
              discard=0, seeds=list(seeds))
+    p.pop("trace")
     p["cases"] = {"bulk": dict(p["cases"]["bulk"])}
     p["engines"] = {"edmd": {"tc": 0.001}, "lammps": {"preset": "medium"}}
     p["engines_default"] = engines or ["edmd"]
@@ -196,6 +197,7 @@ def test_free_surface_snapshot_and_drift(tmp_path):
     """Figure 5 from a free-surface run and its fast-deflation twin (sharing one bed)."""
     p = json.loads((sweep.PROFILES / "quick.json").read_text())
     p.update(name="tiny_free", dplus=[6], frequencies=[2.0], strokes=1, discard=0, seeds=[1])
+    p.pop("trace")
     for c in ("free_surface", "free_surface_deflate"):
         p["cases"][c].update(dplus=[6], frequencies=[2.0])
     del p["cases"]["bulk"]
@@ -220,3 +222,38 @@ def test_free_surface_snapshot_and_drift(tmp_path):
                     "--to", str(tmp_path / "figs")], timeout=300)
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert (tmp_path / "figs" / "sweep_free_surface_snapshot.png").stat().st_size > 5000
+
+
+@pytest.mark.parametrize("engine", ["edmd_tc0.001", "lammps_medium"])
+def test_power_trace_adds_up_to_the_stroke_work(tmp_path, engine):
+    """Figure 4's windows: their work sums to the stroke file's per-disk work of
+    the same stroke (reference: the engine's one work tally; the windows only
+    cut it in time, so the sums agree to rounding, 1e-9 relative)."""
+    p = json.loads((sweep.PROFILES / "quick.json").read_text())
+    p.update(name="tiny_trace", dplus=[6], frequencies=[2.0], seeds=[1])
+    p["cases"] = {"bulk": dict(p["cases"]["bulk"])}
+    p["engines"] = {"edmd": {"tc": 0.001}, "lammps": {"preset": "medium"}}
+    p["trace"] = {"case": "bulk", "dplus": 6, "frequency": 2.0, "seed": 1, "warm": 1,
+                  "samples": 5}
+    prof = tmp_path / "trace.json"
+    prof.write_text(json.dumps(p))
+    out = tmp_path / "out"
+    place_bed(out)
+    proc = run_cli(["trace", "--profile", str(prof), "--engine-setting", engine,
+                    "--out", str(out)], timeout=600)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    from sandswim.crosscheck import read_csv
+    from sandswim.strokes import read_strokes
+    from sandswim.sweep import trace
+    path = out / trace.trace_file(sweep.load_profile(prof), engine)
+    rows = read_csv(path)
+    assert len(rows) == 20 and [r["phase"] for r in rows[::5]] == [1, 2, 3, 4]
+    folder = path.with_suffix("")
+    s = read_strokes(folder / ("strokes.edmd" if engine.startswith("edmd") else "strokes.txt"))
+    k = list(s["stroke"]).index(2)
+    for disk, key in (("A", "P_A"), ("P", "P_P")):
+        want = sum(s[f"W{disk}_{ph}"][k] for ph in "ABCD")
+        got = sum(r[key] * (r["t1"] - r["t0"]) for r in rows)
+        assert got == pytest.approx(want, rel=1e-9, abs=1e-9 * abs(s["W"][k]))
+    written = trace.plot({engine: path}, tmp_path / "figs")
+    assert written[0].stat().st_size > 5000

@@ -145,6 +145,14 @@ def _check_profile(p, name):
             for v in scope.get(key, []):
                 if v not in p[key]:
                     bad(f"{where}.{key}", v, f"is not in the profile's {key} {p[key]}")
+    if "trace" in p:
+        tr = p["trace"]
+        if tr.get("case") not in p["cases"]:
+            bad("trace.case", tr.get("case"), "is not a case of the profile")
+        if tr.get("dplus") not in p["dplus"]:
+            bad("trace.dplus", tr.get("dplus"), f"is not in the profile's dplus {p['dplus']}")
+        if not (isinstance(tr.get("frequency"), (int, float)) and tr["frequency"] > 0):
+            bad("trace.frequency", tr.get("frequency"), "must be a positive number")
     for case, c in p["cases"].items():
         if "bed" in c and c["bed"] not in p["cases"]:
             bad(f"cases.{case}.bed", c["bed"], "is not a case of the profile")

@@ -24,7 +24,7 @@ def _run_parser(p):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] not in ("run", "point", "bed", "gather", "figures"):
+    if not argv or argv[0] not in ("run", "point", "bed", "gather", "figures", "trace"):
         argv = ["run", *argv]
     ap = argparse.ArgumentParser(prog="python3 -m sandswim sweep", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -53,6 +53,9 @@ def main(argv=None):
     _run_parser(p)
     p.add_argument("--allow-missing", action="store_true",
                    help="write CASE.partial.csv when runs are missing")
+    p = sub.add_parser("trace", help="the profile's power/velocity trace in one engine (a job)")
+    _run_parser(p)
+    p.add_argument("--engine-setting", required=True, help="e.g. edmd_tc0.001, lammps_medium")
     p = sub.add_parser("figures", help="the figures from the tables (PNG and PDF)")
     _run_parser(p)
     p.add_argument("--to", default="docs/figures", help="folder for the figures")
@@ -63,6 +66,11 @@ def main(argv=None):
             extra = a.snakemake_args[1:] if a.snakemake_args[:1] == ["--"] else a.snakemake_args
             return sweep(profile, a.case, a.engines, a.out, a.cores, a.cluster, a.dry_run, extra)
         out = a.out or "."
+        if a.cmd == "trace":
+            from . import trace
+            parse_setting(a.engine_setting)
+            print(trace.run_trace(profile, a.engine_setting, out))
+            return 0
         if a.cmd == "figures":
             from . import default_out, figures
             import pathlib
@@ -78,6 +86,16 @@ def main(argv=None):
                     print(path)
             if "free_surface" in profile["cases"]:
                 for path in figures.snapshot(profile, folder, a.to):
+                    print(path)
+            if "trace" in profile:
+                from . import setting_name, trace
+                files = {}
+                for e in a.engines or profile.get("engines_default") or profile["engines"]:
+                    f = folder / trace.trace_file(profile, setting_name(profile, e))
+                    if not f.exists():
+                        raise SweepError(f"figure 4 needs the trace {f}: run the sweep first")
+                    files[setting_name(profile, e)] = f
+                for path in trace.plot(files, a.to):
                     print(path)
             return 0
         if a.cmd == "point":
