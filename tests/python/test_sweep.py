@@ -257,3 +257,49 @@ def test_power_trace_adds_up_to_the_stroke_work(tmp_path, engine):
         assert got == pytest.approx(want, rel=1e-9, abs=1e-9 * abs(s["W"][k]))
     written = trace.plot({engine: path}, tmp_path / "figs")
     assert written[0].stat().st_size > 5000
+
+
+def test_claims_on_a_table_with_known_answers(tmp_path):
+    """The claims' tests on a table made from a formula whose answers are known:
+    dx = 0.5 D+/(1 + (F/2)^2) (so V = dx F/D+ is linear at low F, peaks at F = 2),
+    W = S (1 + 0.02/F + 0.3 F) (a minimum at F = sqrt(0.02/0.3) = 0.26, a finite
+    limit), SEM 1 % (reference: the formula)."""
+    from sandswim.crosscheck import write_csv
+    from sandswim.sweep import claims
+    fs = [0.0125, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0]
+    header = ["engine", "dplus", "F", "period"]
+    for o in sweep.OBSERVABLES:
+        header += [o, f"{o}_sem"]
+    rows = []
+    for d in (4.0, 6.0):
+        s = math.pi * d * d / 4
+        for f in fs:
+            dx = 0.5 * d / (1 + (f / 2) ** 2)
+            w = s * (1 + 0.02 / f + 0.3 * f)
+            v = dx * f / d
+            vals = {"dx": dx, "W": w, "V": v, "E": s * dx / w, "WP_A": 0.1 * s, "WP_B": -0.05 * s,
+                    "dy": 0.0}
+            row = ["edmd_tc0.001", d, f, d / (4 * f)]
+            for o in sweep.OBSERVABLES:
+                x = vals.get(o, 1.0)
+                row += [x, abs(x) * 0.01]
+            rows.append(row)
+    path = tmp_path / "bulk.csv"
+    write_csv(path, header, rows)
+    got = {(c, src.split("D+ = ")[1][:1]): (num, verdict) for c, num, verdict, src in
+           claims.claims({"bulk": path})}
+    assert got[("V is linear in F at low F (slope of log V on log F is 1)", "4")][1] == "agrees"
+    assert got[("V has a maximum, then falls", "4")][1] == "agrees"
+    assert "F = 2 " in got[("V has a maximum, then falls", "4")][0]
+    assert got[("W has a minimum at a low, non-zero F", "4")][1] == "agrees"
+    assert "F = 0.25" in got[("W has a minimum at a low, non-zero F", "4")][0]
+    assert got[("E has its maximum at a lower F than V, in the no-slip regime", "6")][1] == "agrees"
+    assert got[("dx ∝ D+ across sizes", "4")][1] == "agrees"
+    assert got[("W ∝ S across sizes", "4")][1] == "agrees"
+    # a curve without a maximum is not taken for one
+    flat = [r[:] for r in rows]
+    for r in flat:
+        r[header.index("V")] = r[header.index("F")]      # V = F: no maximum
+    write_csv(path, header, flat)
+    got = {c: verdict for c, num, verdict, src in claims.claims({"bulk": path})}
+    assert got["V has a maximum, then falls"].startswith("not reached")

@@ -24,7 +24,7 @@ def _run_parser(p):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] not in ("run", "point", "bed", "gather", "figures", "trace"):
+    if not argv or argv[0] not in ("run", "point", "bed", "gather", "figures", "trace", "claims"):
         argv = ["run", *argv]
     ap = argparse.ArgumentParser(prog="python3 -m sandswim sweep", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -56,6 +56,8 @@ def main(argv=None):
     p = sub.add_parser("trace", help="the profile's power/velocity trace in one engine (a job)")
     _run_parser(p)
     p.add_argument("--engine-setting", required=True, help="e.g. edmd_tc0.001, lammps_medium")
+    p = sub.add_parser("claims", help="the paper's claims measured on the tables (Markdown)")
+    _run_parser(p)
     p = sub.add_parser("figures", help="the figures from the tables (PNG and PDF)")
     _run_parser(p)
     p.add_argument("--to", default="docs/figures", help="folder for the figures")
@@ -66,6 +68,21 @@ def main(argv=None):
             extra = a.snakemake_args[1:] if a.snakemake_args[:1] == ["--"] else a.snakemake_args
             return sweep(profile, a.case, a.engines, a.out, a.cores, a.cluster, a.dry_run, extra)
         out = a.out or "."
+        if a.cmd == "claims":
+            from . import claims, default_out
+            import pathlib
+            folder = pathlib.Path(a.out) if a.out else default_out(profile)
+            tables = {}
+            for case in profile["cases"]:
+                for name in (f"{case}.csv", f"{case}.partial.csv"):
+                    if (folder / "tables" / name).exists():
+                        tables[case] = folder / "tables" / name
+                        break
+            if not tables:
+                raise SweepError(f"no table under {folder / 'tables'}: run the sweep first")
+            print(claims.markdown(claims.claims(tables),
+                                  f"python3 -m sandswim sweep claims --profile {a.profile}"))
+            return 0
         if a.cmd == "trace":
             from . import trace
             parse_setting(a.engine_setting)

@@ -1,0 +1,170 @@
+"""The paper's claims, each measured on a sweep's table (``docs/results.md``).
+
+    python3 -m sandswim.sweep claims --profile quick [--out results/sweep/quick]
+
+prints a Markdown table: the claim, our number with its error bar, the
+verdict, which engine and setting produced it.  Each test is a small,
+stated computation on ``tables/CASE.csv`` (mean +- SEM per engine, D+, F);
+errors are propagated from the SEMs to first order, or bootstrapped where a
+location (an arg max) is asked for.  A claim that the table cannot test
+(a grid too coarse, a missing D+) says so instead of a verdict.
+"""
+
+import math
+
+import numpy as np
+
+from ..crosscheck import read_csv
+
+RNG_SEED = 12345        # the bootstrap's seed: the page is reproducible
+BOOT = 2000
+
+
+def curves(rows):
+    """{(engine, dplus): {F: row}}."""
+    out = {}
+    for r in rows:
+        out.setdefault((r["engine"], float(r["dplus"])), {})[float(r["F"])] = r
+    return out
+
+
+def _arrays(curve, key):
+    fs = np.array(sorted(curve))
+    return fs, np.array([curve[f][key] for f in fs]), np.array([curve[f][key + "_sem"]
+                                                                for f in fs])
+
+
+def loglog_slope(f, y, e):
+    """Weighted least-squares slope of log y against log f, and its standard error.
+
+    Example:
+        >>> s, err = loglog_slope(np.array([1., 2., 4.]), np.array([3., 6., 12.]),
+        ...                       np.array([.03, .06, .12]))
+        >>> round(s, 9), err < 1e-6
+        (1.0, True)
+    """
+    ok = (y > 0) & np.isfinite(e)
+    x, ly = np.log(f[ok]), np.log(y[ok])
+    w = 1.0 / np.maximum((e[ok] / y[ok]) ** 2, 1e-30)
+    xm, ym = np.average(x, weights=w), np.average(ly, weights=w)
+    sxx = np.sum(w * (x - xm) ** 2)
+    slope = np.sum(w * (x - xm) * (ly - ym)) / sxx
+    resid = ly - ym - slope * (x - xm)
+    dof = max(len(x) - 2, 1)
+    # the error from the SEMs, scaled up by the fit's own scatter when it is larger
+    chi2 = float(np.sum(w * resid ** 2) / dof)
+    return float(slope), float(math.sqrt(max(chi2, 1.0) / sxx))
+
+
+def boot_argmax(f, y, e, sign=1.0, n=BOOT):
+    """The F of the largest (sign=-1: smallest) y, and how often each F wins
+    when every point is redrawn within its SEM (a normal bootstrap)."""
+    rng = np.random.default_rng(RNG_SEED)
+    draws = y[None, :] + rng.standard_normal((n, len(y))) * np.nan_to_num(e)[None, :]
+    wins = np.bincount(np.argmax(sign * draws, axis=1), minlength=len(y)) / n
+    return float(f[int(np.argmax(sign * y))]), wins
+
+
+def _fmt(x, e=None, digits=3):
+    if e is None or not np.isfinite(e):
+        return f"{x:.{digits}g}"
+    return f"{x:.{digits}g} ± {e:.2g}"
+
+
+def claims(tables, low_f=0.1):
+    """[(claim, our number, verdict, source)] from {case: table path}."""
+    out = []
+    bulk = curves(read_csv(tables["bulk"])) if "bulk" in tables else {}
+    for (engine, dplus), c in sorted(bulk.items()):
+        src = f"bulk, {engine}, D+ = {dplus:g}"
+        f, v, ve = _arrays(c, "V")
+        _, dx, dxe = _arrays(c, "dx")
+        low = f <= low_f
+        if low.sum() >= 3:
+            s, se = loglog_slope(f[low], v[low], ve[low])
+            verdict = "agrees" if abs(s - 1.0) <= 2 * se else "differs"
+            out.append(("V is linear in F at low F (slope of log V on log F is 1)",
+                        f"slope {_fmt(s, se)} for F <= {low_f:g}", verdict, src))
+            cv = float(np.std(dx[low], ddof=1) / np.mean(dx[low]))
+            out.append(("... with a constant displacement per stroke",
+                        f"dx {_fmt(np.mean(dx[low]))} (spread {cv:.0%} over {low.sum()} F)",
+                        "agrees" if cv < 0.2 else "differs", src))
+        else:
+            out.append(("V is linear in F at low F", f"only {low.sum()} F <= {low_f:g}",
+                        "not tested", src))
+        fmax, wins = boot_argmax(f, v, ve)
+        k = int(np.argmax(v))
+        interior = 0 < k < len(f) - 1
+        drop = (v[k] - v[-1]) / v[k]
+        drop_e = math.hypot(ve[k], ve[-1]) / v[k]
+        out.append(("V has a maximum, then falls",
+                    f"max at F = {fmax:g} (bootstrap {wins[k]:.0%}); V falls {_fmt(100 * drop, 100 * drop_e, 2)} % "
+                    f"by F = {f[-1]:g}",
+                    "agrees" if interior and drop > 2 * drop_e else
+                    ("not reached: V still rises at the largest F" if not interior else "differs"),
+                    src))
+        _, eff, effe = _arrays(c, "E")
+        fe, ewins = boot_argmax(f, eff, effe)
+        ke = int(np.argmax(eff))
+        out.append(("E has its maximum at a lower F than V, in the no-slip regime",
+                    f"E max at F = {fe:g} (bootstrap {ewins[ke]:.0%}), V max at F = {fmax:g}",
+                    "agrees" if fe < fmax else "differs", src))
+        _, w, we = _arrays(c, "W")
+        s_area = math.pi * dplus * dplus / 4.0
+        kmin = int(np.argmin(w))
+        fmin, mwins = boot_argmax(f, w, we, sign=-1.0)
+        out.append(("W has a finite quasi-static limit",
+                    f"W/S at the lowest F = {f[0]:g}: {_fmt(w[0] / s_area, we[0] / s_area)}",
+                    "agrees" if w[0] > 3 * we[0] else "differs", src))
+        out.append(("W has a minimum at a low, non-zero F",
+                    f"min W/S {_fmt(w[kmin] / s_area, we[kmin] / s_area)} at F = {fmin:g} "
+                    f"(bootstrap {mwins[kmin]:.0%}); W/S at F = {f[0]:g}: {_fmt(w[0] / s_area)}",
+                    "agrees" if 0 < kmin < len(f) - 1 and w[0] - w[kmin] > 2 * math.hypot(
+                        we[0], we[kmin]) else "differs", src))
+        kw = int(np.argmax(w))
+        out.append(("W has a peak near the velocity maximum",
+                    f"W max at F = {f[kw]:g}, V max at F = {fmax:g}",
+                    "agrees" if abs(math.log(f[kw] / fmax)) <= math.log(2.5) else "differs", src))
+        for key, name in (("WP_A", "anchoring (posterior, A)"), ("WP_B", "deflating (posterior, B)")):
+            _, y, ye = _arrays(c, key)
+            near = (f >= 0.5 * low_f) & (f <= 2 * low_f)
+            below = f < 0.5 * low_f
+            if near.sum() and below.sum():
+                a, b = np.mean(y[below]), np.mean(y[near])
+                rel = (b - a) / abs(a) if a else float("nan")
+                out.append((f"The {name} work approaches a static limit near F = 0.1",
+                            f"{name}: {_fmt(a)} for F < {0.5 * low_f:g}, {_fmt(b)} near 0.1 "
+                            f"({rel:+.0%})",
+                            "agrees" if abs(rel) < 0.15 else "differs", src))
+    # sizes: dx ~ D+, W ~ S
+    by_engine = {}
+    for (engine, dplus), c in bulk.items():
+        by_engine.setdefault(engine, {})[dplus] = c
+    for engine, sizes in sorted(by_engine.items()):
+        if len(sizes) < 2:
+            continue
+        d0, d1 = sorted(sizes)[:2]
+        common = sorted(set(sizes[d0]) & set(sizes[d1]))
+        low = [f for f in common if f <= low_f] or common
+        r_dx = [sizes[d1][f]["dx"] / sizes[d0][f]["dx"] for f in low]
+        r_w = [sizes[d1][f]["W"] / sizes[d0][f]["W"] for f in low]
+        m_dx, e_dx = np.mean(r_dx), np.std(r_dx, ddof=1) / math.sqrt(len(r_dx)) if len(r_dx) > 1 \
+            else float("nan")
+        m_w, e_w = np.mean(r_w), np.std(r_w, ddof=1) / math.sqrt(len(r_w)) if len(r_w) > 1 \
+            else float("nan")
+        src = f"bulk, {engine}, D+ = {d0:g} and {d1:g}, F <= {low_f:g}"
+        out.append(("dx ∝ D+ across sizes", f"dx ratio {_fmt(m_dx, e_dx)} (D+ ratio {d1 / d0:g})",
+                    "agrees" if abs(m_dx - d1 / d0) <= max(2 * e_dx, 0.1 * d1 / d0) else "differs",
+                    src))
+        out.append(("W ∝ S across sizes", f"W ratio {_fmt(m_w, e_w)} (S ratio {(d1 / d0) ** 2:g})",
+                    "agrees" if abs(m_w - (d1 / d0) ** 2) <= max(2 * e_w, 0.1 * (d1 / d0) ** 2)
+                    else "differs", src))
+    return out
+
+
+def markdown(rows, command):
+    lines = ["| claim of the paper | our number | verdict | engine, setting |",
+             "|---|---|---|---|"]
+    lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
+    lines += ["", f"Regenerate: `{command}`"]
+    return "\n".join(lines)
