@@ -19,6 +19,7 @@
 #include "fix_wall_lid.h"
 
 #include "contact.h"
+#include "contact_time.h"
 #include "ledger.h"
 #include "outputs.h"
 #include "paper.h"
@@ -58,10 +59,6 @@ constexpr double RESTART_VERSION = 2.0;
 constexpr double BOND_WARN_FRACTION = 0.1;     // warn above this fraction of 2/omega
 constexpr double MIN_STEPS_PER_PHASE = 4.0;    // a phase of fewer timesteps is refused
 constexpr double CUTOFF_WARN_FACTOR = 1.05;    // warn if disk pair cutoffs exceed the bed's by more
-// the swimmer-grain contact: an error past the stability limit 2/omega of
-// velocity Verlet, a warning below this many steps per contact time (the
-// presets resolve the grain-grain contact in 150, potentials/README.md)
-constexpr double MIN_STEPS_PER_CONTACT = 20.0;
 // the first run's start: a bond length off L0 by more than this fraction
 // warns; beyond this factor outside [L0-, L0+] it is refused
 constexpr double BOND_START_WARN = 0.05;
@@ -662,8 +659,8 @@ void FixSwimmer::check_timestep()
 /* ----------------------------------------------------------------------
    velocity Verlet on the swimmer-grain contact, as on the bond: error past
    dt = 2/omega, omega = sqrt(kn/meff), warning below MIN_STEPS_PER_CONTACT
-   steps per contact time (HookeContact::contact_time), meff of the lightest
-   disk (at D-) and the lightest grain
+   steps per contact time (the shared check of contact_time.h), meff of the
+   lightest disk (at D-) and the lightest grain
 ------------------------------------------------------------------------- */
 
 void FixSwimmer::check_contact_timestep()
@@ -673,27 +670,14 @@ void FixSwimmer::check_contact_timestep()
   const double mdisk =
       sandswim::swimmer_disk_mass(mass_rule, density, p, 0, p.dminus, domain->dimension);
   const double meff = sandswim::effective_mass(mdisk, grain_mass_min);
-  const double omega = sqrt(kn / meff);
-  const double limit = 2.0 / omega;
-  const double contact_time = sandswim::HookeContact{kn, eta}.contact_time(meff);
-  const double dt_advised = contact_time / MIN_STEPS_PER_CONTACT;
-  const double dt = update->dt;
-  if (dt >= limit)
-    error->all(FLERR,
-               "Fix swimmer: timestep {} exceeds the stability limit {} of the swimmer-grain "
-               "contact (2/omega, omega = sqrt(kn/meff), kn = {}, meff = {} of the lightest "
-               "disk, mass {}, and the lightest grain, mass {}): use a timestep of at most {} "
-               "(contact time {} / {}) or a smaller kn",
-               dt, limit, kn, meff, mdisk, grain_mass_min, dt_advised, contact_time,
-               MIN_STEPS_PER_CONTACT);
-  if (contact_time < MIN_STEPS_PER_CONTACT * dt && comm->me == 0)
+  const auto check = sandswim::contact_timestep(kn, eta, meff, update->dt);
+  const std::string masses = fmt::format(
+      "of the lightest disk, mass {}, and the lightest grain, mass {}", mdisk, grain_mass_min);
+  if (check.unstable())
+    error->all(FLERR, "Fix swimmer: " + check.unstable_text("swimmer-grain contact", masses));
+  if (check.under_resolved() && comm->me == 0)
     error->warning(FLERR,
-                   "Fix swimmer: timestep {} resolves the swimmer-grain contact time {} in "
-                   "{} steps, fewer than {} (kn = {}, meff = {} of the lightest disk, mass {}, "
-                   "and the lightest grain, mass {}): use a timestep of at most {} or a "
-                   "smaller kn",
-                   dt, contact_time, contact_time / dt, MIN_STEPS_PER_CONTACT, kn, meff, mdisk,
-                   grain_mass_min, dt_advised);
+                   "Fix swimmer: " + check.under_resolved_text("swimmer-grain contact", masses));
 }
 
 /* ----------------------------------------------------------------------

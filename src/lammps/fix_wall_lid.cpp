@@ -18,6 +18,7 @@
 #include "fix_wall_lid.h"
 
 #include "contact.h"
+#include "contact_time.h"
 #include "paper.h"
 #include "restart_fields.h"
 
@@ -47,9 +48,6 @@ static constexpr double DEFAULT_DENSITY = sandswim::PaperDefaults::LID_LINE_DENS
 // (before: the four fields alone, which this version refuses)
 static constexpr double RESTART_VERSION = 1.0;
 static constexpr double BIG_TOP = 1.0e300;    // "no atom" marker in max reductions
-// the lid-atom contact: an error past the stability limit 2/omega of velocity
-// Verlet, a warning below this many steps per contact time (as fix swimmer's)
-static constexpr double MIN_STEPS_PER_CONTACT = 20.0;
 
 /* ---------------------------------------------------------------------- */
 
@@ -287,7 +285,7 @@ void FixWallLid::init()
 /* ----------------------------------------------------------------------
    velocity Verlet on the lid-atom contact: error past dt = 2/omega,
    omega = sqrt(kn/meff), warning below MIN_STEPS_PER_CONTACT steps per
-   contact time (HookeContact::contact_time), meff of the lightest atom of
+   contact time (the shared check of contact_time.h), meff of the lightest atom of
    the group and the lid (the atom's mass alone for a fixed lid)
 ------------------------------------------------------------------------- */
 
@@ -306,24 +304,12 @@ void FixWallLid::check_timestep()
   MPI_Allreduce(&mmin, &mmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
   if (mmin_all == BIG_TOP) return;
   const double meff = mode == FIXED ? mmin_all : sandswim::effective_mass(mmin_all, mass);
-  const double omega = sqrt(kn / meff);
-  const double limit = 2.0 / omega;
-  const double contact_time = sandswim::HookeContact{kn, eta}.contact_time(meff);
-  const double dt_advised = contact_time / MIN_STEPS_PER_CONTACT;
-  if (dt >= limit)
-    error->all(FLERR,
-               "Fix wall/lid: timestep {} exceeds the stability limit {} of the lid contact "
-               "(2/omega, omega = sqrt(kn/meff), kn = {}, meff = {} of the lightest atom, mass "
-               "{}, and the lid): use a timestep of at most {} (contact time {} / {}) or a "
-               "smaller kn",
-               dt, limit, kn, meff, mmin_all, dt_advised, contact_time, MIN_STEPS_PER_CONTACT);
-  if (contact_time < MIN_STEPS_PER_CONTACT * dt && comm->me == 0)
-    error->warning(FLERR,
-                   "Fix wall/lid: timestep {} resolves the lid contact time {} in {} steps, "
-                   "fewer than {} (kn = {}, meff = {} of the lightest atom, mass {}, and the "
-                   "lid): use a timestep of at most {} or a smaller kn",
-                   dt, contact_time, contact_time / dt, MIN_STEPS_PER_CONTACT, kn, meff, mmin_all,
-                   dt_advised);
+  const auto check = sandswim::contact_timestep(kn, eta, meff, dt);
+  const std::string masses = fmt::format("of the lightest atom, mass {}, and the lid", mmin_all);
+  if (check.unstable())
+    error->all(FLERR, "Fix wall/lid: " + check.unstable_text("lid contact", masses));
+  if (check.under_resolved() && comm->me == 0)
+    error->warning(FLERR, "Fix wall/lid: " + check.under_resolved_text("lid contact", masses));
 }
 
 /* ---------------------------------------------------------------------- */
