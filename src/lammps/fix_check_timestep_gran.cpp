@@ -46,10 +46,13 @@ using namespace FixConst;
 
 namespace {
 
-constexpr double DEFAULT_OVERLAP = 0.1;    // of the smaller radius (5% of its diameter)
-constexpr double DEFAULT_TRAVEL = 0.1;     // of the smallest radius, per step
+// of the smaller radius (10% of its diameter): the medium preset's bed under
+// the paper's lid reaches 0.08 (examples/bulk), the soft preset's about 0.4
+constexpr double DEFAULT_OVERLAP = 0.2;
+constexpr double DEFAULT_TRAVEL = 0.1;    // of the smallest radius, per step
 // with action warn, a value this many times past its bound is an error all
-// the same (an overlap of half the smaller radius with the default bound)
+// the same (with the defaults: an overlap as deep as the smaller radius, a
+// step of half the smallest radius)
 constexpr double HARD_FACTOR = 5.0;
 // a criterion warns again in a run once its value has doubled (halved, for
 // the steps per contact) since its last warning
@@ -109,7 +112,7 @@ double finite_number(LAMMPS *lmp, const std::string &key, const char *text)
 FixCheckTimestepGran::FixCheckTimestepGran(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), min_steps(sandswim::MIN_STEPS_PER_CONTACT),
     overlap_bound(DEFAULT_OVERLAP), travel_bound(DEFAULT_TRAVEL), action_error(0), user_law(0),
-    user_kn(0.0), user_eta(0.0), pair_granular(0), said_no_list(0)
+    user_kn(0.0), user_eta(0.0), pair_granular(0), said_pair(0), said_no_list(0)
 {
   if (narg < 4)
     error->all(FLERR, "Fix check/timestep/gran: needs N, the number of steps between checks "
@@ -194,7 +197,8 @@ void FixCheckTimestepGran::init()
   if (!atom->radius_flag)
     error->all(FLERR, "Fix check/timestep/gran: needs per-atom radii (atom_style sphere)");
   pair_granular = force->pair && force->pair_style && strcmp(force->pair_style, "granular") == 0;
-  if (user_law || comm->me != 0) return;
+  if (user_law || said_pair || comm->me != 0) return;
+  said_pair = 1;
   if (!pair_granular) {
     error->warning(FLERR,
                    "Fix check/timestep/gran {}: pair style {} is not granular: the contact "

@@ -58,7 +58,8 @@ class FixCheckTimestepGran : public Fix {
   std::vector<int> pair_law_known;    // per type pair (i*(ntypes+1)+j): 1 = Hooke, checked
   double values[NOUTPUTS];
   double warned[NCRITERIA];    // the value of the last warning (0: none this run)
-  int said_no_list;
+  int said_pair;       // the pair style's laws were reported (once per fix)
+  int said_no_list;    // "no neighbor list" was said (once per fix)
 
   void check();
   void check_contact_times();

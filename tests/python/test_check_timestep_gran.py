@@ -149,7 +149,7 @@ def test_the_hard_preset_at_ten_times_its_timestep_is_named(tmp_path):
     assert len(rows) == 6
     for row in rows:
         assert row[1] == pytest.approx(tc / HARD["dt_preset"], rel=1e-12)
-        assert row[2] < 0.1 and row[3] < 0.1        # overlaps and travel within the bounds
+        assert row[2] < 0.2 and row[3] < 0.1        # overlaps and travel within the bounds
 
 
 def test_a_timestep_past_the_stability_limit_is_an_error_even_with_action_warn(tmp_path):
@@ -201,15 +201,15 @@ run 300
 """
 
 OVERLAP_MSG = (NAME + r": step (\d+): atoms 1 and 2 \(types 2 and 2\) overlap by (\S+), (\S+) of "
-               r"the smaller radius 0\.425, more than 0\.1: the contact is too soft for its load "
+               r"the smaller radius 0\.425, more than 0\.2: the contact is too soft for its load "
                r"or impact, or the timestep too large for it: use a stiffer contact, kn of at "
                r"least (\S+) for this pair instead of 1000000 .* with a timestep of at most (\S+) ")
 
 
 def test_an_impact_too_fast_for_the_preset_names_the_step_the_atoms_and_the_overlap(tmp_path):
-    # two grains of d 0.85 head-on at 2 x 60: the hard preset's contact reaches
-    # about 0.12 of the radius, past the bound 0.1 at one step of the contact
-    text = COLLISION.format(potentials=POTENTIALS, v=60, keywords="")
+    # two grains of d 0.85 head-on at 2 x 110: the hard preset's contact reaches
+    # about 0.23 of the radius, past the bound 0.2 at one step of the contact
+    text = COLLISION.format(potentials=POTENTIALS, v=110, keywords="")
     proc = run_lammps(text, tmp_path)
     warnings = guard_lines(proc, "WARNING")
     assert len(warnings) == 1, warnings
@@ -218,33 +218,33 @@ def test_an_impact_too_fast_for_the_preset_names_the_step_the_atoms_and_the_over
     step, overlap, ratio = int(m.group(1)), float(m.group(2)), float(m.group(3))
     rows = {int(r[0]): r for r in thermo_rows(proc.stdout, 5)}
     # the first step past the bound, by the fix's own per-step vector ...
-    assert step == min(s for s, r in rows.items() if r[1] > 0.1)
+    assert step == min(s for s, r in rows.items() if r[1] > 0.2)
     # ... and the overlap of the positions at that step
     assert overlap == pytest.approx(rows[step][3], rel=1e-12)
     assert ratio == pytest.approx(overlap / 0.425, rel=1e-12)
     assert (rows[step][4], rows[step][5]) == (1, 2)
     kn_new = float(m.group(4))
-    assert kn_new == pytest.approx(1.0e6 * ratio / 0.1, rel=1e-12)
+    assert kn_new == pytest.approx(1.0e6 * ratio / 0.2, rel=1e-12)
     assert float(m.group(5)) == pytest.approx(HARD["dt_preset"] * math.sqrt(1.0e6 / kn_new),
                                               rel=1e-12)
 
     # action error: the run ends at that step with that message
-    proc = run_lammps(COLLISION.format(potentials=POTENTIALS, v=60, keywords="action error"),
+    proc = run_lammps(COLLISION.format(potentials=POTENTIALS, v=110, keywords="action error"),
                       tmp_path, check=False)
     assert proc.returncode != 0
     e = re.search(OVERLAP_MSG, error_line(proc))
     assert e, error_line(proc)
     assert int(e.group(1)) == step and float(e.group(2)) == overlap
 
-    # an overlap 5 times the bound (0.5 of the radius) is an error with action warn too
-    proc = run_lammps(COLLISION.format(potentials=POTENTIALS, v=400, keywords=""), tmp_path,
+    # an overlap 5 times the bound (the radius) is an error with action warn too
+    proc = run_lammps(COLLISION.format(potentials=POTENTIALS, v=700, keywords=""), tmp_path,
                       check=False)
     assert proc.returncode != 0
     e = re.search(NAME + r": step (\d+): atoms 1 and 2 \(types 2 and 2\) overlap by \S+, (\S+) of",
                   error_line(proc))
     assert e, error_line(proc)
-    assert float(e.group(2)) >= 0.5
-    assert guard_lines(proc, "WARNING"), "the warning at 0.1 comes first"
+    assert float(e.group(2)) >= 1.0
+    assert guard_lines(proc, "WARNING"), "the warning at 0.2 comes first"
 
 
 # ---- (c) an atom too fast for the step -------------------------------------------------------------
