@@ -79,8 +79,7 @@ inline ContactTimestep contact_timestep(double kn, double eta, double meff, doub
   c.min_steps = min_steps;
   c.omega = std::sqrt(kn / meff);
   c.limit = 2.0 / c.omega;
-  c.contact_time =
-      0.5 * eta < 1.0 ? HookeContact{kn, eta}.contact_time(meff) : M_PI / c.omega;
+  c.contact_time = 0.5 * eta < 1.0 ? HookeContact{kn, eta}.contact_time(meff) : M_PI / c.omega;
   c.steps = c.contact_time / dt;
   c.dt_advised = c.contact_time / min_steps;
   return c;

@@ -110,13 +110,14 @@ double finite_number(LAMMPS *lmp, const std::string &key, const char *text)
 /* ---------------------------------------------------------------------- */
 
 FixCheckTimestepGran::FixCheckTimestepGran(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), min_steps(sandswim::MIN_STEPS_PER_CONTACT),
-    overlap_bound(DEFAULT_OVERLAP), travel_bound(DEFAULT_TRAVEL), action_error(0), user_law(0),
-    user_kn(0.0), user_eta(0.0), pair_granular(0), said_pair(0), said_no_list(0)
+    Fix(lmp, narg, arg), min_steps(sandswim::MIN_STEPS_PER_CONTACT), overlap_bound(DEFAULT_OVERLAP),
+    travel_bound(DEFAULT_TRAVEL), action_error(0), user_law(0), user_kn(0.0), user_eta(0.0),
+    pair_granular(0), said_pair(0), said_no_list(0)
 {
   if (narg < 4)
-    error->all(FLERR, "Fix check/timestep/gran: needs N, the number of steps between checks "
-                      "(fix ID group check/timestep/gran N keyword value ...)");
+    error->all(FLERR,
+               "Fix check/timestep/gran: needs N, the number of steps between checks "
+               "(fix ID group check/timestep/gran N keyword value ...)");
   if (!utils::is_integer(arg[3]))
     error->all(FLERR, "Fix check/timestep/gran: N {} must be a positive integer", arg[3]);
   nevery = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -309,11 +310,14 @@ void FixCheckTimestepGran::check_contact_times()
   const double *radius = atom->radius;
   const double *rmass = atom->rmass;
   const double *mass = atom->mass;
-  auto mass_of = [&](int i) { return rmass ? rmass[i] : mass[type[i]]; };
+  auto mass_of = [&](int i) {
+    return rmass ? rmass[i] : mass[type[i]];
+  };
 
   std::vector<double> mmin(ntypes + 1, BIG), mmin_all(ntypes + 1);
   for (int i = 0; i < nlocal; i++)
-    if ((mask[i] & groupbit) && radius[i] > 0.0) mmin[type[i]] = std::min(mmin[type[i]], mass_of(i));
+    if ((mask[i] & groupbit) && radius[i] > 0.0)
+      mmin[type[i]] = std::min(mmin[type[i]], mass_of(i));
   MPI_Allreduce(mmin.data(), mmin_all.data(), ntypes + 1, MPI_DOUBLE, MPI_MIN, world);
   std::vector<tagint> idmin(ntypes + 1, MAXTAGINT), idmin_all(ntypes + 1);
   for (int i = 0; i < nlocal; i++)
@@ -347,12 +351,12 @@ void FixCheckTimestepGran::check_contact_times()
   if (!found) return;
 
   const std::string contact = fmt::format("type {}-{} contact", wi, wj);
-  const std::string masses =
-      wi == wj ? fmt::format("of two of the lightest atoms of type {} (atom {}, mass {})", wi,
-                             idmin_all[wi], mmin_all[wi])
-               : fmt::format("of the lightest atoms of types {} and {} (atoms {} and {}, masses "
-                             "{} and {})",
-                             wi, wj, idmin_all[wi], idmin_all[wj], mmin_all[wi], mmin_all[wj]);
+  const std::string masses = wi == wj
+      ? fmt::format("of two of the lightest atoms of type {} (atom {}, mass {})", wi, idmin_all[wi],
+                    mmin_all[wi])
+      : fmt::format("of the lightest atoms of types {} and {} (atoms {} and {}, masses "
+                    "{} and {})",
+                    wi, wj, idmin_all[wi], idmin_all[wj], mmin_all[wi], mmin_all[wj]);
   if (worst.unstable())
     report(STEPS, worst.steps, true, worst.unstable_text(contact, masses));
   else if (worst.under_resolved())
@@ -407,8 +411,8 @@ void FixCheckTimestepGran::check_overlaps()
       const double rsmall = std::min(radius[i], radius[j]);
       const double ratio = delta / rsmall;
       const tagint lo = std::min(tag[i], tag[j]), hi = std::max(tag[i], tag[j]);
-      if (ratio > best || (ratio == best && ratio > 0.0 &&
-                           (lo < best_lo || (lo == best_lo && hi < best_hi)))) {
+      if (ratio > best ||
+          (ratio == best && ratio > 0.0 && (lo < best_lo || (lo == best_lo && hi < best_hi)))) {
         best = ratio;
         best_lo = lo;
         best_hi = hi;
@@ -523,8 +527,7 @@ void FixCheckTimestepGran::check_speeds()
    steps per contact, halved).  Every rank calls this with the same values.
 ------------------------------------------------------------------------- */
 
-void FixCheckTimestepGran::report(Criterion which, double value, bool hard,
-                                  const std::string &text)
+void FixCheckTimestepGran::report(Criterion which, double value, bool hard, const std::string &text)
 {
   const std::string message =
       fmt::format("Fix check/timestep/gran {}: step {}: {}", id, update->ntimestep, text);

@@ -40,9 +40,9 @@ class FixCheckTimestepGran : public Fix {
     OVERLAP,              // that largest overlap (distance)
     OVERLAP_ATOM_I,       // its pair's atom IDs, smaller first (0: none)
     OVERLAP_ATOM_J,
-    SPEED,                // largest |v| in the group
-    SPEED_ATOM,           // its atom ID (0: none)
-    CHECK_STEP,           // the step of the last check
+    SPEED,         // largest |v| in the group
+    SPEED_ATOM,    // its atom ID (0: none)
+    CHECK_STEP,    // the step of the last check
     NOUTPUTS
   };
 
@@ -51,15 +51,15 @@ class FixCheckTimestepGran : public Fix {
 
  private:
   double min_steps, overlap_bound, travel_bound;
-  int action_error;       // 1: a violated bound is an error; 0: a warning
-  int user_law;           // 1: kn and restitution given, used for every type pair
+  int action_error;    // 1: a violated bound is an error; 0: a warning
+  int user_law;        // 1: kn and restitution given, used for every type pair
   double user_kn, user_eta;
-  int pair_granular;      // the pair style is granular: its coefficients and list
+  int pair_granular;                  // the pair style is granular: its coefficients and list
   std::vector<int> pair_law_known;    // per type pair (i*(ntypes+1)+j): 1 = Hooke, checked
   double values[NOUTPUTS];
   double warned[NCRITERIA];    // the value of the last warning (0: none this run)
-  int said_pair;       // the pair style's laws were reported (once per fix)
-  int said_no_list;    // "no neighbor list" was said (once per fix)
+  int said_pair;               // the pair style's laws were reported (once per fix)
+  int said_no_list;            // "no neighbor list" was said (once per fix)
 
   void check();
   void check_contact_times();
