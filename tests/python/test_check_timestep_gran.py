@@ -388,6 +388,12 @@ def test_a_pair_style_that_is_not_granular_is_said_and_gives_zero(tmp_path):
     assert any(re.search(NAME + r": pair style gran/hooke is not granular: the contact times "
                          r"are not checked; give kn and restitution", w)
                for w in guard_lines(proc, "WARNING"))
+    # a pair style without a list of finite-size atoms: the overlaps are off, and said
+    proc = run_lammps(PAIRS.format(pair="pair_style zero 2.0\npair_coeff * *", dt=1e-5,
+                                   keywords=""), tmp_path)
+    assert any(re.search(NAME + r": pair style zero has no neighbor list of finite-size atoms "
+                         r"\(a granular pair style\): the overlaps are not checked", w)
+               for w in guard_lines(proc, "WARNING"))
 
 
 # ---- outputs: every N steps, fix ave/time, Python, and the atom arrays -------------------------------
