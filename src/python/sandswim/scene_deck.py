@@ -222,7 +222,11 @@ class Deck:
             f"kn {s.get('kn', '${kn_swimmer}')} &",
             f"                anterior {self.anterior} deflate ${{deflate}} " + " ".join(extra),
             "fix             integrate all nve/sphere disc",
-            "fix             twod all enforce2d"]
+            "fix             twod all enforce2d",
+            "# the DEM stability guard (docs/fix_check_timestep_gran.rst): every 1000 steps the",
+            "# timestep against each grain pair's contact time, the deepest overlap and the",
+            "# travel per step; a warning (an error past the hard limits) names what to change",
+            "fix             guard grains check/timestep/gran 1000"]
         if _number(s.get("gravity", "0")) > 0.0:
             lines.append(f"fix             gravity all gravity {s.get('gravity')} vector 0 -1 0")
         lines += ["fix             bottom all wall/gran granular hooke ${kn_wall} 0.0 damping "
