@@ -1,0 +1,305 @@
+"""The sweep on Snakemake (issue 11): plan, resume, extension, skip, gather.
+
+References: the stroke file's resume rule (``src/model/stroke_file.h``: a
+resumed run neither repeats nor drops a stroke) and determinism of the EDMD
+engine (a run extended from its checkpoint equals, in its first strokes, the
+run that stopped there: the same stroke rows byte for byte).  The runs are
+EDMD runs of the committed bulk bed (``examples/bulk/data.bulk``, D+ = 6)
+at F = 2 (a stroke is 3 time units, about a second of CPU each).
+"""
+
+import json
+import math
+import os
+import pathlib
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import BUILD, SOURCE, env_with_python
+
+sweep = pytest.importorskip("sandswim.sweep")
+pytest.importorskip("sandswim._edmd")
+
+if shutil.which("snakemake") is None:
+    pytest.skip("snakemake (Debian package) is not installed", allow_module_level=True)
+
+
+def profile_file(tmp_path, strokes=2, frequencies=(2.0,), seeds=(1,), engines=None):
+    p = json.loads((sweep.PROFILES / "quick.json").read_text())
+    p.update(name="tiny", dplus=[6], frequencies=list(frequencies), strokes=strokes,
+             discard=0, seeds=list(seeds))
+    p.pop("trace")
+    p["cases"] = {"bulk": dict(p["cases"]["bulk"])}
+    p["engines"] = {"edmd": {"tc": 0.001}, "lammps": {"preset": "medium"}}
+    p["engines_default"] = engines or ["edmd"]
+    path = tmp_path / "tiny.json"
+    path.write_text(json.dumps(p))
+    return path
+
+
+def place_bed(out, seed=1):
+    """The committed example bed stands in for the bed rule's output (D+ = 6)."""
+    beds = out / "beds"
+    beds.mkdir(parents=True, exist_ok=True)
+    for ext in ("", ".lmp"):
+        shutil.copy(SOURCE / "examples/bulk" / f"data.bulk{ext}",
+                    beds / f"bulk_D6_seed{seed}.data{ext}")
+
+
+def run_cli(args, **kw):
+    return subprocess.run([sys.executable, "-m", "sandswim", "sweep", *args],
+                          capture_output=True, text=True, env=env_with_python(), **kw)
+
+
+def test_profiles_load_and_plan():
+    for name in ("quick", "paper"):
+        p = sweep.load_profile(name)
+        pts = sweep.points(p)
+        # one run per case x engine x D+ x F x seed (each list narrowed by the
+        # case's and the engine's own), each its own result file
+        n = sum(len(sweep.grid_values(p, c, e, "dplus")) * len(sweep.grid_values(p, c, e, "seeds"))
+                * len(sweep.grid_values(p, c, e, "frequencies"))
+                for c in p["cases"] for e in p["engines_default"])
+        assert len(pts) == n == len({q.result for q in pts})
+    quick = sweep.load_profile("quick")
+    lammps = {(q.dplus, q.frequency) for q in sweep.points(quick, "bulk", ["lammps"])}
+    assert lammps == {(4.0, f) for f in quick["engines"]["lammps"]["frequencies"]}
+    # the fast-deflation case shares the free surface's beds
+    deflate = sweep.points(quick, "free_surface_deflate")[0]
+    assert deflate.bed(quick).startswith("beds/free_surface_D4_seed")
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("strokes", 0, "strokes 0 must exceed discard"),
+    ("frequencies", [0.1, -1], "frequencies -1 must hold positive finite numbers"),
+    ("engines", {"edmd": {"tc": 0.001}, "gromacs": {}}, "engines 'gromacs' is not an engine"),
+    ("engines", {"lammps": {"preset": "jelly"}}, "engines.lammps.preset 'jelly' is not a preset"),
+    ("engines", {"lammps": {"preset": "medium", "frequencies": [0.3]}},
+     "engines.lammps.frequencies 0.3 is not in the profile's frequencies"),
+])
+def test_bad_profile_names_key_and_value(tmp_path, key, value, message):
+    p = json.loads((sweep.PROFILES / "quick.json").read_text())
+    p[key] = value
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(p))
+    with pytest.raises(sweep.SweepError, match=message):
+        sweep.load_profile(path)
+    proc = run_cli(["--profile", str(path), "--dry-run"])
+    assert proc.returncode == 2 and message in proc.stderr
+
+
+def test_unknown_profile_case_and_engine_are_refused():
+    proc = run_cli(["--profile", "huge", "--dry-run"])
+    assert proc.returncode == 2 and "profile 'huge'" in proc.stderr and "quick" in proc.stderr
+    proc = run_cli(["--profile", "quick", "--case", "moon", "--dry-run"])
+    assert proc.returncode == 2 and "--case 'moon'" in proc.stderr
+
+
+def test_snakemake_runs_skips_and_extends(tmp_path):
+    out = tmp_path / "out"
+    place_bed(out)
+    prof = profile_file(tmp_path, strokes=2)
+    proc = run_cli(["--profile", str(prof), "--case", "bulk", "--out", str(out), "--cores", "1",
+                    "--", "--quiet"], timeout=600)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    point = sweep.points(sweep.load_profile(prof))[0]
+    result = out / point.result
+    meta, rows = sweep.read_result(result)
+    assert [r["stroke"] for r in rows] == [1.0, 2.0]
+    assert meta["engine"] == "edmd" and float(meta["cpu_seconds"]) > 0
+    table = sweep.read_result(out / "tables/bulk.csv")[1]
+    assert len(table) == 1 and table[0]["strokes"] == 2.0
+    # the gathered mean is the mean of the result rows (strokes 1..2, discard 0)
+    assert table[0]["W"] == pytest.approx(sum(r["W"] for r in rows) / 2, rel=1e-12)
+
+    # a second sweep does nothing: every target exists
+    mtime = result.stat().st_mtime_ns
+    proc = run_cli(["--profile", str(prof), "--case", "bulk", "--out", str(out), "--cores", "1"],
+                   timeout=600)
+    assert proc.returncode == 0 and result.stat().st_mtime_ns == mtime
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+    # extended to 3 strokes: resumed from the checkpoint, strokes 1 and 2 kept (not rerun)
+    prof3 = profile_file(tmp_path, strokes=3)
+    proc = run_cli(["--profile", str(prof3), "--case", "bulk", "--out", str(out), "--cores", "1"],
+                   timeout=600)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    meta3, rows3 = sweep.read_result(result)
+    assert [r["stroke"] for r in rows3] == [1.0, 2.0, 3.0]
+    assert rows3[:2] == rows               # the same strokes, bit for bit (%.17g text)
+    text = (out / point.dir / "strokes.edmd").read_text()
+    assert "# restart after stroke 2" in text
+
+    # the figures come from the gathered table alone
+    proc = run_cli(["figures", "--profile", str(prof3), "--out", str(out),
+                    "--to", str(tmp_path / "figs")], timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    for name in ("velocity", "efficiency", "work", "drift"):
+        for fmt in ("png", "pdf"):
+            assert (tmp_path / "figs" / f"sweep_bulk_{name}.{fmt}").stat().st_size > 1000
+
+
+def test_killed_run_leaves_no_result_and_resumes(tmp_path):
+    out = tmp_path / "out"
+    place_bed(out)
+    prof = profile_file(tmp_path, strokes=4)
+    profile = sweep.load_profile(prof)
+    point = sweep.points(profile)[0]
+    argv = [sys.executable, "-m", "sandswim.sweep", "point", "--profile", str(prof),
+            "--case", "bulk", "--engine-setting", point.engine, "--dplus", "6",
+            "--frequency", "2", "--seed", "1", "--out", str(out), "--quiet"]
+    child = subprocess.Popen(argv, env=env_with_python(), start_new_session=True)
+    strokes_file = out / point.dir / "strokes.edmd"
+    deadline = time.time() + 300
+    while time.time() < deadline:          # kill after the first stroke's checkpoint
+        if strokes_file.exists() and sweep._completed(strokes_file) >= 1 \
+                and (out / point.dir / "restart.edmd").exists():
+            break
+        time.sleep(0.2)
+    os.killpg(child.pid, signal.SIGKILL)
+    child.wait()
+    assert not (out / point.result).exists()     # nothing that could be taken for whole
+    assert not list((out / point.dir).glob("result.csv*"))
+    proc = subprocess.run(argv, env=env_with_python(), capture_output=True, text=True,
+                          timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    meta, rows = sweep.read_result(out / point.result)
+    assert [r["stroke"] for r in rows] == [1.0, 2.0, 3.0, 4.0]   # none repeated, none dropped
+
+
+def test_gather_marks_missing_runs_partial(tmp_path):
+    prof = profile_file(tmp_path, strokes=2, frequencies=(2.0, 1.0))
+    profile = sweep.load_profile(prof)
+    with pytest.raises(sweep.SweepError, match="2 runs of case bulk have no result yet"):
+        sweep.gather(profile, tmp_path)
+    paths = sweep.gather(profile, tmp_path, allow_missing=True)
+    assert paths["bulk"].name == "bulk.partial.csv"
+    assert "PARTIAL: 2 runs missing" in paths["bulk"].read_text()
+
+
+def test_launcher_script_runs_the_package():
+    launcher = BUILD / "sandswim"
+    if not launcher.exists():
+        pytest.skip("build/sandswim is made by CMake")
+    proc = subprocess.run([str(launcher), "sweep", "--profile", "quick", "--case", "bulk",
+                           "--dry-run", "--out", "/tmp/sandswim-dry-run-test"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "result.csv" in proc.stdout
+
+
+def test_free_surface_snapshot_and_drift(tmp_path):
+    """Figure 5 from a free-surface run and its fast-deflation twin (sharing one bed)."""
+    p = json.loads((sweep.PROFILES / "quick.json").read_text())
+    p.update(name="tiny_free", dplus=[6], frequencies=[2.0], strokes=1, discard=0, seeds=[1])
+    p.pop("trace")
+    for c in ("free_surface", "free_surface_deflate"):
+        p["cases"][c].update(dplus=[6], frequencies=[2.0])
+    del p["cases"]["bulk"]
+    p["engines"] = {"edmd": {"tc": 0.001}}
+    p["engines_default"] = ["edmd"]
+    prof = tmp_path / "free.json"
+    prof.write_text(json.dumps(p))
+    out = tmp_path / "out"
+    (out / "beds").mkdir(parents=True)
+    for ext in ("", ".lmp"):
+        shutil.copy(SOURCE / "examples/free_surface" / f"data.free_surface{ext}",
+                    out / "beds" / f"free_surface_D6_seed1.data{ext}")
+    proc = run_cli(["--profile", str(prof), "--out", str(out), "--cores", "2", "--", "--quiet"],
+                   timeout=600)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    profile = sweep.load_profile(prof)
+    normal, fast = (sweep.read_result(out / q.result)[1][0] for q in sweep.points(profile))
+    # the fast-deflation run is another stroke (deflate 0.25 T), from the same bed
+    assert normal["W"] != fast["W"]
+    assert all(math.isfinite(r["dy"]) for r in (normal, fast))
+    proc = run_cli(["figures", "--profile", str(prof), "--out", str(out),
+                    "--to", str(tmp_path / "figs")], timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert (tmp_path / "figs" / "sweep_free_surface_snapshot.png").stat().st_size > 5000
+
+
+@pytest.mark.parametrize("engine", ["edmd_tc0.001", "lammps_medium"])
+def test_power_trace_adds_up_to_the_stroke_work(tmp_path, engine):
+    """Figure 4's windows: their work sums to the stroke file's per-disk work of
+    the same stroke (reference: the engine's one work tally; the windows only
+    cut it in time, so the sums agree to rounding, 1e-9 relative)."""
+    p = json.loads((sweep.PROFILES / "quick.json").read_text())
+    p.update(name="tiny_trace", dplus=[6], frequencies=[2.0], seeds=[1])
+    p["cases"] = {"bulk": dict(p["cases"]["bulk"])}
+    p["engines"] = {"edmd": {"tc": 0.001}, "lammps": {"preset": "medium"}}
+    p["trace"] = {"case": "bulk", "dplus": 6, "frequency": 2.0, "seed": 1, "warm": 1,
+                  "samples": 5}
+    prof = tmp_path / "trace.json"
+    prof.write_text(json.dumps(p))
+    out = tmp_path / "out"
+    place_bed(out)
+    proc = run_cli(["trace", "--profile", str(prof), "--engine-setting", engine,
+                    "--out", str(out)], timeout=600)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    from sandswim.crosscheck import read_csv
+    from sandswim.strokes import read_strokes
+    from sandswim.sweep import trace
+    path = out / trace.trace_file(sweep.load_profile(prof), engine)
+    rows = read_csv(path)
+    assert len(rows) == 20 and [r["phase"] for r in rows[::5]] == [1, 2, 3, 4]
+    folder = path.with_suffix("")
+    s = read_strokes(folder / ("strokes.edmd" if engine.startswith("edmd") else "strokes.txt"))
+    k = list(s["stroke"]).index(2)
+    for disk, key in (("A", "P_A"), ("P", "P_P")):
+        want = sum(s[f"W{disk}_{ph}"][k] for ph in "ABCD")
+        got = sum(r[key] * (r["t1"] - r["t0"]) for r in rows)
+        assert got == pytest.approx(want, rel=1e-9, abs=1e-9 * abs(s["W"][k]))
+    written = trace.plot({engine: path}, tmp_path / "figs")
+    assert written[0].stat().st_size > 5000
+
+
+def test_claims_on_a_table_with_known_answers(tmp_path):
+    """The claims' tests on a table made from a formula whose answers are known:
+    dx = 0.5 D+/(1 + (F/2)^2) (so V = dx F/D+ is linear at low F, peaks at F = 2),
+    W = S (1 + 0.02/F + 0.3 F) (a minimum at F = sqrt(0.02/0.3) = 0.26, a finite
+    limit), SEM 1 % (reference: the formula)."""
+    from sandswim.crosscheck import write_csv
+    from sandswim.sweep import claims
+    fs = [0.0125, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0]
+    header = ["engine", "dplus", "F", "period"]
+    for o in sweep.OBSERVABLES:
+        header += [o, f"{o}_sem"]
+    rows = []
+    for d in (4.0, 6.0):
+        s = math.pi * d * d / 4
+        for f in fs:
+            dx = 0.5 * d / (1 + (f / 2) ** 2)
+            w = s * (1 + 0.02 / f + 0.3 * f)
+            v = dx * f / d
+            vals = {"dx": dx, "W": w, "V": v, "E": s * dx / w, "WP_A": 0.1 * s, "WP_B": -0.05 * s,
+                    "dy": 0.0}
+            row = ["edmd_tc0.001", d, f, d / (4 * f)]
+            for o in sweep.OBSERVABLES:
+                x = vals.get(o, 1.0)
+                row += [x, abs(x) * 0.01]
+            rows.append(row)
+    path = tmp_path / "bulk.csv"
+    write_csv(path, header, rows)
+    got = {(c, src.split("D+ = ")[1][:1]): (num, verdict) for c, num, verdict, src in
+           claims.claims({"bulk": path})}
+    assert got[("V is linear in F at low F (slope of log V on log F is 1)", "4")][1] == "agrees"
+    assert got[("V has a maximum, then falls", "4")][1] == "agrees"
+    assert "F = 2 " in got[("V has a maximum, then falls", "4")][0]
+    assert got[("W has a minimum at a low, non-zero F", "4")][1] == "agrees"
+    assert "F = 0.25" in got[("W has a minimum at a low, non-zero F", "4")][0]
+    assert got[("E has its maximum at a lower F than V, in the no-slip regime", "6")][1] == "agrees"
+    assert got[("dx ∝ D+ across sizes", "4")][1] == "agrees"
+    assert got[("W ∝ S across sizes", "4")][1] == "agrees"
+    # a curve without a maximum is not taken for one
+    flat = [r[:] for r in rows]
+    for r in flat:
+        r[header.index("V")] = r[header.index("F")]      # V = F: no maximum
+    write_csv(path, header, flat)
+    got = {c: verdict for c, num, verdict, src in claims.claims({"bulk": path})}
+    assert got["V has a maximum, then falls"].startswith("not reached")
