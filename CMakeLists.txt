@@ -23,6 +23,7 @@ set(SANDSWIM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter for test
 
 add_subdirectory(src/model)
 add_subdirectory(src/edmd)
+add_subdirectory(src/field)
 if(SANDSWIM_BUILD_LAMMPS)
   add_subdirectory(src/lammps)
 endif()
