@@ -3,8 +3,9 @@
 
    Styles are found the LAMMPS way: each src/lammps/fix_*.h declares
    FixStyle(name,Class) under FIX_CLASS, and CMake lists those headers in
-   style_sandswim_fix.h.  Registration inserts creators into
-   lmp->modify->fix_map, as LAMMPS' own PLUGIN package does.
+   style_sandswim_fix.h (compute_*.h: ComputeStyle under COMPUTE_CLASS,
+   style_sandswim_compute.h).  Registration inserts creators into
+   lmp->modify->fix_map and compute_map, as LAMMPS' own PLUGIN package does.
 ------------------------------------------------------------------------- */
 
 #include "sandswim.h"
@@ -13,7 +14,8 @@
 #include "lammpsplugin.h"
 #include "modify.h"
 
-#include "style_sandswim_fix.h"    // IWYU pragma: keep
+#include "style_sandswim_compute.h"    // IWYU pragma: keep
+#include "style_sandswim_fix.h"        // IWYU pragma: keep
 
 #include <string>
 #include <vector>
@@ -48,6 +50,30 @@ const std::vector<StyleEntry> &fix_styles()
   return styles;
 }
 
+template <typename T> Compute *compute_creator(LAMMPS *lmp, int narg, char **arg)
+{
+  return new T(lmp, narg, arg);
+}
+
+struct ComputeEntry {
+  const char *name;
+  Compute *(*creator)(LAMMPS *, int, char **);
+};
+
+const std::vector<ComputeEntry> &compute_styles()
+{
+  static const std::vector<ComputeEntry> styles = [] {
+    std::vector<ComputeEntry> list;
+#define COMPUTE_CLASS
+#define ComputeStyle(key, Class) list.push_back({#key, &compute_creator<Class>})
+#include "style_sandswim_compute.h"
+#undef ComputeStyle
+#undef COMPUTE_CLASS
+    return list;
+  }();
+  return styles;
+}
+
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -55,6 +81,8 @@ const std::vector<StyleEntry> &fix_styles()
 void sandswim::register_styles(LAMMPS *lmp)
 {
   for (const auto &style : fix_styles()) (*lmp->modify->fix_map)[style.name] = style.creator;
+  for (const auto &style : compute_styles())
+    (*lmp->modify->compute_map)[style.name] = style.creator;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -77,6 +105,11 @@ extern "C" const char *sandswim_styles()
       list += style.name;
       list.push_back('\0');
     }
+    for (const auto &style : compute_styles()) {
+      list += "compute ";
+      list += style.name;
+      list.push_back('\0');
+    }
     list.push_back('\0');
   }
   return list.c_str();
@@ -93,6 +126,17 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
     plugin.style = "fix";
     plugin.name = style.name;
     plugin.info = "sandswim fix style: swimmers in granular media";
+    plugin.author = "sandswim developers";
+    plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(style.creator);
+    plugin.handle = handle;
+    (*register_plugin)(&plugin, lmp);
+  }
+  for (const auto &style : compute_styles()) {
+    lammpsplugin_t plugin;
+    plugin.version = static_cast<LAMMPS *>(lmp)->version;
+    plugin.style = "compute";
+    plugin.name = style.name;
+    plugin.info = "sandswim compute style: the packing field of granular media";
     plugin.author = "sandswim developers";
     plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(style.creator);
     plugin.handle = handle;

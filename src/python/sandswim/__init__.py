@@ -19,7 +19,7 @@ from ._lammps import lammps, library_path, preamble, register, sandswim_load, st
 
 # submodules load on first use, so "import sandswim" stays cheap and needs
 # neither numpy nor the compiled EDMD module
-_SUBMODULES = ("beds", "datafile", "edmd", "presets", "strokes")
+_SUBMODULES = ("beds", "datafile", "edmd", "packing", "presets", "strokes")
 
 __all__ = ["lammps", "library_path", "preamble", "register", "sandswim_load", "styles",
            *_SUBMODULES]

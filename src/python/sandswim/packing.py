@@ -1,0 +1,214 @@
+"""The packing-fraction field and the void around the swimmer, offline.
+
+One ruler for both engines: the LAMMPS compute ``packing/grid`` and this
+module call the same C++ code (``src/field``, bound as ``sandswim._field``):
+the exact deposit of each disk's area on the grid's cells, the Gaussian
+smoothing by FFT (FFTW, mirrored at walls) and the void measures.  This
+module reads the dumps of both engines (LAMMPS ``dump custom`` with the
+columns ``id type radius x y``; the EDMD engine's dumps) with the one dump
+reader :func:`sandswim.edmd.read_dump`.  See docs/packing.md.
+
+    >>> import numpy as np
+    >>> from sandswim import packing
+    >>> frame = {"box": ((0.0, 8.0), (0.0, 4.0), (-0.5, 0.5)),
+    ...          "id": np.array([1.0, 2.0, 3.0]), "type": np.array([1.0, 2.0, 2.0]),
+    ...          "radius": np.array([0.5, 1.0, 0.5]),
+    ...          "x": np.array([1.0, 4.0, 6.0]), "y": np.array([2.0, 2.0, 2.0])}
+    >>> m = packing.measure_frame(frame, nx=64, ny=32, sigma=0.25, threshold=0.5, radius=1.0)
+    >>> m["phi"].shape
+    (32, 64)
+    >>> round(m["deposited"] + m["outside"], 12) == round(np.pi * 1.5, 12)
+    True
+
+The swimmer's disks are, unless given by ``swimmer_ids=(anterior,
+posterior)``, the two atoms of type 2 (the bed tool's swimmer type), the
+lower ID first as the anterior (``data.bulk``: 1109 anterior, 1110
+posterior), as compute packing/grid does with a group.
+"""
+
+import pathlib
+
+import numpy as np
+
+__all__ = ["PackingField", "new_field", "field_of_frame", "swimmer_disks", "measure_frame",
+           "measure_dump", "read_field_file", "box_flags", "vector_names"]
+
+
+def _module():
+    from . import _field
+    return _field
+
+
+def PackingField(nx, ny, sigma, max_bytes=None, yperiodic=False):
+    """The C++ field object (``sandswim._field.PackingField``)."""
+    f = _module()
+    if max_bytes is None:
+        max_bytes = f.DEFAULT_MAX_BYTES
+    return f.PackingField(int(nx), int(ny), float(sigma), float(max_bytes), bool(yperiodic))
+
+
+new_field = PackingField
+
+
+def box_flags(path):
+    """The boundary flags of a dump's first ``ITEM: BOX BOUNDS`` line, e.g. ("pp", "fm", "pp")."""
+    with open(path) as fh:
+        for line in fh:
+            if line.startswith("ITEM: BOX BOUNDS"):
+                flags = tuple(line.split()[3:6])
+                return flags if len(flags) == 3 else ("pp", "ff", "pp")
+    raise ValueError(f"{path}: no ITEM: BOX BOUNDS line (not a LAMMPS-style dump)")
+
+
+def _group(frame, group):
+    n = len(frame["x"])
+    if group is None:
+        return np.ones(n, bool)
+    if callable(group):
+        return np.asarray(group(frame), bool)
+    return np.asarray(group, bool)
+
+
+def field_of_frame(frame, field, group=None, ybounds=None):
+    """Deposit a frame's disks onto ``field`` (cleared first) and smooth it.
+
+    ``frame``: a dict of :func:`sandswim.edmd.read_dump` (``box``, ``x``,
+    ``y``, ``radius``).  ``group``: a boolean mask (or a function of the
+    frame giving one) of the atoms to deposit (default: all, as ``compute
+    packing/grid`` with group ``all``).  ``ybounds``: (lo, hi) of the grid in
+    y instead of the box's (the compute's ``ybounds`` keyword): give it to
+    compare dumps whose boxes differ (the EDMD engine's box ends at the lid,
+    LAMMPS' at its shrink-wrapped top).
+    """
+    (xlo, xhi), (ylo, yhi) = frame["box"][0], frame["box"][1]
+    if ybounds is not None:
+        lo, hi = map(float, ybounds)
+        if lo < ylo or hi > yhi:
+            raise ValueError(f"ybounds {lo:g} {hi:g} do not fit the box's y range {ylo:g} {yhi:g}")
+        ylo, yhi = lo, hi
+    field.set_box(xlo, xhi, ylo, yhi)
+    mask = _group(frame, group)
+    field.clear()
+    field.deposit(np.asarray(frame["x"], float)[mask], np.asarray(frame["y"], float)[mask],
+                  np.asarray(frame["radius"], float)[mask])
+    field.smooth()
+    return field
+
+
+def swimmer_disks(frame, swimmer_ids=None, swimmer_type=2):
+    """[(x, y, r) anterior, (x, y, r) posterior] of a frame.
+
+    ``swimmer_ids``: (anterior ID, posterior ID); default the two atoms of
+    ``swimmer_type``, the lower ID the anterior.
+    """
+    ids = np.asarray(frame["id"]).astype(np.int64)
+    if swimmer_ids is None:
+        sel = np.flatnonzero(np.asarray(frame["type"]).astype(int) == swimmer_type)
+        if len(sel) != 2:
+            raise ValueError(f"frame has {len(sel)} atoms of type {swimmer_type}, needs exactly 2 "
+                             "(the swimmer's disks); give swimmer_ids=(anterior, posterior)")
+        order = sel[np.argsort(ids[sel])]
+    else:
+        order = []
+        for t in swimmer_ids:
+            k = np.flatnonzero(ids == int(t))
+            if len(k) != 1:
+                raise ValueError(f"swimmer atom {t} is not in the frame")
+            order.append(k[0])
+    return [(float(frame["x"][k]), float(frame["y"][k]), float(frame["radius"][k]))
+            for k in order]
+
+
+def vector_names(nshell, nprofile):
+    """The names of compute packing/grid's vector elements c_ID[1..] (0-based here)."""
+    names = ["void_area", "region_area", "void_fraction", "deposited", "outside",
+             "profile_start", "profile_step"]
+    names += [f"shell_{d}_{k}" for d in ("anterior", "posterior") for k in range(nshell)]
+    names += [f"profile_{k}" for k in range(nprofile)]
+    return names
+
+
+def measure_frame(frame, nx, ny, sigma, threshold, radius, nshell=1, nprofile=64, group=None,
+                  ybounds=None, swimmer_ids=None, field=None, max_bytes=None, yperiodic=False):
+    """The field and the void measures of one frame, as a dict.
+
+    Keys: ``phi`` (smoothed, shape (ny, nx), row j = y), ``raw_phi``, the
+    vector of compute packing/grid (``vector``, in its order, see
+    :func:`vector_names`) and its named elements, ``x`` and ``y`` (cell
+    centres), ``swimmer``.  Pass ``field`` (from :func:`PackingField`) to reuse
+    its FFT plans over many frames.  ``yperiodic``: the box is periodic in y
+    (default: walls, as the decks' ``boundary p fm p``).
+    """
+    if field is None:
+        field = PackingField(nx, ny, sigma, max_bytes, yperiodic=yperiodic)
+    if (field.nx, field.ny, field.sigma) != (int(nx), int(ny), float(sigma)):
+        raise ValueError("measure_frame: field is not nx x ny with this sigma")
+    field_of_frame(frame, field, group=group, ybounds=ybounds)
+    disks = swimmer_disks(frame, swimmer_ids)
+    m = field.measure(disks, float(threshold), float(radius), int(nshell), int(nprofile))
+    deposited, outside = field.deposited, field.outside
+    void_fraction = m["void_area"] / m["region_area"] if m["region_area"] > 0 else 0.0
+    vector = [m["void_area"], m["region_area"], void_fraction, deposited, outside,
+              m["profile_start"], m["profile_step"], *m["shells"], *m["profile"]]
+    out = dict(zip(vector_names(nshell, nprofile), vector))
+    out.update(vector=np.array(vector), phi=field.phi, raw_phi=field.raw_phi, swimmer=disks,
+               x=field.xlo + (np.arange(field.nx) + 0.5) * field.hx,
+               y=field.ylo + (np.arange(field.ny) + 0.5) * field.hy,
+               step=frame.get("step"), time=frame.get("time"))
+    return out
+
+
+def measure_dump(path, nx, ny, sigma, threshold, radius, nshell=1, nprofile=64, group=None,
+                 ybounds=None, swimmer_ids=None, frames=None, max_bytes=None):
+    """:func:`measure_frame` for every frame of a dump (either engine): a list of dicts.
+
+    One field object (one pair of FFT plans) serves all frames.  The y
+    boundary (walls or periodic) is the dump's BOX BOUNDS flag.
+    ``frames``: a slice or list of frame indices (default all).
+    """
+    from .edmd import read_dump
+    flags = box_flags(path)
+    all_frames = read_dump(path)
+    if frames is not None:
+        all_frames = (all_frames[frames] if isinstance(frames, slice)
+                      else [all_frames[k] for k in frames])
+    field = PackingField(nx, ny, sigma, max_bytes, yperiodic=flags[1] == "pp")
+    out = []
+    for fr in all_frames:
+        m = measure_frame(fr, nx, ny, sigma, threshold, radius, nshell, nprofile, group, ybounds,
+                          swimmer_ids, field)
+        out.append(m)
+    return out
+
+
+def read_field_file(path):
+    """The frames of a ``compute packing/grid ... file NAME`` output: a list of dicts.
+
+    Each: ``step``, ``time``, ``nx``, ``ny``, ``xlo`` ... ``sigma``,
+    ``void_area`` and ``phi`` (shape (ny, nx), row j = y).  A torn last frame
+    (a run killed while writing) is left out.
+    """
+    frames = []
+    head, rows = None, []
+
+    def close():
+        if head is not None and len(rows) == int(head["ny"]):
+            head["phi"] = np.array(rows, float)
+            frames.append(head)
+
+    for line in pathlib.Path(path).read_text().splitlines():
+        if line.startswith("# step "):
+            close()
+            w = line[2:].split()
+            head = {w[k]: float(w[k + 1]) for k in range(0, len(w) - 1, 2)}
+            for key in ("step", "nx", "ny"):
+                head[key] = int(head[key])
+            rows = []
+        elif line.startswith("#") or not line.strip():
+            continue
+        elif head is not None:
+            vals = line.split()
+            if len(vals) == head["nx"]:
+                rows.append([float(v) for v in vals])
+    close()
+    return frames
