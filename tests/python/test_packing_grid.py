@@ -225,3 +225,47 @@ def test_offline_errors():
         packing.PackingField(16, 8, -1.0)
     with pytest.raises(ValueError, match="grid 100000 x 100000 needs"):
         packing.PackingField(100000, 100000, 0.5)
+
+
+def test_one_ruler_for_both_engines(tmp_path):
+    """An EDMD engine's dump (a swimmer in a bed under a lid, after one phase)
+    measured offline equals compute packing/grid on the same configuration in
+    LAMMPS (its data file written from that dump's numbers): one code, one
+    ruler.  The grid's y extent is the dump's (to the lid) in both (ybounds)."""
+    from sandswim import datafile, edmd
+    bed = edmd.lattice_bed(columns=24, layers=12, swimmer=True, dplus=4.0, seed=3)
+    sim = edmd.from_arrays(bed, gravity=1.0, lid=True, swimmer=True, anterior=1, posterior=2,
+                           dplus=4.0, period=1.0, temperature=0.2)
+    sim.run(1.0)
+    sim.write_dump(str(tmp_path / "dump.edmd"))
+    fr = edmd.read_dump(tmp_path / "dump.edmd")[0]
+    (xlo, xhi), (ylo, ytop) = fr["box"][0], fr["box"][1]
+    n = len(fr["x"])
+    datafile.write_data_file(tmp_path / "data.bed", np.column_stack([fr["x"], fr["y"]]),
+                             2.0 * fr["radius"], np.ones(n), (xlo, xhi, ylo, bed["box"][3]),
+                             ids=fr["id"].astype(int), types=fr["type"].astype(int),
+                             atom_types=2)
+    grid = dict(nx=96, ny=40, sigma=0.5, threshold=0.75, radius=2.0, nshell=2, nprofile=12)
+    deck = f"""units lj
+dimension 2
+atom_style sphere
+atom_modify map array
+boundary p f p
+read_data data.bed
+group swimmer type 2
+pair_style zero 2.0
+pair_coeff * *
+compute pg all packing/grid {grid['nx']} {grid['ny']} sigma {grid['sigma']} swimmer swimmer &
+  threshold {grid['threshold']} radius {grid['radius']} shells {grid['nshell']} &
+  profile {grid['nprofile']} ybounds {ylo!r} {ytop!r} file phi.txt
+fix av all ave/time 1 1 1 c_pg file vector.txt mode vector format ' %.17g'
+run 0
+"""
+    run_lammps(deck, tmp_path)
+    vec = ave_time_vector(tmp_path / "vector.txt")
+    off = packing.measure_dump(tmp_path / "dump.edmd", ybounds=(ylo, ytop), **grid)[0]
+    assert off["swimmer"][0][2] == 1.0 and off["swimmer"][1][2] == 2.0    # D- = 2, D+ = 4
+    assert np.allclose(off["vector"], vec, rtol=1e-12, atol=1e-12), off["vector"] - vec
+    phi = packing.read_field_file(tmp_path / "phi.txt")[0]["phi"]
+    assert np.abs(off["phi"] - phi).max() < 1e-8
+    assert vec[0] > 0 and vec[1] > vec[0]    # a void, not all of the region
