@@ -106,7 +106,8 @@ def main():
     ap.add_argument("--csv", default=None, help="write the results here (temp file + rename)")
     args = ap.parse_args()
 
-    lmp = sandswim.lammps(cmdargs=["-log", "none", "-screen", os.environ.get("BENCH_SCREEN", "none")])
+    screen = os.environ.get("BENCH_SCREEN", "none")    # a file, to see LAMMPS' errors
+    lmp = sandswim.lammps(cmdargs=["-log", "none", "-screen", screen])
     lmp.commands_string(deck())
     natoms = int(lmp.get_natoms())
     n = args.steps

@@ -118,7 +118,7 @@ def test_one_two_four_ranks_agree(tmp_path):
 def test_extract_compute_and_work_only_when_asked(tmp_path):
     """extract_compute gives the scalar, the vector and the field array; a run
     whose outputs never ask for the compute evaluates it never."""
-    script = f"""
+    script = """
 import json, sys
 import numpy as np
 import sandswim
@@ -130,7 +130,7 @@ arr = lmp.numpy.extract_compute("pg", LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY)
 vec = lmp.numpy.extract_compute("pg", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)
 s = lmp.extract_compute("pg", LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR)
 np.save("array.npy", np.array(arr))
-json.dump({{"scalar": s, "vector": list(map(float, vec))}}, open("out.json", "w"))
+json.dump({"scalar": s, "vector": list(map(float, vec))}, open("out.json", "w"))
 """
     deck = bulk_deck(run="run 0").replace(
         "fix av all ave/time 1 1 1 c_pg file vector.txt mode vector format ' %.17g'\n", "")

@@ -31,7 +31,7 @@ import pathlib
 import numpy as np
 
 __all__ = ["PackingField", "new_field", "field_of_frame", "swimmer_disks", "measure_frame",
-           "measure_dump", "read_field_file", "box_flags", "vector_names"]
+           "measure_dump", "read_field_file", "box_flags", "vector_names", "plot_frames"]
 
 
 def _module():
@@ -212,3 +212,90 @@ def read_field_file(path):
                 rows.append([float(v) for v in vals])
     close()
     return frames
+
+
+def plot_frames(measured, path, titles=None, window=None):
+    """A PNG of the smoothed field of each measured frame (side by side in rows),
+    the swimmer's disks drawn, the region's edge dashed.
+
+    ``measured``: dicts of :func:`measure_frame`; ``window``: (half width,
+    half height) of the view around the swimmer's midpoint (default: the box).
+    """
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Circle
+
+    n = len(measured)
+    fig, axes = plt.subplots(n, 1, figsize=(8, 3.2 * n), squeeze=False)
+    for k, (m, ax) in enumerate(zip(measured, axes[:, 0])):
+        hx, hy = m["x"][1] - m["x"][0], m["y"][1] - m["y"][0]
+        ext = (m["x"][0] - hx / 2, m["x"][-1] + hx / 2, m["y"][0] - hy / 2, m["y"][-1] + hy / 2)
+        im = ax.imshow(m["phi"], origin="lower", extent=ext, cmap="viridis", vmin=0.0,
+                       vmax=1.0, interpolation="nearest")
+        for (x, y, r), colour in zip(m["swimmer"], ("tab:red", "tab:orange")):
+            ax.add_patch(Circle((x, y), r, fill=False, color=colour, lw=1.5))
+            if "radius" in m:
+                ax.add_patch(Circle((x, y), r + m["radius"], fill=False, color="w", lw=0.8,
+                                    ls="--"))
+        void = m["phi"] < m.get("threshold", -1.0)
+        if void.any():
+            ax.contour(m["x"], m["y"], void.astype(float), levels=[0.5], colors="w",
+                       linewidths=0.6)
+        if window is not None:
+            cx = 0.5 * (m["swimmer"][0][0] + m["swimmer"][1][0])
+            cy = 0.5 * (m["swimmer"][0][1] + m["swimmer"][1][1])
+            ax.set_xlim(cx - window[0], cx + window[0])
+            ax.set_ylim(max(ext[2], cy - window[1]), min(ext[3], cy + window[1]))
+        ax.set_aspect("equal")
+        ax.set_title(titles[k] if titles else f"step {m.get('step')}", fontsize=9)
+        fig.colorbar(im, ax=ax, label="φ (smoothed)", shrink=0.8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None):
+    """``python -m sandswim.packing measure|plot DUMP ...`` (see --help)."""
+    import argparse
+    import csv
+    import os
+    ap = argparse.ArgumentParser(prog="python -m sandswim.packing",
+                                 description="the packing field of a dump (either engine)")
+    ap.add_argument("what", choices=["measure", "plot"])
+    ap.add_argument("dump")
+    ap.add_argument("--nx", type=int, required=True)
+    ap.add_argument("--ny", type=int, required=True)
+    ap.add_argument("--sigma", type=float, required=True)
+    ap.add_argument("--threshold", type=float, required=True)
+    ap.add_argument("--radius", type=float, required=True)
+    ap.add_argument("--shells", type=int, default=1)
+    ap.add_argument("--profile", type=int, default=64)
+    ap.add_argument("--ybounds", type=float, nargs=2, default=None)
+    ap.add_argument("--frames", type=int, nargs="*", default=None,
+                    help="frame indices (default all; plot: the last)")
+    ap.add_argument("--window", type=float, nargs=2, default=None)
+    ap.add_argument("--out", required=True, help="CSV (measure) or PNG (plot)")
+    a = ap.parse_args(argv)
+    frames = a.frames if a.frames else (None if a.what == "measure" else [-1])
+    ms = measure_dump(a.dump, a.nx, a.ny, a.sigma, a.threshold, a.radius, a.shells, a.profile,
+                      ybounds=a.ybounds, frames=frames)
+    if a.what == "plot":
+        for m in ms:
+            m.update(threshold=a.threshold, radius=a.radius)
+        plot_frames(ms, a.out, window=a.window)
+        return
+    names = vector_names(a.shells, a.profile)
+    tmp = f"{a.out}.tmp.{os.getpid()}"
+    with open(tmp, "w", newline="") as fh:
+        fh.write(f"# sandswim.packing measure {a.dump}: nx {a.nx} ny {a.ny} sigma {a.sigma!r} "
+                 f"threshold {a.threshold!r} radius {a.radius!r}\n")
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(["step", "time", *names])
+        for m in ms:
+            w.writerow([m["step"], m["time"], *[repr(float(v)) for v in m["vector"]]])
+    os.replace(tmp, a.out)
+
+
+if __name__ == "__main__":
+    main()
