@@ -214,12 +214,15 @@ def read_field_file(path):
     return frames
 
 
-def plot_frames(measured, path, titles=None, window=None):
-    """A PNG of the smoothed field of each measured frame (side by side in rows),
-    the swimmer's disks drawn, the region's edge dashed.
+def plot_frames(measured, path, titles=None, window=None, vrange=(0.5, 1.0)):
+    """A PNG of the smoothed field of each measured frame (one above the other):
+    the anterior disk drawn red, the posterior orange, the region's outer edge
+    dashed, the void (phi < threshold) outlined white.
 
-    ``measured``: dicts of :func:`measure_frame`; ``window``: (half width,
-    half height) of the view around the swimmer's midpoint (default: the box).
+    ``measured``: dicts of :func:`measure_frame` (with ``threshold`` and
+    ``radius`` added to draw those); ``window``: (half width, half height) of
+    the view around the swimmer's midpoint (default: the box); ``vrange``:
+    the colour scale's phi range.
     """
     import matplotlib
     matplotlib.use("Agg")
@@ -231,8 +234,8 @@ def plot_frames(measured, path, titles=None, window=None):
     for k, (m, ax) in enumerate(zip(measured, axes[:, 0])):
         hx, hy = m["x"][1] - m["x"][0], m["y"][1] - m["y"][0]
         ext = (m["x"][0] - hx / 2, m["x"][-1] + hx / 2, m["y"][0] - hy / 2, m["y"][-1] + hy / 2)
-        im = ax.imshow(m["phi"], origin="lower", extent=ext, cmap="viridis", vmin=0.0,
-                       vmax=1.0, interpolation="nearest")
+        im = ax.imshow(m["phi"], origin="lower", extent=ext, cmap="viridis", vmin=vrange[0],
+                       vmax=vrange[1], interpolation="nearest")
         for (x, y, r), colour in zip(m["swimmer"], ("tab:red", "tab:orange")):
             ax.add_patch(Circle((x, y), r, fill=False, color=colour, lw=1.5))
             if "radius" in m:
