@@ -115,6 +115,26 @@ def test_one_two_four_ranks_agree(tmp_path):
         assert np.abs(phi - phi1).max() < 1e-8, n
 
 
+@pytest.mark.mpi
+def test_walls_bed_on_two_ranks(tmp_path):
+    """Group mode, walls in y (the bulk bed: some disks overlap the floor, so
+    the outside area is summed over ranks too): 2 ranks = 1 rank (4 ranks:
+    test_one_two_four_ranks_agree, periodic in y)."""
+    ref = None
+    for n in (1, 2):
+        work = tmp_path / f"np{n}"
+        work.mkdir()
+        run_lammps(bulk_deck(), work, nprocs=n)
+        vec = ave_time_vector(work / "vector.txt")
+        phi = packing.read_field_file(work / "phi.txt")[0]["phi"]
+        if ref is None:
+            ref = vec, phi
+            assert vec[4] > 0    # outside: the floor overlaps (0.026 of a diameter at most)
+            continue
+        assert np.allclose(vec, ref[0], rtol=1e-12, atol=1e-12), (n, np.abs(vec - ref[0]).max())
+        assert np.abs(phi - ref[1]).max() < 1e-8, n
+
+
 def test_extract_compute_and_work_only_when_asked(tmp_path):
     """extract_compute gives the scalar, the vector and the field array; a run
     whose outputs never ask for the compute evaluates it never."""
