@@ -226,6 +226,16 @@ namespace field {
     outside_ = 0.0;
   }
 
+  // The cells of one disk, column by column: in the column [a, b] (relative
+  // to the centre, clipped to [-r, r]) the area below the height Y is
+  //   G(Y) = int over [a, b] of clamp(Y + c(x), 0, 2 c(x)) dx
+  //        = Y (hi - lo) + S(hi) - S(lo)                 inside |x| <= xs(Y)
+  //          + (Y >= 0 ? 2 (S(b) - S(a) - S(hi) + S(lo)) : 0)   beyond it
+  // with [lo, hi] = [a, b] intersected with [-xs, xs], xs = sqrt(r^2 - Y^2),
+  // S the half chord's antiderivative (S(-x) = -S(x)).  A cell's area is
+  // G(y1) - G(y0).  S is evaluated once per column edge and once per row
+  // edge (not per cell); the per-cell closed form disk_rect_area is the
+  // reference the tests compare with.
   void PackingField::deposit(double x, double y, double r)
   {
     if (!(r > 0.0)) return;
@@ -241,17 +251,54 @@ namespace field {
       j0 = std::max(j0, 0L);
       j1 = std::min(j1, static_cast<long>(ny_) - 1);
     }
+    if (j1 < j0) return;
+    // the row edges relative to the centre, from the cell index in the
+    // unwrapped frame (neighbouring cells share their edges exactly)
+    const std::size_t nedge = static_cast<std::size_t>(j1 - j0 + 2);
+    edge_y_.resize(nedge);
+    edge_xs_.resize(nedge);
+    edge_s_.resize(nedge);
+    for (std::size_t k = 0; k < nedge; k++) {
+      const double Y = ylo_ + (j0 + static_cast<long>(k)) * hy_ - y;
+      edge_y_[k] = Y;
+      const double xs = std::fabs(Y) < r ? std::sqrt(r * r - Y * Y) : 0.0;
+      edge_xs_[k] = xs;
+      edge_s_[k] = chord_integral(r, xs);
+    }
+    double a_prev = 0.0, s_prev = 0.0;
+    bool have_prev = false;
     for (long i = i0; i <= i1; i++) {
-      // cell edges relative to the disk's centre, from the cell index in the
-      // unwrapped frame: neighbouring cells share their edge exactly
       const double ex0 = xlo_ + i * hx_ - x, ex1 = xlo_ + (i + 1) * hx_ - x;
+      const double a = std::max(ex0, -r), b = std::min(ex1, r);
+      if (!(b > a)) continue;
+      // S at the column's edges; the left one is the previous column's right one
+      const double sa = (have_prev && a == a_prev) ? s_prev : chord_integral(r, a);
+      const double sb = chord_integral(r, b);
+      a_prev = b;
+      s_prev = sb;
+      have_prev = true;
+      const double column = 2.0 * (sb - sa);
+      auto G = [&](std::size_t k) {
+        const double Y = edge_y_[k];
+        if (Y <= -r) return 0.0;
+        if (Y >= r) return column;
+        const double xs = edge_xs_[k], sxs = edge_s_[k];
+        const double lo = a >= -xs ? a : -xs, slo = a >= -xs ? sa : -sxs;
+        const double hi = b <= xs ? b : xs, shi = b <= xs ? sb : sxs;
+        if (!(hi > lo)) return Y >= 0.0 ? column : 0.0;
+        const double inner = Y * (hi - lo) + (shi - slo);
+        return Y >= 0.0 ? inner + 2.0 * ((sb - sa) - (shi - slo)) : inner;
+      };
       const long ii = ((i % nx_) + nx_) % nx_;
-      for (long j = j0; j <= j1; j++) {
-        const double ey0 = ylo_ + j * hy_ - y, ey1 = ylo_ + (j + 1) * hy_ - y;
-        const double a = disk_rect_area(r, ex0, ex1, ey0, ey1);
-        if (a == 0.0) continue;
+      double g0 = G(0);
+      for (std::size_t k = 1; k < nedge; k++) {
+        const double g1 = G(k);
+        const double area = g1 - g0;
+        g0 = g1;
+        if (!(area > 0.0)) continue;
+        const long j = j0 + static_cast<long>(k) - 1;
         const long jj = yperiodic_ ? ((j % ny_) + ny_) % ny_ : j;
-        raw_[static_cast<std::size_t>(jj) * nx_ + ii] += a;
+        raw_[static_cast<std::size_t>(jj) * nx_ + ii] += area;
       }
     }
   }
@@ -352,6 +399,10 @@ namespace field {
     const double cell = hx_ * hy_, width = radius / nshell;
     for (int j = 0; j < ny_; j++) {
       const double yc = ylo_ + (j + 0.5) * hy_;
+      // a row farther than r + R from both centres holds no region cell
+      if (std::fabs(image_y(yc - disks[0].y)) > disks[0].r + radius &&
+          std::fabs(image_y(yc - disks[1].y)) > disks[1].r + radius)
+        continue;
       for (int i = 0; i < nx_; i++) {
         const double xc = xlo_ + (i + 0.5) * hx_;
         double gap[2];

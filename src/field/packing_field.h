@@ -119,6 +119,7 @@ namespace field {
     double *in_ = nullptr;        // fftw real array nyext x nx
     void *out_ = nullptr;         // fftw_complex nyext x (nx/2+1)
     std::vector<double> khat_;    // the kernel's transform (real: the kernel is even)
+    std::vector<double> edge_y_, edge_xs_, edge_s_;    // deposit scratch: a disk's row edges
     void *forward_ = nullptr, *backward_ = nullptr;    // fftw_plan
     void make_kernel();
     double sample(double x, double y) const;    // bilinear in the smoothed field

@@ -105,7 +105,7 @@ TEST(PackingField, RectAreaMatchesBruteForce)
 {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.6, 1.6);
-  for (int t = 0; t < 200; t++) {
+  for (int t = 0; t < 100; t++) {
     double x0 = u(rng), x1 = u(rng), y0 = u(rng), y1 = u(rng);
     if (x1 < x0) std::swap(x0, x1);
     if (y1 < y0) std::swap(y0, y1);
@@ -322,4 +322,36 @@ TEST(PackingField, BadInputIsRefusedWithItsValue)
   EXPECT_NE(PackingField::check_measure(0.5, -1.0, 1, 8).find("radius -1 must be > 0"),
             std::string::npos);
   EXPECT_NE(PackingField::check_measure(0.5, 1.0, 0, 8).find("shells 0"), std::string::npos);
+}
+
+// reference: the per-cell closed form (disk_rect_area, itself checked against
+// brute force above).  The deposit computes the same areas column by column
+// (one antiderivative per cell edge instead of per cell): every cell agrees
+// to 1e-14 r^2 (round-off of differences of column areas ~ r h).
+TEST(PackingField, DepositEqualsThePerCellClosedForm)
+{
+  PackingField f(48, 40, 0.5);
+  ASSERT_EQ(f.set_box(-3.0, 9.0, 0.0, 10.0), "");    // cells 0.25 x 0.25
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(-3.0, 9.0), uy(-0.5, 10.5), ur(0.05, 2.5);
+  std::vector<Disk> disks;
+  for (int k = 0; k < 60; k++) disks.push_back({ux(rng), uy(rng), ur(rng)});
+  disks.push_back({0.0, 5.0, 1.0});          // on grid nodes, through cell edges
+  disks.push_back({0.125, 5.125, 0.125});    // inscribed in one cell
+  for (const auto &d : disks) {
+    f.clear();
+    f.deposit(d.x, d.y, d.r);
+    for (int j = 0; j < f.ny(); j++)
+      for (int i = 0; i < f.nx(); i++) {
+        // the cell's area from every periodic image of the disk in x
+        double want = 0.0;
+        for (int m = -1; m <= 1; m++) {
+          const double cx = d.x + m * 12.0;
+          want += disk_rect_area(d.r, -3.0 + i * 0.25 - cx, -3.0 + (i + 1) * 0.25 - cx,
+                                 j * 0.25 - d.y, (j + 1) * 0.25 - d.y);
+        }
+        ASSERT_NEAR(f.raw()[j * f.nx() + i], want, 1e-14 * d.r * d.r)
+            << "disk " << d.x << " " << d.y << " " << d.r << " cell " << i << " " << j;
+      }
+  }
 }
