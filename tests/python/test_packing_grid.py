@@ -289,3 +289,20 @@ run 0
     phi = packing.read_field_file(tmp_path / "phi.txt")[0]["phi"]
     assert np.abs(off["phi"] - phi).max() < 1e-8
     assert vec[0] > 0 and vec[1] > vec[0]    # a void, not all of the region
+
+
+def test_field_file_torn_frame_and_3d_frame(tmp_path):
+    """read_field_file keeps whole frames only; a 3d frame is refused offline."""
+    head = "# step {} time 0 nx 3 ny 2 xlo 0 xhi 3 ylo 0 yhi 2 sigma 1 void_area 0\n"
+    text = "# compute pg packing/grid ...\n"
+    text += head.format(0) + "0.1 0.2 0.3\n0.4 0.5 0.6\n"
+    text += head.format(10) + "0.7 0.8 0.9\n"    # a run killed while writing
+    (tmp_path / "phi.txt").write_text(text)
+    frames = packing.read_field_file(tmp_path / "phi.txt")
+    assert [f["step"] for f in frames] == [0]
+    assert frames[0]["phi"].tolist() == [[0.1, 0.2, 0.3], [0.4, 0.5, 0.6]]
+    frame = {"box": ((0.0, 8.0), (0.0, 4.0), (0.0, 4.0)), "id": np.array([1.0, 2.0]),
+             "type": np.array([2.0, 2.0]), "radius": np.array([0.5, 0.5]),
+             "x": np.array([1.0, 4.0]), "y": np.array([2.0, 2.0]), "z": np.array([1.0, 3.0])}
+    with pytest.raises(ValueError, match="2d only"):
+        packing.measure_frame(frame, nx=32, ny=16, sigma=0.5, threshold=0.5, radius=1.0)

@@ -81,6 +81,9 @@ def field_of_frame(frame, field, group=None, ybounds=None):
     LAMMPS' at its shrink-wrapped top).
     """
     (xlo, xhi), (ylo, yhi) = frame["box"][0], frame["box"][1]
+    if "z" in frame and len(frame["z"]) and np.ptp(frame["z"]) > 0:
+        raise ValueError("the packing field is 2d only: this frame's atoms spread in z "
+                         f"over {np.ptp(frame['z']):g} (a 3d run)")
     if ybounds is not None:
         lo, hi = map(float, ybounds)
         if lo < ylo or hi > yhi:
