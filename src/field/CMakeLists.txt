@@ -27,9 +27,9 @@ target_link_libraries(sandswim_field PUBLIC ${_fftw})
 target_compile_options(sandswim_field PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
 
 if(SANDSWIM_BUILD_PYTHON)
-  if(NOT PYTHON_EXECUTABLE)
-    set(PYTHON_EXECUTABLE ${SANDSWIM_PYTHON})
-  endif()
+  # Debian's interpreter, as a cache entry (src/edmd's find_package leaves an
+  # empty one, which a plain variable does not override on a fresh configure)
+  set(PYTHON_EXECUTABLE ${SANDSWIM_PYTHON} CACHE FILEPATH "Python for pybind11" FORCE)
   find_package(pybind11 CONFIG QUIET)
   if(pybind11_FOUND)
     pybind11_add_module(_field MODULE python_module.cpp)
