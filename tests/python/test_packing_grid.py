@@ -81,6 +81,19 @@ def test_offline_equals_the_compute(tmp_path):
     fr = read_dump(tmp_path / "dump.txt")[0]
     area = float(np.sum(np.pi * fr["radius"] ** 2))
     assert abs((v["deposited"] + v["outside"]) / area - 1) < 1e-12
+    # the command line writes the same vector as a CSV row
+    g = GRID
+    proc = subprocess.run(
+        [sys.executable, "-m", "sandswim.packing", "measure", "dump.txt", "--nx", str(g["nx"]),
+         "--ny", str(g["ny"]), "--sigma", str(g["sigma"]), "--threshold", str(g["threshold"]),
+         "--radius", str(g["radius"]), "--shells", str(g["nshell"]), "--profile",
+         str(g["nprofile"]), "--out", "void.csv"],
+        cwd=tmp_path, env=env_with_python(), capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    from sandswim.crosscheck import read_csv
+    row = read_csv(tmp_path / "void.csv")[0]
+    assert row["step"] == 0 and row["void_area"] == m["void_area"]
+    assert [row[k] for k in names] == list(m["vector"])
 
 
 @pytest.mark.mpi
