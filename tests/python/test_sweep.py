@@ -112,6 +112,9 @@ def test_snakemake_runs_skips_and_extends(tmp_path):
     meta, rows = sweep.read_result(result)
     assert [r["stroke"] for r in rows] == [1.0, 2.0]
     assert meta["engine"] == "edmd" and float(meta["cpu_seconds"]) > 0
+    # the void area (sandswim.packing on the dumps) is a finite area, below the
+    # region it is counted in (an annulus of D+/2 around each disk: 2 x 3 pi (D+/2)^2)
+    assert all(0.0 <= r["void"] < 6 * math.pi * 9 for r in rows)
     table = sweep.read_result(out / "tables/bulk.csv")[1]
     assert len(table) == 1 and table[0]["strokes"] == 2.0
     # the gathered mean is the mean of the result rows (strokes 1..2, discard 0)
@@ -139,7 +142,7 @@ def test_snakemake_runs_skips_and_extends(tmp_path):
     proc = run_cli(["figures", "--profile", str(prof3), "--out", str(out),
                     "--to", str(tmp_path / "figs")], timeout=300)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    for name in ("velocity", "efficiency", "work", "drift"):
+    for name in ("velocity", "efficiency", "work", "drift", "void"):
         for fmt in ("png", "pdf"):
             assert (tmp_path / "figs" / f"sweep_bulk_{name}.{fmt}").stat().st_size > 1000
 
@@ -278,7 +281,7 @@ def test_claims_on_a_table_with_known_answers(tmp_path):
             w = s * (1 + 0.02 / f + 0.3 * f)
             v = dx * f / d
             vals = {"dx": dx, "W": w, "V": v, "E": s * dx / w, "WP_A": 0.1 * s, "WP_B": -0.05 * s,
-                    "dy": 0.0}
+                    "dy": 0.0, "void": s * 0.1 * f * f}
             row = ["edmd_tc0.001", d, f, d / (4 * f)]
             for o in sweep.OBSERVABLES:
                 x = vals.get(o, 1.0)
@@ -294,6 +297,7 @@ def test_claims_on_a_table_with_known_answers(tmp_path):
     assert got[("W has a minimum at a low, non-zero F", "4")][1] == "agrees"
     assert "F = 0.25" in got[("W has a minimum at a low, non-zero F", "4")][0]
     assert got[("E has its maximum at a lower F than V, in the no-slip regime", "6")][1] == "agrees"
+    assert got[("The void around the swimmer grows as V falls", "4")][1] == "agrees"
     assert got[("dx ∝ D+ across sizes", "4")][1] == "agrees"
     assert got[("W ∝ S across sizes", "4")][1] == "agrees"
     # a curve without a maximum is not taken for one

@@ -446,14 +446,13 @@ def _dump_files(run_dir, engine):
     return [run_dir / "dump.run.lammpstrj", *resumed]
 
 
-def swimmer_track(run_dir, engine, ids, phase_time, frames):
-    """{frame number: (x, y) of the swimmer's midpoint} from the run's dumps.
+def dump_frames(run_dir, engine, phase_time, frames):
+    """{frame number: frame} of the run's dumps (:func:`sandswim.edmd.read_dump` frames).
 
     Frame k is at time k T/frames (the decks and EDMD dump once every
     T/frames; LAMMPS' steps are turned into frame numbers by the frame
     spacing, EDMD's times by T/frames).  A resumed LAMMPS run's dump is a
     file of its own; a frame written twice (the restart step) is one frame.
-    The midpoint is unwrapped in x by the minimum image of the two disks.
     """
     from ..edmd import read_dump
     out, spacing = {}, None
@@ -476,12 +475,64 @@ def swimmer_track(run_dir, engine, ids, phase_time, frames):
                 if not spacing:
                     continue
                 k = round(f["step"] / spacing)
-            sel = [int(np.flatnonzero(f["id"] == i)[0]) for i in ids]
-            (xa, xp), (ya, yp) = f["x"][sel], f["y"][sel]
-            width = f["box"][0][1] - f["box"][0][0]
-            d = xp - xa
-            d -= width * round(d / width)
-            out[k] = (xa + 0.5 * d, 0.5 * (ya + yp))
+            out[k] = f
+    return out
+
+
+def swimmer_track(run_dir, engine, ids, phase_time, frames, by_frame=None):
+    """{frame number: (x, y) of the swimmer's midpoint} from the run's dumps
+    (:func:`dump_frames`); the midpoint is unwrapped in x by the minimum image
+    of the two disks."""
+    if by_frame is None:
+        by_frame = dump_frames(run_dir, engine, phase_time, frames)
+    out = {}
+    for k, f in by_frame.items():
+        sel = [int(np.flatnonzero(f["id"] == i)[0]) for i in ids]
+        (xa, xp), (ya, yp) = f["x"][sel], f["y"][sel]
+        width = f["box"][0][1] - f["box"][0][0]
+        d = xp - xa
+        d -= width * round(d / width)
+        out[k] = (xa + 0.5 * d, 0.5 * (ya + yp))
+    return out
+
+
+VOID_DEFAULTS = {"cell": 0.25, "sigma": 0.5, "threshold": 0.7, "radius_per_dplus": 0.5}
+
+
+def stroke_void(by_frame, ids, strokes, frames, dplus, ytop, settings=None):
+    """The void area around the swimmer, the mean over each stroke's frames.
+
+    The ruler is :mod:`sandswim.packing` (``src/field``, the same C++ code as
+    ``compute packing/grid``): the packing fraction on cells of ``cell``
+    smoothed with a Gaussian of width ``sigma``; the void is the area of the
+    cells below ``threshold`` within ``radius_per_dplus`` D+ of either disk's
+    surface (``docs/packing.md``).  The grid spans the box in x and
+    [0, ``ytop``] in y in both engines (their dump boxes differ at the top).
+    The swimmer's own disks are left out of the field (the bed's void).
+    A stroke's frames are the 4 x frames dumped in it after its start.
+    """
+    from .. import packing
+    s = dict(VOID_DEFAULTS, **(settings or {}))
+    any_frame = next(iter(by_frame.values()), None)
+    if any_frame is None:
+        return [float("nan")] * strokes
+    width = any_frame["box"][0][1] - any_frame["box"][0][0]
+    nx, ny = max(int(round(width / s["cell"])), 8), max(int(round(ytop / s["cell"])), 8)
+    field = packing.PackingField(nx, ny, s["sigma"])
+    per = 4 * frames
+    out = []
+    for k in range(1, strokes + 1):
+        areas = []
+        for j in range((k - 1) * per + 1, k * per + 1):
+            f = by_frame.get(j)
+            if f is None:
+                continue
+            grains = ~np.isin(f["id"], ids)
+            m = packing.measure_frame(f, nx, ny, s["sigma"], s["threshold"],
+                                      s["radius_per_dplus"] * dplus, group=grains,
+                                      ybounds=(0.0, ytop), swimmer_ids=tuple(ids), field=field)
+            areas.append(m["void_area"])
+        out.append(float(np.mean(areas)) if len(areas) == per else float("nan"))
     return out
 
 
@@ -525,9 +576,15 @@ def write_result(profile, point, run_dir, strokes):
     bed = pathlib.Path(run_dir).resolve().parents[5] / point.bed(profile)
     info = beds.read_info(beds.info_path(bed))
     ids = [int(info["swimmer_anterior"]), int(info["swimmer_posterior"])]
-    track = swimmer_track(run_dir, engine, ids, s.params["period"], frames)
+    by_frame = dump_frames(run_dir, engine, s.params["period"], frames)
+    track = swimmer_track(run_dir, engine, ids, s.params["period"], frames, by_frame)
     dy = stroke_drift(track, strokes, frames, start_y=info.get("swimmer_y"))
-    rows = [[s[c][i] for c in s.columns] + [dy[i]] for i in range(strokes)]
+    # the grid's top: the bed's surface (the lid's start height), or lower where
+    # a dump's box ends below it (EDMD's box ends at the lid); one grid a run
+    tops = [f["box"][1][1] for f in by_frame.values()]
+    ytop = min([info["bed_surface"], *tops])
+    void = stroke_void(by_frame, ids, strokes, frames, point.dplus, ytop, profile.get("void"))
+    rows = [[s[c][i] for c in s.columns] + [dy[i], void[i]] for i in range(strokes)]
     path = pathlib.Path(run_dir) / RESULT
     comments = [f"sandswim sweep result: profile {profile['name']}",
                 f"case {point.case}", f"engine {engine}", f"setting {point.engine}",
@@ -536,7 +593,9 @@ def write_result(profile, point, run_dir, strokes):
                 f"period {_text(s.params['period'])}",
                 f"cpu_seconds {cpu_seconds(run_dir)!r}"]
     comments.append("dy: the swimmer midpoint's vertical drift over the stroke (dumps)")
-    write_csv(path, list(s.columns) + ["dy"], rows, comments)
+    comments.append("void: the void area around the swimmer, mean over the stroke's frames "
+                    f"(sandswim.packing; {dict(VOID_DEFAULTS, **profile.get('void', {}))})")
+    write_csv(path, list(s.columns) + ["dy", "void"], rows, comments)
     return path
 
 
@@ -556,7 +615,7 @@ def read_result(path):
 # ---- gathering ----------------------------------------------------------------
 
 OBSERVABLES = ("dx", "W", "V", "E", "WA_A", "WA_B", "WA_C", "WA_D",
-               "WP_A", "WP_B", "WP_C", "WP_D", "dy")
+               "WP_A", "WP_B", "WP_C", "WP_D", "dy", "void")
 
 
 def mean_sem(per_seed):

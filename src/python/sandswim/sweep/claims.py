@@ -103,6 +103,15 @@ def claims(tables, low_f=0.1):
                     "agrees" if interior and drop > 2 * drop_e else
                     ("not reached: V still rises at the largest F" if not interior else "differs"),
                     src))
+        _, vd, vde = _arrays(c, "void")
+        if interior and np.all(np.isfinite(vd)):
+            grow = vd[-1] - vd[k]
+            grow_e = math.hypot(vde[k], vde[-1])
+            out.append(("The void around the swimmer grows as V falls",
+                        f"void area / S {_fmt(vd[k] / (math.pi * dplus ** 2 / 4), vde[k] / (math.pi * dplus ** 2 / 4))} "
+                        f"at the V maximum (F = {fmax:g}), {_fmt(vd[-1] / (math.pi * dplus ** 2 / 4), vde[-1] / (math.pi * dplus ** 2 / 4))} "
+                        f"at F = {f[-1]:g}",
+                        "agrees" if grow > 2 * grow_e else "differs", src))
         _, eff, effe = _arrays(c, "E")
         fe, ewins = boot_argmax(f, eff, effe)
         ke = int(np.argmax(eff))

@@ -9,6 +9,8 @@
 3. ``work``: W/S against F (bold), with the posterior disk's per-phase
    works / S as thin lines: anchoring (A), deflating (B), dragged (C),
    inflating (D), as in the paper's Fig. 5.
+7. ``void``: V and the void area around the swimmer (``sandswim.packing``,
+   the stroke's mean) against F, one above the other (issue 12).
 6. ``drift``: the swimmer's vertical drift per unit time dy/4T against F
    (it is buoyant where the bed is denser than about 0.68).
 5. ``snapshot`` (:func:`snapshot`): the free surface over the swimmer at one
@@ -124,6 +126,22 @@ def draw(table, to, case, formats=("png", "pdf")):
     ax.set_title(f"{case}: the swimmer's vertical drift")
     ax.legend(fontsize=8)
     save(fig, "drift")
+
+    fig, (ax_v, ax_void) = plt.subplots(2, 1, figsize=(5.5, 6.0), sharex=True)
+    for (engine, dplus), rs in curves.items():
+        ax_v.errorbar(_col(rs, "F"), _col(rs, "V"), yerr=_col(rs, "V_sem"), marker="o", ms=4,
+                      capsize=2, label=_label(engine, dplus))
+        ax_void.errorbar(_col(rs, "F"), _col(rs, "void") / _area(dplus),
+                         yerr=_col(rs, "void_sem") / _area(dplus), marker="s", ms=4, capsize=2,
+                         label=_label(engine, dplus))
+    ax_v.set_xscale("log")
+    ax_v.set_yscale("log")
+    ax_v.set_ylabel("V = dx/4T")
+    ax_void.set_ylabel("void area / S")
+    ax_void.set_xlabel("scaled frequency F = D+/4T")
+    ax_v.set_title(f"{case}: velocity and the void around the swimmer")
+    ax_v.legend(fontsize=8)
+    save(fig, "void")
     return written
 
 
