@@ -24,24 +24,23 @@ using namespace LAMMPS_NS;
 
 namespace {
 
-template <typename T> Fix *fix_creator(LAMMPS *lmp, int narg, char **arg)
+// one creator and one table entry for every kind of style (Fix, Compute)
+template <typename Base, typename T> Base *creator(LAMMPS *lmp, int narg, char **arg)
 {
   return new T(lmp, narg, arg);
 }
 
-struct StyleEntry {
+template <typename Base> struct StyleEntry {
   const char *name;
-  Fix *(*creator)(LAMMPS *, int, char **);
+  Base *(*creator)(LAMMPS *, int, char **);
 };
 
-// the styles, from the FixStyle() lines of the headers (each ends with ';'
-// in LAMMPS convention, so they expand to statements)
-const std::vector<StyleEntry> &fix_styles()
+const std::vector<StyleEntry<Fix>> &fix_styles()
 {
-  static const std::vector<StyleEntry> styles = [] {
-    std::vector<StyleEntry> list;
+  static const std::vector<StyleEntry<Fix>> styles = [] {
+    std::vector<StyleEntry<Fix>> list;
 #define FIX_CLASS
-#define FixStyle(key, Class) list.push_back({#key, &fix_creator<Class>})
+#define FixStyle(key, Class) list.push_back({#key, &creator<Fix, Class>})
 #include "style_sandswim_fix.h"
 #undef FixStyle
 #undef FIX_CLASS
@@ -50,22 +49,12 @@ const std::vector<StyleEntry> &fix_styles()
   return styles;
 }
 
-template <typename T> Compute *compute_creator(LAMMPS *lmp, int narg, char **arg)
+const std::vector<StyleEntry<Compute>> &compute_styles()
 {
-  return new T(lmp, narg, arg);
-}
-
-struct ComputeEntry {
-  const char *name;
-  Compute *(*creator)(LAMMPS *, int, char **);
-};
-
-const std::vector<ComputeEntry> &compute_styles()
-{
-  static const std::vector<ComputeEntry> styles = [] {
-    std::vector<ComputeEntry> list;
+  static const std::vector<StyleEntry<Compute>> styles = [] {
+    std::vector<StyleEntry<Compute>> list;
 #define COMPUTE_CLASS
-#define ComputeStyle(key, Class) list.push_back({#key, &compute_creator<Class>})
+#define ComputeStyle(key, Class) list.push_back({#key, &creator<Compute, Class>})
 #include "style_sandswim_compute.h"
 #undef ComputeStyle
 #undef COMPUTE_CLASS
@@ -120,26 +109,21 @@ extern "C" const char *sandswim_styles()
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto register_plugin = reinterpret_cast<lammpsplugin_regfunc>(regfunc);
-  for (const auto &style : fix_styles()) {
+  auto add = [&](const char *kind, const char *info, const char *name, void *factory) {
     lammpsplugin_t plugin;
     plugin.version = static_cast<LAMMPS *>(lmp)->version;
-    plugin.style = "fix";
-    plugin.name = style.name;
-    plugin.info = "sandswim fix style: swimmers in granular media";
+    plugin.style = kind;
+    plugin.name = name;
+    plugin.info = info;
     plugin.author = "sandswim developers";
-    plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(style.creator);
+    plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(factory);
     plugin.handle = handle;
     (*register_plugin)(&plugin, lmp);
-  }
-  for (const auto &style : compute_styles()) {
-    lammpsplugin_t plugin;
-    plugin.version = static_cast<LAMMPS *>(lmp)->version;
-    plugin.style = "compute";
-    plugin.name = style.name;
-    plugin.info = "sandswim compute style: the packing field of granular media";
-    plugin.author = "sandswim developers";
-    plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(style.creator);
-    plugin.handle = handle;
-    (*register_plugin)(&plugin, lmp);
-  }
+  };
+  for (const auto &style : fix_styles())
+    add("fix", "sandswim fix style: swimmers in granular media", style.name,
+        reinterpret_cast<void *>(style.creator));
+  for (const auto &style : compute_styles())
+    add("compute", "sandswim compute style: the packing field of granular media", style.name,
+        reinterpret_cast<void *>(style.creator));
 }
