@@ -4,7 +4,7 @@
 option(SANDSWIM_EDMD_NATIVE "Compile the EDMD kernels for this CPU (-march=native)" OFF)
 
 function(sandswim_edmd_library name)
-  add_library(${name} STATIC engine.cpp setup.cpp checkpoint.cpp swimmer.cpp watchdog.cpp
+  add_library(${name} STATIC engine.cpp setup.cpp checkpoint.cpp swimmer.cpp watchdog.cpp driven.cpp
               scene.cpp data_file.cpp builders.cpp)
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC sandswim_model)

@@ -1,7 +1,7 @@
 /* ----------------------------------------------------------------------
    sandswim - event-driven engine: checkpoints, every field of the state
    bit for bit (the stroke ledger through its visit()), and the layouts
-   before it (v3, v2) read into it
+   before it (v4, v3, v2) read into it
 ------------------------------------------------------------------------- */
 
 #include "edmd.h"
@@ -28,12 +28,14 @@ namespace edmd {
 
   namespace {
 
-    // v4 stores the stroke ledger (model: ledger.h) through its visit();
-    // v3 adds the global watchdog's running average; v2 and v3 files still
-    // load (their ledger fields converted; v2's average restarts on resume,
-    // which changes no trajectory)
-    static constexpr int CHECKPOINT_VERSION = 4;
-    static constexpr const char *CHECKPOINT_MAGIC = "sandswim-edmd-checkpoint v4";
+    // v5 adds the driven disk (its state, tallies and member list); v4
+    // stores the stroke ledger (model: ledger.h) through its visit(); v3
+    // adds the global watchdog's running average; v2, v3 and v4 files still
+    // load (no driven disk; their ledger fields converted; v2's average
+    // restarts on resume, which changes no trajectory)
+    static constexpr int CHECKPOINT_VERSION = 5;
+    static constexpr const char *CHECKPOINT_MAGIC = "sandswim-edmd-checkpoint v5";
+    static constexpr const char *CHECKPOINT_MAGIC_V4 = "sandswim-edmd-checkpoint v4";
     static constexpr const char *CHECKPOINT_MAGIC_V3 = "sandswim-edmd-checkpoint v3";
     static constexpr const char *CHECKPOINT_MAGIC_V2 = "sandswim-edmd-checkpoint v2";
 
@@ -321,6 +323,29 @@ namespace edmd {
         ar.pod(s.gw_blocks);
         ar.pod(s.gw_ring);
       }
+      if (version >= 5) {
+        DrivenState &d = s.drv;
+        ar.pod(d.on);
+        ar.pod(d.disk);
+        ar.pod(d.vx);
+        ar.pod(d.vy);
+        ar.pod(d.bx);
+        ar.pod(d.by);
+        ar.pod(d.bR);
+        ar.pod(d.shell);
+        ar.pod(d.impulse);
+        ar.pod(d.work);
+        ar.pod(d.collisions);
+        ar.vec(s.drvlist.members);
+        ar.vec(s.drvlist.slot);
+        ar.pod(s.drvlist.bit);
+        ar.pod(s.next_sink);
+        ar.pod(s.sink_momentum);
+        ar.pod(s.sink_energy);
+      } else {
+        s.drv = DrivenState();
+        s.drvlist.init(s.n, NEAR_D);
+      }
     }
 
   }    // namespace
@@ -365,13 +390,14 @@ namespace edmd {
     std::string magic, scene_text, base;
     r.str(magic);
     const int version = magic == CHECKPOINT_MAGIC ? CHECKPOINT_VERSION
+        : magic == CHECKPOINT_MAGIC_V4            ? 4
         : magic == CHECKPOINT_MAGIC_V3            ? 3
         : magic == CHECKPOINT_MAGIC_V2            ? 2
                                                   : 0;
     if (version == 0) {
       if (magic.rfind("sandswim-edmd-checkpoint ", 0) == 0)
         throw InputError("checkpoint '" + path + "' has format '" + magic +
-                         "'; this build reads '" + CHECKPOINT_MAGIC + "', v3 and v2 only");
+                         "'; this build reads '" + CHECKPOINT_MAGIC + "', v4, v3 and v2 only");
       throw InputError("'" + path + "' is not a sandswim-edmd checkpoint");
     }
     if (version >= 4) {

@@ -201,6 +201,59 @@ namespace edmd {
     predict_lid<F>(s);
   }
 
+  /* ----------------------------------------------------------------------
+   grain i meets the driven disk, which has an infinite mass: the grain
+   reflects in the disk's frame, its normal velocity relative to the disk
+   reversed and scaled by the swimmer's restitution (a grain-swimmer
+   contact: the driven disk stands for a swimmer disk; elastic by default),
+   the TC model looking at the grain's last collision only (as at the
+   floor).  The disk keeps its velocity; it books the momentum it received
+   and the work of the drive, J.V (J: the grain's momentum change)
+------------------------------------------------------------------------- */
+
+  template <class F> void collide_driven(State &s, int i)
+  {
+    advance<F>(s, i);
+    Disk &a = s.disk[i];
+    Cold &ca = s.cold[i];
+    DrivenState &w = s.drv;
+    const Disk &b = s.disk[w.disk];
+    const double dt = s.now - b.t;
+    const double dx = s.min_image_x(b.x + b.vx * dt - a.x);
+    const double dy = s.min_image_y(b.y + b.vy * dt - a.y);
+    const double dist = std::sqrt(dx * dx + dy * dy);
+    const double nx = dx / dist, ny = dy / dist;
+    const double sig = a.r + b.r;
+    const double ov = (sig - dist) / sig;
+    if (ov > s.max_contact_overlap) s.max_contact_overlap = ov;
+    SANDSWIM_EDMD_DEBUG_CHECK(std::fabs(ov) < 1e-8,
+                              "edmd: driven-disk collision off contact, atom " +
+                                  std::to_string(s.id[i]));
+    const double u = (b.vx - a.vx) * nx + (b.vy - a.vy) * ny;    // < 0: closing
+    if (u >= 0.0) {
+      ++s.n_null;
+      if (F::WATCH) watchdog(s, i);
+      predict<F>(s, i);
+      return;
+    }
+    const double e = F::DISSIPATION ? tc_restitution(s, s.e_sg, ca.tlast) : 1.0;
+    const double k = (1.0 + e) * u;    // the grain's velocity change along n
+    const double Jx = ca.m * k * nx, Jy = ca.m * k * ny;
+    a.vx += k * nx;
+    a.vy += k * ny;
+    w.impulse[0] -= Jx;
+    w.impulse[1] -= Jy;
+    w.work += Jx * b.vx + Jy * b.vy;
+    ++w.collisions;
+    if (F::DISSIPATION) {
+      if (e < 1.0) s.dissipated += 0.5 * ca.m * (1.0 - e * e) * u * u;
+      ca.tlast = s.now;
+    }
+    ++a.count;
+    if (F::WATCH) watchdog(s, i);
+    predict<F>(s, i);
+  }
+
 }    // namespace edmd
 }    // namespace sandswim
 

@@ -25,13 +25,20 @@
      DISSIPATION compiled in, each switched by the scene at run time) is
      kept for benchmarks and for a test that every specialised kernel
      takes its trajectory bit for bit
+   - a driven disk (DRIVEN): one disk at a prescribed constant velocity,
+     infinitely massive in its collisions and not falling; a special body
+     with a member list like a swimmer disk, its collisions predicted by
+     its grains (a parabola relative to it under gravity: a quartic,
+     predict.h driven_pair_time); its scenes run two kernels of their own
+     (driven.cpp), so the 16 above are compiled as without it
 ------------------------------------------------------------------------- */
 
 #ifndef SANDSWIM_EDMD_CORE_H
 #define SANDSWIM_EDMD_CORE_H
 
 // the kernels by concept; none calls back into engine.cpp
-#include "collisions.h"         // pair, floor and lid collisions
+#include "collisions.h"         // pair, floor, lid and driven-disk collisions
+#include "driven.h"             // the driven disk's kernels (driven.cpp)
 #include "event_loop.h"         // run_until<F>
 #include "neighbour_lists.h"    // list rebuilds at shell exits
 #include "predictions.h"        // the next event of a disk or the lid

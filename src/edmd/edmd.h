@@ -41,8 +41,12 @@ namespace edmd {
     double work_inflation = 0.0;    // actuator: sum of J d(sigma)/dt at swimmer contacts
     double work_bond = 0.0;         // actuator: bond kicks' energy + bond energy change
     double mass_change = 0.0;       // energy created by the mass following the area
+    double work_driven = 0.0;       // the drive's work on the grains (driven disk)
+    double momentum_sink = 0.0;     // kinetic energy the momentum sink took (momentum_every)
     double initial = 0.0;           // total at the start
-    // (kinetic + potential + lid + bond + dissipated) - (initial + swimmer work)
+    // (kinetic + potential + lid + bond + dissipated + momentum_sink)
+    //   - (initial + swimmer work + work_driven);
+    // the driven disk itself is in none of the terms
     double residual = 0.0;
 
     double total() const { return kinetic + potential + lid_kinetic + lid_potential + bond; }
@@ -61,7 +65,24 @@ namespace edmd {
     uint64_t tc_elastic = 0;             // collisions made elastic by the TC model
     uint64_t null = 0;                   // predicted contacts found separating (round-off)
     uint64_t swimmer = 0;                // collisions involving a swimmer disk
+    uint64_t driven = 0;                 // grain collisions with the driven disk (not in collisions)
     double max_contact_overlap = 0.0;    // largest (sigma - |dr|)/sigma at a collision
+  };
+
+  // the driven disk (scene keys driven, driven_vx, driven_vy): its state and
+  // what the grains gave it since t = 0; the mean force on it over a window
+  // is the change of impulse over the window's length
+  struct DrivenInfo {
+    bool on = false;
+    long id = -1;
+    double position[2] = {0.0, 0.0};     // in the box
+    double unwrapped[2] = {0.0, 0.0};    // with the periodic images crossed
+    double velocity[2] = {0.0, 0.0};
+    double diameter = 0.0;
+    double impulse[2] = {0.0, 0.0};    // momentum the grains gave the disk
+    double work = 0.0;                 // the drive's work on the grains (= -impulse.velocity)
+    uint64_t collisions = 0;
+    double sink_momentum = 0.0;    // x momentum the momentum sink took from the grains
   };
 
   // swimmer bookkeeping beyond the per-stroke rows
@@ -134,6 +155,7 @@ namespace edmd {
     EnergyTerms energy() const;
     Counters counters() const;
     SwimmerInfo swimmer() const;
+    DrivenInfo driven() const;
     const std::vector<StrokeRecord> &strokes() const;
     StrokeParams stroke_params() const;
     double lid_height() const;

@@ -79,6 +79,10 @@ namespace edmd {
 
   static void dispatch_run(State &s, double t)
   {
+    if (s.drv.on) {
+      run_driven_kernel(s, t);    // driven.cpp
+      return;
+    }
     const int k = kernel_index(s);
     if (k >= NKERNELS)
       throw InputError("this engine was built with SANDSWIM_EDMD_FLAT_ONLY (a benchmark's "
@@ -240,8 +244,14 @@ namespace edmd {
       const double td = sc.dump_every > 0.0 ? s.next_dump * sc.dump_every : NEVER;
       const double tt = sc.thermo_every > 0.0 ? s.next_thermo * sc.thermo_every : NEVER;
       const double tk = sc.checkpoint_every > 0.0 ? s.next_checkpoint * sc.checkpoint_every : NEVER;
+      const double ts = sc.momentum_every > 0.0 ? s.next_sink * sc.momentum_every : NEVER;
       tnext = std::min(std::min(tnext, td), std::min(tt, tk));
+      tnext = std::min(tnext, ts);
       dispatch_run(s, tnext);
+      if (ts <= tnext) {
+        remove_grain_momentum_x(s);    // driven.cpp
+        ++s.next_sink;
+      }
       if (td <= tnext) {
         write_dump(sc.resolve(sc.dump_file), true);
         ++s.next_dump;
@@ -333,7 +343,7 @@ namespace edmd {
     std::vector<double> out(2 * static_cast<std::size_t>(s.n));
     for (int i = 0; i < s.n; ++i) {
       double x, y, vx, vy;
-      s.state_at(i, s.now, x, y, vx, vy);
+      s.body_at(i, s.now, x, y, vx, vy);
       if (x >= s.Lx) x -= s.Lx;
       if (x < 0.0) x += s.Lx;
       if (s.periodic_y) {
@@ -352,7 +362,7 @@ namespace edmd {
     std::vector<double> out(2 * static_cast<std::size_t>(s.n));
     for (int i = 0; i < s.n; ++i) {
       double x, y, vx, vy;
-      s.state_at(i, s.now, x, y, vx, vy);
+      s.body_at(i, s.now, x, y, vx, vy);
       out[2 * i] = x + s.imgx[i] * s.Lx + s.xlo;
       out[2 * i + 1] = y + (s.periodic_y ? s.imgy[i] * s.Ly : 0.0) + s.ylo;
     }
@@ -365,7 +375,7 @@ namespace edmd {
     std::vector<double> out(2 * static_cast<std::size_t>(s.n));
     for (int i = 0; i < s.n; ++i) {
       double x, y, vx, vy;
-      s.state_at(i, s.now, x, y, vx, vy);
+      s.body_at(i, s.now, x, y, vx, vy);
       out[2 * i] = vx;
       out[2 * i + 1] = vy;
     }
@@ -396,6 +406,9 @@ namespace edmd {
     EnergyTerms E;
     double pending_mass = 0.0;
     for (int i = 0; i < s.n; ++i) {
+      // the driven disk is outside the balance: the drive's work on the
+      // grains stands for it (work_driven)
+      if (s.aux[i].kind == DRIVEN_DISK) continue;
       double x, y, vx, vy;
       s.state_at(i, s.now, x, y, vx, vy);
       const double m = s.mass_at(i, s.now);
@@ -416,7 +429,10 @@ namespace edmd {
     E.work_bond = s.sw.on ? s.sw.total_kicks + E.bond - s.sw.U_initial : 0.0;
     E.mass_change = s.sw.total_mass + pending_mass;
     E.initial = s.energy0;
-    E.residual = (E.total() + E.dissipated) - (E.initial + E.swimmer_work());
+    E.work_driven = s.drv.work;
+    E.momentum_sink = s.sink_energy;
+    E.residual = (E.total() + E.dissipated + E.momentum_sink) -
+        (E.initial + E.swimmer_work() + E.work_driven);
     return E;
   }
 
@@ -436,7 +452,36 @@ namespace edmd {
     c.null = s.n_null;
     c.swimmer = s.n_swimmer;
     c.max_contact_overlap = s.max_contact_overlap;
+    c.driven = s.drv.collisions;
     return c;
+  }
+
+  DrivenInfo Engine::driven() const
+  {
+    const State &s = *s_;
+    DrivenInfo info;
+    info.on = s.drv.on;
+    info.sink_momentum = s.sink_momentum;
+    if (!info.on) return info;
+    const int i = s.drv.disk;
+    info.id = s.id[i];
+    double x, y, vx, vy;
+    s.body_at(i, s.now, x, y, vx, vy);
+    if (x >= s.Lx) x -= s.Lx;
+    if (x < 0.0) x += s.Lx;
+    info.position[0] = x + s.xlo;
+    info.position[1] = y + s.ylo;
+    info.unwrapped[0] = x + s.imgx[i] * s.Lx + s.xlo;
+    info.unwrapped[1] = y + s.ylo;
+    info.velocity[0] = vx;
+    info.velocity[1] = vy;
+    info.diameter = 2.0 * s.disk[i].r;
+    info.impulse[0] = s.drv.impulse[0];
+    info.impulse[1] = s.drv.impulse[1];
+    info.work = s.drv.work;
+    info.collisions = s.drv.collisions;
+    info.sink_momentum = s.sink_momentum;
+    return info;
   }
 
   SwimmerInfo Engine::swimmer() const
@@ -581,7 +626,7 @@ namespace edmd {
     if (s.lid) s.lid_at(s.now, ylid, vlid);
     for (int i = 0; i < s.n; ++i) {
       double x, y, vx, vy;
-      s.state_at(i, s.now, x, y, vx, vy);
+      s.body_at(i, s.now, x, y, vx, vy);
       const double r = s.radius_at(i, s.now);
       if (!s.periodic_y) note((s.ywall - (y - r)) / r, s.id[i], -1);    // -1: the floor
       if (s.lid) note((y + r - ylid) / r, s.id[i], -2);                 // -2: the lid
@@ -613,6 +658,22 @@ namespace edmd {
       const double dx = s.min_image_x(x - s.aux[i].bx), dy = s.min_image_y(y - s.aux[i].by);
       if (std::sqrt(dx * dx + dy * dy) > s.shell * (1.0 + 1e-9) + 1e-12)
         return "atom " + std::to_string(s.id[i]) + " left its neighbour shell";
+      // the driven disk's list: exactly the grains whose bounding disks meet its own
+      if (s.drv.on) {
+        const double ddx = s.min_image_x(s.aux[i].bx - s.drv.bx);
+        const double ddy = s.min_image_y(s.aux[i].by - s.drv.by);
+        const double lim = s.disk[i].r + s.shell + s.drv.bR;
+        if ((ddx * ddx + ddy * ddy < lim * lim) != s.drvlist.has(i) ||
+            s.drvlist.has(i) != ((s.aux[i].flags & NEAR_D) != 0))
+          return "atom " + std::to_string(s.id[i]) + ": driven-disk membership is wrong";
+      }
+    }
+    if (s.drv.on) {
+      double x, y, vx, vy;
+      s.body_at(s.drv.disk, s.now, x, y, vx, vy);
+      const double dx = s.min_image_x(x - s.drv.bx), dy = s.min_image_y(y - s.drv.by);
+      if (std::sqrt(dx * dx + dy * dy) > s.drv.shell * (1.0 + 1e-9) + 1e-12)
+        return "the driven disk left its shell";
     }
     return {};
   }
@@ -653,6 +714,7 @@ namespace edmd {
 
   std::string Engine::kernel() const
   {
+    if (s_->drv.on) return driven_kernel_name(*s_);    // driven.cpp
     const int k = kernel_index(*s_);
     std::string name = (k & 1) ? "gravity" : "flat";
     if (k & 2) name += " walls";

@@ -83,6 +83,13 @@ namespace edmd {
           }
           break;
         default:
+          // a grain meets the driven disk (whose trajectory never changes,
+          // so the event cannot be stale); in the other kernels no event
+          // of this type exists
+          if (F::DRIVEN && e.type == EV_DRIVEN) {
+            collide_driven<F>(s, slot);
+            break;
+          }
           // no event: park it far away
           s.heap.update(slot, NEVER);
           break;

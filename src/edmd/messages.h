@@ -24,8 +24,10 @@ namespace edmd {
 
   inline const char *kind_name(uint8_t k)
   {
-    return k == GRAIN ? "grain"
-                      : (k == ANTERIOR ? "anterior swimmer disk" : "posterior swimmer disk");
+    return k == GRAIN        ? "grain"
+        : k == ANTERIOR      ? "anterior swimmer disk"
+        : k == POSTERIOR     ? "posterior swimmer disk"
+                             : "driven disk";
   }
 
 }    // namespace edmd

@@ -29,7 +29,7 @@ namespace edmd {
     std::vector<double> x(n), y(n);
     for (int i = 0; i < n; ++i) {
       double vx, vy;
-      s.state_at(i, s.now, x[i], y[i], vx, vy);
+      s.body_at(i, s.now, x[i], y[i], vx, vy);
       if (x[i] >= s.Lx) x[i] -= s.Lx;
       if (x[i] < 0.0) x[i] += s.Lx;
       if (s.periodic_y) {

@@ -8,6 +8,7 @@
 #ifndef SANDSWIM_EDMD_NEIGHBOUR_LISTS_H
 #define SANDSWIM_EDMD_NEIGHBOUR_LISTS_H
 
+#include "driven.h"
 #include "predictions.h"
 
 #include <algorithm>
@@ -50,6 +51,21 @@ namespace edmd {
   }
 
   /* ----------------------------------------------------------------------
+   membership of grain i in the driven disk's list (at its build position)
+------------------------------------------------------------------------- */
+
+  inline void driven_membership(State &s, int i)
+  {
+    const double dx = s.min_image_x(s.aux[i].bx - s.drv.bx);
+    const double dy = s.min_image_y(s.aux[i].by - s.drv.by);
+    const double lim = s.disk[i].r + s.shell + s.drv.bR;
+    if (dx * dx + dy * dy < lim * lim)
+      s.drvlist.add(i, s.aux);
+    else
+      s.drvlist.remove(i, s.aux);
+  }
+
+  /* ----------------------------------------------------------------------
    new neighbour list for grain i around its current position
 ------------------------------------------------------------------------- */
 
@@ -85,10 +101,17 @@ namespace edmd {
           }
         }
     if (F::WALLS || F::SWIMMER) special_membership(s, i);
+    if (F::DRIVEN) driven_membership(s, i);
   }
+
+  template <class F> void rebuild_driven(State &s, int i);
 
   template <class F> void rebuild(State &s, int i)
   {
+    if (F::DRIVEN && s.aux[i].kind == DRIVEN_DISK) {
+      rebuild_driven<F>(s, i);
+      return;
+    }
     advance<F>(s, i);
     ++s.n_rebuild;
     if (F::SWIMMER && s.aux[i].kind != GRAIN) {
@@ -120,6 +143,58 @@ namespace edmd {
     }
     build_list<F>(s, i);
     predict<F>(s, i);
+  }
+
+  /* ----------------------------------------------------------------------
+   the driven disk leaves its shell: to "now" in a straight line, then it
+   gathers the grains whose bounding disks meet its own; a grain that was
+   not a member yet predicts again (its event did not see the disk), the
+   others keep theirs (the disk's trajectory never changes)
+------------------------------------------------------------------------- */
+
+  template <class F> void rebuild_driven(State &s, int i)
+  {
+    ++s.n_rebuild;
+    Disk &d = s.disk[i];
+    const double dt = s.now - d.t;
+    d.x += d.vx * dt;
+    d.y += d.vy * dt;
+    d.t = s.now;
+    s.wrap(d, i);
+    if (F::WALLS) driven_check_walls(s);
+    DrivenState &w = s.drv;
+    w.bx = d.x;
+    w.by = d.y;
+    w.bR = d.r + w.shell;
+    std::vector<uint8_t> keep(static_cast<std::size_t>(s.n), 0);
+    std::vector<int32_t> fresh;
+    const double reach = w.bR + s.rmax + s.shell;
+    const int rc = static_cast<int>(std::ceil(reach / s.csx)) + 1;
+    const int rr = static_cast<int>(std::ceil(reach / s.csy)) + 1;
+    std::vector<int> cols(static_cast<std::size_t>(std::max(s.ncx, 2 * rc + 1)));
+    std::vector<int> rows(static_cast<std::size_t>(std::max(s.ncy, 2 * rr + 1)));
+    const int nc = s.columns_around(s.cell_col(d.x), rc, cols.data());
+    const int nr = s.rows_around(s.cell_row(d.y), rr, rows.data());
+    for (int a = 0; a < nr; ++a)
+      for (int b = 0; b < nc; ++b)
+        for (int j = s.head[rows[a] * s.ncx + cols[b]]; j >= 0; j = s.aux[j].cnext) {
+          const double dx = s.min_image_x(s.aux[j].bx - d.x);
+          const double dy = s.min_image_y(s.aux[j].by - d.y);
+          const double lim = s.disk[j].r + s.shell + w.bR;
+          if (dx * dx + dy * dy < lim * lim) {
+            keep[j] = 1;
+            if (!s.drvlist.has(j)) fresh.push_back(j);
+          }
+        }
+    const std::vector<int32_t> old = s.drvlist.members;
+    for (int j : old)
+      if (!keep[j]) s.drvlist.remove(j, s.aux);
+    for (int j : fresh) {
+      s.drvlist.add(j, s.aux);
+      advance<F>(s, j);
+      predict<F>(s, j);
+    }
+    predict_driven<F>(s, i);
   }
 
   template <class F> void rebuild_lid(State &s)

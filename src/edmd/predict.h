@@ -7,14 +7,17 @@
 
    Under uniform gravity two free bodies accelerate alike, so their
    relative motion is straight: pair and lid predictions never see g.
-   Only the fixed bottom wall sees the parabola.
+   Only the fixed bottom wall and the driven disk (which does not fall)
+   see the parabola.
 ------------------------------------------------------------------------- */
 
 #ifndef SANDSWIM_EDMD_PREDICT_H
 #define SANDSWIM_EDMD_PREDICT_H
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace sandswim {
 namespace edmd {
@@ -81,6 +84,130 @@ namespace edmd {
     // is negative is no contact (a shrinking disk): then none follows either
     if (!(sigma0 + sdot * tau > 0.0)) return NEVER;
     return tau;
+  }
+
+  /* ----------------------------------------------------------------------
+   a grain and the driven disk (docs/edmd.md, The driven disk).  The
+   driven disk does not fall, so under gravity their relative motion is a
+   parabola: p(tau) = dr + dv tau + a tau^2/2, dr = r_D - r_i,
+   dv = v_D - v_i, a = (0, g) (the driven disk's acceleration relative to
+   the grain), and f(tau) = |p|^2 - sigma^2 is a quartic.  Its first
+   closing root in [0, tmax] (tmax: the caller's earliest event so far; a
+   later root is not needed) is found on the pieces where f is monotone:
+   f''/2 = (dv^2 + g dy) + 3 g dvy tau + 3/2 g^2 tau^2 has at most two
+   roots; between them f' is monotone and has at most one root (found by
+   a bracketed Newton iteration); between those f is monotone, and on the
+   first decreasing piece that reaches f <= 0 the same iteration finds the
+   contact.  f, f' and f'' are evaluated from p and dp/dtau, not from
+   expanded coefficients, so the root is as accurate as the gap itself.
+   In a round-off overlap (f <= 0) while closing: now.  An opening contact
+   (just collided) finds the next closing crossing (a grain falling back
+   onto the disk).  g = 0: the straight pair_time.
+------------------------------------------------------------------------- */
+
+  namespace detail {
+
+    struct DrivenGap {
+      double dx, dy, dvx, dvy, g, s2;
+      double f(double t) const
+      {
+        const double px = dx + dvx * t, py = dy + (dvy + 0.5 * g * t) * t;
+        return px * px + py * py - s2;
+      }
+      double f1(double t) const
+      {
+        const double px = dx + dvx * t, py = dy + (dvy + 0.5 * g * t) * t;
+        return 2.0 * (px * dvx + py * (dvy + g * t));
+      }
+      double f2(double t) const
+      {
+        const double py = dy + (dvy + 0.5 * g * t) * t, qy = dvy + g * t;
+        return 2.0 * (dvx * dvx + qy * qy + py * g);
+      }
+    };
+
+    // the root of h (monotone on [a, b], h(a) and h(b) of opposite signs,
+    // or h(b) == 0) by Newton steps kept inside the bracket, bisection
+    // where a step leaves it
+    template <class H, class DH> double bracketed_root(H h, DH dh, double a, double b)
+    {
+      const bool up = h(a) < 0.0;    // h rises through 0
+      double lo = a, hi = b, t = 0.5 * (a + b);
+      for (int k = 0; k < 200; ++k) {
+        const double ht = h(t);
+        if (ht == 0.0) return t;
+        if ((ht < 0.0) == up)
+          lo = t;
+        else
+          hi = t;
+        const double d = dh(t);
+        double next = t - ht / d;
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        if (next == t || !(hi - lo > 4.0 * std::numeric_limits<double>::epsilon() * hi))
+          return next;
+        t = next;
+      }
+      return t;
+    }
+
+  }    // namespace detail
+
+  inline double driven_pair_time(double dx, double dy, double dvx, double dvy, double g,
+                                 double sigma, double tmax)
+  {
+    if (g == 0.0) return pair_time(dx, dy, dvx, dvy, sigma);
+    // no contact within the horizon: |p| >= |dr| - |dv| T - g T^2/2 > sigma
+    const double speed = std::fabs(dvx) + std::fabs(dvy);
+    const double r2 = dx * dx + dy * dy;
+    {
+      // beyond this the grain has fallen past the disk for good
+      const double rmax = std::sqrt(r2) + sigma;
+      const double fall = (speed + std::sqrt(speed * speed + 2.0 * g * rmax)) / g;
+      if (!(tmax < fall)) tmax = fall;
+    }
+    const double reach = sigma + (speed + 0.5 * g * tmax) * tmax;
+    if (r2 > reach * reach) return NEVER;
+    const detail::DrivenGap P{dx, dy, dvx, dvy, g, sigma * sigma};
+    auto f = [&](double t) { return P.f(t); };
+    auto f1 = [&](double t) { return P.f1(t); };
+    auto f2 = [&](double t) { return P.f2(t); };
+    // the roots of f'' in (0, tmax): A t^2 + B t + C with A > 0
+    double knots[4];
+    int nk = 0;
+    knots[nk++] = 0.0;
+    {
+      const double A = 1.5 * g * g, B = 3.0 * g * dvy, C = dvx * dvx + dvy * dvy + g * dy;
+      const double disc = B * B - 4.0 * A * C;
+      if (disc > 0.0) {
+        const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+        double a = q / A, b = q != 0.0 ? C / q : a;
+        if (a > b) std::swap(a, b);
+        if (a > 0.0 && a < tmax) knots[nk++] = a;
+        if (b > 0.0 && b < tmax && b != a) knots[nk++] = b;
+      }
+    }
+    knots[nk++] = tmax;
+    // the roots of f' between those: the ends of the pieces where f is monotone
+    double cuts[5];
+    int nc = 0;
+    cuts[nc++] = 0.0;
+    for (int k = 0; k + 1 < nk; ++k) {
+      const double a = knots[k], b = knots[k + 1];
+      const double fa = f1(a), fb = f1(b);
+      if (fa != 0.0 && fb != 0.0 && (fa < 0.0) != (fb < 0.0)) {
+        const double c = detail::bracketed_root(f1, f2, a, b);
+        if (c > cuts[nc - 1] && c < tmax) cuts[nc++] = c;
+      }
+    }
+    cuts[nc++] = tmax;
+    for (int k = 0; k + 1 < nc; ++k) {
+      const double a = cuts[k], b = cuts[k + 1];
+      if (!(f1(0.5 * (a + b)) < 0.0)) continue;    // opening on this piece
+      if (f(a) <= 0.0) return a;                    // closing in contact: now
+      if (f(b) > 0.0) continue;
+      return detail::bracketed_root(f, f1, a, b);
+    }
+    return NEVER;
   }
 
   /* ----------------------------------------------------------------------

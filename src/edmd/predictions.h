@@ -109,11 +109,16 @@ namespace edmd {
 ------------------------------------------------------------------------- */
 
   template <class F> void predict_swimmer(State &s, int i);
+  template <class F> void predict_driven(State &s, int i);
 
   template <class F> void predict(State &s, int i)
   {
     if (F::SWIMMER && s.aux[i].kind != GRAIN) {
       predict_swimmer<F>(s, i);
+      return;
+    }
+    if (F::DRIVEN && s.aux[i].kind == DRIVEN_DISK) {
+      predict_driven<F>(s, i);
       return;
     }
     const Disk di = s.disk[i];
@@ -213,7 +218,7 @@ namespace edmd {
     }
     if (partner >= 0) type = EV_PAIR;
 
-    if (F::WALLS || F::SWIMMER) {
+    if (F::WALLS || F::SWIMMER || F::DRIVEN) {
       const uint8_t f = s.aux[i].flags;
       if (f) {
         if (F::WALLS && (f & NEAR_WALL)) {
@@ -233,6 +238,21 @@ namespace edmd {
             best = tau;
             type = EV_LID;
             partner = s.LID;
+          }
+        }
+        if (F::DRIVEN && (f & NEAR_D)) {
+          // the driven disk flies straight from its own time (no gravity)
+          const int j = s.drv.disk;
+          const Disk &dj = s.disk[j];
+          const double dt = now - dj.t;
+          const double dx = s.min_image_x(dj.x + dj.vx * dt - di.x);
+          const double dy = s.min_image_y(dj.y + dj.vy * dt - di.y);
+          const double tau = driven_pair_time(dx, dy, dj.vx - di.vx, dj.vy - di.vy,
+                                              F::GRAVITY ? s.g : 0.0, di.r + dj.r, best);
+          if (tau < best) {
+            best = tau;
+            type = EV_DRIVEN;
+            partner = j;
           }
         }
         for (int k = 0; F::SWIMMER && k < 2; ++k) {
@@ -319,6 +339,25 @@ namespace edmd {
       }
     }
     set_event(s, i, best, type, partner);
+  }
+
+  /* ----------------------------------------------------------------------
+   the driven disk's own event: its shell exit (straight flight), or
+   reaching the floor (driven_check_walls refuses that); its collisions
+   are in its grains' slots, since its trajectory never changes
+------------------------------------------------------------------------- */
+
+  template <class F> void predict_driven(State &s, int i)
+  {
+    const Disk &d = s.disk[i];
+    const double dt = s.now - d.t;
+    const double d0x = s.min_image_x(d.x + d.vx * dt - s.drv.bx);
+    const double d0y = s.min_image_y(d.y + d.vy * dt - s.drv.by);
+    double tau = shell_time(d0x, d0y, d.vx, d.vy, s.drv.shell);
+    // moving down: a rebuild also when it reaches the floor, which refuses it
+    if (!s.periodic_y && d.vy < 0.0)
+      tau = std::min(tau, max_zero((d.y + d.vy * dt - d.r - s.ywall) / -d.vy));
+    set_event(s, i, tau, EV_REBUILD, -1);
   }
 
   /* ---------------------------------------------------------------------- */

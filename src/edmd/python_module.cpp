@@ -146,6 +146,8 @@ py::dict energy_dict(const Engine &e)
   d["work_inflation"] = E.work_inflation;
   d["work_bond"] = E.work_bond;
   d["mass_change"] = E.mass_change;
+  d["work_driven"] = E.work_driven;
+  d["momentum_sink"] = E.momentum_sink;
   d["initial"] = E.initial;
   d["total"] = E.total();
   d["swimmer_work"] = E.swimmer_work();
@@ -168,6 +170,7 @@ py::dict counters_dict(const Engine &e)
   d["tc_elastic"] = c.tc_elastic;
   d["null"] = c.null;
   d["swimmer"] = c.swimmer;
+  d["driven"] = c.driven;
   d["max_contact_overlap"] = c.max_contact_overlap;
   return d;
 }
@@ -216,6 +219,27 @@ py::dict swimmer_dict(const Engine &e)
   d["work"] = py::make_tuple(s.work[0], s.work[1]);
   d["translation"] = py::make_tuple(s.translation[0], s.translation[1]);
   d["inflation"] = py::make_tuple(s.inflation[0], s.inflation[1]);
+  return d;
+}
+
+// the driven disk (docs/edmd.md, The driven disk): on, id, position,
+// unwrapped, velocity, diameter, impulse (the momentum the grains gave it
+// since t = 0), work (the drive's work on the grains), collisions, time
+py::dict driven_dict(const Engine &e)
+{
+  const DrivenInfo s = e.driven();
+  py::dict d;
+  d["on"] = s.on;
+  d["id"] = s.id;
+  d["position"] = py::make_tuple(s.position[0], s.position[1]);
+  d["unwrapped"] = py::make_tuple(s.unwrapped[0], s.unwrapped[1]);
+  d["velocity"] = py::make_tuple(s.velocity[0], s.velocity[1]);
+  d["diameter"] = s.diameter;
+  d["impulse"] = py::make_tuple(s.impulse[0], s.impulse[1]);
+  d["work"] = s.work;
+  d["collisions"] = s.collisions;
+  d["sink_momentum"] = s.sink_momentum;
+  d["time"] = e.time();
   return d;
 }
 
@@ -419,6 +443,10 @@ void export_Engine(py::module &m)
       .def("energy", &energy_dict)
       .def("counters", &counters_dict)
       .def("swimmer", &swimmer_dict)
+      .def("driven", &driven_dict,
+           "The driven disk: on, id, position, unwrapped, velocity, diameter, impulse (the "
+           "momentum the grains gave it since t = 0: the mean force over a window is its change "
+           "over the window's length), work (the drive's work on the grains), collisions, time.")
       .def("strokes", &strokes_dict)
       .def("compressibility", &Engine::compressibility)
       .def("reset_virial", &Engine::reset_virial)

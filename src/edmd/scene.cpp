@@ -86,6 +86,11 @@ namespace edmd {
                                 "swimmer_mass",
                                 "bond_dt",
                                 "start",
+                                "driven",
+                                "driven_vx",
+                                "driven_vy",
+                                "driven_shell",
+                                "momentum_every",
                                 "shell",
                                 "swimmer_shell",
                                 "lid_shell",
@@ -235,6 +240,19 @@ namespace edmd {
       bond_dt = nonnegative();
     else if (ckey == "start")
       start = number();
+    else if (ckey == "driven") {
+      driven = to_integer(key, value);
+      if (driven < 1)
+        throw InputError("key 'driven' is the atom ID of the driven disk (a positive integer), "
+                         "got " + value);
+    } else if (ckey == "driven_vx")
+      driven_vx = number();
+    else if (ckey == "driven_vy")
+      driven_vy = number();
+    else if (ckey == "driven_shell")
+      driven_shell = nonnegative();
+    else if (ckey == "momentum_every")
+      momentum_every = nonnegative();
     else if (ckey == "shell")
       shell = nonnegative();
     else if (ckey == "swimmer_shell")
@@ -399,6 +417,15 @@ namespace edmd {
       const std::string why = stroke_params().problem();
       if (!why.empty()) return "stroke: " + why;
     }
+    if (driven < 0) {
+      for (const char *k : {"driven_vx", "driven_vy", "driven_shell"})
+        if (has(k)) return std::string(k) + " is set but no 'driven ID' (the driven disk's atom ID)";
+    } else if (swimmer) {
+      return "driven " + std::to_string(driven) +
+          ": a scene has a driven disk or a swimmer, not both";
+    }
+    if (momentum_every > 0.0 && swimmer)
+      return "momentum_every " + fmt(momentum_every) + ": not with a swimmer";
     if (dump_every > 0.0 && dump_file.empty()) return "dump_every is set but no 'dump FILE'";
     if (checkpoint_every > 0.0 && checkpoint_file.empty())
       return "checkpoint_every is set but no 'checkpoint FILE'";
@@ -442,6 +469,13 @@ namespace edmd {
     kv("swimmer_mass", swimmer_mass_name(swimmer_mass));
     kv("bond_dt", fmt(bond_dt));
     kv("start", fmt(start));
+    if (driven >= 0) {
+      kv("driven", std::to_string(driven));
+      kv("driven_vx", fmt(driven_vx));
+      kv("driven_vy", fmt(driven_vy));
+      kv("driven_shell", fmt(driven_shell));
+    }
+    if (momentum_every > 0.0) kv("momentum_every", fmt(momentum_every));
     kv("shell", fmt(shell));
     kv("swimmer_shell", fmt(swimmer_shell));
     kv("lid_shell", fmt(lid_shell));

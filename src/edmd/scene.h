@@ -82,6 +82,16 @@ namespace edmd {
     double bond_dt = 0.0;    // kick interval; 0 = automatic (2 pi / omega / 64)
     double start = 0.0;      // time the stroke clock starts (key start, alias swimmer_start)
 
+    // the driven disk (atom ID of the data file): it moves at (driven_vx,
+    // driven_vy) whatever hits it, without gravity (docs/edmd.md)
+    long driven = -1;
+    double driven_vx = 0.0, driven_vy = 0.0;
+    double driven_shell = 0.0;    // 0 = automatic
+    // every momentum_every time units the grains' mean x velocity is
+    // removed (0 = never): holds a bed that the driven disk would otherwise
+    // drag along (the DEM's fix momentum N linear 1 0 0)
+    double momentum_every = 0.0;
+
     // numerics
     double shell = 0.0;            // neighbour-list shell of grains; 0 = automatic
     double swimmer_shell = 0.0;    // 0 = automatic

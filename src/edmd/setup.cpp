@@ -339,6 +339,26 @@ namespace edmd {
     }
 
     /* ----------------------------------------------------------------------
+   the driven disk's atom (scene key driven)
+------------------------------------------------------------------------- */
+
+    void find_driven(State &s, const Scene &sc)
+    {
+      DrivenState &w = s.drv;
+      w.on = sc.driven >= 0;
+      s.drvlist.init(s.n, NEAR_D);
+      if (!w.on) return;
+      for (int i = 0; i < s.n; ++i)
+        if (s.id[i] == sc.driven) w.disk = i;
+      if (w.disk < 0)
+        throw InputError("driven: atom ID " + std::to_string(sc.driven) +
+                         " is not in the data file");
+      s.aux[w.disk].kind = DRIVEN_DISK;
+      w.vx = sc.driven_vx;
+      w.vy = sc.driven_vy;
+    }
+
+    /* ----------------------------------------------------------------------
    positions in the box, radii, and masses: grains by the data file's
    density rule, swimmer disks by the model's swimmer mass rule
 ------------------------------------------------------------------------- */
@@ -357,9 +377,10 @@ namespace edmd {
         d.pcount = 0u;
         d.type = EV_NONE;
         const double dia = data.diameter[i];
-        // grains by the data file's density rule; swimmer disks by the
-        // model's swimmer mass rule (FIXED: the start shape's, not the file's)
-        c.m = s.aux[i].kind == GRAIN
+        // grains (and the driven disk) by the data file's density rule;
+        // swimmer disks by the model's swimmer mass rule (FIXED: the start
+        // shape's, not the file's)
+        c.m = s.fixed_radius(i)
             ? data_file_mass(sc.mass_rule, data.density[i], dia)
             : swimmer_disk_mass(sc.swimmer_mass, w.density, w.params, s.sw_index(i), dia, 2);
         double x = data.x[i] - s.xlo;
@@ -529,6 +550,7 @@ namespace edmd {
         Normal gauss(sc.seed);
         double px = 0.0, py = 0.0, mt = 0.0;
         for (int i = 0; i < n; ++i) {
+          if (s.aux[i].kind == DRIVEN_DISK) continue;    // its velocity is the scene's
           Disk &d = s.disk[i];
           const double m = s.cold[i].m;
           const double sd = std::sqrt(sc.temperature / m);
@@ -539,17 +561,21 @@ namespace edmd {
           mt += m;
         }
         double ke = 0.0;
+        int free = 0;
         for (int i = 0; i < n; ++i) {
+          if (s.aux[i].kind == DRIVEN_DISK) continue;
           Disk &d = s.disk[i];
           d.vx -= px / mt;
           d.vy -= py / mt;
           ke += 0.5 * s.cold[i].m * (d.vx * d.vx + d.vy * d.vy);
+          ++free;
         }
         if (ke > 0.0) {
-          const double scale = std::sqrt(sc.temperature * n / ke);
-          for (Disk &d : s.disk) {
-            d.vx *= scale;
-            d.vy *= scale;
+          const double scale = std::sqrt(sc.temperature * free / ke);
+          for (int i = 0; i < n; ++i) {
+            if (s.aux[i].kind == DRIVEN_DISK) continue;
+            s.disk[i].vx *= scale;
+            s.disk[i].vy *= scale;
           }
         }
       }
@@ -565,6 +591,7 @@ namespace edmd {
       if (s.g > 0.0 && !s.periodic_y)
         for (int i = 0; i < n; ++i) {
           const Disk &d = s.disk[i];
+          if (s.aux[i].kind == DRIVEN_DISK) continue;    // no floor events (driven_check_walls)
           if (d.y - d.r - s.ywall <= 0.0 && d.vy == 0.0)
             throw InputError("atom " + std::to_string(s.id[i]) + " at y = " + num(d.y + s.ylo) +
                              " with radius " + num(d.r) +
@@ -599,6 +626,36 @@ namespace edmd {
                            num(w.params.dplus) + ": need more than " + num(2.0 * sreach));
       }
       s.lid_shell = sc.lid_shell > 0.0 ? sc.lid_shell : 0.5 * dmean;
+      if (s.drv.on) {
+        s.drv.shell = sc.driven_shell > 0.0 ? sc.driven_shell : dmean;
+        const double dreach = s.disk[s.drv.disk].r + s.drv.shell + s.rmax + s.shell;
+        if (!(dreach < s.hLx))
+          throw InputError("box width " + num(s.Lx) + " is too small for the driven disk of "
+                           "diameter " + num(2.0 * s.disk[s.drv.disk].r) + ": need more than " +
+                           num(2.0 * dreach));
+        if (s.periodic_y && !(dreach < s.hLy))
+          throw InputError("box height " + num(s.Ly) + " is too small for the driven disk of "
+                           "diameter " + num(2.0 * s.disk[s.drv.disk].r) + ": need more than " +
+                           num(2.0 * dreach));
+      }
+    }
+
+    /* ----------------------------------------------------------------------
+   the driven disk: its velocity (the scene's, whatever the data file
+   says), its bounding disk; it may not touch the floor or the lid
+------------------------------------------------------------------------- */
+
+    void start_driven(State &s)
+    {
+      DrivenState &w = s.drv;
+      if (!w.on) return;
+      Disk &d = s.disk[w.disk];
+      d.vx = w.vx;
+      d.vy = w.vy;
+      w.bx = d.x;
+      w.by = d.y;
+      w.bR = d.r + w.shell;
+      driven_check_walls(s);
     }
 
     /* ----------------------------------------------------------------------
@@ -691,10 +748,17 @@ namespace edmd {
       for (int i = 0; i < n; ++i) s.aux[i].rb = float_up(s.disk[i].r);
       for (int i = 0; i < n; ++i) {
         if (s.aux[i].kind != GRAIN) continue;
-        if (s.g > 0.0)
+        if (s.drv.on) {
+          // (the driven kernels: the grains join the driven disk's list too)
+          if (s.g > 0.0)
+            build_list<DrivenGravity>(s, i);
+          else
+            build_list<DrivenFlat>(s, i);
+        } else if (s.g > 0.0) {
           build_list<GeneralGravity>(s, i);
-        else
+        } else {
           build_list<GeneralFlat>(s, i);
+        }
       }
       if (w.on) {
         // the swimmer disks gather their grains
@@ -717,7 +781,12 @@ namespace edmd {
     void start_events(State &s)
     {
       s.now = 0.0;
-      if (s.g > 0.0)
+      if (s.drv.on) {
+        if (s.g > 0.0)
+          init_events<DrivenGravity>(s);
+        else
+          init_events<DrivenFlat>(s);
+      } else if (s.g > 0.0)
         init_events<GeneralGravity>(s);
       else
         init_events<GeneralFlat>(s);
@@ -735,6 +804,7 @@ namespace edmd {
     const Scene &sc = s.scene;
     set_box_and_physics(s, sc, data);
     find_swimmer(s, sc, data);
+    find_driven(s, sc);
     place_disks(s, sc, data);
     place_lid(s, sc);
     const double dmean = grain_radii(s);
@@ -743,6 +813,7 @@ namespace edmd {
     refuse_resting_disks(s);
     choose_shells(s, sc, dmean);
     schedule_swimmer(s, sc);
+    start_driven(s);
     build_cell_grid(s);
     build_neighbour_lists(s);
     start_events(s);

@@ -50,16 +50,20 @@
 namespace sandswim {
 namespace edmd {
 
-  template <bool G, bool W, bool S, bool D> struct Features {
+  template <bool G, bool W, bool S, bool D, bool R = false> struct Features {
     static constexpr bool GRAVITY = G;        // parabolic flights
     static constexpr bool WALLS = W;          // the floor and/or the lid
     static constexpr bool SWIMMER = S;        // two growing disks, the stroke clock
     static constexpr bool DISSIPATION = D;    // a restitution < 1 (and the TC model)
+    // a disk driven at a constant velocity (driven.cpp: its own kernels,
+    // outside the table of the 16 combinations above, so that they do not
+    // change what the compiler makes of those)
+    static constexpr bool DRIVEN = R;
     // the per-disk collapse watchdog: only where events can pile up (an
     // inelastic collapse, a disk squeezed by the swimmer or resting on the
     // floor); the global runaway watchdog runs in every kernel
     static constexpr bool WATCH = G || S || D;
-    static constexpr int INDEX = (G ? 1 : 0) | (W ? 2 : 0) | (S ? 4 : 0) | (D ? 8 : 0);
+    static constexpr int INDEX = (G ? 1 : 0) | (W ? 2 : 0) | (S ? 4 : 0) | (D ? 8 : 0) | (R ? 16 : 0);
   };
 
   // one cache line per disk: what a neighbour's prediction reads, and the
@@ -84,7 +88,16 @@ namespace edmd {
     uint32_t pad;
   };
 
-  enum EventType : int32_t { EV_NONE = 0, EV_PAIR, EV_WALL, EV_LID, EV_REBUILD, EV_CLOCK };
+  // EV_DRIVEN: a grain meets the driven disk (in the grain's slot)
+  enum EventType : int32_t {
+    EV_NONE = 0,
+    EV_PAIR,
+    EV_WALL,
+    EV_LID,
+    EV_REBUILD,
+    EV_CLOCK,
+    EV_DRIVEN
+  };
 
   struct Event {
     double t;
@@ -94,8 +107,8 @@ namespace edmd {
     uint32_t pad;
   };
 
-  enum Kind : uint8_t { GRAIN = 0, ANTERIOR = 1, POSTERIOR = 2 };
-  enum Flag : uint8_t { NEAR_WALL = 1, NEAR_LID = 2, NEAR_A = 4, NEAR_P = 8 };
+  enum Kind : uint8_t { GRAIN = 0, ANTERIOR = 1, POSTERIOR = 2, DRIVEN_DISK = 3 };
+  enum Flag : uint8_t { NEAR_WALL = 1, NEAR_LID = 2, NEAR_A = 4, NEAR_P = 8, NEAR_D = 16 };
 
   // what a prediction and a list rebuild read of a disk besides its Disk
   // line, in one 32-byte record: the build position of its neighbour list,
@@ -204,6 +217,20 @@ namespace edmd {
     std::vector<StrokeRecord> records;
   };
 
+  // the driven disk: one disk moving at a prescribed constant velocity,
+  // unaffected by gravity and by its collisions (infinite mass), with the
+  // momentum and energy it gives the grains (docs/edmd.md, The driven disk)
+  struct DrivenState {
+    bool on = false;
+    int disk = -1;                // particle index
+    double vx = 0.0, vy = 0.0;    // its velocity
+    // bounding disk (build position, radius) and its shell
+    double bx = 0.0, by = 0.0, bR = 0.0, shell = 0.0;
+    double impulse[2] = {0.0, 0.0};    // momentum the grains gave the driven disk since t = 0
+    double work = 0.0;                 // work of the drive on the grains since t = 0
+    uint64_t collisions = 0;
+  };
+
   struct State {
     Scene scene;
     int n = 0;
@@ -282,6 +309,14 @@ namespace edmd {
 
     StrokeFileWriter strokes_out;    // not part of a checkpoint
     std::string log;
+
+    // the driven disk and its member list (last: the hot fields keep their offsets)
+    DrivenState drv;
+    Special drvlist;
+    // the momentum sink (scene key momentum_every): its next time's index,
+    // the x momentum and the kinetic energy it took from the grains
+    long next_sink = 1;
+    double sink_momentum = 0.0, sink_energy = 0.0;
 
     /* -------------------------------------------------------------------- */
 
@@ -450,13 +485,28 @@ namespace edmd {
       vx = d.vx;
       vy = d.vy - g * dt;
     }
+    // any disk, the driven one included (which flies straight: no gravity);
+    // not for the kernels, which never ask it for the driven disk
+    void body_at(int i, double t, double &x, double &y, double &vx, double &vy) const
+    {
+      if (aux[i].kind != DRIVEN_DISK) {
+        state_at(i, t, x, y, vx, vy);
+        return;
+      }
+      const Disk &d = disk[i];
+      x = d.x + d.vx * (t - d.t);
+      y = d.y + d.vy * (t - d.t);
+      vx = d.vx;
+      vy = d.vy;
+    }
+    bool fixed_radius(int i) const { return aux[i].kind == GRAIN || aux[i].kind == DRIVEN_DISK; }
     double radius_at(int i, double t) const
     {
-      return aux[i].kind == GRAIN ? disk[i].r : sw_radius(sw_index(i), t);
+      return fixed_radius(i) ? disk[i].r : sw_radius(sw_index(i), t);
     }
     double mass_at(int i, double t) const
     {
-      if (aux[i].kind == GRAIN || !sw.mass_area) return cold[i].m;
+      if (fixed_radius(i) || !sw.mass_area) return cold[i].m;
       return disk_mass(sw.density, 2.0 * radius_at(i, t), 2);    // src/model/stroke.h
     }
     void lid_at(double t, double &y, double &vy) const

@@ -130,7 +130,7 @@ namespace edmd {
       if (k) o << ", ";
       if (slot < s.n) {
         double x, y, vx, vy;
-        s.state_at(slot, s.now, x, y, vx, vy);
+        s.body_at(slot, s.now, x, y, vx, vy);
         o << "atom " << s.id[slot] << " (" << kind_name(s.aux[slot].kind)
           << ", at x = " << num(x + s.xlo) << " y = " << num(y + s.ylo) << ") had "
           << tally[k].first;

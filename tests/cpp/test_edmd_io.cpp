@@ -468,17 +468,17 @@ TEST(EdmdCheckpoint, ResumedRunEqualsUninterrupted)
     std::ifstream in(path, std::ios::binary);
     bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  const std::string v4 = "sandswim-edmd-checkpoint v4";
-  const std::size_t at = bytes.find(v4);
+  const std::string v5 = "sandswim-edmd-checkpoint v5";
+  const std::size_t at = bytes.find(v5);
   ASSERT_EQ(at, 8u);    // after its 8-byte length
-  bytes[at + v4.size() - 1] = '1';
+  bytes[at + v5.size() - 1] = '1';
   const std::string v1path = tmp_path("checkpoint_v1.bin");
   std::ofstream(v1path, std::ios::binary) << bytes;
   EXPECT_NE(error_of([&] {
               Engine::load_checkpoint(v1path);
             })
                 .find("has format 'sandswim-edmd-checkpoint v1'; this build reads "
-                      "'sandswim-edmd-checkpoint v4', v3 and v2 only"),
+                      "'sandswim-edmd-checkpoint v5', v4, v3 and v2 only"),
             std::string::npos);
 }
 
