@@ -14,7 +14,7 @@ def main(argv=None):
         "Each run writes one file under OUT/runs (skipped when it exists, renamed into "
         "place when whole); the rung's table OUT/binary.csv, OUT/cooling.csv or "
         "OUT/settled.csv (and OUT/settled_profile.csv) is gathered from them.")
-    parser.add_argument("rung", choices=["binary", "cooling", "settled"])
+    parser.add_argument("rung", choices=["binary", "cooling", "settled", "drag"])
     parser.add_argument("--out", default="results/crosscheck", help="results folder")
     parser.add_argument("--presets", nargs="+", default=None, choices=presets.ORDER,
                         help="binary: presets (default all); cooling: DEM presets "
@@ -38,6 +38,11 @@ def main(argv=None):
                              args.calibrations or binary.CALIBRATIONS, progress=not args.quiet)
         if args.figure:
             print(binary.plot(args.out, args.figure))
+    elif args.rung == "drag":
+        from . import drag    # rung 4 (drag.py: its options are its Spec)
+        table = drag.sweep(args.out, progress=not args.quiet)
+        if args.figure:
+            print(drag.plot(args.out, args.figure))
     elif args.rung == "settled":
         from . import settled
         spec = settled.Spec(seed=args.bed_seed) if args.bed_seed else settled.DEFAULT
