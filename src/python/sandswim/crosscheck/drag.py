@@ -75,7 +75,7 @@ class Spec:
     depth: float = 0.5                 # the disk's height / the lid's
     clearance: float = 0.05            # grains closer than this to the disk are removed
     resettle: float = 5.0              # EDMD, the disk held, after the insertion
-    relax: float = 3.0                 # DEM only: the disk held, the lid damped
+    relax: float = 8.0                 # DEM only: the disk held, the lid damped
     transient: float = 2.0             # distance discarded
     window: float = 8.0                # distance measured
     blocks: int = 8
@@ -247,7 +247,8 @@ def _blocks_dem(bed, spec, speed, preset):
             fix move disk move linear {float(speed)!r} 0.0 0.0
             reset_timestep 0
         """)
-        lmp.command(f"run {int(round(spec.transient / speed / dt))} pre no post no")
+        # (a full setup: the fixes and the timestep changed)
+        lmp.command(f"run {int(round(spec.transient / speed / dt))} post no")
         yield "transient", None
         steps = int(round(spec.block / speed / dt))
         lmp.command(f"fix avg all ave/time 1 {steps} {steps} c_drag[1] c_drag[2] f_lid[1]")
