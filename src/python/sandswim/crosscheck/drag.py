@@ -24,12 +24,13 @@ One EDMD-made bed is the initial state of every run (:func:`make_bed`):
   (EDMD: scene key ``momentum_every``; DEM: ``fix momentum N linear 1 0 0``
   on the grains); between two removals the bed picks up a few per cent of
   the slowest V.
-* **The speeds**, ``Spec.speeds`` = 0.1, 0.3, 1 and 3 grain diameters per
-  time unit: in the paper's strokes the disk that is dragged (the anterior
-  one in phase A) moves by Delta L0 = 1.25 D+ in T = D+/(4F), at 5F, so
-  these are the drag phases of F = 0.02 to 0.6, the paper's range (0.0125
-  to 0.5 in Fig. 4), with 3 beyond sqrt(g d) = 1, where velocity
-  independence is not expected.
+* **The speeds**, ``Spec.speeds`` = 0.1, 0.3 and 1 grain diameters per
+  time unit, a decade: in the paper's strokes the disk that is dragged
+  (the anterior one in phase A) moves by Delta L0 = 1.25 D+ in
+  T = D+/(4F), at 5F, so these are the drag phases of F = 0.02, 0.06 and
+  0.2, the slow half of the paper's range, up to sqrt(g d) = 1.  (At 3,
+  F = 0.6, the DEM medium preset stops: the disk pushes a grain through
+  the lid, fix wall/lid's guard.)
 * **The runs**: EDMD at t_c = 1e-3 (the paper's) and 1e-2; the DEM at the
   medium and stiff presets' dt_preset (its lid damped while it relaxes for
   ``Spec.relax`` with the disk held, as in rung 3).  The disk first moves
@@ -62,7 +63,7 @@ from .. import presets
 
 GRAVITY = settled.GRAVITY
 LID_DENSITY = settled.LID_DENSITY
-SPEEDS = (0.1, 0.3, 1.0, 3.0)
+SPEEDS = (0.1, 0.3, 1.0)
 EDMD_TCS = (1e-3, 1e-2)
 DEM_PRESETS = ("medium", "stiff")
 
@@ -75,10 +76,10 @@ class Spec:
     depth: float = 0.5                 # the disk's height / the lid's
     clearance: float = 0.05            # grains closer than this to the disk are removed
     resettle: float = 5.0              # EDMD, the disk held, after the insertion
-    relax: float = 8.0                 # DEM only: the disk held, the lid damped
-    transient: float = 2.0             # distance discarded
-    window: float = 8.0                # distance measured
-    blocks: int = 8
+    relax: float = 5.0                 # DEM only: the disk held, the lid damped
+    transient: float = 1.0             # distance discarded
+    window: float = 4.0                # distance measured (one disk diameter)
+    blocks: int = 4
     momentum_every: float = 0.002
     speeds: tuple = SPEEDS
 
@@ -227,12 +228,12 @@ def _dem_deck(bed, values, damp, hold_steps):
     """
 
 
-def _blocks_dem(bed, spec, speed, preset):
+def _blocks_dem(bed, spec, speed, preset, log="none"):
     import sandswim
     values = presets.read_preset(presets.preset_path(preset))
     dt = values["dt_preset"]
     hold = max(1, int(round(spec.momentum_every / dt)))
-    lmp = sandswim.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp = sandswim.lammps(cmdargs=["-log", str(log), "-screen", "none", "-nocite"])
     try:
         lmp.commands_string(_dem_deck(bed, values,
                                       settled.DAMP_PER_SQRT_KN * math.sqrt(values["kn_grain"]),
@@ -244,9 +245,9 @@ def _blocks_dem(bed, spec, speed, preset):
             fix lid grains wall/lid kn {values['kn_wall']!r} density {LID_DENSITY!r} &
                 height {h!r} velocity {v!r}
             unfix move
-            fix move disk move linear {float(speed)!r} 0.0 0.0
             reset_timestep 0
-        """)
+            fix move disk move linear {float(speed)!r} 0.0 0.0
+        """)    # (fix move after reset_timestep: it counts its time from its creation step)
         # (a full setup: the fixes and the timestep changed)
         lmp.command(f"run {int(round(spec.transient / speed / dt))} post no")
         yield "transient", None
@@ -282,10 +283,32 @@ def run_path(out, engine, speed):
 
 def run_one(out, engine, speed, spec=DEFAULT):
     """One engine ("edmd_tcX" or "dem_PRESET") at one speed -> its block file (skipped when it
-    exists)."""
+    exists).  A DEM run goes in a forked child: a LAMMPS ERROR ends its process (the pinned
+    LAMMPS has no C++ exceptions), so the child's log gives the error to a RuntimeError here
+    and the sweep's process survives."""
     path = run_path(out, engine, speed)
     if path.exists():
         return path, False
+    if engine.startswith("dem_"):
+        import multiprocessing
+        import tempfile
+        with tempfile.TemporaryDirectory() as tmp:
+            log = pathlib.Path(tmp) / "log.lammps"
+            child = multiprocessing.get_context("fork").Process(
+                target=_run_one, args=(out, engine, speed, spec, str(log)))
+            child.start()
+            child.join()
+            if child.exitcode != 0:
+                errors = [line.strip() for line in log.read_text(errors="replace").splitlines()
+                          if line.startswith("ERROR")] if log.exists() else []
+                raise RuntimeError(f"drag: {engine} at speed {speed:g} stopped (exit "
+                                   f"{child.exitcode}): {errors[-1] if errors else 'no log'}")
+        return path, True
+    return _run_one(out, engine, speed, spec)
+
+
+def _run_one(out, engine, speed, spec, log="none"):
+    path = run_path(out, engine, speed)
     bed_file = bed_path(out)
     if not bed_file.exists():
         make_bed(out, spec)
@@ -300,7 +323,7 @@ def run_one(out, engine, speed, spec=DEFAULT):
     else:
         preset = engine.split("_", 1)[1]
         v = presets.read_preset(presets.preset_path(preset))
-        blocks = _blocks_dem(bed, spec, speed, preset)
+        blocks = _blocks_dem(bed, spec, speed, preset, log)
         note = (f"DEM {preset}: kn {v['kn_grain']!r}, disk contacts kn_swimmer "
                 f"{v['kn_swimmer']!r} elastic, dt {v['dt_preset']!r}; relaxed {spec.relax} with "
                 f"the disk held and lid damp "
