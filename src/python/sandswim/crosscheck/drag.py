@@ -18,7 +18,7 @@ One EDMD-made bed is the initial state of every run (:func:`make_bed`):
   its contacts through ``pair granular`` with the preset's elastic
   swimmer stiffness ``kn_swimmer``).  The floor and lid are frictionless and
   the box periodic in x, so nothing but the disk acts on the bed along x:
-  left alone the bed would be dragged along (its mass is about 160, the
+  left alone the bed would be dragged along (its mass is about 200, the
   drag a few hundred).  Both engines hold it as a container's walls would,
   by removing the grains' mean x velocity every ``Spec.momentum_every``
   (EDMD: scene key ``momentum_every``; DEM: ``fix momentum N linear 1 0 0``
@@ -28,9 +28,7 @@ One EDMD-made bed is the initial state of every run (:func:`make_bed`):
   time unit, a decade: in the paper's strokes the disk that is dragged
   (the anterior one in phase A) moves by Delta L0 = 1.25 D+ in
   T = D+/(4F), at 5F, so these are the drag phases of F = 0.02, 0.06 and
-  0.2, the slow half of the paper's range, up to sqrt(g d) = 1.  (At 3,
-  F = 0.6, the DEM medium preset stops: the disk pushes a grain through
-  the lid, fix wall/lid's guard.)
+  0.2, the slow half of the paper's range, up to sqrt(g d) = 1.
 * **The runs**: EDMD at t_c = 1e-3 (the paper's) and 1e-2; the DEM at the
   medium and stiff presets' dt_preset (its lid damped while it relaxes for
   ``Spec.relax`` with the disk held, as in rung 3).  The disk first moves
