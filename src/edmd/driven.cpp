@@ -49,10 +49,9 @@ namespace edmd {
       if (y + r >= yl - tol) where = "the lid at y = " + message_number(yl + s.ylo);
     }
     if (!where.empty())
-      throw InputError("driven: the driven disk (atom " + std::to_string(s.id[i]) +
-                       ", diameter " + message_number(2.0 * r) + ") at y = " +
-                       message_number(y + s.ylo) + " reaches " + where + " at t = " +
-                       message_number(s.now) +
+      throw InputError("driven: the driven disk (atom " + std::to_string(s.id[i]) + ", diameter " +
+                       message_number(2.0 * r) + ") at y = " + message_number(y + s.ylo) +
+                       " reaches " + where + " at t = " + message_number(s.now) +
                        "; it has no floor or lid collisions: keep it inside the bed "
                        "(driven_vy, its start height)");
   }

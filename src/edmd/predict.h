@@ -168,9 +168,15 @@ namespace edmd {
     const double reach = sigma + (speed + 0.5 * g * tmax) * tmax;
     if (r2 > reach * reach) return NEVER;
     const detail::DrivenGap P{dx, dy, dvx, dvy, g, sigma * sigma};
-    auto f = [&](double t) { return P.f(t); };
-    auto f1 = [&](double t) { return P.f1(t); };
-    auto f2 = [&](double t) { return P.f2(t); };
+    auto f = [&](double t) {
+      return P.f(t);
+    };
+    auto f1 = [&](double t) {
+      return P.f1(t);
+    };
+    auto f2 = [&](double t) {
+      return P.f2(t);
+    };
     // the roots of f'' in (0, tmax): A t^2 + B t + C with A > 0
     double knots[4];
     int nk = 0;
@@ -203,7 +209,7 @@ namespace edmd {
     for (int k = 0; k + 1 < nc; ++k) {
       const double a = cuts[k], b = cuts[k + 1];
       if (!(f1(0.5 * (a + b)) < 0.0)) continue;    // opening on this piece
-      if (f(a) <= 0.0) return a;                    // closing in contact: now
+      if (f(a) <= 0.0) return a;                   // closing in contact: now
       if (f(b) > 0.0) continue;
       return detail::bracketed_root(f, f1, a, b);
     }

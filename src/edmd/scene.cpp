@@ -244,7 +244,8 @@ namespace edmd {
       driven = to_integer(key, value);
       if (driven < 1)
         throw InputError("key 'driven' is the atom ID of the driven disk (a positive integer), "
-                         "got " + value);
+                         "got " +
+                         value);
     } else if (ckey == "driven_vx")
       driven_vx = number();
     else if (ckey == "driven_vy")
@@ -419,7 +420,8 @@ namespace edmd {
     }
     if (driven < 0) {
       for (const char *k : {"driven_vx", "driven_vy", "driven_shell"})
-        if (has(k)) return std::string(k) + " is set but no 'driven ID' (the driven disk's atom ID)";
+        if (has(k))
+          return std::string(k) + " is set but no 'driven ID' (the driven disk's atom ID)";
     } else if (swimmer) {
       return "driven " + std::to_string(driven) +
           ": a scene has a driven disk or a swimmer, not both";

@@ -630,12 +630,16 @@ namespace edmd {
         s.drv.shell = sc.driven_shell > 0.0 ? sc.driven_shell : dmean;
         const double dreach = s.disk[s.drv.disk].r + s.drv.shell + s.rmax + s.shell;
         if (!(dreach < s.hLx))
-          throw InputError("box width " + num(s.Lx) + " is too small for the driven disk of "
-                           "diameter " + num(2.0 * s.disk[s.drv.disk].r) + ": need more than " +
+          throw InputError("box width " + num(s.Lx) +
+                           " is too small for the driven disk of "
+                           "diameter " +
+                           num(2.0 * s.disk[s.drv.disk].r) + ": need more than " +
                            num(2.0 * dreach));
         if (s.periodic_y && !(dreach < s.hLy))
-          throw InputError("box height " + num(s.Ly) + " is too small for the driven disk of "
-                           "diameter " + num(2.0 * s.disk[s.drv.disk].r) + ": need more than " +
+          throw InputError("box height " + num(s.Ly) +
+                           " is too small for the driven disk of "
+                           "diameter " +
+                           num(2.0 * s.disk[s.drv.disk].r) + ": need more than " +
                            num(2.0 * dreach));
       }
     }

@@ -63,7 +63,8 @@ namespace edmd {
     // inelastic collapse, a disk squeezed by the swimmer or resting on the
     // floor); the global runaway watchdog runs in every kernel
     static constexpr bool WATCH = G || S || D;
-    static constexpr int INDEX = (G ? 1 : 0) | (W ? 2 : 0) | (S ? 4 : 0) | (D ? 8 : 0) | (R ? 16 : 0);
+    static constexpr int INDEX =
+        (G ? 1 : 0) | (W ? 2 : 0) | (S ? 4 : 0) | (D ? 8 : 0) | (R ? 16 : 0);
   };
 
   // one cache line per disk: what a neighbour's prediction reads, and the

@@ -233,7 +233,8 @@ TEST(EdmdDriven, HeadOnReflectionIsTheMovingWallOne)
 {
   for (double e_sg : {1.0, 0.5}) {
     // disk (d = 2) at x = 5 moving +0.5, grain (d = 1) at x = 10 moving -1
-    const DataFile d = disks(40.0, 20.0, {{10.0, 10.0, 1.0, -1.0, 0.0}, {5.0, 10.0, 2.0, 0.0, 0.0}});
+    const DataFile d =
+        disks(40.0, 20.0, {{10.0, 10.0, 1.0, -1.0, 0.0}, {5.0, 10.0, 2.0, 0.0, 0.0}});
     Scene sc = gas_scene(-1.0, 1);
     sc.temperature = -1.0;    // the file's velocities
     sc.restitution_swimmer = e_sg;
@@ -491,7 +492,8 @@ TEST(EdmdDriven, BadKeysAreRefusedByName)
             "s.txt:1: key 'driven' is the atom ID of the driven disk (a positive integer), got 0");
   EXPECT_EQ(scene_error("driven 4\ndriven_vx fast\n"),
             "s.txt:2: key 'driven_vx' needs a number, got 'fast'");
-  EXPECT_EQ(scene_error("driven_vy 1e999\n"), "s.txt:1: key 'driven_vy' needs a number, got '1e999'");
+  EXPECT_EQ(scene_error("driven_vy 1e999\n"),
+            "s.txt:1: key 'driven_vy' needs a number, got '1e999'");
   EXPECT_EQ(scene_error("driven 4\ndriven 5\n"),
             "s.txt:2: key 'driven' given twice (line 1 sets it already)");
   EXPECT_EQ(scene_error("driven 4\ndriven_vx 1\ndriven_vx 2\n"),
@@ -512,7 +514,8 @@ TEST(EdmdDriven, BadKeysAreRefusedByName)
   EXPECT_EQ(setup_error(driven_scene(lid_bed_scene(0.3), 999, 0.1, 0.0)),
             "driven: atom ID 999 is not in the data file");
   Scene both = with_swimmer(driven_scene(lid_bed_scene(0.3), 1000, 0.1, 0.0), 4.0, 1.0);
-  EXPECT_EQ(setup_error(both), "scene: driven 1000: a scene has a driven disk or a swimmer, not both");
+  EXPECT_EQ(setup_error(both),
+            "scene: driven 1000: a scene has a driven disk or a swimmer, not both");
   // driven into the floor: refused when it gets there (t = 2), not before
   Scene fall;
   fall.gravity = 1.0;
