@@ -1,4 +1,4 @@
-"""``python -m sandswim.crosscheck binary|cooling|settled --out results/crosscheck``."""
+"""``python -m sandswim.crosscheck binary|cooling|settled|swimmer|costmap --out results/crosscheck``."""
 
 import argparse
 import sys
@@ -14,7 +14,11 @@ def main(argv=None):
         "Each run writes one file under OUT/runs (skipped when it exists, renamed into "
         "place when whole); the rung's table OUT/binary.csv, OUT/cooling.csv or "
         "OUT/settled.csv (and OUT/settled_profile.csv) is gathered from them.")
-    parser.add_argument("rung", choices=["binary", "cooling", "settled"])
+    parser.add_argument("rung", choices=["binary", "cooling", "settled", "swimmer", "costmap",
+                                         "swimmer-run"],
+                        help="swimmer: rung 5 (the swimmer, DEM against EDMD); costmap: the "
+                        "accuracy-cost figures from OUT/swimmer.csv and OUT/cost.csv; "
+                        "swimmer-run: one run of rung 5 (what the swimmer sweep starts)")
     parser.add_argument("--out", default="results/crosscheck", help="results folder")
     parser.add_argument("--presets", nargs="+", default=None, choices=presets.ORDER,
                         help="binary: presets (default all); cooling: DEM presets "
@@ -27,11 +31,36 @@ def main(argv=None):
                         help="cooling: EDMD seeds (default 1 2 3 4 5; DEM: the first)")
     parser.add_argument("--bed-seed", type=int, default=None,
                         help="settled: seed of the EDMD-made bed (default 1; use another OUT)")
+    parser.add_argument("--profile", default="default", choices=["default", "large"],
+                        help="swimmer: the grid (docs/accuracy_cost.md, rung 5)")
+    parser.add_argument("--workers", type=int, default=2,
+                        help="swimmer: runs at once, each its own process (default 2)")
+    parser.add_argument("--setting", help="swimmer-run: dem_PRESET[_dtK], edmd_tcX, edmd_tau_PRESET")
+    parser.add_argument("--frequency", type=float, help="swimmer-run: F")
+    parser.add_argument("--seed", type=int, help="swimmer-run: the bed's seed")
+    parser.add_argument("--strokes", type=int, help="swimmer-run: strokes")
+    parser.add_argument("--free", action="store_true", help="swimmer-run: the free surface")
+    parser.add_argument("--gather", action="store_true",
+                        help="swimmer: only gather the tables from the finished runs")
     parser.add_argument("--figure", default=None,
                         help="also draw the rung's figure to this PNG (matplotlib, Agg)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
-    if args.rung == "binary":
+    if args.rung == "swimmer-run":
+        from . import swimmer
+        return swimmer.child_main(args)
+    if args.rung == "swimmer":
+        from . import swimmer
+        profile = swimmer.PROFILES[args.profile]
+        table = (swimmer.gather(args.out, profile) if args.gather else
+                 swimmer.sweep(args.out, profile, args.workers, progress=not args.quiet))
+        if args.figure:
+            from . import costmap
+            print(costmap.plot_all(args.out, args.figure))
+    elif args.rung == "costmap":
+        from . import costmap
+        table = costmap.plot_all(args.out, args.figure or "docs")
+    elif args.rung == "binary":
         from . import binary
         table = binary.sweep(args.out, args.presets or presets.ORDER,
                              args.steps or binary.STEPS_PER_CONTACT,

@@ -1,0 +1,274 @@
+"""The accuracy-cost map of issue 10, from the gathered tables of rungs 3 and 5.
+
+* :func:`errors`: the relative error of every DEM setting's dx and W (rung 5,
+  ``swimmer.csv``) against an EDMD reference, per F, with its uncertainty
+  from the two SEMs (over seeds) in quadrature, and the DEM's CPU seconds per
+  simulated time unit (``cost.csv``).  Written to ``OUT/cost_map.csv``.
+* :func:`recommend`: the cheapest DEM setting whose dx and W are both within
+  5 % of the reference at every F where both were run.
+* :func:`plot_map` (figure 1, ``docs/accuracy_cost_map.png``): |relative
+  error| against CPU seconds per time unit, one point per preset and
+  timestep, per F; EDMD's own cost marked; rung 3's lid height added.
+* :func:`plot_timescale` (figure 2, ``docs/accuracy_cost_timescale.png``):
+  both engines' W, dx, per-phase drag works and cost against their time scale
+  (EDMD's t_c, the DEM's contact time), the two limits side by side.
+
+The reference is an EDMD setting (``REFERENCE``: the smallest t_c run at
+every F, see docs/accuracy_cost.md for why), or with ``pairing=True`` for
+each DEM preset the EDMD run at t_c = that preset's contact time.
+
+Regenerate (after the swimmer sweep)::
+
+    PYTHONPATH=build/python /usr/bin/python3 -m sandswim.crosscheck costmap \\
+        --out results/crosscheck --figure docs
+"""
+
+import math
+import pathlib
+
+import numpy as np
+
+from . import read_csv, write_csv
+from .swimmer import setting_info
+
+REFERENCE = "edmd_tc0.0001"
+TOLERANCE = 0.05
+OBSERVABLES = ("dx", "W")
+
+
+def _rows(out):
+    out = pathlib.Path(out)
+    return [r for r in read_csv(out / "swimmer.csv") if r["lid"] == "on"]
+
+
+def _cost(out):
+    return {(r["setting"], r["lid"]): r for r in read_csv(pathlib.Path(out) / "cost.csv")}
+
+
+def reference_setting(rows, preferred=REFERENCE):
+    """The preferred EDMD reference if it was run, else the smallest t_c run."""
+    edmd = {r["setting"] for r in rows if r["engine"] == "edmd" and r["setting"].startswith(
+        "edmd_tc")}
+    if preferred in edmd:
+        return preferred
+    return min(edmd, key=lambda s: setting_info(s)["tc"]) if edmd else None
+
+
+def errors(out, reference=None, pairing=False):
+    """Rows (setting, F, observable, value, ref, rel_err, rel_err_sigma, cpu_per_time)."""
+    rows = _rows(out)
+    reference = reference or reference_setting(rows)
+    by = {(r["setting"], r["frequency"]): r for r in rows}
+    cost = _cost(out)
+    result = []
+    for r in rows:
+        if r["engine"] != "dem":
+            continue
+        ref_name = f"edmd_tau_{r['preset']}" if pairing else reference
+        ref = by.get((ref_name, r["frequency"]))
+        if ref is None:
+            continue
+        for o in OBSERVABLES:
+            v, sv, w, sw = r[o], r[o + "_sem"], ref[o], ref[o + "_sem"]
+            rel = (v - w) / w if w else math.nan
+            sig = (math.hypot(sv / w, v * sw / w ** 2) if w else math.nan)
+            result.append(dict(setting=r["setting"], preset=r["preset"],
+                               dt_factor=r["dt_factor"], frequency=r["frequency"],
+                               observable=o, value=v, value_sem=sv, reference=ref_name,
+                               ref_value=w, ref_sem=sw, rel_err=rel, rel_err_sigma=sig,
+                               cpu_per_time=r["cpu_per_time"],
+                               ref_cpu_per_time=ref["cpu_per_time"],
+                               cost_all_f=cost.get((r["setting"], "on"), {}).get(
+                                   "cpu_per_time", math.nan)))
+    return result
+
+
+def recommend(errs, tolerance=TOLERANCE):
+    """The cheapest DEM setting within tolerance for dx and W at every F it shares
+    with the reference: (setting, cost ratio to the reference) or (None, reason)."""
+    by_setting = {}
+    for e in errs:
+        by_setting.setdefault(e["setting"], []).append(e)
+    ok = []
+    for s, es in by_setting.items():
+        if all(abs(e["rel_err"]) <= tolerance for e in es):
+            cpu = np.mean([e["cpu_per_time"] for e in es])
+            ref = np.mean([e["ref_cpu_per_time"] for e in es])
+            ok.append((cpu, s, cpu / ref, sorted({e["frequency"] for e in es})))
+    if not ok:
+        worst = {s: max(abs(e["rel_err"]) for e in es) for s, es in by_setting.items()}
+        return None, worst
+    cpu, s, ratio, freqs = min(ok)
+    return s, dict(cpu_per_time=cpu, ratio=ratio, frequencies=freqs)
+
+
+COLUMNS = ("setting", "preset", "dt_factor", "frequency", "observable", "value", "value_sem",
+           "reference", "ref_value", "ref_sem", "rel_err", "rel_err_sigma", "cpu_per_time",
+           "ref_cpu_per_time")
+
+
+def write_table(out, reference=None):
+    """OUT/cost_map.csv: the errors against the reference and against the pairing law."""
+    out = pathlib.Path(out)
+    rows = _rows(out)
+    ref = reference or reference_setting(rows)
+    errs = errors(out, ref) + errors(out, pairing=True)
+    best, info = recommend(errors(out, ref))
+    write_csv(out / "cost_map.csv", COLUMNS, [[e[c] for c in COLUMNS] for e in errs], [
+        f"the accuracy-cost map: DEM dx and W against EDMD ({ref}; and, where run, the EDMD "
+        "at t_c = the preset's contact time, reference edmd_tau_PRESET)",
+        "rel_err = (DEM - EDMD)/EDMD; rel_err_sigma from the SEMs over seeds in quadrature; "
+        "cpu_per_time: CPU s per simulated time unit at this F",
+        f"recommendation (|rel_err| <= {TOLERANCE} for dx and W at every F run): "
+        + (f"{best}, {info['ratio']:.3g} x the reference's CPU per time unit"
+           if best else "none: worst |rel_err| per setting " +
+           ", ".join(f"{k} {v:.3g}" for k, v in sorted(info.items()))),
+        "regenerate: python -m sandswim.crosscheck costmap --out results/crosscheck"])
+    return out / "cost_map.csv", best, info
+
+
+def _mpl():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+PRESET_COLOURS = {"soft": "tab:green", "medium": "tab:blue", "stiff": "tab:orange",
+                  "hard": "tab:red"}
+DT_MARKERS = {1: "o", 2: "s", 4: "^"}
+
+
+def plot_map(out, path, reference=None):
+    """Figure 1: |relative error| against CPU per time unit (see the module's text)."""
+    plt = _mpl()
+    out = pathlib.Path(out)
+    rows = _rows(out)
+    ref = reference or reference_setting(rows)
+    errs = errors(out, ref)
+    freqs = sorted({e["frequency"] for e in errs})
+    settled_csv = out / "settled.csv"
+    ncol = len(freqs) + (1 if settled_csv.exists() else 0)
+    fig, axes = plt.subplots(2, ncol, figsize=(3.6 * ncol, 6.6), squeeze=False)
+    refcost = {r["frequency"]: r["cpu_per_time"] for r in rows if r["setting"] == ref}
+    edmd_rows = [r for r in rows if r["engine"] == "edmd" and r["setting"].startswith("edmd_tc")]
+    for j, f in enumerate(freqs):
+        for i, o in enumerate(OBSERVABLES):
+            ax = axes[i][j]
+            for e in errs:
+                if e["frequency"] != f or e["observable"] != o:
+                    continue
+                y = max(abs(e["rel_err"]), 1e-4)
+                ax.errorbar(e["cpu_per_time"], y, yerr=[[min(e["rel_err_sigma"], 0.999 * y)],
+                                                        [e["rel_err_sigma"]]],
+                            fmt=DT_MARKERS.get(int(e["dt_factor"]), "o"),
+                            color=PRESET_COLOURS.get(e["preset"], "k"), ms=6, capsize=2,
+                            label=f"{e['preset']}" + (f" {int(e['dt_factor'])}dt"
+                                                       if int(e["dt_factor"]) != 1 else ""))
+            # EDMD's other t_c against the reference: its own accuracy knob
+            for r in edmd_rows:
+                if r["frequency"] != f or r["setting"] == ref:
+                    continue
+                w = next((q for q in rows if q["setting"] == ref and q["frequency"] == f), None)
+                if w is None or not w[o]:
+                    continue
+                ax.plot(r["cpu_per_time"], max(abs((r[o] - w[o]) / w[o]), 1e-4), "kx", ms=7)
+                ax.annotate(f"t_c={r['tc']:g}", (r["cpu_per_time"],
+                                                 max(abs((r[o] - w[o]) / w[o]), 1e-4)),
+                            fontsize=6, xytext=(3, 3), textcoords="offset points")
+            if f in refcost:
+                ax.axvline(refcost[f], color="k", ls=":", lw=1)
+                ax.text(refcost[f], 1.5e-4, f" EDMD {ref[6:]}", fontsize=7, rotation=90,
+                        va="bottom")
+            ax.axhline(0.05, color="gray", ls="--", lw=0.8)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_title(f"{o}, F = {f:g}", fontsize=9)
+            if j == 0:
+                ax.set_ylabel(f"|{o}(DEM) / {o}(EDMD) - 1|")
+            if i == 1:
+                ax.set_xlabel("CPU s per simulated time unit")
+    if settled_csv.exists():
+        st = read_csv(settled_csv)
+        e0 = next(r for r in st if r["engine"] == "edmd")
+        for i, (key, label) in enumerate((("lid_height", "lid height"), ("phi_bulk", "phi_bulk"))):
+            ax = axes[i][-1]
+            for r in st:
+                if r["engine"] == "edmd":
+                    continue
+                ax.plot(r["cpu_per_time"], abs(r[key] / e0[key] - 1), "o",
+                        color=PRESET_COLOURS.get(r["preset"], "k"), label=r["preset"])
+            ax.axvline(e0["cpu_per_time"], color="k", ls=":", lw=1)
+            ax.text(e0["cpu_per_time"], 2e-4, " EDMD t_c=1e-3", fontsize=7, rotation=90,
+                    va="bottom")
+            ax.axhline(0.05, color="gray", ls="--", lw=0.8)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_title(f"rung 3: {label} (settled bed)", fontsize=9)
+            if i == 1:
+                ax.set_xlabel("CPU s per simulated time unit")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    seen = {}
+    for h, lab in zip(handles, labels):
+        seen.setdefault(lab, h)
+    fig.legend(list(seen.values()), list(seen.keys()), loc="lower center", ncol=8, fontsize=8)
+    fig.suptitle(f"accuracy against cost: DEM settings against EDMD ({ref}); dashed: 5 %; "
+                 "x: EDMD at other t_c", fontsize=10)
+    fig.tight_layout(rect=(0, 0.06, 1, 0.95))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_timescale(out, path):
+    """Figure 2: both engines' answers and costs against their time scale."""
+    plt = _mpl()
+    rows = _rows(out)
+    freqs = sorted({r["frequency"] for r in rows})
+    panels = (("W", "W per stroke"), ("dx", "dx per stroke"),
+              ("WA_A", "anterior's work in phase A"), ("WP_C", "posterior's work in phase C"),
+              ("cpu_per_time", "CPU s per time unit"), ("tc_elastic_fraction",
+                                                        "EDMD: fraction of collisions TC made "
+                                                        "elastic"))
+    fig, axes = plt.subplots(2, 3, figsize=(14, 8))
+    colours = dict(zip(freqs, ("tab:purple", "tab:blue", "tab:orange", "tab:red", "k")))
+    for ax, (key, label) in zip(axes.flat, panels):
+        for f in freqs:
+            for engine, style in (("edmd", "-o"), ("dem", "--s")):
+                sel = [r for r in rows if r["frequency"] == f and r["engine"] == engine and
+                       (engine == "edmd" or int(r["dt_factor"]) == 1)]
+                if engine == "edmd" and key != "tc_elastic_fraction":
+                    pass
+                if engine == "dem" and key == "tc_elastic_fraction":
+                    continue
+                sel.sort(key=lambda r: r["timescale"])
+                if not sel:
+                    continue
+                x = [r["timescale"] for r in sel]
+                y = [r[key] for r in sel]
+                err = [r.get(key + "_sem", 0.0) for r in sel] if key + "_sem" in sel[0] else None
+                ax.errorbar(x, y, yerr=err, fmt=style, color=colours[f], ms=4, capsize=2,
+                            mfc="none" if engine == "dem" else colours[f],
+                            label=f"{'EDMD t_c' if engine == 'edmd' else 'DEM contact time'}, "
+                            f"F = {f:g}")
+        ax.set_xscale("log")
+        if key in ("cpu_per_time",):
+            ax.set_yscale("log")
+        ax.set_xlabel("time scale: EDMD t_c (filled, solid) / DEM contact time (open, dashed)")
+        ax.set_title(label, fontsize=9)
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle("rung 5: both engines against their time scale (t_c -> 0 and kn -> infinity "
+                 "are both to the left)", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_all(out, folder="docs"):
+    """Write cost_map.csv and the two figures into ``folder``; returns their paths."""
+    folder = pathlib.Path(folder)
+    table, best, info = write_table(out)
+    a = plot_map(out, folder / "accuracy_cost_map.png")
+    b = plot_timescale(out, folder / "accuracy_cost_timescale.png")
+    return f"{table}\n{a}\n{b}\nrecommendation: {best} {info}"

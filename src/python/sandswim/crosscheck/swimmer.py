@@ -1,0 +1,677 @@
+"""Rung 5: the swimmer in a small bulk scene, DEM against EDMD, with error bars.
+
+One hard-disk bed per seed, made by EDMD, is the initial state of every run of
+that seed, in both engines.
+
+* **The bed** (:func:`make_bed`): rung 3's recipe (:func:`settled.make_bed`:
+  ``edmd.lattice_bed`` of ``Profile.columns`` x ``Profile.layers`` sites,
+  thermalised at T = 0.1, dropped under the paper's lid, TC t_c = 1e-3, settled
+  until the chunk-mean lid height changes by < 1e-4 in 5 time units) with the
+  profile's seed.  Then the swimmer is inserted in its start shape (posterior
+  D+, anterior D- = D+/2 at L0- = 2.5 D- ahead of it, the paper's proportions
+  from ``sandswim._model``; axis horizontal, swimming in +x, the bond midpoint
+  at mid-width and mid-height between the floor and the lid) by **removing
+  every grain that overlaps either swimmer disk or comes closer than
+  ``GAP``**.  Nothing else moves, so the bed stays a valid hard-disk state (the
+  worst overlap is computed by brute force and must be a gap); the lid stays
+  at the settled bed's height, at rest.  Written with :mod:`sandswim.datafile`
+  (grains type 1, the swimmer type 2, area densities 1 and 0.68) and a
+  ``FILE.lmp`` with the bed's numbers that both engines read (``bed_info``).
+* **The runs** (:func:`run_one`): one :class:`sandswim.scene.Scene` per run,
+  from which the LAMMPS deck (``Scene.lammps_deck``, run in-process through
+  ``sandswim.lammps()``) or the EDMD scene (``Scene.edmd_scene``, run
+  in-process through ``sandswim.edmd.from_scene_file``) is generated, as the
+  examples do.  Both engines run stroke by stroke; after each stroke the row
+  of the stroke table, the lid height, the swimmer's midpoint height, the
+  process CPU seconds of the stroke and (EDMD) the engine counters are
+  recorded.  A setting is ``dem_PRESET`` (the preset's ``dt_preset``),
+  ``dem_PRESET_dtK`` (K x dt_preset), ``edmd_tcX`` (TC t_c = X) or
+  ``edmd_tau_PRESET`` (t_c = the preset's contact time ``tc_grain``, the
+  pairing-law test).
+* **One file per run** (engine, setting, F, seed) under
+  ``OUT/runs/swimmer/``, written atomically when the run ends; a sweep
+  skips runs whose file exists.  The per-stroke rows and the run's metadata
+  (``# key value`` comments) are in it.
+* **The tables** (:func:`gather`): ``OUT/swimmer.csv``, the mean +- SEM of
+  every observable per setting and F, stroke 1 discarded (the swimmer's
+  first inflation into the hole cut for it, and the DEM's lid settling from
+  the hard-disk height); the SEM is over the seeds' means (the strokes of one
+  run are correlated: each starts from the last one's state), and
+  ``OUT/cost.csv``, CPU seconds per simulated time unit per setting.
+
+Regenerate::
+
+    PYTHONPATH=build/python /usr/bin/python3 -m sandswim.crosscheck swimmer \\
+        --out results/crosscheck [--profile default|large] [--workers 2]
+"""
+
+import dataclasses
+import math
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from . import read_csv, write_csv, atomic_file
+from . import settled
+from .. import _model, presets
+
+PAPER = _model.PAPER
+GAP = 0.02                 # grains closer than this to a swimmer disk's surface are removed
+SWIMMER_DENSITY = PAPER["SWIMMER_DENSITY"]
+DISCARD = 1                # strokes discarded as the transient
+OBS = ("dx", "dy", "W", "WA_A", "WA_B", "WA_C", "WA_D", "WP_A", "WP_B", "WP_C", "WP_D",
+       "W_actuator")
+ROW_COLUMNS = ("stroke", "time", "dx", "dy", "W", "V", "E", "WA_A", "WA_B", "WA_C", "WA_D",
+               "WP_A", "WP_B", "WP_C", "WP_D", "W_actuator", "lid_height", "y_mid", "cpu",
+               "events", "collisions", "tc_elastic", "max_contact_overlap")
+
+
+# ---------------------------------------------------------------------------
+# settings, profiles
+# ---------------------------------------------------------------------------
+
+def setting_info(setting):
+    """A setting's name -> dict(engine, preset, dt_factor, tc, timescale, kn).
+
+    ``timescale`` is the one the setting is plotted against: EDMD's t_c, the
+    DEM's contact time ``tc_grain`` of its preset (the lightest pair).
+
+    Example:
+        >>> setting_info("dem_medium_dt2")["dt_factor"]
+        2
+        >>> setting_info("edmd_tc0.001")["tc"]
+        0.001
+        >>> round(setting_info("edmd_tau_stiff")["tc"], 6)
+        0.005326
+    """
+    parts = setting.split("_")
+    if parts[0] == "dem" and len(parts) in (2, 3) and parts[1] in presets.ORDER:
+        values = presets.read_preset(presets.preset_path(parts[1]))
+        k = int(parts[2][2:]) if len(parts) == 3 and parts[2].startswith("dt") else 1
+        if len(parts) == 3 and not parts[2].startswith("dt"):
+            raise ValueError(f"swimmer: setting '{setting}': the DEM's third part is dtK")
+        return dict(engine="dem", preset=parts[1], dt_factor=k, tc=0.0,
+                    timescale=values["tc_grain"], kn=values["kn_grain"],
+                    dt=k * values["dt_preset"])
+    if parts[0] == "edmd" and len(parts) == 2 and parts[1].startswith("tc"):
+        tc = float(parts[1][2:])
+        return dict(engine="edmd", preset="", dt_factor=0, tc=tc, timescale=tc,
+                    kn=math.inf, dt=0.0)
+    if parts[0] == "edmd" and len(parts) == 3 and parts[1] == "tau" and parts[2] in presets.ORDER:
+        tc = presets.read_preset(presets.preset_path(parts[2]))["tc_grain"]
+        return dict(engine="edmd", preset=parts[2], dt_factor=0, tc=tc, timescale=tc,
+                    kn=math.inf, dt=0.0)
+    raise ValueError(f"swimmer: setting '{setting}' is dem_PRESET, dem_PRESET_dtK, edmd_tcX "
+                     f"or edmd_tau_PRESET (PRESET: {', '.join(presets.ORDER)})")
+
+
+@dataclasses.dataclass(frozen=True)
+class Profile:
+    """The scene and the grid of one profile.
+
+    ``grid`` is a tuple of (settings, frequencies, seeds, strokes) blocks; a
+    run is one (setting, F, seed) of a block, ``strokes`` strokes long
+    (stroke 1 discarded).  ``lid`` False: the free-surface scene (the lid
+    removed after the bed was made: ``free_grid``)."""
+    name: str
+    columns: int = 40
+    layers: int = 16
+    dplus: float = 4.0
+    grid: tuple = ()
+    free_grid: tuple = ()
+
+    def jobs(self):
+        """(setting, F, seed, strokes, lid) of every run, in the grid's order, no repeats."""
+        out, seen = [], set()
+        for lid, grid in ((True, self.grid), (False, self.free_grid)):
+            for settings, freqs, seeds, strokes in grid:
+                for s in settings:
+                    for f in freqs:
+                        for seed in seeds:
+                            key = (s, f, seed, lid)
+                            if key not in seen:
+                                seen.add(key)
+                                out.append((s, f, seed, strokes, lid))
+        return out
+
+
+DEM_ALL = ("dem_soft", "dem_medium", "dem_stiff", "dem_hard")
+DEM_DT = ("dem_medium_dt2", "dem_medium_dt4", "dem_stiff_dt2", "dem_stiff_dt4")
+EDMD_TC = ("edmd_tc0.0001", "edmd_tc0.001", "edmd_tc0.01")
+EDMD_TAU = ("edmd_tau_soft", "edmd_tau_medium", "edmd_tau_stiff", "edmd_tau_hard")
+FREQUENCIES = (0.05, 0.125, 0.5, 2.0)
+SEEDS = (1, 2, 3)
+
+PROFILES = {
+    # sized from the cost probe (docs/accuracy_cost.md, "Rung 5"): about 60 min on 2 cores
+    "default": Profile(
+        name="default", columns=32, layers=14, dplus=4.0,
+        grid=(
+            # the pairing-law test and the t_c sweep at the two middle frequencies
+            (("dem_soft", "dem_medium", "dem_stiff") + EDMD_TC[1:] + EDMD_TAU[:3],
+             (0.125, 0.5), SEEDS, 6),
+            (DEM_DT, (0.5,), SEEDS, 6),
+            (("dem_hard", "edmd_tau_hard", "edmd_tc0.0001"), (0.5,), SEEDS, 6),
+            (("dem_soft", "dem_medium", "dem_stiff", "dem_hard", "edmd_tc0.001",
+              "edmd_tc0.01", "edmd_tc0.0001"), (2.0,), SEEDS, 6),
+            (("dem_medium", "edmd_tc0.001", "edmd_tc0.01"), (0.05,), SEEDS, 6),
+        ),
+        free_grid=((("dem_medium", "edmd_tc0.001"), (0.125,), SEEDS, 4),),
+    ),
+    # everything: every setting at every F, 5 seeds, 8 strokes (a machine with more cores)
+    "large": Profile(
+        name="large", columns=40, layers=16, dplus=4.0,
+        grid=((DEM_ALL + DEM_DT + EDMD_TC + EDMD_TAU, FREQUENCIES, (1, 2, 3, 4, 5), 8),),
+        free_grid=(((("dem_medium", "dem_stiff", "edmd_tc0.001", "edmd_tc0.01"),
+                     FREQUENCIES, (1, 2, 3, 4, 5), 6)),),
+    ),
+}
+
+
+def stroke_shape(dplus):
+    """(D-, L0-, L0+) of the paper's stroke for this D+ (sandswim._model)."""
+    p = _model.StrokeParams.paper(float(dplus), 1.0)
+    return p.dminus, p.lminus, p.lplus
+
+
+# ---------------------------------------------------------------------------
+# the bed with a swimmer
+# ---------------------------------------------------------------------------
+
+def folder(out):
+    return pathlib.Path(out) / "runs" / "swimmer"
+
+
+def bed_paths(out, profile, seed):
+    """(the settled bed, the bed with the swimmer) of a profile's seed."""
+    tag = f"{profile.columns}x{profile.layers}_s{seed}"
+    return (folder(out) / f"bed_{tag}.data",
+            folder(out) / f"bed_{tag}_D{profile.dplus:g}.data")
+
+
+def bed_spec(profile, seed):
+    return settled.Spec(columns=profile.columns, layers=profile.layers, seed=seed)
+
+
+def insert_swimmer(bed_file, out_file, dplus):
+    """Cut the swimmer into a settled hard-disk bed (see the module's text).
+
+    Returns the info dict written to ``OUT_FILE.lmp``."""
+    from .. import beds, datafile
+    bed = settled.read_bed(bed_file)
+    x, d = np.array(bed["positions"], float), np.array(bed["diameters"], float)
+    v = np.array(bed["velocities"], float)
+    box = list(bed["box"])
+    width, lid = box[1] - box[0], bed["lid_height"]
+    dminus, lminus, _ = stroke_shape(dplus)
+    xm, ym = box[0] + 0.5 * width, 0.5 * lid
+    centres = np.array([[xm + 0.5 * lminus, ym], [xm - 0.5 * lminus, ym]])   # anterior, posterior
+    sizes = np.array([dminus, dplus])
+    keep = np.ones(len(d), bool)
+    for c, s in zip(centres, sizes):
+        dx = x[:, 0] - c[0]
+        dx -= width * np.round(dx / width)
+        gap = np.hypot(dx, x[:, 1] - c[1]) - 0.5 * (d + s)
+        keep &= gap > GAP
+    if 0.5 * dplus + GAP > min(ym, lid - ym):
+        raise ValueError(f"swimmer: D+ {dplus} does not fit under the lid at {lid}")
+    xs = np.vstack([x[keep], centres])
+    ds = np.concatenate([d[keep], sizes])
+    vs = np.vstack([v[keep], np.zeros((2, 2))])
+    n = len(ds)
+    types = np.array([1] * (n - 2) + [2, 2])
+    area = np.concatenate([np.ones(n - 2), [SWIMMER_DENSITY] * 2])
+    # hard-disk validity: every pair (brute force, periodic x), floor and lid
+    r = 0.5 * ds
+    ddx = xs[:, None, 0] - xs[None, :, 0]
+    ddx -= width * np.round(ddx / width)
+    sep = np.hypot(ddx, xs[:, None, 1] - xs[None, :, 1]) - (r[:, None] + r[None, :])
+    np.fill_diagonal(sep, np.inf)
+    worst = max(-float(sep.min()), float(np.max(r - xs[:, 1])),
+                float(np.max(xs[:, 1] + r - lid)))
+    if worst > 0.0:
+        raise RuntimeError(f"swimmer: the bed with the swimmer overlaps by {worst}")
+    removed = int(np.count_nonzero(~keep))
+    out_file = pathlib.Path(out_file)
+    tmp = out_file.with_name(out_file.name + f".tmp.{os.getpid()}")
+    datafile.write_data_file(
+        tmp, xs, ds, datafile.density_column(area, ds), box, velocities=vs, types=types,
+        title="sandswim crosscheck rung 5: a settled hard-disk bed with a swimmer cut in",
+        comments=[f"lid_height {lid!r}", "lid_velocity 0.0",
+                  f"bed {pathlib.Path(bed_file).name}: {len(d)} grains, settled at "
+                  f"t = {bed['settled_at']!r}",
+                  f"swimmer: D+ {dplus:g}, D- {dminus:g}, L0- {lminus:g}, axis at y {ym!r}, "
+                  f"midpoint x {xm!r}; {removed} grains closer than {GAP} removed",
+                  f"worst overlap {worst!r} (negative: a gap)"],
+        atom_types=2)
+    info = dict(preset="none", seed=float(bed.get("seed", 0.0)), width=width,
+                ngrains=n - 2, surface=lid, phi=float(np.sum(np.pi * r[:-2] ** 2)) / (width * lid),
+                lid=1.0, lid_height=lid, lid_velocity=0.0,
+                lid_density=PAPER["LID_LINE_DENSITY"])
+    values = {"bed_preset": "edmd", "bed_width": width, "bed_ngrains": n - 2,
+              "bed_phi": info["phi"], "bed_lid": 1.0, "bed_lid_height": lid,
+              "bed_lid_velocity": 0.0, "bed_lid_density": PAPER["LID_LINE_DENSITY"],
+              "swimmer_anterior": float(n - 1), "swimmer_posterior": float(n),
+              "swimmer_dplus": float(dplus), "swimmer_x": xm, "swimmer_y": ym,
+              "swimmer_depth": lid - ym}
+    beds._write_info(out_file, values, [
+        f"rung 5: {pathlib.Path(bed_file).name} with a swimmer cut in ({removed} grains "
+        f"removed), lid at the settled height, at rest"], path=str(tmp) + ".lmp")
+    os.replace(str(tmp) + ".lmp", beds.info_path(out_file))
+    os.replace(tmp, out_file)
+    return dict(values, removed=removed, worst=worst)
+
+
+def make_bed(out, profile, seed):
+    """The seed's bed with the swimmer (made when missing); returns its path."""
+    bed, with_swimmer = bed_paths(out, profile, seed)
+    if not bed.exists():
+        settled.make_bed(bed, bed_spec(profile, seed))
+    if not with_swimmer.exists():
+        insert_swimmer(bed, with_swimmer, profile.dplus)
+    return with_swimmer
+
+
+# ---------------------------------------------------------------------------
+# one run
+# ---------------------------------------------------------------------------
+
+def run_name(setting, frequency, seed, lid=True):
+    return f"{setting}_F{frequency:g}_s{seed}" + ("" if lid else "_free")
+
+
+def run_path(out, setting, frequency, seed, lid=True):
+    return folder(out) / (run_name(setting, frequency, seed, lid) + ".csv")
+
+
+def scene_for(bed, setting, frequency, strokes, workdir, lid=True):
+    """The run's Scene (both engines' input comes from it)."""
+    from ..scene import Scene
+    info = setting_info(setting)
+    keys = dict(data=os.path.relpath(bed, workdir), gravity=1, lid=lid, swimmer=True,
+                frequency=frequency, run_strokes=strokes, frames=1, restart_every=0,
+                dump="none", image=False, mass_rule="volume")
+    if info["engine"] == "dem":
+        keys.update(preset=info["preset"])
+        if info["dt_factor"] != 1:
+            keys.update(timestep=info["dt"])
+    else:
+        keys.update(tc=info["tc"], restitution_grain=PAPER["SAND_RESTITUTION"])
+    if not lid:
+        keys.pop("lid")
+    return Scene(name="swim", base=workdir, **keys)
+
+
+def _swimmer_mid(xy, ids, anterior, posterior):
+    i = {int(k): j for j, k in enumerate(ids)}
+    return 0.5 * (xy[i[anterior]][1] + xy[i[posterior]][1])
+
+
+def _edmd_strokes(scene, strokes, tick):
+    from .. import edmd
+    path = scene.write_engine_file("edmd")
+    sim = edmd.from_scene_file(path)
+    ids = np.array(edmd.read_data_file(scene.path("data"))["ids"], int)
+    anterior, posterior = int(scene.bed_info["swimmer_anterior"]), \
+        int(scene.bed_info["swimmer_posterior"])
+    period = scene.period
+    rows = []
+    y0 = _swimmer_mid(sim.positions(), ids, anterior, posterior)
+    c0 = dict(sim.counters())
+    for k in range(strokes):
+        cpu = time.process_time()
+        sim.run(4.0 * period)
+        cpu = time.process_time() - cpu
+        c = dict(sim.counters())
+        y = _swimmer_mid(sim.positions(), ids, anterior, posterior)
+        rows.append(dict(lid_height=sim.lid_height if scene.lid else math.nan, y_mid=y,
+                         dy=y - y0, cpu=cpu,
+                         events=c["events"] - c0["events"],
+                         collisions=c["collisions"] - c0["collisions"],
+                         tc_elastic=c["tc_elastic"] - c0["tc_elastic"],
+                         max_contact_overlap=c["max_contact_overlap"]))
+        y0, c0 = y, c
+        tick()
+    table = sim.strokes()
+    energy = sim.energy()
+    extra = dict(energy_residual=energy["residual"], energy_initial=energy["initial"],
+                 n_disks=len(ids))
+    return table, rows, extra
+
+
+def _dem_strokes(scene, strokes, tick):
+    import sandswim
+    deck = scene.lammps_deck()
+    marker = "run             ${nrun} upto"
+    head, found, _ = deck.partition(marker)
+    if not found:
+        raise RuntimeError("swimmer: the generated deck has no final 'run ${nrun} upto'")
+    lmp = sandswim.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    try:
+        cwd = os.getcwd()
+        os.chdir(scene.base)
+        try:
+            lmp.commands_string(head)
+            steps = int(lmp.extract_variable("stroke_steps"))
+            anterior = int(lmp.extract_variable("swimmer_anterior"))
+            posterior = int(lmp.extract_variable("swimmer_posterior"))
+            dt = float(lmp.extract_global("dt"))
+
+            def mid():
+                n = lmp.extract_global("nlocal")
+                x = np.array(lmp.numpy.extract_atom("x", nelem=n, dim=3))
+                ids = np.array(lmp.numpy.extract_atom("id", nelem=n))
+                return _swimmer_mid(x, ids, anterior, posterior)
+
+            rows, y0 = [], mid()
+            for k in range(strokes):
+                cpu = time.process_time()
+                lmp.command(f"run {steps}")
+                cpu = time.process_time() - cpu
+                y = mid()
+                rows.append(dict(lid_height=(lmp.extract_fix("lid", 0, 1, 0) if scene.lid
+                                             else math.nan),
+                                 y_mid=y, dy=y - y0, cpu=cpu, events=math.nan,
+                                 collisions=math.nan, tc_elastic=math.nan,
+                                 max_contact_overlap=math.nan))
+                y0 = y
+                tick()
+            natoms = int(lmp.get_natoms())
+        finally:
+            os.chdir(cwd)
+    finally:
+        lmp.close()
+    from ..strokes import read_strokes
+    s = read_strokes(scene.path("strokes") if scene.has("strokes")
+                     else scene.base / scene.output("strokes", "lammps"))
+    table = s.as_dict()
+    return table, rows, dict(dt=dt, stroke_steps=steps, n_disks=natoms)
+
+
+def run_one(out, setting, frequency, seed, strokes, profile, lid=True, tick=None):
+    """One run -> its result file (skipped when it exists); returns (path, ran)."""
+    path = run_path(out, setting, frequency, seed, lid)
+    if path.exists():
+        return path, False
+    bed = make_bed(out, profile, seed)
+    info = setting_info(setting)
+    work = folder(out) / "work" / f"{path.stem}.{os.getpid()}"
+    if work.exists():
+        shutil.rmtree(work)
+    work.mkdir(parents=True)
+    scene = scene_for(bed.resolve(), setting, frequency, strokes, work.resolve(), lid)
+    cpu0, wall0 = time.process_time(), time.time()
+    runner = _dem_strokes if info["engine"] == "dem" else _edmd_strokes
+    table, rows, extra = runner(scene, strokes, tick or (lambda: None))
+    cpu = time.process_time() - cpu0
+    if len(table["stroke"]) != strokes:
+        raise RuntimeError(f"swimmer: {path.stem}: {len(table['stroke'])} stroke rows, "
+                           f"expected {strokes}")
+    out_rows = []
+    for k in range(strokes):
+        r = dict(rows[k])
+        for c in ("stroke", "time", "dx", "W", "V", "E", "WA_A", "WA_B", "WA_C", "WA_D",
+                  "WP_A", "WP_B", "WP_C", "WP_D", "W_actuator"):
+            r[c] = float(table[c][k])
+        out_rows.append([r[c] for c in ROW_COLUMNS])
+    period = scene.period
+    meta = dict(setting=setting, engine=info["engine"], preset=info["preset"] or "-",
+                dt_factor=info["dt_factor"], tc=info["tc"], timescale=info["timescale"],
+                kn=info["kn"], frequency=frequency, seed=seed, lid="on" if lid else "off",
+                dplus=profile.dplus, period=period, strokes=strokes,
+                bed=bed.name, columns=profile.columns, layers=profile.layers,
+                sim_time=4.0 * period * strokes, cpu=cpu, wall=time.time() - wall0,
+                host_cpus=os.cpu_count(), **extra)
+    write_csv(path, ROW_COLUMNS, out_rows, [f"{k} {v!r}" if isinstance(v, float) else f"{k} {v}"
+                                            for k, v in meta.items()] +
+              ["rung 5: one row per stroke; dy: change of the swimmer midpoint's height over "
+               "the stroke; cpu: process CPU seconds of the stroke; events, collisions, "
+               "tc_elastic: EDMD engine counters over the stroke (NaN for the DEM)"])
+    shutil.rmtree(work, ignore_errors=True)
+    return path, True
+
+
+def read_run(path):
+    """A run file: (meta dict, columns dict of numpy arrays)."""
+    meta = {}
+    with open(path, encoding="utf-8") as fh:
+        for line in fh:
+            if not line.startswith("# "):
+                break
+            key, _, value = line[2:].rstrip("\n").partition(" ")
+            if key and " " not in value.strip() or key in ("bed",):
+                try:
+                    meta[key] = float(value)
+                except ValueError:
+                    meta[key] = value
+    rows = read_csv(path)
+    cols = {k: np.array([r[k] for r in rows], float) for k in ROW_COLUMNS}
+    return meta, cols
+
+
+# ---------------------------------------------------------------------------
+# the tables
+# ---------------------------------------------------------------------------
+
+def mean_sem(x):
+    """Mean and SEM (NaN SEM for fewer than two values)."""
+    x = np.asarray(x, float)
+    if len(x) == 0:
+        return math.nan, math.nan
+    sem = float(x.std(ddof=1) / math.sqrt(len(x))) if len(x) > 1 else math.nan
+    return float(x.mean()), sem
+
+
+TABLE_KEYS = ("setting", "engine", "preset", "dt_factor", "kn", "dt", "tc", "timescale",
+              "frequency", "lid", "seeds", "strokes_used")
+
+
+def gather_runs(out):
+    """Every finished run: a list of (meta, columns)."""
+    return [read_run(p) for p in sorted(folder(out).glob("*.csv"))]
+
+
+def summarize(runs, discard=DISCARD):
+    """Rows of swimmer.csv: mean +- SEM per (setting, F, lid).
+
+    For each run the mean of each observable over its strokes after the first
+    ``discard``; then the mean over the runs (seeds) and its SEM over the
+    seeds' means (``_sem``); ``_sem_strokes`` is the naive SEM over all the
+    strokes pooled (which ignores that one run's strokes are correlated)."""
+    groups = {}
+    for meta, cols in runs:
+        key = (meta["setting"], float(meta["frequency"]), meta["lid"])
+        groups.setdefault(key, []).append((meta, cols))
+    rows = []
+    for key in sorted(groups, key=lambda k: (k[2] != "on", k[1], _order(k[0]))):
+        group = sorted(groups[key], key=lambda mc: mc[0]["seed"])
+        meta = group[0][0]
+        info = setting_info(meta["setting"])
+        row = dict(setting=meta["setting"], engine=info["engine"], preset=info["preset"] or "-",
+                   dt_factor=info["dt_factor"], kn=info["kn"],
+                   dt=group[0][0].get("dt", 0.0) if info["engine"] == "dem" else 0.0,
+                   tc=info["tc"], timescale=info["timescale"], frequency=key[1], lid=key[2],
+                   seeds=" ".join(str(int(m["seed"])) for m, _ in group),
+                   strokes_used=sum(len(c["dx"][discard:]) for _, c in group))
+        for o in OBS:
+            per_seed = [float(np.mean(c[o][discard:])) for _, c in group]
+            pooled = np.concatenate([c[o][discard:] for _, c in group])
+            row[o], row[o + "_sem"] = mean_sem(per_seed)
+            row[o + "_sem_strokes"] = mean_sem(pooled)[1]
+            row[o + "_stroke1"] = float(np.mean([c[o][0] for _, c in group]))
+        cpu = sum(float(np.sum(c["cpu"])) for _, c in group)
+        sim = sum(float(m["sim_time"]) for m, _ in group)
+        row["cpu_per_time"] = cpu / sim
+        row["lid_height"] = float(np.mean([np.mean(c["lid_height"][discard:]) for _, c in group]))
+        if info["engine"] == "edmd":
+            ev = sum(float(np.sum(c["events"])) for _, c in group)
+            col = sum(float(np.sum(c["collisions"])) for _, c in group)
+            el = sum(float(np.sum(c["tc_elastic"])) for _, c in group)
+            disks = float(meta["n_disks"])
+            row["events_per_disk_time"] = ev / disks / sim
+            row["tc_elastic_fraction"] = el / col if col else math.nan
+        else:
+            row["events_per_disk_time"] = math.nan
+            row["tc_elastic_fraction"] = math.nan
+        rows.append(row)
+    return rows
+
+
+def _order(setting):
+    info = setting_info(setting)
+    return (info["engine"] != "edmd", -info["timescale"] if info["engine"] == "edmd" else
+            info["timescale"], info["dt_factor"])
+
+
+def table_columns():
+    cols = list(TABLE_KEYS)
+    for o in OBS:
+        cols += [o, o + "_sem", o + "_sem_strokes", o + "_stroke1"]
+    return cols + ["lid_height", "cpu_per_time", "events_per_disk_time", "tc_elastic_fraction"]
+
+
+def gather(out, profile=None):
+    """Write OUT/swimmer.csv and OUT/cost.csv from the run files; returns the table path."""
+    out = pathlib.Path(out)
+    runs = gather_runs(out)
+    if not runs:
+        return None
+    rows = summarize(runs)
+    done = len(runs)
+    planned = len(profile.jobs()) if profile else None
+    status = (f"{done} runs of {planned} planned ({profile.name} profile): "
+              + ("complete" if done >= planned else "PARTIAL")) if profile else f"{done} runs"
+    cols = table_columns()
+    write_csv(out / "swimmer.csv", cols, [[r[c] for c in cols] for r in rows], [
+        "rung 5: the swimmer in the small bulk scene, DEM against EDMD; " + status,
+        f"mean over the strokes after the first {DISCARD} of each run, then over the seeds; "
+        "_sem: SEM over the seeds' means; _sem_strokes: naive SEM over the pooled strokes; "
+        "_stroke1: the discarded first stroke's mean over the seeds",
+        "dx along the swimming direction, dy the change of the swimmer's height, W the net "
+        "work, WA_X/WP_X the anterior's/posterior's work in phase X (the stroke file's)",
+        "timescale: EDMD's t_c, the DEM preset's contact time tc_grain (lightest pair)",
+        "cpu_per_time: process CPU seconds per simulated time unit (one core of a shared 2-core "
+        "VM); events_per_disk_time and tc_elastic_fraction (collisions TC made elastic): EDMD",
+        "regenerate: python -m sandswim.crosscheck swimmer --out results/crosscheck"])
+    cost = {}
+    for r in rows:
+        cost.setdefault((r["setting"], r["lid"]), []).append(r)
+    crow = []
+    for (setting, lid), rs in cost.items():
+        info = setting_info(setting)
+        per_f = {f"cpu_per_time_F{r['frequency']:g}": r["cpu_per_time"] for r in rs}
+        crow.append(dict(setting=setting, engine=info["engine"], lid=lid,
+                         timescale=info["timescale"], kn=info["kn"],
+                         dt=rs[0]["dt"], cpu_per_time=float(np.mean([r["cpu_per_time"]
+                                                                     for r in rs])), **per_f))
+    fcols = sorted({k for r in crow for k in r if k.startswith("cpu_per_time_F")},
+                   key=lambda k: float(k.split("F")[-1]))
+    ccols = ["setting", "engine", "lid", "timescale", "kn", "dt", "cpu_per_time"] + fcols
+    write_csv(out / "cost.csv", ccols, [[r.get(c, math.nan) for c in ccols] for r in crow], [
+        "rung 5 cost: process CPU seconds per simulated time unit of the swimmer scene, "
+        "mean over the frequencies run (cpu_per_time) and per F; " + status,
+        "one core of a shared 2-core VM (the sweep ran 2 workers at once)",
+        "regenerate: python -m sandswim.crosscheck swimmer --out results/crosscheck"])
+    return out / "swimmer.csv"
+
+
+# ---------------------------------------------------------------------------
+# the sweep: up to WORKERS runs at once, each in its own process
+# ---------------------------------------------------------------------------
+
+# rough CPU seconds per simulated time unit and disk (this VM), for ordering and the bar;
+# replaced by the measured ones of finished runs of the same setting
+def _estimate(setting, frequency, strokes, profile, measured):
+    info = setting_info(setting)
+    n = profile.columns * profile.layers
+    if setting in measured:
+        per = measured[setting]
+    elif info["engine"] == "dem":
+        per = 1.1e-7 * n / info["dt"]
+    else:
+        per = 2.0e-3 * n * (1e-3 / max(info["tc"], 1e-4)) ** 0.6
+    return per * 4.0 * profile.dplus / (4.0 * frequency) * strokes
+
+
+def _measured(out):
+    rates = {}
+    for meta, cols in gather_runs(out):
+        rates.setdefault(meta["setting"], []).append(float(np.sum(cols["cpu"])) /
+                                                     float(meta["sim_time"]))
+    return {k: float(np.mean(v)) for k, v in rates.items()}
+
+
+def sweep(out, profile, workers=2, progress=True, log=None):
+    """Every run of the profile not yet done, ``workers`` at a time, then the tables.
+
+    Each run is a child process (``python -m sandswim.crosscheck swimmer-run``):
+    a LAMMPS error ends only that run, which leaves no result file (the sweep
+    reports it and goes on)."""
+    out = pathlib.Path(out)
+    jobs = profile.jobs()
+    for seed in sorted({j[2] for j in jobs}):
+        make_bed(out, profile, seed)
+    measured = _measured(out)
+    todo = [j for j in jobs if not run_path(out, j[0], j[1], j[2], j[4]).exists()]
+    est = {j: _estimate(j[0], j[1], j[3], profile, measured) for j in todo}
+    bar = None
+    if progress:
+        try:
+            from tqdm import tqdm
+            bar = tqdm(total=sum(est.values()), desc=f"swimmer ({profile.name})",
+                       bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} s of CPU (estimated) "
+                       "[{elapsed}<{remaining}{postfix}]", file=sys.stderr)
+        except ImportError:
+            bar = None
+    (folder(out) / "work").mkdir(parents=True, exist_ok=True)
+    running, failed, queue = {}, [], list(todo)
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    while queue or running:
+        while queue and len(running) < workers:
+            job = queue.pop(0)
+            s, f, seed, strokes, lid = job
+            argv = [sys.executable, "-m", "sandswim.crosscheck", "swimmer-run", "--out", str(out),
+                    "--profile", profile.name, "--setting", s, "--frequency", repr(f),
+                    "--seed", str(seed), "--strokes", str(strokes)] + ([] if lid else ["--free"])
+            errf = open(folder(out) / "work" / f"{run_name(s, f, seed, lid)}.err", "w")
+            running[job] = (subprocess.Popen(argv, env=env, stdout=errf, stderr=errf), errf)
+        time.sleep(1.0)
+        for job in list(running):
+            proc, errf = running[job]
+            if proc.poll() is None:
+                continue
+            errf.close()
+            del running[job]
+            name = run_name(job[0], job[1], job[2], job[4])
+            if proc.returncode != 0:
+                failed.append(name)
+                msg = f"{name}: FAILED (exit {proc.returncode}; see {errf.name})"
+            else:
+                msg = f"{name}: done"
+                pathlib.Path(errf.name).unlink(missing_ok=True)
+            if bar is not None:
+                bar.update(est[job])
+                bar.set_postfix_str(name)
+                bar.write(msg)
+            elif progress:
+                print(msg, flush=True)
+            gather(out, profile)
+    if bar is not None:
+        bar.close()
+    if failed:
+        print(f"swimmer: {len(failed)} runs failed: {' '.join(failed)}", file=sys.stderr)
+    return gather(out, profile)
+
+
+def child_main(args):
+    """``swimmer-run``: one run, in this process."""
+    profile = PROFILES[args.profile]
+    path, ran = run_one(args.out, args.setting, args.frequency, args.seed, args.strokes,
+                        profile, lid=not args.free)
+    print(f"{path}: {'written' if ran else 'exists, skipped'}")
+    return 0
