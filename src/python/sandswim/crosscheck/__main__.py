@@ -31,7 +31,7 @@ def main(argv=None):
                         help="cooling: EDMD seeds (default 1 2 3 4 5; DEM: the first)")
     parser.add_argument("--bed-seed", type=int, default=None,
                         help="settled: seed of the EDMD-made bed (default 1; use another OUT)")
-    parser.add_argument("--profile", default="default", choices=["default", "large"],
+    parser.add_argument("--profile", default="default", choices=["default", "large", "test"],
                         help="swimmer: the grid (docs/accuracy_cost.md, rung 5)")
     parser.add_argument("--workers", type=int, default=2,
                         help="swimmer: runs at once, each its own process (default 2)")

@@ -143,6 +143,7 @@ class Profile:
 DEM_ALL = ("dem_soft", "dem_medium", "dem_stiff", "dem_hard")
 DEM_DT = ("dem_medium_dt2", "dem_medium_dt4", "dem_stiff_dt2", "dem_stiff_dt4")
 EDMD_TC = ("edmd_tc0.0001", "edmd_tc0.001", "edmd_tc0.01")
+EDMD_TC_FINE = ("edmd_tc0.01", "edmd_tc0.003", "edmd_tc0.001", "edmd_tc0.0003", "edmd_tc0.0001")
 EDMD_TAU = ("edmd_tau_soft", "edmd_tau_medium", "edmd_tau_stiff", "edmd_tau_hard")
 FREQUENCIES = (0.05, 0.125, 0.5, 2.0)
 SEEDS = (1, 2, 3)
@@ -152,21 +153,28 @@ PROFILES = {
     "default": Profile(
         name="default", columns=32, layers=14, dplus=4.0,
         grid=(
-            # the pairing-law test and the t_c sweep at the two middle frequencies
-            (("dem_soft", "dem_medium", "dem_stiff") + EDMD_TC[1:] + EDMD_TAU[:3],
+            # the t_c sweep, every preset but hard, the DEM timesteps and the pairing-law
+            # test at the two middle frequencies
+            (("dem_soft", "dem_medium", "dem_stiff") + DEM_DT + EDMD_TC_FINE + EDMD_TAU,
              (0.125, 0.5), SEEDS, 6),
-            (DEM_DT, (0.5,), SEEDS, 6),
-            (("dem_hard", "edmd_tau_hard", "edmd_tc0.0001"), (0.5,), SEEDS, 6),
-            (("dem_soft", "dem_medium", "dem_stiff", "dem_hard", "edmd_tc0.001",
-              "edmd_tc0.01", "edmd_tc0.0001"), (2.0,), SEEDS, 6),
-            (("dem_medium", "edmd_tc0.001", "edmd_tc0.01"), (0.05,), SEEDS, 6),
+            (DEM_ALL + EDMD_TC, (2.0,), SEEDS, 6),
+            (("dem_hard",), (0.5, 0.125), SEEDS, 6),
+            (("edmd_tc3e-05",), (0.5, 0.125), SEEDS, 6),
+            (("dem_soft", "dem_medium") + EDMD_TC, (0.05,), SEEDS, 6),
         ),
         free_grid=((("dem_medium", "edmd_tc0.001"), (0.125,), SEEDS, 4),),
+    ),
+    # the tests' (tests/python/test_crosscheck_swimmer.py): a 12 x 6 bed, D+ = 2, F = 2
+    "test": Profile(
+        name="test", columns=12, layers=6, dplus=2.0,
+        grid=((("dem_medium", "edmd_tc0.001"), (2.0,), (1,), 3),),
+        free_grid=((("dem_medium", "edmd_tc0.001"), (2.0,), (1,), 2),),
     ),
     # everything: every setting at every F, 5 seeds, 8 strokes (a machine with more cores)
     "large": Profile(
         name="large", columns=40, layers=16, dplus=4.0,
-        grid=((DEM_ALL + DEM_DT + EDMD_TC + EDMD_TAU, FREQUENCIES, (1, 2, 3, 4, 5), 8),),
+        grid=((DEM_ALL + DEM_DT + EDMD_TC_FINE + ("edmd_tc3e-05",) + EDMD_TAU, FREQUENCIES,
+               (1, 2, 3, 4, 5), 8),),
         free_grid=(((("dem_medium", "dem_stiff", "edmd_tc0.001", "edmd_tc0.01"),
                      FREQUENCIES, (1, 2, 3, 4, 5), 6)),),
     ),
@@ -270,8 +278,13 @@ def insert_swimmer(bed_file, out_file, dplus):
 def make_bed(out, profile, seed):
     """The seed's bed with the swimmer (made when missing); returns its path."""
     bed, with_swimmer = bed_paths(out, profile, seed)
+    bed.parent.mkdir(parents=True, exist_ok=True)
     if not bed.exists():
-        settled.make_bed(bed, bed_spec(profile, seed))
+        rung3 = settled.bed_path(out)
+        if bed_spec(profile, seed) == settled.DEFAULT and rung3.exists():
+            shutil.copyfile(rung3, bed)          # rung 3's bed: the same recipe and seed
+        else:
+            settled.make_bed(bed, bed_spec(profile, seed))
     if not with_swimmer.exists():
         insert_swimmer(bed, with_swimmer, profile.dplus)
     return with_swimmer
