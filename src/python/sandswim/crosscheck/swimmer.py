@@ -99,7 +99,13 @@ def setting_info(setting):
                     timescale=values["tc_grain"], kn=values["kn_grain"],
                     dt=k * values["dt_preset"])
     if parts[0] == "edmd" and len(parts) == 2 and parts[1].startswith("tc"):
-        tc = float(parts[1][2:])
+        try:
+            tc = float(parts[1][2:])
+        except ValueError:
+            tc = -1.0
+        if not (tc > 0.0 and math.isfinite(tc)):
+            raise ValueError(f"swimmer: setting '{setting}': t_c must be a positive number "
+                             f"(edmd_tcX, e.g. edmd_tc0.001)")
         return dict(engine="edmd", preset="", dt_factor=0, tc=tc, timescale=tc,
                     kn=math.inf, dt=0.0)
     if parts[0] == "edmd" and len(parts) == 3 and parts[1] == "tau" and parts[2] in presets.ORDER:
@@ -353,7 +359,8 @@ def _edmd_strokes(scene, strokes, tick):
     table = sim.strokes()
     energy = sim.energy()
     extra = dict(energy_residual=energy["residual"], energy_initial=energy["initial"],
-                 n_disks=len(ids))
+                 work_inflation=energy["work_inflation"], work_bond=energy["work_bond"],
+                 mass_change=energy["mass_change"], n_disks=len(ids))
     return table, rows, extra
 
 

@@ -1,0 +1,177 @@
+"""The cross-check ladder, rung 5 (sandswim.crosscheck.swimmer): the swimmer, DEM and EDMD.
+
+Each test states its claim.  The references: hard-disk validity of the shared
+initial state (brute force from the file), the EDMD energy balance (the
+actuators' work booked per stroke by the stroke ledger must be the work the
+engine's energy accounting booked: two independent sums of the same impulses),
+the stroke row's own definition (W is the sum of the eight per-phase works),
+and a hand computation of the gathered mean and SEM.  The sweep machinery
+(one file per run, skip when it exists, nothing whole-looking after a kill)
+is tested on the ``test`` profile: a 12 x 6 bed, D+ = 2, F = 2, three strokes
+in both engines (about 10 s in all on this VM).
+"""
+
+import math
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+sandswim = pytest.importorskip("sandswim")
+from sandswim import _model  # noqa: E402
+from sandswim.crosscheck import read_csv, swimmer, write_csv  # noqa: E402
+
+TEST = swimmer.PROFILES["test"]
+
+
+@pytest.fixture(scope="module")
+def swept(tmp_path_factory):
+    out = tmp_path_factory.mktemp("swimmer")
+    swimmer.sweep(out, TEST, workers=2, progress=False)
+    return out
+
+
+def test_swimmer_is_cut_into_a_hard_disk_bed(swept):
+    """The shared initial state: no two disks overlap (brute force, periodic x), every disk
+    is between the floor and the lid, the swimmer disks have the paper's D- = D+/2 and sit
+    L0- = 2.5 D- apart, and the info file names them."""
+    from sandswim import beds, datafile
+    _, path = swimmer.bed_paths(swept, TEST, 1)
+    system = datafile.read_data_file(path)
+    info = beds.read_info(beds.info_path(path))
+    lid = info["bed_lid_height"]
+    x, d = np.asarray(system["positions"]), np.asarray(system["diameters"])
+    width = system["box"][1] - system["box"][0]
+    dx = x[:, None, :] - x[None, :, :]
+    dx[..., 0] -= width * np.round(dx[..., 0] / width)
+    gap = np.sqrt(np.sum(dx * dx, axis=-1)) - 0.5 * (d[:, None] + d[None, :])
+    np.fill_diagonal(gap, np.inf)
+    assert gap.min() > 0.0
+    assert np.all(x[:, 1] - 0.5 * d > 0.0) and np.all(x[:, 1] + 0.5 * d < lid)
+    ids = list(np.asarray(system["ids"], int))
+    a, p = ids.index(int(info["swimmer_anterior"])), ids.index(int(info["swimmer_posterior"]))
+    dminus, lminus, _ = swimmer.stroke_shape(TEST.dplus)
+    assert d[p] == TEST.dplus and d[a] == pytest.approx(dminus) == 0.5 * TEST.dplus
+    assert math.dist(x[a], x[p]) == pytest.approx(lminus) == pytest.approx(2.5 * dminus)
+    assert list(np.asarray(system["types"])[[a, p]]) == [2, 2]
+
+
+def test_both_engines_write_every_column(swept):
+    """One runner, both engines: each run file holds one row per stroke with every column,
+    finite dx, W and per-phase works, positive CPU, and the metadata of the run."""
+    for setting in ("dem_medium", "edmd_tc0.001"):
+        meta, cols = swimmer.read_run(swimmer.run_path(swept, setting, 2.0, 1))
+        assert set(swimmer.ROW_COLUMNS) <= set(cols)
+        assert list(cols["stroke"]) == [1.0, 2.0, 3.0]
+        for c in ("dx", "dy", "W", "WA_A", "WP_D", "W_actuator", "lid_height", "cpu"):
+            assert np.all(np.isfinite(cols[c])), c
+        assert np.all(cols["cpu"] > 0.0)
+        assert meta["setting"] == setting and meta["frequency"] == 2.0 and meta["seed"] == 1
+        assert meta["sim_time"] == pytest.approx(3 * 4 * meta["period"])
+        assert meta["period"] == pytest.approx(TEST.dplus / (4 * 2.0))
+        if setting.startswith("edmd"):
+            assert np.all(cols["events"] > 0)
+            assert np.all((cols["tc_elastic"] >= 0) & (cols["tc_elastic"] <= cols["collisions"]))
+        else:
+            assert meta["dt"] <= 1.1e-4 and np.all(np.isnan(cols["events"]))
+
+
+def test_w_is_the_sum_of_the_per_phase_works(swept):
+    """The stroke row's definition (docs/fix_swimmer.rst): W = WA_A + .. + WP_D, in both
+    engines, to round-off of the printed digits (the stroke file's %.10g: 1e-8 relative)."""
+    for setting in ("dem_medium", "edmd_tc0.001"):
+        _, cols = swimmer.read_run(swimmer.run_path(swept, setting, 2.0, 1))
+        phases = sum(cols[f"W{d}_{p}"] for d in "AP" for p in "ABCD")
+        np.testing.assert_allclose(cols["W"], phases, rtol=1e-8, atol=1e-6)
+
+
+def test_edmd_strokes_book_the_work_of_the_energy_balance(swept):
+    """Energy conservation: the sum over strokes of W_actuator (the stroke ledger) is the
+    actuators' work of the engine's energy accounting, work_inflation + work_bond, booked
+    impulse by impulse (the clock starts at t = 0 and the run ends on a stroke's end), to
+    1e-9 relative; and the energy balance closes to 1e-9 of the initial energy."""
+    meta, cols = swimmer.read_run(swimmer.run_path(swept, "edmd_tc0.001", 2.0, 1))
+    booked = meta["work_inflation"] + meta["work_bond"]
+    assert float(np.sum(cols["W_actuator"])) == pytest.approx(booked, rel=1e-9)
+    assert abs(meta["energy_residual"]) <= 1e-9 * abs(meta["energy_initial"])
+
+
+def test_a_finished_run_is_skipped(swept):
+    """A sweep skips runs whose file exists: the files stay untouched, run_one reports
+    ran=False."""
+    paths = sorted(swimmer.folder(swept).glob("*.csv"))
+    assert len(paths) == len(TEST.jobs())
+    before = {p: p.stat().st_mtime_ns for p in paths}
+    swimmer.sweep(swept, TEST, workers=2, progress=False)
+    assert {p: p.stat().st_mtime_ns for p in paths} == before
+    assert swimmer.run_one(swept, "dem_medium", 2.0, 1, 3, TEST) == (
+        swimmer.run_path(swept, "dem_medium", 2.0, 1), False)
+
+
+def test_a_killed_run_leaves_no_result_file(swept):
+    """A run killed before its end leaves no file that the gather or a later sweep would
+    take for a whole one (only its scratch folder under work/)."""
+    name = swimmer.run_path(swept, "dem_medium", 0.125, 1)
+    argv = [sys.executable, "-m", "sandswim.crosscheck", "swimmer-run", "--out", str(swept),
+            "--profile", "test", "--setting", "dem_medium", "--frequency", "0.125",
+            "--seed", "1", "--strokes", "2"]
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    work = swimmer.folder(swept) / "work"
+    deadline = time.time() + 30.0
+    while time.time() < deadline and not any(work.glob("dem_medium_F0.125_s1.*")):
+        time.sleep(0.05)
+    time.sleep(0.5)
+    assert proc.poll() is None, "the run ended before it could be killed"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not name.exists()
+    assert not [p for p in swimmer.folder(swept).glob("*F0.125*") if p.is_file()]
+    assert all(m["frequency"] == 2.0 for m, _ in swimmer.gather_runs(swept))
+
+
+def _fake_run(folder, seed, dx, w):
+    rows = []
+    for k, (a, b) in enumerate(zip(dx, w), start=1):
+        r = dict.fromkeys(swimmer.ROW_COLUMNS, 0.0)
+        r.update(stroke=k, dx=a, W=b, WA_A=b, cpu=1.0)
+        rows.append([r[c] for c in swimmer.ROW_COLUMNS])
+    meta = [f"setting dem_medium", "engine dem", f"frequency 0.5", f"seed {seed}", "lid on",
+            "sim_time 10.0", "dt 0.0001", "n_disks 100"]
+    write_csv(pathlib.Path(folder) / f"dem_medium_F0.5_s{seed}.csv", swimmer.ROW_COLUMNS,
+              rows, meta)
+
+
+def test_gather_mean_and_sem_by_hand(tmp_path):
+    """The gathered mean +- SEM: stroke 1 dropped, each seed's mean over its strokes, then
+    mean and SEM (std ddof 1 / sqrt n) over the seeds: here seeds' dx means 2, 3, 7 (mean 4,
+    SEM sqrt(7)/sqrt(3)... = sqrt(((2-4)^2 + (3-4)^2 + (7-4)^2)/2/3) = sqrt(7/3))."""
+    f = swimmer.folder(tmp_path)
+    f.mkdir(parents=True)
+    _fake_run(f, 1, [100.0, 1.0, 3.0], [9.0, 10.0, 20.0])
+    _fake_run(f, 2, [-50.0, 3.0, 3.0], [9.0, 30.0, 30.0])
+    _fake_run(f, 3, [0.0, 6.0, 8.0], [9.0, 50.0, 40.0])
+    swimmer.gather(tmp_path)
+    (row,) = read_csv(tmp_path / "swimmer.csv")
+    assert row["dx"] == pytest.approx(4.0) and row["dx_sem"] == pytest.approx(math.sqrt(7 / 3))
+    assert row["W"] == pytest.approx(30.0)
+    assert row["W_sem"] == pytest.approx(math.sqrt(((15 - 30) ** 2 + 0 + 15 ** 2) / 2 / 3))
+    pooled = np.array([1.0, 3.0, 3.0, 3.0, 6.0, 8.0])
+    assert row["dx_sem_strokes"] == pytest.approx(pooled.std(ddof=1) / math.sqrt(6))
+    assert row["dx_stroke1"] == pytest.approx(50.0 / 3)
+    assert row["strokes_used"] == 6 and row["seeds"] == "1 2 3"
+    assert row["cpu_per_time"] == pytest.approx(9.0 / 30.0)
+    (cost,) = read_csv(tmp_path / "cost.csv")
+    assert cost["setting"] == "dem_medium" and cost["cpu_per_time"] == pytest.approx(0.3)
+
+
+def test_bad_setting_is_refused_by_name():
+    """Bad input: the error names the setting and the forms it can take."""
+    with pytest.raises(ValueError, match="setting 'dem_rubber'.*dem_PRESET"):
+        swimmer.setting_info("dem_rubber")
+    with pytest.raises(ValueError, match="setting 'edmd_tcx'"):
+        swimmer.setting_info("edmd_tcx")
