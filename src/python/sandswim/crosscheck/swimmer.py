@@ -120,29 +120,31 @@ def setting_info(setting):
 class Profile:
     """The scene and the grid of one profile.
 
-    ``grid`` is a tuple of (settings, frequencies, seeds, strokes) blocks; a
-    run is one (setting, F, seed) of a block, ``strokes`` strokes long
-    (stroke 1 discarded).  ``lid`` False: the free-surface scene (the lid
-    removed after the bed was made: ``free_grid``)."""
+    ``grid`` is a tuple of blocks, run in order; a run is one (setting, F, seed) of a
+    block, ``strokes`` strokes long (stroke 1 discarded).  A block with a fifth entry
+    False is in the free-surface scene: the same bed with a swimmer, the lid left out."""
     name: str
     columns: int = 40
     layers: int = 16
     dplus: float = 4.0
     grid: tuple = ()
-    free_grid: tuple = ()
 
     def jobs(self):
-        """(setting, F, seed, strokes, lid) of every run, in the grid's order, no repeats."""
+        """(setting, F, seed, strokes, lid) of every run, in the grid's order, no repeats.
+
+        A block is (settings, frequencies, seeds, strokes) or, with a fifth entry False,
+        the same in the free-surface scene (the bed's lid removed)."""
         out, seen = [], set()
-        for lid, grid in ((True, self.grid), (False, self.free_grid)):
-            for settings, freqs, seeds, strokes in grid:
-                for s in settings:
-                    for f in freqs:
-                        for seed in seeds:
-                            key = (s, f, seed, lid)
-                            if key not in seen:
-                                seen.add(key)
-                                out.append((s, f, seed, strokes, lid))
+        for block in self.grid:
+            settings, freqs, seeds, strokes = block[:4]
+            lid = block[4] if len(block) > 4 else True
+            for s in settings:
+                for f in freqs:
+                    for seed in seeds:
+                        key = (s, f, seed, lid)
+                        if key not in seen:
+                            seen.add(key)
+                            out.append((s, f, seed, strokes, lid))
         return out
 
 
@@ -158,31 +160,39 @@ PROFILES = {
     # sized from the cost probe (docs/accuracy_cost.md, "Rung 5"): about 60 min on 2 cores
     "default": Profile(
         name="default", columns=32, layers=14, dplus=4.0,
+        # blocks in the order of their value per CPU second: a sweep stopped early has the
+        # most useful part (rerunning the command finishes the rest)
         grid=(
-            # the t_c sweep, every preset but hard, the DEM timesteps and the pairing-law
-            # test at the two middle frequencies
-            (("dem_soft", "dem_medium", "dem_stiff") + DEM_DT + EDMD_TC_FINE + EDMD_TAU,
-             (0.125, 0.5), SEEDS, 6),
+            # 1. F = 0.5: every preset and DEM timestep, the whole t_c sweep, the pairing law
+            (DEM_ALL + DEM_DT + EDMD_TC_FINE + ("edmd_tc3e-05",) + EDMD_TAU, (0.5,), SEEDS, 6),
+            # 2. F = 2: every preset, EDMD at three t_c
             (DEM_ALL + EDMD_TC, (2.0,), SEEDS, 6),
-            (("dem_hard",), (0.5, 0.125), SEEDS, 6),
-            (("edmd_tc3e-05",), (0.5, 0.125), SEEDS, 6),
-            (("dem_soft", "dem_medium") + EDMD_TC, (0.05,), SEEDS, 6),
+            # 3. F = 0.125: the presets but hard, the t_c sweep, the pairing law
+            (("dem_soft", "dem_medium", "dem_stiff") + EDMD_TC_FINE + EDMD_TAU, (0.125,),
+             SEEDS, 6),
+            # 4. the free surface at F = 0.125 (four strokes)
+            (("dem_medium", "edmd_tc0.001"), (0.125,), SEEDS, 4, False),
+            # 5. F = 0.05: medium and EDMD at the paper's t_c and at 1e-2
+            (("dem_medium", "edmd_tc0.001", "edmd_tc0.01"), (0.05,), SEEDS, 6),
+            # 6. F = 0.125: the DEM timesteps, hard, EDMD at t_c = 3e-5
+            (DEM_DT + ("dem_hard", "edmd_tc3e-05"), (0.125,), SEEDS, 6),
+            # 7. F = 0.05: soft, EDMD at t_c = 1e-4
+            (("dem_soft", "edmd_tc0.0001"), (0.05,), SEEDS, 6),
         ),
-        free_grid=((("dem_medium", "edmd_tc0.001"), (0.125,), SEEDS, 4),),
     ),
     # the tests' (tests/python/test_crosscheck_swimmer.py): a 12 x 6 bed, D+ = 2, F = 2
     "test": Profile(
         name="test", columns=12, layers=6, dplus=2.0,
-        grid=((("dem_medium", "edmd_tc0.001"), (2.0,), (1,), 3),),
-        free_grid=((("dem_medium", "edmd_tc0.001"), (2.0,), (1,), 2),),
+        grid=((("dem_medium", "edmd_tc0.001"), (2.0,), (1,), 3),
+              (("dem_medium", "edmd_tc0.001"), (2.0,), (1,), 2, False)),
     ),
     # everything: every setting at every F, 5 seeds, 8 strokes (a machine with more cores)
     "large": Profile(
         name="large", columns=40, layers=16, dplus=4.0,
         grid=((DEM_ALL + DEM_DT + EDMD_TC_FINE + ("edmd_tc3e-05",) + EDMD_TAU, FREQUENCIES,
-               (1, 2, 3, 4, 5), 8),),
-        free_grid=(((("dem_medium", "dem_stiff", "edmd_tc0.001", "edmd_tc0.01"),
-                     FREQUENCIES, (1, 2, 3, 4, 5), 6)),),
+               (1, 2, 3, 4, 5), 8),
+              (("dem_medium", "dem_stiff", "edmd_tc0.001", "edmd_tc0.01"), FREQUENCIES,
+               (1, 2, 3, 4, 5), 6, False)),
     ),
 }
 
@@ -611,10 +621,10 @@ def _estimate(setting, frequency, strokes, profile, measured):
     n = profile.columns * profile.layers
     if setting in measured:
         per = measured[setting]
-    elif info["engine"] == "dem":
-        per = 1.1e-7 * n / info["dt"]
-    else:
-        per = 2.0e-3 * n * (1e-3 / max(info["tc"], 1e-4)) ** 0.6
+    elif info["engine"] == "dem":   # the probe: 0.38 (medium), 0.91 (stiff), 1.97 (hard)
+        per = 0.38 * n / 448 * (1.1e-4 / info["dt"]) ** 0.72
+    else:   # the cost probe: 0.045 s per time unit at t_c = 1e-3, F = 0.5, 448 disks
+        per = 0.045 * n / 448 * (1e-3 / info["tc"]) ** 0.55 * (0.5 / frequency) ** 0.5
     return per * 4.0 * profile.dplus / (4.0 * frequency) * strokes
 
 
