@@ -159,8 +159,8 @@ def plot_map(out, path, reference=None):
                 if e["frequency"] != f or e["observable"] != o:
                     continue
                 y = max(abs(e["rel_err"]), 1e-4)
-                ax.errorbar(e["cpu_per_time"], y, yerr=[[min(e["rel_err_sigma"], 0.999 * y)],
-                                                        [e["rel_err_sigma"]]],
+                sig = 0.0 if math.isnan(e["rel_err_sigma"]) else e["rel_err_sigma"]
+                ax.errorbar(e["cpu_per_time"], y, yerr=[[min(sig, 0.999 * y)], [sig]],
                             fmt=DT_MARKERS.get(int(e["dt_factor"]), "o"),
                             color=PRESET_COLOURS.get(e["preset"], "k"), ms=6, capsize=2,
                             label=f"{e['preset']}" + (f" {int(e['dt_factor'])}dt"
@@ -246,7 +246,8 @@ def plot_timescale(out, path):
                     continue
                 x = [r["timescale"] for r in sel]
                 y = [r[key] for r in sel]
-                err = [r.get(key + "_sem", 0.0) for r in sel] if key + "_sem" in sel[0] else None
+                err = ([0.0 if math.isnan(r[key + "_sem"]) else r[key + "_sem"] for r in sel]
+                       if key + "_sem" in sel[0] else None)
                 ax.errorbar(x, y, yerr=err, fmt=style, color=colours[f], ms=4, capsize=2,
                             mfc="none" if engine == "dem" else colours[f],
                             label=f"{'EDMD t_c' if engine == 'edmd' else 'DEM contact time'}, "
@@ -254,7 +255,7 @@ def plot_timescale(out, path):
         ax.set_xscale("log")
         if key in ("cpu_per_time",):
             ax.set_yscale("log")
-        ax.set_xlabel("time scale: EDMD t_c (filled, solid) / DEM contact time (open, dashed)")
+        ax.set_xlabel("EDMD t_c (filled) | DEM contact time (open)", fontsize=8)
         ax.set_title(label, fontsize=9)
     axes[0][0].legend(fontsize=7)
     fig.suptitle("rung 5: both engines against their time scale (t_c -> 0 and kn -> infinity "
@@ -271,4 +272,98 @@ def plot_all(out, folder="docs"):
     table, best, info = write_table(out)
     a = plot_map(out, folder / "accuracy_cost_map.png")
     b = plot_timescale(out, folder / "accuracy_cost_timescale.png")
-    return f"{table}\n{a}\n{b}\nrecommendation: {best} {info}"
+    return f"{markdown(out)}\n{table}\n{a}\n{b}\nrecommendation: {best} {info}"
+
+
+# ---------------------------------------------------------------------------
+# the doc's tables (printed by the costmap command; docs/accuracy_cost.md)
+# ---------------------------------------------------------------------------
+
+def _pm(v, s, digits=0):
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "–"
+    if isinstance(s, float) and math.isnan(s):
+        return f"{v:.{digits}f}"
+    return f"{v:.{digits}f} ± {s:.{digits}f}"
+
+
+def _label(r):
+    if r["engine"] == "edmd":
+        tag = f" (= {r['preset']}'s contact time)" if r["preset"] not in ("-", "") else ""
+        return f"EDMD t_c = {r['tc']:.3g}{tag}"
+    k = int(r["dt_factor"])
+    return f"DEM {r['preset']}" + (f", {k} dt" if k != 1 else "")
+
+
+def markdown(out, reference=None):
+    """The rung-5 tables of docs/accuracy_cost.md, as markdown text."""
+    out = pathlib.Path(out)
+    allrows = read_csv(out / "swimmer.csv")
+    text = []
+    for lid in ("on", "off"):
+        rows = [r for r in allrows if r["lid"] == lid]
+        for f in sorted({r["frequency"] for r in rows}):
+            sel = [r for r in rows if r["frequency"] == f]
+            text += [f"**F = {f:g}{'' if lid == 'on' else ', free surface'}** "
+                     f"(mean ± SEM over seeds; strokes used: "
+                     f"{'/'.join(sorted({str(int(r['strokes_used'])) for r in sel}))})", "",
+                     "| setting | time scale | dx | dy | W | WA_A | WP_C | W, stroke 1 | "
+                     + ("lid height | " if lid == "on" else "") +
+                     "CPU s / time unit | TC-elastic fraction | events / disk / time unit |",
+                     "|---|---|---|---|---|---|---|---|" + ("---|" if lid == "on" else "")
+                     + "---|---|---|"]
+            for r in sel:
+                cells = [_label(r), f"{r['timescale']:.3g}", _pm(r["dx"], r["dx_sem"], 3),
+                         _pm(r["dy"], r["dy_sem"], 3), _pm(r["W"], r["W_sem"]),
+                         _pm(r["WA_A"], r["WA_A_sem"]), _pm(r["WP_C"], r["WP_C_sem"]),
+                         f"{r['W_stroke1']:.0f}"]
+                if lid == "on":
+                    cells.append(f"{r['lid_height']:.3f}")
+                cells += [f"{r['cpu_per_time']:.3g}",
+                          "–" if math.isnan(r["tc_elastic_fraction"]) else
+                          f"{r['tc_elastic_fraction']:.3f}",
+                          "–" if math.isnan(r["events_per_disk_time"]) else
+                          f"{r['events_per_disk_time']:.0f}"]
+                text.append("| " + " | ".join(cells) + " |")
+            text.append("")
+    # the per-phase works
+    rows = [r for r in allrows if r["lid"] == "on"]
+    phases = [f"W{d}_{p}" for d in "AP" for p in "ABCD"]
+    for f in sorted({r["frequency"] for r in rows}):
+        sel = [r for r in rows if r["frequency"] == f]
+        text += [f"**Per-phase works, F = {f:g}** (mean ± SEM over seeds)", "",
+                 "| setting | " + " | ".join(phases) + " |",
+                 "|---|" + "---|" * len(phases)]
+        for r in sel:
+            text.append("| " + " | ".join([_label(r)] + [_pm(r[p], r[p + "_sem"])
+                                                        for p in phases]) + " |")
+        text.append("")
+    # errors and cost
+    ref = reference or reference_setting(rows)
+    errs = errors(out, ref)
+    pair = {(e["setting"], e["frequency"], e["observable"]): e for e in errors(out, pairing=True)}
+    text += [f"**Relative error against EDMD ({ref})**, and against EDMD at t_c = the "
+             "preset's contact time (pairing law), with the cost", "",
+             "| DEM setting | F | dx error | W error | dx error, paired | W error, paired | "
+             "CPU s / time unit | cost / EDMD's |", "|---|---|---|---|---|---|---|---|"]
+    by = {}
+    for e in errs:
+        by.setdefault((e["setting"], e["frequency"]), {})[e["observable"]] = e
+    for (s, f), d in sorted(by.items(), key=lambda kv: (kv[0][1], kv[1]["W"]["cpu_per_time"]
+                                                         if "W" in kv[1] else 0)):
+        if "dx" not in d or "W" not in d:
+            continue
+        pd = [pair.get((s, f, o)) for o in ("dx", "W")]
+        text.append("| " + " | ".join([
+            s, f"{f:g}",
+            f"{100 * d['dx']['rel_err']:+.1f} ± {100 * d['dx']['rel_err_sigma']:.1f} %",
+            f"{100 * d['W']['rel_err']:+.1f} ± {100 * d['W']['rel_err_sigma']:.1f} %"] + [
+            (f"{100 * p['rel_err']:+.1f} ± {100 * p['rel_err_sigma']:.1f} %" if p else "–")
+            for p in pd] + [f"{d['W']['cpu_per_time']:.3g}",
+                            f"{d['W']['cpu_per_time'] / d['W']['ref_cpu_per_time']:.3g}"]) + " |")
+    best, info = recommend(errs)
+    text += ["", "recommendation: " + (f"{best}, {info['ratio']:.3g} x the reference's CPU "
+                                       f"per time unit (F = {info['frequencies']})" if best else
+                                       f"none within {TOLERANCE:.0%}: worst |error| " +
+                                       ", ".join(f"{k} {v:.3g}" for k, v in sorted(info.items())))]
+    return "\n".join(text) + "\n"
