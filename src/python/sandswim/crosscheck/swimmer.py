@@ -381,7 +381,10 @@ def _dem_strokes(scene, strokes, tick):
     head, found, _ = deck.partition(marker)
     if not found:
         raise RuntimeError("swimmer: the generated deck has no final 'run ${nrun} upto'")
-    lmp = sandswim.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    # the log stays in the run's scratch folder: a LAMMPS error ends the process, and the
+    # sweep reports the log's ERROR line (the folder is removed when the run succeeds)
+    lmp = sandswim.lammps(cmdargs=["-log", str(scene.base / "log.lammps"), "-screen", "none",
+                                   "-nocite"])
     try:
         cwd = os.getcwd()
         os.chdir(scene.base)
@@ -681,6 +684,11 @@ def sweep(out, profile, workers=2, progress=True, log=None):
             if proc.returncode != 0:
                 failed.append(name)
                 msg = f"{name}: FAILED (exit {proc.returncode}; see {errf.name})"
+                for log in sorted((folder(out) / "work").glob(f"{name}.*/log.lammps")):
+                    errors = [ln.strip() for ln in log.read_text(errors="replace").splitlines()
+                              if ln.startswith("ERROR")]
+                    if errors:
+                        msg += f": {errors[-1]}"
             else:
                 msg = f"{name}: done"
                 pathlib.Path(errf.name).unlink(missing_ok=True)
