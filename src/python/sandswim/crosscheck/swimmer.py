@@ -170,6 +170,9 @@ PROFILES = {
             # 3. F = 0.125: the presets but hard, the t_c sweep, the pairing law
             (("dem_soft", "dem_medium", "dem_stiff") + EDMD_TC_FINE + EDMD_TAU, (0.125,),
              SEEDS, 6),
+            # 3b. is EDMD converged as t_c -> 0? t_c = 1e-5 at F = 0.5, and the small t_c at F = 2
+            (("edmd_tc1e-05",), (0.5,), SEEDS, 6),
+            (("edmd_tc0.0003", "edmd_tc3e-05", "edmd_tc1e-05"), (2.0,), SEEDS, 6),
             # 4. the free surface at F = 0.125 (four strokes)
             (("dem_medium", "edmd_tc0.001"), (0.125,), SEEDS, 4, False),
             # 5. F = 0.05: medium and EDMD at the paper's t_c and at 1e-2
