@@ -162,6 +162,7 @@ def test_gather_mean_and_sem_by_hand(tmp_path):
     assert row["W_sem"] == pytest.approx(math.sqrt(((15 - 30) ** 2 + 0 + 15 ** 2) / 2 / 3))
     pooled = np.array([1.0, 3.0, 3.0, 3.0, 6.0, 8.0])
     assert row["dx_sem_strokes"] == pytest.approx(pooled.std(ddof=1) / math.sqrt(6))
+    assert row["dx_err"] == max(row["dx_sem"], row["dx_sem_strokes"])
     assert row["dx_stroke1"] == pytest.approx(50.0 / 3)
     assert row["strokes_used"] == 6 and row["seeds"] == "1 2 3"
     assert row["cpu_per_time"] == pytest.approx(9.0 / 30.0)

@@ -32,8 +32,17 @@ from . import read_csv, write_csv
 from .swimmer import setting_info
 
 REFERENCE = "edmd_tc0.0001"
+PAPER_TC = "edmd_tc0.001"
 TOLERANCE = 0.05
 OBSERVABLES = ("dx", "W")
+
+
+def _err(row, o):
+    """The error bar of observable o: the larger of the two SEMs (swimmer.summarize)."""
+    e = row.get(o + "_err")
+    if isinstance(e, float) and not math.isnan(e):
+        return e
+    return float(np.nanmax([row[o + "_sem"], row.get(o + "_sem_strokes", math.nan)]))
 
 
 def _rows(out):
@@ -69,7 +78,7 @@ def errors(out, reference=None, pairing=False):
         if ref is None:
             continue
         for o in OBSERVABLES:
-            v, sv, w, sw = r[o], r[o + "_sem"], ref[o], ref[o + "_sem"]
+            v, sv, w, sw = r[o], _err(r, o), ref[o], _err(ref, o)
             rel = (v - w) / w if w else math.nan
             sig = (math.hypot(sv / w, v * sw / w ** 2) if w else math.nan)
             result.append(dict(setting=r["setting"], preset=r["preset"],
@@ -246,8 +255,8 @@ def plot_timescale(out, path):
                     continue
                 x = [r["timescale"] for r in sel]
                 y = [r[key] for r in sel]
-                err = ([0.0 if math.isnan(r[key + "_sem"]) else r[key + "_sem"] for r in sel]
-                       if key + "_sem" in sel[0] else None)
+                err = ([_err(r, key) for r in sel] if key + "_sem" in sel[0] else None)
+                err = None if err is None else [0.0 if math.isnan(e) else e for e in err]
                 ax.errorbar(x, y, yerr=err, fmt=style, color=colours[f], ms=4, capsize=2,
                             mfc="none" if engine == "dem" else colours[f],
                             label=f"{'EDMD t_c' if engine == 'edmd' else 'DEM contact time'}, "
@@ -305,7 +314,7 @@ def markdown(out, reference=None):
         for f in sorted({r["frequency"] for r in rows}):
             sel = [r for r in rows if r["frequency"] == f]
             text += [f"**F = {f:g}{'' if lid == 'on' else ', free surface'}** "
-                     f"(mean ± SEM over seeds; strokes used: "
+                     f"(mean ± error bar, the larger of the SEM over seeds and over strokes; strokes used: "
                      f"{'/'.join(sorted({str(int(r['strokes_used'])) for r in sel}))})", "",
                      "| setting | time scale | dx | dy | W | WA_A | WP_C | W, stroke 1 | "
                      + ("lid height | " if lid == "on" else "") +
@@ -313,9 +322,9 @@ def markdown(out, reference=None):
                      "|---|---|---|---|---|---|---|---|" + ("---|" if lid == "on" else "")
                      + "---|---|---|"]
             for r in sel:
-                cells = [_label(r), f"{r['timescale']:.3g}", _pm(r["dx"], r["dx_sem"], 3),
-                         _pm(r["dy"], r["dy_sem"], 3), _pm(r["W"], r["W_sem"]),
-                         _pm(r["WA_A"], r["WA_A_sem"]), _pm(r["WP_C"], r["WP_C_sem"]),
+                cells = [_label(r), f"{r['timescale']:.3g}", _pm(r["dx"], _err(r, "dx"), 3),
+                         _pm(r["dy"], _err(r, "dy"), 3), _pm(r["W"], _err(r, "W")),
+                         _pm(r["WA_A"], _err(r, "WA_A")), _pm(r["WP_C"], _err(r, "WP_C")),
                          f"{r['W_stroke1']:.0f}"]
                 if lid == "on":
                     cells.append(f"{r['lid_height']:.3f}")
@@ -331,36 +340,48 @@ def markdown(out, reference=None):
     phases = [f"W{d}_{p}" for d in "AP" for p in "ABCD"]
     for f in sorted({r["frequency"] for r in rows}):
         sel = [r for r in rows if r["frequency"] == f]
-        text += [f"**Per-phase works, F = {f:g}** (mean ± SEM over seeds)", "",
+        text += [f"**Per-phase works, F = {f:g}** (mean ± error bar)", "",
                  "| setting | " + " | ".join(phases) + " |",
                  "|---|" + "---|" * len(phases)]
         for r in sel:
-            text.append("| " + " | ".join([_label(r)] + [_pm(r[p], r[p + "_sem"])
+            text.append("| " + " | ".join([_label(r)] + [_pm(r[p], _err(r, p))
                                                         for p in phases]) + " |")
         text.append("")
     # errors and cost
     ref = reference or reference_setting(rows)
     errs = errors(out, ref)
+    paper = {(e["setting"], e["frequency"], e["observable"]): e
+             for e in errors(out, PAPER_TC)}
     pair = {(e["setting"], e["frequency"], e["observable"]): e for e in errors(out, pairing=True)}
-    text += [f"**Relative error against EDMD ({ref})**, and against EDMD at t_c = the "
-             "preset's contact time (pairing law), with the cost", "",
-             "| DEM setting | F | dx error | W error | dx error, paired | W error, paired | "
-             "CPU s / time unit | cost / EDMD's |", "|---|---|---|---|---|---|---|---|"]
+    text += [f"**Relative error of the DEM against EDMD**: at t_c = {setting_info(ref)['tc']:g} "
+             f"(the reference), at the paper's t_c = 1e-3, and at t_c = the preset's contact "
+             "time (the pairing law); ± from the two error bars in quadrature", "",
+             "| DEM setting | F | dx vs ref | W vs ref | dx vs 1e-3 | W vs 1e-3 | dx, paired | "
+             "W, paired | CPU s / time unit | cost / ref's |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     by = {}
     for e in errs:
         by.setdefault((e["setting"], e["frequency"]), {})[e["observable"]] = e
+
+    def pct(e):
+        return f"{100 * e['rel_err']:+.1f} ± {100 * e['rel_err_sigma']:.1f} %" if e else "–"
+
     for (s, f), d in sorted(by.items(), key=lambda kv: (kv[0][1], kv[1]["W"]["cpu_per_time"]
                                                          if "W" in kv[1] else 0)):
         if "dx" not in d or "W" not in d:
             continue
-        pd = [pair.get((s, f, o)) for o in ("dx", "W")]
-        text.append("| " + " | ".join([
-            s, f"{f:g}",
-            f"{100 * d['dx']['rel_err']:+.1f} ± {100 * d['dx']['rel_err_sigma']:.1f} %",
-            f"{100 * d['W']['rel_err']:+.1f} ± {100 * d['W']['rel_err_sigma']:.1f} %"] + [
-            (f"{100 * p['rel_err']:+.1f} ± {100 * p['rel_err_sigma']:.1f} %" if p else "–")
-            for p in pd] + [f"{d['W']['cpu_per_time']:.3g}",
-                            f"{d['W']['cpu_per_time'] / d['W']['ref_cpu_per_time']:.3g}"]) + " |")
+        text.append("| " + " | ".join(
+            [s, f"{f:g}", pct(d["dx"]), pct(d["W"]), pct(paper.get((s, f, "dx"))),
+             pct(paper.get((s, f, "W"))), pct(pair.get((s, f, "dx"))),
+             pct(pair.get((s, f, "W"))), f"{d['W']['cpu_per_time']:.3g}",
+             f"{d['W']['cpu_per_time'] / d['W']['ref_cpu_per_time']:.3g}"]) + " |")
+    from .swimmer import gather_runs, stroke_statistics
+    st = stroke_statistics(gather_runs(out))
+    text += ["", "stroke statistics: " + "; ".join(
+        f"{o}: lag-1 autocorrelation {v['lag1']:+.2f} over {v['runs']} runs (the estimate's "
+        f"bias for 5 strokes is about -0.2), median var(seed means)/(within-run var/n) "
+        f"{v['variance_ratio']:.2f} over {v['groups']} groups (1 for independent strokes)"
+        for o, v in st.items())]
     best, info = recommend(errs)
     text += ["", "recommendation: " + (f"{best}, {info['ratio']:.3g} x the reference's CPU "
                                        f"per time unit (F = {info['frequencies']})" if best else

@@ -517,8 +517,11 @@ def summarize(runs, discard=DISCARD):
 
     For each run the mean of each observable over its strokes after the first
     ``discard``; then the mean over the runs (seeds) and its SEM over the
-    seeds' means (``_sem``); ``_sem_strokes`` is the naive SEM over all the
-    strokes pooled (which ignores that one run's strokes are correlated)."""
+    seeds' means (``_sem``: no assumption on the strokes, but 2 degrees of
+    freedom with 3 seeds); ``_sem_strokes`` is the SEM over all the strokes
+    pooled (right if the strokes are independent: measured lag-1
+    autocorrelations are about -0.1 for W and 0 for dx, docs/accuracy_cost.md);
+    ``_err``, the error bar used downstream, is the larger of the two."""
     groups = {}
     for meta, cols in runs:
         key = (meta["setting"], float(meta["frequency"]), meta["lid"])
@@ -539,6 +542,7 @@ def summarize(runs, discard=DISCARD):
             pooled = np.concatenate([c[o][discard:] for _, c in group])
             row[o], row[o + "_sem"] = mean_sem(per_seed)
             row[o + "_sem_strokes"] = mean_sem(pooled)[1]
+            row[o + "_err"] = float(np.nanmax([row[o + "_sem"], row[o + "_sem_strokes"]]))
             row[o + "_stroke1"] = float(np.mean([c[o][0] for _, c in group]))
         cpu = sum(float(np.sum(c["cpu"])) for _, c in group)
         sim = sum(float(m["sim_time"]) for m, _ in group)
@@ -558,6 +562,36 @@ def summarize(runs, discard=DISCARD):
     return rows
 
 
+def stroke_statistics(runs, discard=DISCARD):
+    """Are the strokes of one run independent?  Per observable (W, dx): the lag-1
+    autocorrelation of the used strokes (pooled over runs, each run's mean removed), and
+    the median over (setting, F) groups of var(seed means) / (mean within-run variance / n),
+    which is 1 for independent strokes."""
+    out = {}
+    for o in ("W", "dx"):
+        num = den = 0.0
+        groups, n_runs = {}, 0
+        for meta, cols in runs:
+            x = cols[o][discard:]
+            if len(x) < 3:
+                continue
+            n_runs += 1
+            x = x - x.mean()
+            num += float(np.sum(x[1:] * x[:-1]))
+            den += float(np.sum(x * x))
+            groups.setdefault((meta["setting"], meta["frequency"], meta["lid"]), []).append(
+                cols[o][discard:])
+        ratios = []
+        for g in groups.values():
+            if len(g) >= 3 and len({len(x) for x in g}) == 1:
+                within = np.mean([x.var(ddof=1) for x in g]) / len(g[0])
+                ratios.append(np.var([x.mean() for x in g], ddof=1) / within)
+        out[o] = dict(lag1=num / den if den else math.nan, runs=n_runs,
+                      variance_ratio=float(np.median(ratios)) if ratios else math.nan,
+                      groups=len(ratios))
+    return out
+
+
 def _order(setting):
     info = setting_info(setting)
     return (info["engine"] != "edmd", -info["timescale"] if info["engine"] == "edmd" else
@@ -567,7 +601,7 @@ def _order(setting):
 def table_columns():
     cols = list(TABLE_KEYS)
     for o in OBS:
-        cols += [o, o + "_sem", o + "_sem_strokes", o + "_stroke1"]
+        cols += [o, o + "_sem", o + "_sem_strokes", o + "_err", o + "_stroke1"]
     return cols + ["lid_height", "cpu_per_time", "events_per_disk_time", "tc_elastic_fraction"]
 
 
@@ -586,7 +620,8 @@ def gather(out, profile=None):
     write_csv(out / "swimmer.csv", cols, [[r[c] for c in cols] for r in rows], [
         "rung 5: the swimmer in the small bulk scene, DEM against EDMD; " + status,
         f"mean over the strokes after the first {DISCARD} of each run, then over the seeds; "
-        "_sem: SEM over the seeds' means; _sem_strokes: naive SEM over the pooled strokes; "
+        "_sem: SEM over the seeds' means; _sem_strokes: SEM over the pooled strokes; "
+        "_err: the larger of the two (the error bar); "
         "_stroke1: the discarded first stroke's mean over the seeds",
         "dx along the swimming direction, dy the change of the swimmer's height, W the net "
         "work, WA_X/WP_X the anterior's/posterior's work in phase X (the stroke file's)",
