@@ -1,4 +1,4 @@
-"""The DEM/EDMD cross-check ladder (issue 10): rungs 1 to 3.
+"""The DEM/EDMD cross-check ladder (issue 10): rungs 1 to 3 and 5, and the cost map.
 
 Each rung is a sweep of small runs; every run writes one result file, a
 sweep skips the runs whose file exists, and a file appears only whole (it is
@@ -13,11 +13,22 @@ gathered from the run files.
   e = 0.9 without TC, DEM against EDMD against Haff's law.
 * :mod:`sandswim.crosscheck.settled`: rung 3, one EDMD-made bed settled under
   the lid, EDMD against every DEM preset: lid height, lid pressure, phi(y).
+* :mod:`sandswim.crosscheck.swimmer`: rung 5, the swimmer in a small bulk
+  scene from one EDMD-made hard-disk bed per seed, every DEM preset and
+  timestep against EDMD at t_c = 1e-5 .. 5e-2: dx, dy, W and the per-phase
+  works per stroke, the CPU cost, TC's elastic fraction.  Each run is its own
+  process (``swimmer-run``), up to ``--workers`` at once.
+* :mod:`sandswim.crosscheck.costmap`: the accuracy-cost map and its figures
+  from the gathered tables, and the recommendation.
 
 Regenerate (``docs/accuracy_cost.md``)::
 
     PYTHONPATH=build/python /usr/bin/python3 -m sandswim.crosscheck binary --out results/crosscheck
     PYTHONPATH=build/python /usr/bin/python3 -m sandswim.crosscheck cooling --out results/crosscheck
+    PYTHONPATH=build/python /usr/bin/python3 -m sandswim.crosscheck settled --out results/crosscheck
+    PYTHONPATH=build/python /usr/bin/python3 -m sandswim.crosscheck swimmer --out results/crosscheck
+    PYTHONPATH=build/python /usr/bin/python3 -m sandswim.crosscheck costmap --out results/crosscheck \
+        --figure docs
 """
 
 import contextlib
