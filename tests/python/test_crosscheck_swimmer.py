@@ -176,3 +176,17 @@ def test_bad_setting_is_refused_by_name():
         swimmer.setting_info("dem_rubber")
     with pytest.raises(ValueError, match="setting 'edmd_tcx'"):
         swimmer.setting_info("edmd_tcx")
+
+
+def test_runs_in_progress_elsewhere_are_seen(tmp_path):
+    """A restarted sweep does not start a run twice: a scratch folder NAME.PID of a live
+    process (here this one) marks NAME as in progress; one of a dead process (a finished
+    child's pid) does not."""
+    work = swimmer.folder(tmp_path) / "work"
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    (work / f"dem_medium_F2_s1.{os.getpid()}").mkdir(parents=True)
+    (work / f"dem_medium_F2_s2.{dead.pid}").mkdir()
+    (work / "dem_medium_F2_s3.err").write_text("")
+    assert swimmer._live_runs(tmp_path) == {"dem_medium_F2_s1"}
+    assert swimmer._live_runs(tmp_path, mine={os.getpid()}) == set()

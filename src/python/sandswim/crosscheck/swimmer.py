@@ -178,7 +178,7 @@ PROFILES = {
             # 5. F = 0.05: medium and EDMD at the paper's t_c and at 1e-2
             (("dem_medium", "edmd_tc0.001", "edmd_tc0.01"), (0.05,), SEEDS, 6),
             # 6. F = 0.125: the DEM timesteps, hard, EDMD at t_c = 3e-5
-            (DEM_DT + ("dem_hard", "edmd_tc3e-05"), (0.125,), SEEDS, 6),
+            (("edmd_tc3e-05", "dem_hard") + DEM_DT, (0.125,), SEEDS, 6),
             # 7. F = 0.05: soft, EDMD at t_c = 1e-4
             (("dem_soft", "edmd_tc0.0001"), (0.05,), SEEDS, 6),
         ),
@@ -677,6 +677,24 @@ def _measured(out):
     return {k: float(np.mean(v)) for k, v in rates.items()}
 
 
+def _live_runs(out, mine=()):
+    """Names of the runs whose scratch folder work/NAME.PID belongs to a live process
+    other than ``mine``."""
+    live = set()
+    for d in (folder(out) / "work").glob("*.*"):
+        name, _, pid = d.name.rpartition(".")
+        if not d.is_dir() or not pid.isdigit() or int(pid) in mine:
+            continue
+        try:
+            os.kill(int(pid), 0)
+        except ProcessLookupError:
+            continue
+        except PermissionError:
+            pass
+        live.add(name)
+    return live
+
+
 def sweep(out, profile, workers=2, progress=True, log=None):
     """Every run of the profile not yet done, ``workers`` at a time, then the tables.
 
@@ -703,7 +721,11 @@ def sweep(out, profile, workers=2, progress=True, log=None):
     running, failed, queue = {}, [], list(todo)
     env = dict(os.environ, OMP_NUM_THREADS="1")
     while queue or running:
-        while queue and len(running) < workers:
+        # runs in progress in another process (a sweep stopped and restarted while its
+        # runs went on) count against the workers, and are not started twice
+        others = _live_runs(out, {p.pid for p, _ in running.values()})
+        queue = [j for j in queue if run_name(j[0], j[1], j[2], j[4]) not in others]
+        while queue and len(running) + len(others) < workers:
             job = queue.pop(0)
             s, f, seed, strokes, lid = job
             argv = [sys.executable, "-m", "sandswim.crosscheck", "swimmer-run", "--out", str(out),
