@@ -34,6 +34,7 @@ from .swimmer import setting_info
 REFERENCE = "edmd_tc0.0001"
 PAPER_TC = "edmd_tc0.001"
 TOLERANCE = 0.05
+FLOOR = 1e-3                # |relative error| below this is drawn at it (figure 1)
 OBSERVABLES = ("dx", "W")
 
 
@@ -167,7 +168,7 @@ def plot_map(out, path, reference=None):
             for e in errs:
                 if e["frequency"] != f or e["observable"] != o:
                     continue
-                y = max(abs(e["rel_err"]), 1e-4)
+                y = max(abs(e["rel_err"]), FLOOR)
                 sig = 0.0 if math.isnan(e["rel_err_sigma"]) else e["rel_err_sigma"]
                 ax.errorbar(e["cpu_per_time"], y, yerr=[[min(sig, 0.999 * y)], [sig]],
                             fmt=DT_MARKERS.get(int(e["dt_factor"]), "o"),
@@ -181,17 +182,19 @@ def plot_map(out, path, reference=None):
                 w = next((q for q in rows if q["setting"] == ref and q["frequency"] == f), None)
                 if w is None or not w[o]:
                     continue
-                ax.plot(r["cpu_per_time"], max(abs((r[o] - w[o]) / w[o]), 1e-4), "kx", ms=7)
+                ax.plot(r["cpu_per_time"], max(abs((r[o] - w[o]) / w[o]), FLOOR), "kx", ms=7)
                 ax.annotate(f"t_c={r['tc']:g}", (r["cpu_per_time"],
-                                                 max(abs((r[o] - w[o]) / w[o]), 1e-4)),
+                                                 max(abs((r[o] - w[o]) / w[o]), FLOOR)),
                             fontsize=6, xytext=(3, 3), textcoords="offset points")
             if f in refcost:
                 ax.axvline(refcost[f], color="k", ls=":", lw=1)
-                ax.text(refcost[f], 1.5e-4, f" EDMD {ref[6:]}", fontsize=7, rotation=90,
-                        va="bottom")
+                ax.text(refcost[f], 1.2, f"EDMD t_c={setting_info(ref)['tc']:g} ", fontsize=7, ha="right",
+                        va="top")
             ax.axhline(0.05, color="gray", ls="--", lw=0.8)
             ax.set_xscale("log")
             ax.set_yscale("log")
+            ax.set_ylim(FLOOR * 0.8, 1.5)
+            ax.set_xlim(4e-3, 6.0)
             ax.set_title(f"{o}, F = {f:g}", fontsize=9)
             if j == 0:
                 ax.set_ylabel(f"|{o}(DEM) / {o}(EDMD) - 1|")
@@ -208,18 +211,21 @@ def plot_map(out, path, reference=None):
                 ax.plot(r["cpu_per_time"], abs(r[key] / e0[key] - 1), "o",
                         color=PRESET_COLOURS.get(r["preset"], "k"), label=r["preset"])
             ax.axvline(e0["cpu_per_time"], color="k", ls=":", lw=1)
-            ax.text(e0["cpu_per_time"], 2e-4, " EDMD t_c=1e-3", fontsize=7, rotation=90,
-                    va="bottom")
+            ax.text(e0["cpu_per_time"], 1.2, "EDMD t_c=1e-3 ", fontsize=7, ha="right",
+                    va="top")
+            ax.set_ylim(1e-4, 1.5)
             ax.axhline(0.05, color="gray", ls="--", lw=0.8)
             ax.set_xscale("log")
             ax.set_yscale("log")
             ax.set_title(f"rung 3: {label} (settled bed)", fontsize=9)
             if i == 1:
                 ax.set_xlabel("CPU s per simulated time unit")
-    handles, labels = axes[0][0].get_legend_handles_labels()
     seen = {}
-    for h, lab in zip(handles, labels):
-        seen.setdefault(lab, h)
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            seen.setdefault(lab, h)
+    order = [f"{p}{d}" for p in ("soft", "medium", "stiff", "hard") for d in ("", " 2dt", " 4dt")]
+    seen = {k: seen[k] for k in order if k in seen}
     fig.legend(list(seen.values()), list(seen.keys()), loc="lower center", ncol=8, fontsize=8)
     fig.suptitle(f"accuracy against cost: DEM settings against EDMD ({ref}); dashed: 5 %; "
                  "x: EDMD at other t_c", fontsize=10)
