@@ -188,8 +188,8 @@ def plot_map(out, path, reference=None):
                             fontsize=6, xytext=(3, 3), textcoords="offset points")
             if f in refcost:
                 ax.axvline(refcost[f], color="k", ls=":", lw=1)
-                ax.text(refcost[f], 1.2, f"EDMD t_c={setting_info(ref)['tc']:g} ", fontsize=7, ha="right",
-                        va="top")
+                ax.text(refcost[f], 1.2, f"EDMD t_c={setting_info(ref)['tc']:g} ", fontsize=7,
+                        ha="right", va="top")
             ax.axhline(0.05, color="gray", ls="--", lw=0.8)
             ax.set_xscale("log")
             ax.set_yscale("log")
@@ -320,7 +320,8 @@ def markdown(out, reference=None):
         for f in sorted({r["frequency"] for r in rows}):
             sel = [r for r in rows if r["frequency"] == f]
             text += [f"**F = {f:g}{'' if lid == 'on' else ', free surface'}** "
-                     f"(mean ± error bar, the larger of the SEM over seeds and over strokes; strokes used: "
+                     "(mean ± error bar, the larger of the SEM over seeds and over strokes; "
+                     "strokes used: "
                      f"{'/'.join(sorted({str(int(r['strokes_used'])) for r in sel}))})", "",
                      "| setting | time scale | dx | dy | W | WA_A | WP_C | W, stroke 1 | "
                      + ("lid height | " if lid == "on" else "") +
