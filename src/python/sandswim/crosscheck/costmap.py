@@ -13,9 +13,10 @@
   both engines' W, dx, per-phase drag works and cost against their time scale
   (EDMD's t_c, the DEM's contact time), the two limits side by side.
 
-The reference is an EDMD setting (``REFERENCE``: the smallest t_c run at
-every F, see docs/accuracy_cost.md for why), or with ``pairing=True`` for
-each DEM preset the EDMD run at t_c = that preset's contact time.
+The reference is EDMD at the smallest t_c run at each F (W converges as
+t_c -> 0 where the sweep went far enough, docs/accuracy_cost.md), or a named
+EDMD setting, or with ``pairing=True`` for each DEM preset the EDMD run at
+t_c = that preset's contact time.
 
 Regenerate (after the swimmer sweep)::
 
@@ -31,7 +32,6 @@ import numpy as np
 from . import read_csv, write_csv
 from .swimmer import setting_info
 
-REFERENCE = "edmd_tc0.0001"
 PAPER_TC = "edmd_tc0.001"
 TOLERANCE = 0.05
 FLOOR = 1e-3                # |relative error| below this is drawn at it (figure 1)
@@ -55,26 +55,27 @@ def _cost(out):
     return {(r["setting"], r["lid"]): r for r in read_csv(pathlib.Path(out) / "cost.csv")}
 
 
-def reference_setting(rows, preferred=REFERENCE):
-    """The preferred EDMD reference if it was run, else the smallest t_c run."""
-    edmd = {r["setting"] for r in rows if r["engine"] == "edmd" and r["setting"].startswith(
-        "edmd_tc")}
-    if preferred in edmd:
-        return preferred
+def reference_setting(rows, frequency, preferred=None):
+    """The EDMD reference at F: ``preferred`` if given and run there, else the smallest
+    t_c run at that F (W converges as t_c -> 0 where the sweep went far enough)."""
+    edmd = {r["setting"] for r in rows if r["engine"] == "edmd" and r["frequency"] == frequency
+            and r["setting"].startswith("edmd_tc")}
+    if preferred:
+        return preferred if preferred in edmd else None
     return min(edmd, key=lambda s: setting_info(s)["tc"]) if edmd else None
 
 
 def errors(out, reference=None, pairing=False):
     """Rows (setting, F, observable, value, ref, rel_err, rel_err_sigma, cpu_per_time)."""
     rows = _rows(out)
-    reference = reference or reference_setting(rows)
     by = {(r["setting"], r["frequency"]): r for r in rows}
     cost = _cost(out)
     result = []
     for r in rows:
         if r["engine"] != "dem":
             continue
-        ref_name = f"edmd_tau_{r['preset']}" if pairing else reference
+        ref_name = (f"edmd_tau_{r['preset']}" if pairing else
+                    reference_setting(rows, r["frequency"], reference))
         ref = by.get((ref_name, r["frequency"]))
         if ref is None:
             continue
@@ -121,12 +122,15 @@ def write_table(out, reference=None):
     """OUT/cost_map.csv: the errors against the reference and against the pairing law."""
     out = pathlib.Path(out)
     rows = _rows(out)
-    ref = reference or reference_setting(rows)
-    errs = errors(out, ref) + errors(out, pairing=True)
-    best, info = recommend(errors(out, ref))
+    refs = {f: reference_setting(rows, f, reference) for f in sorted({r["frequency"]
+                                                                       for r in rows})}
+    errs = (errors(out, reference) + errors(out, PAPER_TC) + errors(out, pairing=True))
+    best, info = recommend(errors(out, reference))
     write_csv(out / "cost_map.csv", COLUMNS, [[e[c] for c in COLUMNS] for e in errs], [
-        f"the accuracy-cost map: DEM dx and W against EDMD ({ref}; and, where run, the EDMD "
-        "at t_c = the preset's contact time, reference edmd_tau_PRESET)",
+        "the accuracy-cost map: DEM dx and W against EDMD at the smallest t_c run at each F ("
+        + ", ".join(f"F {f:g}: {r}" for f, r in refs.items()) + "), against EDMD at the "
+        "paper's t_c = 1e-3, and against EDMD at t_c = the preset's contact time "
+        "(edmd_tau_PRESET)",
         "rel_err = (DEM - EDMD)/EDMD; rel_err_sigma from the SEMs over seeds in quadrature; "
         "cpu_per_time: CPU s per simulated time unit at this F",
         f"recommendation (|rel_err| <= {TOLERANCE} for dx and W at every F run): "
@@ -154,15 +158,17 @@ def plot_map(out, path, reference=None):
     plt = _mpl()
     out = pathlib.Path(out)
     rows = _rows(out)
-    ref = reference or reference_setting(rows)
-    errs = errors(out, ref)
+    errs = errors(out, reference)
     freqs = sorted({e["frequency"] for e in errs})
+    refs = {f: reference_setting(rows, f, reference) for f in freqs}
     settled_csv = out / "settled.csv"
     ncol = len(freqs) + (1 if settled_csv.exists() else 0)
     fig, axes = plt.subplots(2, ncol, figsize=(3.6 * ncol, 6.6), squeeze=False)
-    refcost = {r["frequency"]: r["cpu_per_time"] for r in rows if r["setting"] == ref}
+    refcost = {r["frequency"]: r["cpu_per_time"] for r in rows
+               if r["setting"] == refs.get(r["frequency"])}
     edmd_rows = [r for r in rows if r["engine"] == "edmd" and r["setting"].startswith("edmd_tc")]
     for j, f in enumerate(freqs):
+        ref = refs[f]
         for i, o in enumerate(OBSERVABLES):
             ax = axes[i][j]
             for e in errs:
@@ -227,8 +233,8 @@ def plot_map(out, path, reference=None):
     order = [f"{p}{d}" for p in ("soft", "medium", "stiff", "hard") for d in ("", " 2dt", " 4dt")]
     seen = {k: seen[k] for k in order if k in seen}
     fig.legend(list(seen.values()), list(seen.keys()), loc="lower center", ncol=8, fontsize=8)
-    fig.suptitle(f"accuracy against cost: DEM settings against EDMD ({ref}); dashed: 5 %; "
-                 "x: EDMD at other t_c", fontsize=10)
+    fig.suptitle("accuracy against cost: DEM settings against EDMD at the smallest t_c run "
+                 "(dotted: its cost); dashed: 5 %; x: EDMD at other t_c", fontsize=10)
     fig.tight_layout(rect=(0, 0.06, 1, 0.95))
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -355,17 +361,17 @@ def markdown(out, reference=None):
                                                         for p in phases]) + " |")
         text.append("")
     # errors and cost
-    ref = reference or reference_setting(rows)
-    errs = errors(out, ref)
+    errs = errors(out, reference)
     paper = {(e["setting"], e["frequency"], e["observable"]): e
              for e in errors(out, PAPER_TC)}
     pair = {(e["setting"], e["frequency"], e["observable"]): e for e in errors(out, pairing=True)}
-    text += [f"**Relative error of the DEM against EDMD**: at t_c = {setting_info(ref)['tc']:g} "
-             f"(the reference), at the paper's t_c = 1e-3, and at t_c = the preset's contact "
-             "time (the pairing law); ± from the two error bars in quadrature", "",
-             "| DEM setting | F | dx vs ref | W vs ref | dx vs 1e-3 | W vs 1e-3 | dx, paired | "
-             "W, paired | CPU s / time unit | cost / ref's |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    text += ["**Relative error of the DEM against EDMD**: at the smallest t_c run at that F "
+             "(the reference, its t_c in the column \"ref\"), at the paper's t_c = 1e-3, and at "
+             "t_c = the preset's contact time (the pairing law); ± from the two error bars in "
+             "quadrature", "",
+             "| DEM setting | F | ref | dx vs ref | W vs ref | dx vs 1e-3 | W vs 1e-3 | "
+             "dx, paired | W, paired | CPU s / time unit | cost / ref's |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     by = {}
     for e in errs:
         by.setdefault((e["setting"], e["frequency"]), {})[e["observable"]] = e
@@ -378,7 +384,8 @@ def markdown(out, reference=None):
         if "dx" not in d or "W" not in d:
             continue
         text.append("| " + " | ".join(
-            [s, f"{f:g}", pct(d["dx"]), pct(d["W"]), pct(paper.get((s, f, "dx"))),
+            [s, f"{f:g}", f"{setting_info(d['W']['reference'])['tc']:g}", pct(d["dx"]),
+             pct(d["W"]), pct(paper.get((s, f, "dx"))),
              pct(paper.get((s, f, "W"))), pct(pair.get((s, f, "dx"))),
              pct(pair.get((s, f, "W"))), f"{d['W']['cpu_per_time']:.3g}",
              f"{d['W']['cpu_per_time'] / d['W']['ref_cpu_per_time']:.3g}"]) + " |")
