@@ -190,3 +190,37 @@ def test_runs_in_progress_elsewhere_are_seen(tmp_path):
     (work / "dem_medium_F2_s3.err").write_text("")
     assert swimmer._live_runs(tmp_path) == {"dem_medium_F2_s1"}
     assert swimmer._live_runs(tmp_path, mine={os.getpid()}) == set()
+
+
+def test_costmap_reference_errors_and_recommendation(tmp_path):
+    """The cost map's arithmetic on a hand-made table: the reference at each F is the
+    EDMD run with the smallest t_c there, rel_err = DEM/EDMD - 1 with the two error bars
+    in quadrature, and the recommendation is the cheapest DEM setting within 5 % for dx
+    and W at every F (here stiff: within 4 %, cheaper than hard; medium is 20 % off)."""
+    from sandswim.crosscheck import costmap
+    cols = swimmer.table_columns()
+
+    def row(setting, f, dx, w, cpu):
+        info = swimmer.setting_info(setting)
+        r = dict.fromkeys(cols, 1.0)
+        r.update(setting=setting, engine=info["engine"], preset=info["preset"] or "-",
+                 dt_factor=info["dt_factor"], kn=info["kn"], dt=info["dt"], tc=info["tc"],
+                 timescale=info["timescale"], frequency=f, lid="on", seeds="1 2 3",
+                 dx=dx, W=w, cpu_per_time=cpu, tc_elastic_fraction=0.5,
+                 events_per_disk_time=100.0)
+        return [r[c] for c in cols]
+
+    rows = []
+    for f in (0.5, 2.0):
+        rows += [row("edmd_tc0.001", f, 1.0, 90.0, 0.01), row("edmd_tc0.0001", f, 2.0, 100.0, 0.1),
+                 row("dem_medium", f, 2.0, 80.0, 0.4), row("dem_stiff", f, 2.06, 96.0, 0.9),
+                 row("dem_hard", f, 2.0, 99.0, 2.0)]
+    write_csv(tmp_path / "swimmer.csv", cols, rows)
+    write_csv(tmp_path / "cost.csv", ["setting", "lid", "cpu_per_time"], [])
+    errs = {(e["setting"], e["frequency"], e["observable"]): e for e in costmap.errors(tmp_path)}
+    e = errs[("dem_stiff", 0.5, "W")]
+    assert e["reference"] == "edmd_tc0.0001" and e["rel_err"] == pytest.approx(-0.04)
+    assert e["rel_err_sigma"] == pytest.approx(math.hypot(1.0 / 100, 96.0 / 100 ** 2))
+    assert errs[("dem_medium", 2.0, "W")]["rel_err"] == pytest.approx(-0.2)
+    best, info = costmap.recommend(list(errs.values()))
+    assert best == "dem_stiff" and info["ratio"] == pytest.approx(9.0)
