@@ -1,4 +1,7 @@
-"""``python -m sandswim.crosscheck binary|cooling|settled|swimmer|costmap --out results/crosscheck``."""
+"""``python -m sandswim.crosscheck RUNG --out results/crosscheck``.
+
+RUNG: binary, cooling, settled, swimmer (and swimmer-run, one of its runs), costmap.
+"""
 
 import argparse
 import sys
@@ -9,8 +12,8 @@ from .. import presets
 def main(argv=None):
     parser = argparse.ArgumentParser(
         prog="python -m sandswim.crosscheck",
-        description="The DEM/EDMD cross-check ladder, rungs 1 (binary), 2 (cooling) and 3 "
-        "(settled: a settled bed under the lid). "
+        description="The DEM/EDMD cross-check ladder, rungs 1 (binary), 2 (cooling), 3 "
+        "(settled: a settled bed under the lid) and 5 (swimmer), and the cost map (costmap). "
         "Each run writes one file under OUT/runs (skipped when it exists, renamed into "
         "place when whole); the rung's table OUT/binary.csv, OUT/cooling.csv or "
         "OUT/settled.csv (and OUT/settled_profile.csv) is gathered from them.")
@@ -35,7 +38,8 @@ def main(argv=None):
                         help="swimmer: the grid (docs/accuracy_cost.md, rung 5)")
     parser.add_argument("--workers", type=int, default=2,
                         help="swimmer: runs at once, each its own process (default 2)")
-    parser.add_argument("--setting", help="swimmer-run: dem_PRESET[_dtK], edmd_tcX, edmd_tau_PRESET")
+    parser.add_argument("--setting",
+                        help="swimmer-run: dem_PRESET[_dtK], edmd_tcX, edmd_tau_PRESET")
     parser.add_argument("--frequency", type=float, help="swimmer-run: F")
     parser.add_argument("--seed", type=int, help="swimmer-run: the bed's seed")
     parser.add_argument("--strokes", type=int, help="swimmer-run: strokes")
