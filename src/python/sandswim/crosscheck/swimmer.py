@@ -35,9 +35,12 @@ that seed, in both engines.
 * **The tables** (:func:`gather`): ``OUT/swimmer.csv``, the mean +- SEM of
   every observable per setting and F, stroke 1 discarded (the swimmer's
   first inflation into the hole cut for it, and the DEM's lid settling from
-  the hard-disk height); the SEM is over the seeds' means (the strokes of one
-  run are correlated: each starts from the last one's state), and
-  ``OUT/cost.csv``, CPU seconds per simulated time unit per setting.
+  the hard-disk height); two SEMs, over the seeds' means and over the pooled
+  strokes, and the error bar ``_err``, the larger of the two (see
+  :func:`summarize`), and ``OUT/cost.csv``, CPU seconds per simulated time
+  unit per setting.
+* **The free surface**: a grid block with a fifth entry False runs the same
+  bed with the lid left out.
 
 Regenerate::
 
@@ -695,7 +698,7 @@ def _live_runs(out, mine=()):
     return live
 
 
-def sweep(out, profile, workers=2, progress=True, log=None):
+def sweep(out, profile, workers=2, progress=True):
     """Every run of the profile not yet done, ``workers`` at a time, then the tables.
 
     Each run is a child process (``python -m sandswim.crosscheck swimmer-run``):
