@@ -180,10 +180,12 @@ PROFILES = {
             (("dem_medium", "edmd_tc0.001"), (0.125,), SEEDS, 4, False),
             # 5. F = 0.05: medium and EDMD at the paper's t_c and at 1e-2
             (("dem_medium", "edmd_tc0.001", "edmd_tc0.01"), (0.05,), SEEDS, 6),
-            # 6. F = 0.125: the DEM timesteps, hard, EDMD at t_c = 3e-5
-            (("edmd_tc3e-05", "dem_hard") + DEM_DT, (0.125,), SEEDS, 6),
-            # 7. F = 0.05: soft, EDMD at t_c = 1e-4
-            (("dem_soft", "edmd_tc0.0001"), (0.05,), SEEDS, 6),
+            # 6. F = 0.125: EDMD at 3e-5, hard, EDMD at 1e-5 (W still rises at 3e-5 here)
+            (("edmd_tc3e-05", "dem_hard", "edmd_tc1e-05"), (0.125,), SEEDS, 6),
+            # 7. F = 0.05: EDMD at t_c = 1e-4, soft
+            (("edmd_tc0.0001", "dem_soft"), (0.05,), SEEDS, 6),
+            # 8. F = 0.125: the timestep points (F = 0.5 showed dt does not matter)
+            (DEM_DT, (0.125,), SEEDS, 6),
         ),
     ),
     # the tests' (tests/python/test_crosscheck_swimmer.py): a 12 x 6 bed, D+ = 2, F = 2
