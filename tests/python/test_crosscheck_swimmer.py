@@ -120,7 +120,8 @@ def test_a_killed_run_leaves_no_result_file(swept):
     argv = [sys.executable, "-m", "sandswim.crosscheck", "swimmer-run", "--out", str(swept),
             "--profile", "test", "--setting", "dem_medium", "--frequency", "0.125",
             "--seed", "1", "--strokes", "2"]
-    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            env=swimmer.child_environment())
     work = swimmer.folder(swept) / "work"
     deadline = time.time() + 30.0
     while time.time() < deadline and not any(work.glob("dem_medium_F0.125_s1.*")):

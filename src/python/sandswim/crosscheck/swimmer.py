@@ -682,6 +682,15 @@ def _measured(out):
     return {k: float(np.mean(v)) for k, v in rates.items()}
 
 
+def child_environment():
+    """The environment of a run's process: this sandswim package first on PYTHONPATH
+    (the child imports the same build), one OpenMP thread."""
+    import sandswim
+    here = str(pathlib.Path(sandswim.__file__).parent.parent)
+    path = [here] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
+    return dict(os.environ, PYTHONPATH=os.pathsep.join(path), OMP_NUM_THREADS="1")
+
+
 def _live_runs(out, mine=()):
     """Names of the runs whose scratch folder work/NAME.PID belongs to a live process
     other than ``mine``."""
@@ -724,7 +733,7 @@ def sweep(out, profile, workers=2, progress=True):
             bar = None
     (folder(out) / "work").mkdir(parents=True, exist_ok=True)
     running, failed, queue = {}, [], list(todo)
-    env = dict(os.environ, OMP_NUM_THREADS="1")
+    env = child_environment()
     while queue or running:
         # runs in progress in another process (a sweep stopped and restarted while its
         # runs went on) count against the workers, and are not started twice
