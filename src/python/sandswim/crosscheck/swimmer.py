@@ -619,9 +619,12 @@ def gather(out, profile=None):
         return None
     rows = summarize(runs)
     done = len(runs)
-    planned = len(profile.jobs()) if profile else None
-    status = (f"{done} runs of {planned} planned ({profile.name} profile): "
-              + ("complete" if done >= planned else "PARTIAL")) if profile else f"{done} runs"
+    status = f"{done} runs"
+    if profile:
+        missing = [run_name(j[0], j[1], j[2], j[4]) for j in profile.jobs()
+                   if not run_path(out, j[0], j[1], j[2], j[4]).exists()]
+        status = (f"{done} runs of {len(profile.jobs())} planned ({profile.name} profile): "
+                  + ("complete" if not missing else "PARTIAL, missing " + " ".join(missing)))
     cols = table_columns()
     write_csv(out / "swimmer.csv", cols, [[r[c] for c in cols] for r in rows], [
         "rung 5: the swimmer in the small bulk scene, DEM against EDMD; " + status,
