@@ -696,6 +696,33 @@ def gather(profile, out=".", case=None, engines=None, allow_missing=False):
     return paths
 
 
+# ---- the size of a profile ------------------------------------------------------
+
+def size(profile, case=None, engines=None):
+    """Core-hours of a profile from its measured ``cpu_per_time`` (CPU s per time unit
+    by engine and D+): {(case, engine): core-hours} and the total.
+
+    A run of S strokes at F costs S 4T = S D+/F time units.  The free-surface
+    cases are counted at the bulk's rate (an upper bound: no lid, fewer events).
+
+    Example:
+        >>> hours, total = size(load_profile("quick"))
+        >>> 0 < total < 2
+        True
+    """
+    costs = profile.get("cpu_per_time", {})
+    out = {}
+    for p in points(profile, case, engines):
+        engine, _ = parse_setting(p.engine)
+        c = costs.get(engine, {}).get(_text(p.dplus))
+        if c is None:
+            raise SweepError(f"profile '{profile['name']}': cpu_per_time.{engine}.{_text(p.dplus)} "
+                             "is missing: measure it (docs/sweep.md) before sizing the profile")
+        t = profile["strokes"] * p.dplus / p.frequency
+        out[(p.case, p.engine)] = out.get((p.case, p.engine), 0.0) + c * t / 3600.0
+    return out, sum(out.values())
+
+
 # ---- the sweep ----------------------------------------------------------------
 
 def default_out(profile):

@@ -24,7 +24,8 @@ def _run_parser(p):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] not in ("run", "point", "bed", "gather", "figures", "trace", "claims"):
+    if not argv or argv[0] not in ("run", "point", "bed", "gather", "figures", "trace", "claims",
+                                   "size"):
         argv = ["run", *argv]
     ap = argparse.ArgumentParser(prog="python3 -m sandswim sweep", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -56,6 +57,8 @@ def main(argv=None):
     p = sub.add_parser("trace", help="the profile's power/velocity trace in one engine (a job)")
     _run_parser(p)
     p.add_argument("--engine-setting", required=True, help="e.g. edmd_tc0.001, lammps_medium")
+    p = sub.add_parser("size", help="the profile's size in core-hours (its cpu_per_time)")
+    _run_parser(p)
     p = sub.add_parser("claims", help="the paper's claims measured on the tables (Markdown)")
     _run_parser(p)
     p = sub.add_parser("figures", help="the figures from the tables (PNG and PDF)")
@@ -68,6 +71,14 @@ def main(argv=None):
             extra = a.snakemake_args[1:] if a.snakemake_args[:1] == ["--"] else a.snakemake_args
             return sweep(profile, a.case, a.engines, a.out, a.cores, a.cluster, a.dry_run, extra)
         out = a.out or "."
+        if a.cmd == "size":
+            from . import size
+            parts, total = size(profile, a.case, a.engines)
+            for (case, engine), hours in sorted(parts.items()):
+                print(f"{case:22s} {engine:16s} {hours:10.2f} core-hours")
+            print(f"{'total':39s} {total:10.2f} core-hours "
+                  f"({profile.get('cpu_per_time_source', '')})")
+            return 0
         if a.cmd == "claims":
             from . import claims, default_out
             import pathlib
