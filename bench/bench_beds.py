@@ -1,0 +1,159 @@
+#!/usr/bin/python3
+"""The beds of the benchmarks: made once with the bed tool, cached, never committed.
+
+Every bed is made by ``python -m sandswim.beds`` (``docs/beds.md``) into
+``~/.cache/sandswim/beds/`` (``SANDSWIM_BED_CACHE`` overrides it), except
+the wide ones, which are copies of a narrower bed side by side in x
+(:func:`tile`): the beds are periodic in x, so a settled bed of width w
+repeated k times is a settled bed of width k w, force for force the same
+state (every grain near a seam sees the same neighbours as across the
+periodic boundary of the tile), and costs no CPU to settle.  The swimmer is
+then carved into the wide bed by the bed tool (``swimmer``), which relaxes
+the whole bed around it.
+
+    PYTHONPATH=build/python /usr/bin/python3 bench/bench_beds.py [NAME ...]   # make what is missing
+    PYTHONPATH=build/python /usr/bin/python3 bench/bench_beds.py --list
+
+Beds (NAME: recipe):
+  w48_d80_bed   bed 48 x 80, medium preset, seed 1                 (~3,900 grains)
+  w240_d80_bed  w48_d80_bed tiled 5 times in x                     (~19,400 grains)
+  w240_d80_D20  swimmer D+ = 20 at depth 40 in w240_d80_bed        (the MPI bench's ~20k bed)
+  w48_d24_bed   bed 48 x 24, medium, seed 1 (examples/bulk's recipe)
+  w96_d24_bed   w48_d24_bed tiled twice;      w96_d24_D6   D+ = 6 at depth 12
+  w48_d48_bed   bed 48 x 48, medium, seed 1;  w48_d48_D6   D+ = 6 at depth 24
+  w96_d48_bed   w48_d48_bed tiled twice;      w96_d48_D6   D+ = 6 at depth 24
+The examples' own bed (examples/bulk/data.bulk: 48 wide, 1,108 grains, D+ = 6
+at depth 12) is the smallest size of bench_cost_size.py.
+"""
+
+import argparse
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parent
+CACHE = pathlib.Path(os.environ.get("SANDSWIM_BED_CACHE",
+                                    os.path.expanduser("~/.cache/sandswim/beds")))
+PREFIX = "bench_"
+
+# name -> ("bed", width, depth, seed) | ("tile", source, copies) | ("swimmer", bed, dplus, depth)
+RECIPES = {
+    "w48_d80_bed": ("bed", 48, 80, 1),
+    "w240_d80_bed": ("tile", "w48_d80_bed", 5),
+    "w240_d80_D20": ("swimmer", "w240_d80_bed", 20, 40),
+    "w48_d24_bed": ("bed", 48, 24, 1),
+    "w96_d24_bed": ("tile", "w48_d24_bed", 2),
+    "w96_d24_D6": ("swimmer", "w96_d24_bed", 6, 12),
+    "w48_d48_bed": ("bed", 48, 48, 1),
+    "w48_d48_D6": ("swimmer", "w48_d48_bed", 6, 24),
+    "w96_d48_bed": ("tile", "w48_d48_bed", 2),
+    "w96_d48_D6": ("swimmer", "w96_d48_bed", 6, 24),
+}
+# the swimmer's relaxation (the bed tool's --relax, its minimum; it runs on until at rest)
+RELAX = 10.0
+
+
+def path(name):
+    """The cached data file of a bed (its numbers are PATH.lmp)."""
+    return CACHE / f"{PREFIX}{name}.data"
+
+
+def ready(name):
+    """A bed is complete when its data file and its .lmp (written last) both exist."""
+    p = path(name)
+    return p.exists() and pathlib.Path(str(p) + ".lmp").exists()
+
+
+def tile(src, out, copies):
+    """Write the bed ``src`` repeated ``copies`` times along x (periodic) to ``out``.
+
+    IDs are renumbered tile by tile; the lid keeps its height, velocity and
+    line density (its mass grows with the width).  Refuses a bed with a
+    swimmer (it would be copied too).
+    """
+    from sandswim import beds
+    box, atoms, comments = beds.read_data(src)
+    info = beds.read_info(beds.info_path(src))
+    if np.any(atoms["type"] != beds.GRAIN_TYPE):
+        raise SystemExit(f"bench_beds: tile: {src} holds a swimmer; tile a bed of grains only")
+    (xlo, ylo), (xhi, yhi) = box
+    width = xhi - xlo
+    n = len(atoms["id"])
+    shift = np.repeat(np.arange(copies) * width, n)
+    x = np.tile(atoms["x"], (copies, 1))
+    x[:, 0] += shift
+    tiled = {"id": np.arange(1, copies * n + 1), "type": np.tile(atoms["type"], copies),
+             "diameter": np.tile(atoms["diameter"], copies),
+             "area_density": np.tile(atoms["area_density"], copies), "x": x,
+             "v": np.tile(atoms["v"], (copies, 1))}
+    new_box = [[xlo, ylo], [xlo + copies * width, yhi]]
+    note = (f"bench_beds.py: {pathlib.Path(src).name} ({n} grains, width {width:g}) tiled "
+            f"{copies} times in x: {copies * n} grains, width {copies * width:g}")
+    tmp = pathlib.Path(str(out) + ".tmp")
+    beds.write_data(tmp, new_box, tiled, [note, *comments])
+    info["bed_width"] = copies * width
+    info["bed_ngrains"] = float(copies * n)
+    tmp_info = pathlib.Path(str(out) + ".lmp.tmp")
+    beds._write_info(out, info, [note], path=tmp_info)
+    os.replace(tmp, out)
+    os.replace(tmp_info, str(out) + ".lmp")
+    return copies * n
+
+
+def make(name, nice=10):
+    """Make bed ``name`` (and what it is made from) unless it is cached."""
+    if ready(name):
+        return path(name)
+    recipe = RECIPES[name]
+    CACHE.mkdir(parents=True, exist_ok=True)
+    py = [sys.executable, "-m", "sandswim.beds"]
+    if recipe[0] == "bed":
+        _, width, depth, seed = recipe
+        cmd = py + ["bed", "--width", str(width), "--depth", str(depth), "--preset", "medium",
+                    "--seed", str(seed), "--out", str(path(name))]
+    elif recipe[0] == "tile":
+        _, src, copies = recipe
+        make(src, nice)
+        n = tile(path(src), path(name), copies)
+        print(f"bench_beds: {name}: {n} grains (tiled)", flush=True)
+        return path(name)
+    else:
+        _, bed, dplus, depth = recipe
+        make(bed, nice)
+        cmd = py + ["swimmer", "--bed", str(path(bed)), "--dplus", str(dplus), "--depth",
+                    str(depth), "--relax", str(RELAX), "--out", str(path(name))]
+    print(f"bench_beds: {name}: {' '.join(cmd[1:])}", flush=True)
+    env = dict(os.environ)
+    env.setdefault("PYTHONPATH", str(ROOT / "build" / "python"))
+    out = subprocess.run(["nice", "-n", str(nice), *cmd], env=env, capture_output=True,
+                         text=True)
+    if out.returncode != 0:
+        raise SystemExit(f"bench_beds: {name}: the bed tool failed ({out.returncode}): "
+                         f"{out.stderr.strip()}")
+    print(out.stdout.strip(), flush=True)
+    return path(name)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("names", nargs="*", help="beds to make (default: all)")
+    ap.add_argument("--list", action="store_true", help="list the beds and whether cached")
+    ap.add_argument("--nice", type=int, default=10)
+    a = ap.parse_args(argv)
+    if a.list:
+        for name, recipe in RECIPES.items():
+            print(f"{name:14s} {'ready' if ready(name) else 'missing':8s} {path(name)}  {recipe}")
+        return 0
+    for name in a.names or RECIPES:
+        if name not in RECIPES:
+            raise SystemExit(f"bench_beds: unknown bed '{name}' (known: {', '.join(RECIPES)})")
+        make(name, a.nice)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
