@@ -1,0 +1,171 @@
+#!/usr/bin/python3
+"""Cost against bed size: CPU seconds per stroke of the DEM and of EDMD for bulk beds of 2-4 sizes.
+
+    PYTHONPATH=build/python /usr/bin/python3 bench/bench_beds.py w96_d24_D6 w48_d48_D6 w96_d48_D6
+    PYTHONPATH=build/python /usr/bin/python3 bench/bench_cost_size.py [--fraction 0.5] [--paper 0.025]
+
+One CSV (``results/bench/cost_size.csv``) and a printed summary.  The
+scene is the examples' bulk scene (``bench/cost.py``: the bed's D+ = 6
+swimmer at F = 0.125, T = 12, the lid, gravity), on beds of one recipe
+(``bench/bench_beds.py``: the bed tool, medium preset, seed 1, swimmer at
+mid-depth; the wide beds are the narrow ones tiled in x):
+
+  48 x 22  examples/bulk/data.bulk (1,108 grains; D+ 6 at depth 12)
+  96 x 24  twice as wide          (w96_d24_D6, ~2,300 grains; depth 12)
+  48 x 47  twice as deep          (w48_d48_D6, ~2,300 grains; depth 24)
+  96 x 47  both: four times       (w96_d48_D6, ~4,600 grains; depth 24)
+
+Each engine runs the first ``--fraction`` of stroke 1 from t = 0 (default
+0.5: phases A and B; C and D mirror them); the cost per stroke is the CPU
+seconds of that window scaled to 4T (stated in the CSV: measured over part
+of a stroke and scaled).  DEM: medium preset at its timestep 1.1e-4; EDMD:
+t_c = 1e-3.  ``--paper F`` adds the ~20k-grain bed of the MPI bench
+(w240_d80_D20: 240 x 80, D+ = 20, T = 40) for the fraction F of its stroke.
+
+The summary fits, per engine, cost per grain and time unit = k depth^b
+(the DEM's should not depend on depth; EDMD's rises with the pressure) and
+cost per time unit = c N^a, and extrapolates both to the paper's bed
+(160 x 80, 12,767 grains).
+"""
+
+import argparse
+import math
+import os
+import pathlib
+import statistics
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+
+import bench_beds  # noqa: E402
+import cost  # noqa: E402
+
+SIZES = [("48x22", None), ("96x24", "w96_d24_D6"), ("48x47", "w48_d48_D6"),
+         ("96x47", "w96_d48_D6")]
+PAPER_BED = (160.0, 80.0, 12767)       # the paper's bed (issue 10): width, depth, grains
+
+HEADER = ["size", "bed", "width", "depth", "grains", "dplus", "period", "engine", "setting",
+          "fraction", "sim_time", "cpu_loop_s", "cpu_total_s", "cpu_per_time", "cpu_per_stroke",
+          "us_per_grain_time", "events_per_disk_time", "dem_over_edmd"]
+
+
+def bed_path(name):
+    return ROOT / "examples" / "bulk" / "data.bulk" if name is None else bench_beds.path(name)
+
+
+def fit_power(x, y):
+    """y = c x^a by least squares in logs: (c, a); None with fewer than 2 distinct x."""
+    x, y = np.log(np.asarray(x, float)), np.log(np.asarray(y, float))
+    if len(set(np.round(x, 9))) < 2:
+        return None
+    a, lc = np.polyfit(x, y, 1)
+    return math.exp(lc), a
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--fraction", type=float, default=0.5)
+    ap.add_argument("--sizes", default=",".join(s for s, _ in SIZES),
+                    help="sizes to run (default all: " + ",".join(s for s, _ in SIZES) + ")")
+    ap.add_argument("--paper", type=float, default=0.0,
+                    help="also the ~20k bed w240_d80_D20 for this fraction of its stroke")
+    ap.add_argument("--out", default=str(ROOT / "results" / "bench" / "cost_size.csv"))
+    a = ap.parse_args(argv)
+    chosen = [s for s in SIZES if s[0] in a.sizes.split(",")]
+    if a.paper > 0:
+        chosen.append(("240x80 D20", "w240_d80_D20"))
+    missing = [n for _, n in chosen if n and not bench_beds.ready(n)]
+    if missing:
+        raise SystemExit(f"bench_cost_size: beds not made yet: {', '.join(missing)}; make them "
+                         f"once with PYTHONPATH=build/python /usr/bin/python3 "
+                         f"bench/bench_beds.py {' '.join(missing)}")
+    from sandswim.beds import read_info
+    work = pathlib.Path(tempfile.mkdtemp(prefix="bench_cost_size_"))
+    date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+    load0 = os.getloadavg()[0]
+    rows, res = [], []
+    for label, name in chosen:
+        bed = bed_path(name)
+        info = read_info(str(bed) + ".lmp")
+        frac = a.paper if name == "w240_d80_D20" else a.fraction
+        pair = {}
+        for engine in ("dem", "edmd"):
+            sub = work / label.replace(" ", "_")
+            r = cost.dem(bed, sub, "medium", frac) if engine == "dem" else \
+                cost.edmd(bed, sub, cost.TC, frac)
+            pair[engine] = r
+            grains = int(info["bed_ngrains"])
+            print(f"  {label:10s} {engine:4s} {grains:6d} grains: {r['cpu_loop']:7.2f} s CPU for "
+                  f"{r['sim_time']:g} time units, {r['cpu_per_stroke']:8.1f} s per stroke"
+                  + (f" ({r['events_per_disk_time']:.0f} events/disk/time)"
+                     if engine == "edmd" else ""), flush=True)
+        for engine, r in pair.items():
+            grains = int(info["bed_ngrains"])
+            rows.append([label, bed.name, info["bed_width"], info["bed_lid_height"], grains,
+                         r["dplus"], r["period"], engine, r["preset"], frac, r["sim_time"],
+                         r["cpu_loop"], r["cpu_total"], r["cpu_per_time"], r["cpu_per_stroke"],
+                         1e6 * r["cpu_per_time"] / grains, r.get("events_per_disk_time", ""),
+                         pair["dem"]["cpu_per_time"] / pair["edmd"]["cpu_per_time"]])
+            res.append({"size": label, "name": name, "engine": engine, "grains": grains,
+                        "width": info["bed_width"], "depth": info["bed_lid_height"], **r})
+    load1 = os.getloadavg()[0]
+
+    # fits over the D+ = 6 sizes
+    fits = {}
+    lines = []
+    for engine in ("dem", "edmd"):
+        pts = [r for r in res if r["engine"] == engine and r["name"] != "w240_d80_D20"]
+        fd = fit_power([r["depth"] for r in pts],
+                       [r["cpu_per_time"] / r["grains"] for r in pts])
+        fn = fit_power([r["grains"] for r in pts], [r["cpu_per_time"] for r in pts])
+        fits[engine] = (fd, fn)
+        w, h, n = PAPER_BED
+        if fd:
+            per_time = fd[0] * h ** fd[1] * n
+            lines.append(f"{engine}: cost per grain-time ~ depth^{fd[1]:.2f}; cost ~ N^"
+                         f"{fn[1]:.2f}; paper bed (160 x 80, {n} grains), D+ 6 at F 0.125: "
+                         f"{per_time:.2f} s per time unit (from the depth fit)")
+            rows.append(["paper 160x80 (extrapolated)", "", w, h, n, "", "", engine,
+                         "fit k depth^b x N", "", "", "", "", per_time, "", 1e6 * per_time / n,
+                         "", ""])
+    if all(fits[e][0] for e in fits):
+        d = fits["dem"][0][0] * PAPER_BED[1] ** fits["dem"][0][1]
+        e = fits["edmd"][0][0] * PAPER_BED[1] ** fits["edmd"][0][1]
+        lines.append(f"paper bed: DEM (medium) / EDMD (t_c 1e-3) = {d / e:.2f} (extrapolated)")
+
+    from sandswim.crosscheck import write_csv
+    comments = [
+        f"bench/bench_cost_size.py {' '.join(argv if argv is not None else sys.argv[1:])}",
+        f"{date}; the bulk scene (F {cost.FREQUENCY}) on each bed; the first fraction of stroke "
+        f"1 from t = 0 measured, cpu_per_stroke = cpu_per_time x 4T (scaled, not run); DEM "
+        f"medium preset, EDMD t_c {cost.TC:g}; load average {load0:.2f} before, {load1:.2f} "
+        f"after; {os.cpu_count()} CPUs",
+        "cpu_loop_s: the engine loop's CPU seconds (bench/cost.py); us_per_grain_time: "
+        "microseconds of CPU per grain per time unit; dem_over_edmd: the DEM's cpu_per_time "
+        "over EDMD's on the same bed", *lines]
+    write_csv(a.out, HEADER, rows, comments)
+    print(f"# {date}, load {load0:.2f}->{load1:.2f}; {a.fraction:g} of a stroke, scaled to 4T")
+    print(f"{'size':10s} {'grains':>6s} {'DEM s/stroke':>13s} {'EDMD s/stroke':>14s} "
+          f"{'DEM/EDMD':>9s} {'EDMD ev/disk/t':>15s}")
+    for label, _ in chosen:
+        d = next(r for r in res if r["size"] == label and r["engine"] == "dem")
+        e = next(r for r in res if r["size"] == label and r["engine"] == "edmd")
+        print(f"{label:10s} {d['grains']:6d} {d['cpu_per_stroke']:13.1f} "
+              f"{e['cpu_per_stroke']:14.1f} {d['cpu_per_time'] / e['cpu_per_time']:9.2f} "
+              f"{e['events_per_disk_time']:15.0f}")
+    for ln in lines:
+        print(ln)
+    print(f"wrote {a.out}")
+    import shutil
+    shutil.rmtree(work, ignore_errors=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
