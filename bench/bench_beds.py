@@ -15,15 +15,26 @@ the whole bed around it.
     PYTHONPATH=build/python /usr/bin/python3 bench/bench_beds.py --list
 
 Beds (NAME: recipe):
-  w48_d80_bed   bed 48 x 80, medium preset, seed 1                 (~3,900 grains)
-  w240_d80_bed  w48_d80_bed tiled 5 times in x                     (~19,400 grains)
-  w240_d80_D20  swimmer D+ = 20 at depth 40 in w240_d80_bed        (the MPI bench's ~20k bed)
-  w48_d24_bed   bed 48 x 24, medium, seed 1 (examples/bulk's recipe)
-  w96_d24_bed   w48_d24_bed tiled twice;      w96_d24_D6   D+ = 6 at depth 12
+  w48_d80_bed   bed 48 x 80, medium preset, seed 1                 (3,882 grains)
+  w48_d80_D6    swimmer D+ = 6 at depth 40 in w48_d80_bed, FIXED relaxation (bench_cost_size: deep)
+  w240_d80_bed  w48_d80_bed tiled 5 times in x                     (19,410 grains)
+  w240_d80_D20  swimmer D+ = 20 at depth 40 in w240_d80_bed, FIXED relaxation (below)
+                                                                   (the MPI bench's ~20k bed)
+  w48_d24_bed   bed 48 x 24, medium, seed 1 (examples/bulk's recipe; 1,165 grains)
+  w96_d24_bed   w48_d24_bed tiled twice;      w96_d24_D6   D+ = 6 at depth 12 (wide)
   w48_d48_bed   bed 48 x 48, medium, seed 1;  w48_d48_D6   D+ = 6 at depth 24
   w96_d48_bed   w48_d48_bed tiled twice;      w96_d48_D6   D+ = 6 at depth 24
 The examples' own bed (examples/bulk/data.bulk: 48 wide, 1,108 grains, D+ = 6
 at depth 12) is the smallest size of bench_cost_size.py.
+
+The FIXED relaxation (w240_d80_D20, w48_d80_D6): the bed tool carves the swimmer in
+and relaxes the bed around it with its own steps (disks held, drag; disks
+released under fix swimmer with its clock stopped, drag; no drag), but each
+step runs a fixed FIXED_RELAX time units instead of until the bed is at
+rest: the bed tool's run to rest costs about 20 CPU minutes at 20k grains
+(about 100 time units), more than a timing bed needs.  The bed is dense and
+near rest (its remaining kinetic energy is in the .lmp's comment); the MPI
+bench needs the grains' contacts, not a force balance to 1e-6.
 """
 
 import argparse
@@ -44,7 +55,8 @@ PREFIX = "bench_"
 RECIPES = {
     "w48_d80_bed": ("bed", 48, 80, 1),
     "w240_d80_bed": ("tile", "w48_d80_bed", 5),
-    "w240_d80_D20": ("swimmer", "w240_d80_bed", 20, 40),
+    "w48_d80_D6": ("swimmer_fixed", "w48_d80_bed", 6, 40),
+    "w240_d80_D20": ("swimmer_fixed", "w240_d80_bed", 20, 40),
     "w48_d24_bed": ("bed", 48, 24, 1),
     "w96_d24_bed": ("tile", "w48_d24_bed", 2),
     "w96_d24_D6": ("swimmer", "w96_d24_bed", 6, 12),
@@ -55,6 +67,8 @@ RECIPES = {
 }
 # the swimmer's relaxation (the bed tool's --relax, its minimum; it runs on until at rest)
 RELAX = 10.0
+# swimmer_fixed: time units of each of the bed tool's three relaxation steps
+FIXED_RELAX = 3.0
 
 
 def path(name):
@@ -121,6 +135,11 @@ def make(name, nice=10):
         n = tile(path(src), path(name), copies)
         print(f"bench_beds: {name}: {n} grains (tiled)", flush=True)
         return path(name)
+    elif recipe[0] == "swimmer_fixed":
+        _, bed, dplus, depth = recipe
+        make(bed, nice)
+        cmd = [sys.executable, str(pathlib.Path(__file__).resolve()), "--fixed-relax",
+               str(path(bed)), str(path(name)), str(dplus), str(depth)]
     else:
         _, bed, dplus, depth = recipe
         make(bed, nice)
@@ -138,12 +157,46 @@ def make(name, nice=10):
     return path(name)
 
 
+def fixed_relax(bed, out, dplus, depth):
+    """The bed tool's swimmer insertion with each settling step a fixed FIXED_RELAX run."""
+    from sandswim import beds
+    ke = []
+
+    def settle_fixed(lmp, ngrains, max_time, lid, chunk=1.0, quiet_chunks=2):
+        dt = lmp.extract_global("dt")
+        lmp.command(f"run {int(round(FIXED_RELAX / dt))} post no")
+        ke.append(lmp.extract_compute("bedke", 0, 0) / ngrains)
+        return FIXED_RELAX
+
+    beds._settle = settle_fixed
+    plan = beds._carve_plan(bed, out, dplus, depth, None, 0.0, max_time=400.0, damp=0.5,
+                            replace_swimmer=False, overwrite_bed=False)
+    with beds._work_folder(plan["out"], None) as work:
+        info = beds._relax_swimmer(plan, work)
+    note = (f"# bench_beds.py --fixed-relax: each relaxation step {FIXED_RELAX:g} time units "
+            f"(not to rest); kinetic energy per grain after each: "
+            f"{', '.join(f'{k:.3g}' for k in ke)}\n")
+    ipath = beds.info_path(out)
+    tmp = pathlib.Path(str(ipath) + ".tmp")
+    tmp.write_text(note + ipath.read_text())
+    os.replace(tmp, ipath)
+    print(f"bench_beds: {out}: {int(info['bed_ngrains'])} grains, swimmer "
+          f"{int(info['swimmer_anterior'])}/{int(info['swimmer_posterior'])}, depth "
+          f"{info['swimmer_depth']:.4g}; kinetic energy per grain {', '.join(f'{k:.3g}' for k in ke)}")
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("names", nargs="*", help="beds to make (default: all)")
     ap.add_argument("--list", action="store_true", help="list the beds and whether cached")
     ap.add_argument("--nice", type=int, default=10)
+    ap.add_argument("--fixed-relax", nargs=4, metavar=("BED", "OUT", "DPLUS", "DEPTH"),
+                    help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
+    if a.fixed_relax:
+        bed, out, dplus, depth = a.fixed_relax
+        return fixed_relax(bed, out, float(dplus), float(depth))
     if a.list:
         for name, recipe in RECIPES.items():
             print(f"{name:14s} {'ready' if ready(name) else 'missing':8s} {path(name)}  {recipe}")

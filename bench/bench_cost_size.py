@@ -12,8 +12,9 @@ mid-depth; the wide beds are the narrow ones tiled in x):
 
   48 x 22  examples/bulk/data.bulk (1,108 grains; D+ 6 at depth 12)
   96 x 24  twice as wide          (w96_d24_D6, ~2,300 grains; depth 12)
-  48 x 47  twice as deep          (w48_d48_D6, ~2,300 grains; depth 24)
-  96 x 47  both: four times       (w96_d48_D6, ~4,600 grains; depth 24)
+  48 x 80  the paper's depth      (w48_d80_D6, ~3,800 grains; depth 40; the 20k bed's tile)
+  48 x 47, 96 x 47 (w48_d48_D6, w96_d48_D6; not in the default run: their beds cost
+           CPU that this session did not have)
 
 Each engine runs the first ``--fraction`` of stroke 1 from t = 0 (default
 0.5: phases A and B; C and D mirror them); the cost per stroke is the CPU
@@ -46,8 +47,9 @@ sys.path.insert(0, str(HERE))
 import bench_beds  # noqa: E402
 import cost  # noqa: E402
 
-SIZES = [("48x22", None), ("96x24", "w96_d24_D6"), ("48x47", "w48_d48_D6"),
-         ("96x47", "w96_d48_D6")]
+SIZES = [("48x22", None), ("96x24", "w96_d24_D6"), ("48x80", "w48_d80_D6"),
+         ("48x47", "w48_d48_D6"), ("96x47", "w96_d48_D6")]
+DEFAULT_SIZES = "48x22,96x24,48x80"
 PAPER_BED = (160.0, 80.0, 12767)       # the paper's bed (issue 10): width, depth, grains
 
 HEADER = ["size", "bed", "width", "depth", "grains", "dplus", "period", "engine", "setting",
@@ -71,8 +73,8 @@ def fit_power(x, y):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fraction", type=float, default=0.5)
-    ap.add_argument("--sizes", default=",".join(s for s, _ in SIZES),
-                    help="sizes to run (default all: " + ",".join(s for s, _ in SIZES) + ")")
+    ap.add_argument("--sizes", default=DEFAULT_SIZES,
+                    help=f"sizes to run (default {DEFAULT_SIZES}; also 48x47, 96x47)")
     ap.add_argument("--paper", type=float, default=0.0,
                     help="also the ~20k bed w240_d80_D20 for this fraction of its stroke")
     ap.add_argument("--out", default=str(ROOT / "results" / "bench" / "cost_size.csv"))
