@@ -51,11 +51,13 @@ CACHE = pathlib.Path(os.environ.get("SANDSWIM_BED_CACHE",
                                     os.path.expanduser("~/.cache/sandswim/beds")))
 PREFIX = "bench_"
 
-# name -> ("bed", width, depth, seed) | ("tile", source, copies) | ("swimmer", bed, dplus, depth)
+# name -> ("bed" | "bed_fixed", width, depth, seed) | ("tile", source, copies)
+#         | ("swimmer" | "swimmer_fixed", bed, dplus, depth)
 RECIPES = {
-    "w48_d80_bed": ("bed", 48, 80, 1),
-    "w240_d80_bed": ("tile", "w48_d80_bed", 5),
+    "w24_d80_bed": ("bed_fixed", 24, 80, 1),
+    "w48_d80_bed": ("tile", "w24_d80_bed", 2),
     "w48_d80_D6": ("swimmer_fixed", "w48_d80_bed", 6, 40),
+    "w240_d80_bed": ("tile", "w24_d80_bed", 10),
     "w240_d80_D20": ("swimmer_fixed", "w240_d80_bed", 20, 40),
     "w48_d24_bed": ("bed", 48, 24, 1),
     "w96_d24_bed": ("tile", "w48_d24_bed", 2),
@@ -69,6 +71,9 @@ RECIPES = {
 RELAX = 10.0
 # swimmer_fixed: time units of each of the bed tool's three relaxation steps
 FIXED_RELAX = 3.0
+# bed_fixed: time units of the bed tool's three settling steps (fall with drag,
+# the lid with drag, no drag)
+FIXED_SETTLE = (40.0, 10.0, 5.0)
 
 
 def path(name):
@@ -135,6 +140,10 @@ def make(name, nice=10):
         n = tile(path(src), path(name), copies)
         print(f"bench_beds: {name}: {n} grains (tiled)", flush=True)
         return path(name)
+    elif recipe[0] == "bed_fixed":
+        _, width, depth, seed = recipe
+        cmd = [sys.executable, str(pathlib.Path(__file__).resolve()), "--fixed-settle",
+               str(width), str(depth), str(seed), str(path(name))]
     elif recipe[0] == "swimmer_fixed":
         _, bed, dplus, depth = recipe
         make(bed, nice)
@@ -157,6 +166,41 @@ def make(name, nice=10):
     return path(name)
 
 
+def fixed_settle(width, depth, seed, out):
+    """The bed tool's bed (lattice, fall, lid, no drag) with each step a fixed FIXED_SETTLE run."""
+    from sandswim import beds
+    ke, times = [], list(FIXED_SETTLE)
+
+    def settle_fixed(lmp, ngrains, max_time, lid, chunk=1.0, quiet_chunks=2):
+        dt = lmp.extract_global("dt")
+        t = times.pop(0)
+        lmp.command(f"run {int(round(t / dt))} post no")
+        ke.append(lmp.extract_compute("bedke", 0, 0) / ngrains)
+        return t
+
+    beds._settle = settle_fixed
+    spec = beds.BedSpec(width=width, depth=depth, lid=True, preset="medium", seed=seed)
+    out = beds.check_out(out)
+    n, box, atoms = beds._lattice(spec)
+    with beds._work_folder(out, None) as work:
+        info = beds._settle_bed(spec, out, n, box, atoms, work)
+    _note(out, f"each settling step fixed, {', '.join(f'{t:g}' for t in FIXED_SETTLE)} time "
+               "units (not to rest)", ke)
+    print(f"bench_beds: {out}: {int(info['bed_ngrains'])} grains, lid {info['bed_lid_height']:.5g}, "
+          f"phi {info['bed_phi']:.4f}; kinetic energy per grain {', '.join(f'{k:.3g}' for k in ke)}")
+    return 0
+
+
+def _note(out, what, ke):
+    """Put a line on how the bed was made at the top of its .lmp (atomically)."""
+    from sandswim import beds
+    ipath = beds.info_path(out)
+    tmp = pathlib.Path(str(ipath) + ".tmp")
+    tmp.write_text(f"# bench_beds.py: {what}; kinetic energy per grain after each: "
+                   f"{', '.join(f'{k:.3g}' for k in ke)}\n" + ipath.read_text())
+    os.replace(tmp, ipath)
+
+
 def fixed_relax(bed, out, dplus, depth):
     """The bed tool's swimmer insertion with each settling step a fixed FIXED_RELAX run."""
     from sandswim import beds
@@ -173,13 +217,8 @@ def fixed_relax(bed, out, dplus, depth):
                             replace_swimmer=False, overwrite_bed=False)
     with beds._work_folder(plan["out"], None) as work:
         info = beds._relax_swimmer(plan, work)
-    note = (f"# bench_beds.py --fixed-relax: each relaxation step {FIXED_RELAX:g} time units "
-            f"(not to rest); kinetic energy per grain after each: "
-            f"{', '.join(f'{k:.3g}' for k in ke)}\n")
-    ipath = beds.info_path(out)
-    tmp = pathlib.Path(str(ipath) + ".tmp")
-    tmp.write_text(note + ipath.read_text())
-    os.replace(tmp, ipath)
+    _note(out, f"each relaxation step around the swimmer fixed, {FIXED_RELAX:g} time units "
+               "(not to rest)", ke)
     print(f"bench_beds: {out}: {int(info['bed_ngrains'])} grains, swimmer "
           f"{int(info['swimmer_anterior'])}/{int(info['swimmer_posterior'])}, depth "
           f"{info['swimmer_depth']:.4g}; kinetic energy per grain {', '.join(f'{k:.3g}' for k in ke)}")
@@ -191,9 +230,14 @@ def main(argv=None):
     ap.add_argument("names", nargs="*", help="beds to make (default: all)")
     ap.add_argument("--list", action="store_true", help="list the beds and whether cached")
     ap.add_argument("--nice", type=int, default=10)
+    ap.add_argument("--fixed-settle", nargs=4, metavar=("WIDTH", "DEPTH", "SEED", "OUT"),
+                    help=argparse.SUPPRESS)
     ap.add_argument("--fixed-relax", nargs=4, metavar=("BED", "OUT", "DPLUS", "DEPTH"),
                     help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
+    if a.fixed_settle:
+        width, depth, seed, out = a.fixed_settle
+        return fixed_settle(float(width), float(depth), int(seed), out)
     if a.fixed_relax:
         bed, out, dplus, depth = a.fixed_relax
         return fixed_relax(bed, out, float(dplus), float(depth))
