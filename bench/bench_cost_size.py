@@ -17,9 +17,15 @@ mid-depth; the wide beds are the narrow ones tiled in x):
            CPU that this session did not have)
 
 Each engine runs the first ``--fraction`` of stroke 1 from t = 0 (default
-0.5: phases A and B; C and D mirror them); the cost per stroke is the CPU
-seconds of that window scaled to 4T (stated in the CSV: measured over part
-of a stroke and scaled).  DEM: medium preset at its timestep 1.1e-4; EDMD:
+0.25: phase A; 0.5, phases A and B, is a better sample, since C and D mirror
+A and B, but costs twice the CPU); the cost per stroke is the CPU seconds of
+that window scaled to 4T (stated in the CSV: measured over part of a stroke
+and scaled).  bench_dem_vs_edmd.py measures the small bed over half a
+stroke: the ratio of the two on that bed says how far phase A alone is from
+the stroke's mean.  Every run writes its own result file
+(``results/bench/cost_size_runs/SIZE_ENGINE_fFRACTION.json``) and a run whose
+file exists is not run again, so the sizes can be run at different times
+(``--sizes``) and the CSV gathers all that exist for the chosen sizes.  DEM: medium preset at its timestep 1.1e-4; EDMD:
 t_c = 1e-3.  ``--paper F`` adds the ~20k-grain bed of the MPI bench
 (w240_d80_D20: 240 x 80, D+ = 20, T = 40) for the fraction F of its stroke.
 
@@ -30,6 +36,7 @@ cost per time unit = c N^a, and extrapolates both to the paper's bed
 """
 
 import argparse
+import json
 import math
 import os
 import pathlib
@@ -72,12 +79,16 @@ def fit_power(x, y):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--fraction", type=float, default=0.5)
+    ap.add_argument("--fraction", type=float, default=0.25,
+                    help="fraction of stroke 1 measured (default 0.25: phase A)")
     ap.add_argument("--sizes", default=DEFAULT_SIZES,
                     help=f"sizes to run (default {DEFAULT_SIZES}; also 48x47, 96x47)")
     ap.add_argument("--paper", type=float, default=0.0,
                     help="also the ~20k bed w240_d80_D20 for this fraction of its stroke")
     ap.add_argument("--out", default=str(ROOT / "results" / "bench" / "cost_size.csv"))
+    ap.add_argument("--runs", default=str(ROOT / "results" / "bench" / "cost_size_runs"),
+                    help="one JSON file per (size, engine, fraction) run; existing ones are "
+                         "reused, not run again (delete them to measure again)")
     a = ap.parse_args(argv)
     chosen = [s for s in SIZES if s[0] in a.sizes.split(",")]
     if a.paper > 0:
@@ -89,6 +100,8 @@ def main(argv=None):
                          f"bench/bench_beds.py {' '.join(missing)}")
     from sandswim.beds import read_info
     work = pathlib.Path(tempfile.mkdtemp(prefix="bench_cost_size_"))
+    runs_dir = pathlib.Path(a.runs)
+    runs_dir.mkdir(parents=True, exist_ok=True)
     date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
     load0 = os.getloadavg()[0]
     rows, res = [], []
@@ -99,11 +112,23 @@ def main(argv=None):
         pair = {}
         for engine in ("dem", "edmd"):
             sub = work / label.replace(" ", "_")
-            r = cost.dem(bed, sub, "medium", frac) if engine == "dem" else \
-                cost.edmd(bed, sub, cost.TC, frac)
+            # one result file per run; a run whose file exists is not run again
+            run_file = runs_dir / f"{label.replace(' ', '_')}_{engine}_f{frac:g}.json"
+            if run_file.exists():
+                r = json.loads(run_file.read_text())
+                r["reused"] = True
+            else:
+                r = cost.dem(bed, sub, "medium", frac) if engine == "dem" else \
+                    cost.edmd(bed, sub, cost.TC, frac)
+                r["date"] = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+                r["load"] = os.getloadavg()[0]
+                from sandswim.crosscheck import atomic_file
+                with atomic_file(run_file) as fh:
+                    json.dump(r, fh, indent=1)
             pair[engine] = r
             grains = int(info["bed_ngrains"])
-            print(f"  {label:10s} {engine:4s} {grains:6d} grains: {r['cpu_loop']:7.2f} s CPU for "
+            print(f"  {label:10s} {engine:4s} {grains:6d} grains: "
+                  f"{'(reused) ' if r.get('reused') else ''}{r['cpu_loop']:7.2f} s CPU for "
                   f"{r['sim_time']:g} time units, {r['cpu_per_stroke']:8.1f} s per stroke"
                   + (f" ({r['events_per_disk_time']:.0f} events/disk/time)"
                      if engine == "edmd" else ""), flush=True)
