@@ -157,7 +157,9 @@ def make(name, nice=10):
     print(f"bench_beds: {name}: {' '.join(cmd[1:])}", flush=True)
     env = dict(os.environ)
     env.setdefault("PYTHONPATH", str(ROOT / "build" / "python"))
-    out = subprocess.run(["nice", "-n", str(nice), *cmd], env=env, capture_output=True,
+    # to niceness ``nice`` (not more when this process is already niced)
+    more = max(0, nice - os.nice(0))
+    out = subprocess.run(["nice", "-n", str(more), *cmd], env=env, capture_output=True,
                          text=True)
     if out.returncode != 0:
         raise SystemExit(f"bench_beds: {name}: the bed tool failed ({out.returncode}): "

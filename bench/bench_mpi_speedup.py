@@ -309,7 +309,7 @@ def main(argv=None):
                                   "--quick: examples/bulk/data.bulk)")
     ap.add_argument("--steps", type=int, default=2000, help="timed steps a run (default 2000)")
     ap.add_argument("--warmup", type=int, default=300, help="untimed steps first (default 300)")
-    ap.add_argument("--repeat", type=int, default=4, help="rounds of the 4 runs (default 4)")
+    ap.add_argument("--repeat", type=int, default=5, help="rounds of the 4 runs (default 5)")
     ap.add_argument("--quick", action="store_true",
                     help="examples/bulk/data.bulk (1,108 grains), 1000 steps, 2 rounds: "
                          "checks the script, not the target")
