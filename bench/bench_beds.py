@@ -70,7 +70,7 @@ RECIPES = {
 # the swimmer's relaxation (the bed tool's --relax, its minimum; it runs on until at rest)
 RELAX = 10.0
 # swimmer_fixed: time units of each of the bed tool's three relaxation steps
-FIXED_RELAX = 3.0
+FIXED_RELAX = 2.0
 # bed_fixed: time units of the bed tool's three settling steps (fall with drag,
 # the lid with drag, no drag)
 FIXED_SETTLE = (40.0, 10.0, 5.0)
