@@ -68,11 +68,13 @@ def bed_path(name):
     return ROOT / "examples" / "bulk" / "data.bulk" if name is None else bench_beds.path(name)
 
 
-def fit_power(x, y):
-    """y = c x^a by least squares in logs: (c, a); None with fewer than 2 distinct x."""
-    x, y = np.log(np.asarray(x, float)), np.log(np.asarray(y, float))
-    if len(set(np.round(x, 9))) < 2:
+def fit_power(x, y, span=1.5):
+    """y = c x^a by least squares in logs: (c, a); None unless max(x)/min(x) >= span
+    (two depths of 22 and 24 say nothing about a power of the depth)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    if len(x) < 2 or x.max() / x.min() < span:
         return None
+    x, y = np.log(x), np.log(y)
     a, lc = np.polyfit(x, y, 1)
     return math.exp(lc), a
 
@@ -153,11 +155,14 @@ def main(argv=None):
         fn = fit_power([r["grains"] for r in pts], [r["cpu_per_time"] for r in pts])
         fits[engine] = (fd, fn)
         w, h, n = PAPER_BED
+        if fn:
+            lines.append(f"{engine}: cost per time unit ~ N^{fn[1]:.2f} over "
+                         f"{', '.join(r['size'] for r in pts)}")
         if fd:
             per_time = fd[0] * h ** fd[1] * n
-            lines.append(f"{engine}: cost per grain-time ~ depth^{fd[1]:.2f}; cost ~ N^"
-                         f"{fn[1]:.2f}; paper bed (160 x 80, {n} grains), D+ 6 at F 0.125: "
-                         f"{per_time:.2f} s per time unit (from the depth fit)")
+            lines.append(f"{engine}: cost per grain-time ~ depth^{fd[1]:.2f}; paper bed (160 x 80, "
+                         f"{n} grains), D+ 6 at F 0.125: {per_time:.2f} s per time unit "
+                         f"(from the depth fit)")
             rows.append(["paper 160x80 (extrapolated)", "", w, h, n, "", "", engine,
                          "fit k depth^b x N", "", "", "", "", per_time, "", 1e6 * per_time / n,
                          "", ""])
