@@ -303,6 +303,21 @@ def karp_flatt(s2, p=16):
 
 # ---------------------------------------------------------------------------
 
+def busy_fraction(seconds=2.0):
+    """Fraction of all CPUs' time not idle over the next ``seconds`` (/proc/stat), or None."""
+    def read():
+        with open("/proc/stat") as fh:
+            v = [float(x) for x in fh.readline().split()[1:]]
+        return sum(v), v[3] + (v[4] if len(v) > 4 else 0.0)
+    try:
+        t0, i0 = read()
+        time.sleep(seconds)
+        t1, i1 = read()
+    except OSError:
+        return None
+    return 1.0 - (i1 - i0) / (t1 - t0) if t1 > t0 else None
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--bed", help="a bed with a swimmer (default: bench_beds.py w240_d80_D20; "
@@ -343,6 +358,11 @@ def main(argv=None):
     ly = float(info["bed_lid_height"])
     cut = 1.15 + 0.3                 # largest grain diameter + skin: the ghost cutoff
 
+    busy = busy_fraction()
+    if busy is not None and busy > 0.10:
+        print(f"WARNING: the CPUs are {100 * busy:.0f}% busy before the runs (other "
+              f"processes): the wall-clock speedups below are not meaningful; run this on an "
+              f"idle machine", flush=True)
     work = pathlib.Path(tempfile.mkdtemp(prefix="bench_mpi_"))
     load0 = os.getloadavg()
     date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
@@ -416,7 +436,8 @@ def main(argv=None):
     comments = [f"bench/bench_mpi_speedup.py {' '.join(argv if argv is not None else sys.argv[1:])}",
                 f"{date}; bed {bed.name} ({lx:g} x {ly:.4g}); {a.steps} timed steps after "
                 f"{a.warmup}; {a.repeat} rounds; load average {load0[0]:.2f} before, "
-                f"{load1[0]:.2f} after; {os.cpu_count()} CPUs",
+                f"{load1[0]:.2f} after; {os.cpu_count()} CPUs; CPUs busy before the runs: "
+                f"{'unknown' if busy is None else f'{100 * busy:.0f}%'}",
                 "loop_s: LAMMPS' Loop time (wall) of the timed run; *_pct: its MPI task timing "
                 "breakdown; fix_swimmer_s: fix swimmer's own timer f_sw[45] over the run "
                 "(rank 0)"]
