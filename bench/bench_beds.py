@@ -15,10 +15,11 @@ the whole bed around it.
     PYTHONPATH=build/python /usr/bin/python3 bench/bench_beds.py --list
 
 Beds (NAME: recipe):
-  w48_d80_bed   bed 48 x 80, medium preset, seed 1                 (3,882 grains)
+  w24_d80_bed   bed 24 x 80, medium preset, seed 1, FIXED settling (below)   (1,941 grains)
+  w48_d80_bed   w24_d80_bed tiled twice                            (3,882 grains)
   w48_d80_D6    swimmer D+ = 6 at depth 40 in w48_d80_bed, FIXED relaxation (bench_cost_size: deep)
-  w240_d80_bed  w48_d80_bed tiled 5 times in x                     (19,410 grains)
-  w240_d80_D20  swimmer D+ = 20 at depth 40 in w240_d80_bed, FIXED relaxation (below)
+  w240_d80_bed  w24_d80_bed tiled 10 times in x                    (19,410 grains)
+  w240_d80_D20  swimmer D+ = 20 at depth 40 in w240_d80_bed, FIXED relaxation
                                                                    (the MPI bench's ~20k bed)
   w48_d24_bed   bed 48 x 24, medium, seed 1 (examples/bulk's recipe; 1,165 grains)
   w96_d24_bed   w48_d24_bed tiled twice;      w96_d24_D6   D+ = 6 at depth 12 (wide)
@@ -27,6 +28,10 @@ Beds (NAME: recipe):
 The examples' own bed (examples/bulk/data.bulk: 48 wide, 1,108 grains, D+ = 6
 at depth 12) is the smallest size of bench_cost_size.py.
 
+FIXED settling (w24_d80_bed): the bed tool's lattice and its three settling
+steps (fall with drag, the lid with drag, no drag), each a fixed
+FIXED_SETTLE run instead of until at rest (the bed tool's 48 x 80 bed had
+not come to rest after 63 time units, 35 minutes on the loaded machine).
 The FIXED relaxation (w240_d80_D20, w48_d80_D6): the bed tool carves the swimmer in
 and relaxes the bed around it with its own steps (disks held, drag; disks
 released under fix swimmer with its clock stopped, drag; no drag), but each

@@ -11,8 +11,8 @@ the script prints the load average before and after and stores it in the CSV.
 
 What runs.  ``build/lmp_sandswim`` under ``mpirun -np 1`` and ``-np 2``, one
 deck in two variants on the same bed file (``bench_beds.py w240_d80_D20``:
-19,400 grains, 240 x 80 under the lid, a D+ = 20 swimmer at depth 40, the
-medium preset):
+~19,000 grains, 240 wide, the lid at ~74, a D+ = 20 swimmer at depth 40,
+the medium preset):
 
   swimmer  the bulk scene's physics, line for line the lines of the scene
            deck (examples/bulk/in.bulk: pair granular with the preset, the
