@@ -191,11 +191,34 @@ def fixed_settle(width, depth, seed, out):
     n, box, atoms = beds._lattice(spec)
     with beds._work_folder(out, None) as work:
         info = beds._settle_bed(spec, out, n, box, atoms, work)
+    wrap_x(out)
     _note(out, f"each settling step fixed, {', '.join(f'{t:g}' for t in FIXED_SETTLE)} time "
                "units (not to rest)", ke)
     print(f"bench_beds: {out}: {int(info['bed_ngrains'])} grains, lid {info['bed_lid_height']:.5g}, "
           f"phi {info['bed_phi']:.4f}; kinetic energy per grain {', '.join(f'{k:.3g}' for k in ke)}")
     return 0
+
+
+def wrap_x(path):
+    """Put every atom's x back into the periodic box [xlo, xhi) (rewrites the data file).
+
+    LAMMPS wraps atoms only when it reneighbors, so a bed taken from a run
+    that still moves (the FIXED steps) can hold an atom just past xhi, which
+    the EDMD engine's reader refuses.  Returns how many atoms moved."""
+    from sandswim import beds
+    box, atoms, comments = beds.read_data(path)
+    xlo, xhi = box[0][0], box[1][0]
+    w = xhi - xlo
+    x = atoms["x"][:, 0]
+    wrapped = xlo + np.mod(x - xlo, w)
+    wrapped = np.where(wrapped >= xhi, wrapped - w, wrapped)
+    moved = int(np.count_nonzero(wrapped != x))
+    if moved:
+        atoms["x"][:, 0] = wrapped
+        tmp = pathlib.Path(str(path) + ".wrap.tmp")
+        beds.write_data(tmp, box, atoms, comments)
+        os.replace(tmp, path)
+    return moved
 
 
 def _note(out, what, ke):
@@ -224,6 +247,7 @@ def fixed_relax(bed, out, dplus, depth):
                             replace_swimmer=False, overwrite_bed=False)
     with beds._work_folder(plan["out"], None) as work:
         info = beds._relax_swimmer(plan, work)
+    wrap_x(out)
     _note(out, f"each relaxation step around the swimmer fixed, {FIXED_RELAX:g} time units "
                "(not to rest)", ke)
     print(f"bench_beds: {out}: {int(info['bed_ngrains'])} grains, swimmer "
