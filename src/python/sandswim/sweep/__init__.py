@@ -88,7 +88,7 @@ def load_profile(profile):
     Example:
         >>> p = load_profile("quick")
         >>> p["name"], sorted(p["cases"]), p["strokes"] > p["discard"]
-        ('quick', ['bulk', 'free_surface'], True)
+        ('quick', ['bulk', 'free_surface', 'free_surface_deflate'], True)
     """
     path = pathlib.Path(profile)
     if not path.suffix:
