@@ -191,39 +191,18 @@ def _blocks_edmd(bed, spec, speed, tc):
 
 
 def _dem_deck(bed, values, damp, hold_steps):
-    return f"""
-        units lj
-        dimension 2
-        atom_style sphere
-        atom_modify map array
-        boundary p fm p
-        comm_modify vel yes
-        read_data {bed['path']}
-        group grains type 1
-        group disk type 2
-        pair_style granular
-        pair_coeff * * hooke {values['kn_grain']!r} {values['tsuji_grain']!r} damping tsuji &
-            tangential linear_nohistory 0 0
-        pair_coeff 1 2 hooke {values['kn_swimmer']!r} 0.0 damping velocity &
-            tangential linear_nohistory 0 0
-        neighbor 0.3 bin
-        neigh_modify every 1 delay 0 check yes
-        fix integrate grains nve/sphere disc
-        fix twod all enforce2d
-        fix gravity grains gravity {GRAVITY!r} vector 0 -1 0
-        fix bottom grains wall/gran granular hooke {values['kn_wall']!r} 0.0 damping velocity &
-            tangential linear_nohistory 0 0 yplane 0.0 NULL
-        fix lid grains wall/lid kn {values['kn_wall']!r} density {LID_DENSITY!r} &
-            height {bed['lid_height']!r} velocity 0.0 damp {damp!r}
-        fix hold grains momentum {hold_steps} linear 1 0 0
-        fix move disk move linear 0.0 0.0 0.0
-        compute drag disk reduce sum fx fy
-        compute xu disk property/atom xu
-        compute disk_x disk reduce sum c_xu
-        timestep {values['dt_preset']!r}
-        thermo 0
-        run 0
-    """
+    """Rung 3's deck (``settled._dem_deck``) with the disk: its group, its elastic
+    contact with the grains, the bed held in x, the disk moved, its force."""
+    return settled._dem_deck(
+        bed, values, damp, grains="grains",
+        groups="        group grains type 1\n        group disk type 2",
+        pair_extra=(f"        pair_coeff 1 2 hooke {values['kn_swimmer']!r} 0.0 damping velocity &\n"
+                    "            tangential linear_nohistory 0 0"),
+        fixes_extra=(f"        fix hold grains momentum {hold_steps} linear 1 0 0\n"
+                     "        fix move disk move linear 0.0 0.0 0.0\n"
+                     "        compute drag disk reduce sum fx fy\n"
+                     "        compute xu disk property/atom xu\n"
+                     "        compute disk_x disk reduce sum c_xu"))
 
 
 def _blocks_dem(bed, spec, speed, preset, log="none"):

@@ -226,7 +226,10 @@ def _edmd_blocks(bed, spec):
                             phi=np.mean(phis, axis=0))
 
 
-def _dem_deck(bed, values, damp):
+def _dem_deck(bed, values, damp, grains="all", groups="", pair_extra="", fixes_extra=""):
+    """The DEM deck of a settled bed under the lid (rungs 3 and 4): the preset's
+    pair law, the floor and the lid (damped by ``damp``) on the atoms ``grains``;
+    ``groups``, ``pair_extra`` and ``fixes_extra`` are a rung's own lines."""
     return f"""
         units lj
         dimension 2
@@ -235,18 +238,21 @@ def _dem_deck(bed, values, damp):
         boundary p fm p
         comm_modify vel yes
         read_data {bed['path']}
+{groups}
         pair_style granular
         pair_coeff * * hooke {values['kn_grain']!r} {values['tsuji_grain']!r} damping tsuji &
             tangential linear_nohistory 0 0
+{pair_extra}
         neighbor 0.3 bin
         neigh_modify every 1 delay 0 check yes
-        fix integrate all nve/sphere disc
+        fix integrate {grains} nve/sphere disc
         fix twod all enforce2d
-        fix gravity all gravity {GRAVITY!r} vector 0 -1 0
-        fix bottom all wall/gran granular hooke {values['kn_wall']!r} 0.0 damping velocity &
+        fix gravity {grains} gravity {GRAVITY!r} vector 0 -1 0
+        fix bottom {grains} wall/gran granular hooke {values['kn_wall']!r} 0.0 damping velocity &
             tangential linear_nohistory 0 0 yplane 0.0 NULL
-        fix lid all wall/lid kn {values['kn_wall']!r} density {LID_DENSITY!r} &
+        fix lid {grains} wall/lid kn {values['kn_wall']!r} density {LID_DENSITY!r} &
             height {bed['lid_height']!r} velocity 0.0 damp {damp!r}
+{fixes_extra}
         timestep {values['dt_preset']!r}
         thermo 0
         run 0
