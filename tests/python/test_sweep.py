@@ -294,8 +294,8 @@ def test_claims_on_a_table_with_known_answers(tmp_path):
     assert got[("V is linear in F at low F (slope of log V on log F is 1)", "4")][1] == "agrees"
     assert got[("V has a maximum, then falls", "4")][1] == "agrees"
     assert "F = 2 " in got[("V has a maximum, then falls", "4")][0]
-    assert got[("W has a minimum at a low, non-zero F", "4")][1] == "agrees"
-    assert "F = 0.25" in got[("W has a minimum at a low, non-zero F", "4")][0]
+    assert got[("W has a minimum at a low, non-zero F (below the work's peak)", "4")][1] == "agrees"
+    assert "F = 0.25" in got[("W has a minimum at a low, non-zero F (below the work's peak)", "4")][0]
     assert got[("E has its maximum at a lower F than V, in the no-slip regime", "6")][1] == "agrees"
     assert got[("The void around the swimmer grows as V falls", "4")][1] == "agrees"
     assert got[("dx ∝ D+ across sizes", "4")][1] == "agrees"
