@@ -104,6 +104,32 @@ namespace edmd {
     if (F::DRIVEN) driven_membership(s, i);
   }
 
+  /* ----------------------------------------------------------------------
+   the grains whose bounding disks (radius r + shell) meet a special body's
+   bounding disk of radius bR centred at (x, y): visit(j) for each, in the
+   cells' order (the swimmer disks' and the driven disk's member lists)
+------------------------------------------------------------------------- */
+
+  template <class Visit>
+  void grains_meeting(const State &s, double x, double y, double bR, Visit visit)
+  {
+    const double reach = bR + s.rmax + s.shell;
+    const int rc = static_cast<int>(std::ceil(reach / s.csx)) + 1;
+    const int rr = static_cast<int>(std::ceil(reach / s.csy)) + 1;
+    std::vector<int> cols(static_cast<std::size_t>(std::max(s.ncx, 2 * rc + 1)));
+    std::vector<int> rows(static_cast<std::size_t>(std::max(s.ncy, 2 * rr + 1)));
+    const int nc = s.columns_around(s.cell_col(x), rc, cols.data());
+    const int nr = s.rows_around(s.cell_row(y), rr, rows.data());
+    for (int a = 0; a < nr; ++a)
+      for (int b = 0; b < nc; ++b)
+        for (int j = s.head[rows[a] * s.ncx + cols[b]]; j >= 0; j = s.aux[j].cnext) {
+          const double dx = s.min_image_x(s.aux[j].bx - x);
+          const double dy = s.min_image_y(s.aux[j].by - y);
+          const double lim = s.disk[j].r + s.shell + bR;
+          if (dx * dx + dy * dy < lim * lim) visit(j);
+        }
+  }
+
   template <class F> void rebuild_driven(State &s, int i);
 
   template <class F> void rebuild(State &s, int i)
@@ -123,21 +149,9 @@ namespace edmd {
       s.sw.bx[k] = d.x;
       s.sw.by[k] = d.y;
       s.sw.bR[k] = d.r + s.sw.shell;
-      const double reach = s.sw.bR[k] + s.rmax + s.shell;
-      const int rc = static_cast<int>(std::ceil(reach / s.csx)) + 1;
-      const int rr = static_cast<int>(std::ceil(reach / s.csy)) + 1;
-      std::vector<int> cols(static_cast<std::size_t>(std::max(s.ncx, 2 * rc + 1)));
-      std::vector<int> rows(static_cast<std::size_t>(std::max(s.ncy, 2 * rr + 1)));
-      const int nc = s.columns_around(s.cell_col(d.x), rc, cols.data());
-      const int nr = s.rows_around(s.cell_row(d.y), rr, rows.data());
-      for (int a = 0; a < nr; ++a)
-        for (int b = 0; b < nc; ++b)
-          for (int j = s.head[rows[a] * s.ncx + cols[b]]; j >= 0; j = s.aux[j].cnext) {
-            const double dx = s.min_image_x(s.aux[j].bx - d.x);
-            const double dy = s.min_image_y(s.aux[j].by - d.y);
-            const double lim = s.disk[j].r + s.shell + s.sw.bR[k];
-            if (dx * dx + dy * dy < lim * lim) list.add(j, s.aux);
-          }
+      grains_meeting(s, d.x, d.y, s.sw.bR[k], [&](int j) {
+        list.add(j, s.aux);
+      });
       predict<F>(s, i);
       return;
     }
@@ -168,24 +182,10 @@ namespace edmd {
     w.bR = d.r + w.shell;
     std::vector<uint8_t> keep(static_cast<std::size_t>(s.n), 0);
     std::vector<int32_t> fresh;
-    const double reach = w.bR + s.rmax + s.shell;
-    const int rc = static_cast<int>(std::ceil(reach / s.csx)) + 1;
-    const int rr = static_cast<int>(std::ceil(reach / s.csy)) + 1;
-    std::vector<int> cols(static_cast<std::size_t>(std::max(s.ncx, 2 * rc + 1)));
-    std::vector<int> rows(static_cast<std::size_t>(std::max(s.ncy, 2 * rr + 1)));
-    const int nc = s.columns_around(s.cell_col(d.x), rc, cols.data());
-    const int nr = s.rows_around(s.cell_row(d.y), rr, rows.data());
-    for (int a = 0; a < nr; ++a)
-      for (int b = 0; b < nc; ++b)
-        for (int j = s.head[rows[a] * s.ncx + cols[b]]; j >= 0; j = s.aux[j].cnext) {
-          const double dx = s.min_image_x(s.aux[j].bx - d.x);
-          const double dy = s.min_image_y(s.aux[j].by - d.y);
-          const double lim = s.disk[j].r + s.shell + w.bR;
-          if (dx * dx + dy * dy < lim * lim) {
-            keep[j] = 1;
-            if (!s.drvlist.has(j)) fresh.push_back(j);
-          }
-        }
+    grains_meeting(s, d.x, d.y, w.bR, [&](int j) {
+      keep[j] = 1;
+      if (!s.drvlist.has(j)) fresh.push_back(j);
+    });
     const std::vector<int32_t> old = s.drvlist.members;
     for (int j : old)
       if (!keep[j]) s.drvlist.remove(j, s.aux);
