@@ -12,6 +12,7 @@ import json
 import math
 import os
 import pathlib
+import re
 import shutil
 import signal
 import subprocess
@@ -64,11 +65,18 @@ def test_profiles_load_and_plan():
         # case's and the engine's own), each its own result file
         n = sum(len(sweep.grid_values(p, c, e, "dplus")) * len(sweep.grid_values(p, c, e, "seeds"))
                 * len(sweep.grid_values(p, c, e, "frequencies"))
-                for c in p["cases"] for e in p["engines_default"])
+                for c in p["cases"] for e in p["engines_default"]
+                if e in p["cases"][c].get("engines", p["engines"]))
         assert len(pts) == n == len({q.result for q in pts})
     quick = sweep.load_profile("quick")
     lammps = {(q.dplus, q.frequency) for q in sweep.points(quick, "bulk", ["lammps"])}
     assert lammps == {(4.0, f) for f in quick["engines"]["lammps"]["frequencies"]}
+    # a second setting of one engine has its own folders; a case runs only its engines
+    hard = sweep.points(quick, "bulk", ["lammps_hard"])
+    assert {q.engine for q in hard} == {"lammps_hard"} and len(hard) == 2 * len(
+        quick["engines"]["lammps_hard"]["frequencies"])
+    assert not sweep.points(quick, "free_surface", ["edmd_converged"])
+    assert sweep.engine_ranks(sweep.load_profile("paper"), "lammps_hard") == 16
     # the fast-deflation case shares the free surface's beds
     deflate = sweep.points(quick, "free_surface_deflate")[0]
     assert deflate.bed(quick).startswith("beds/free_surface_D4_seed")
@@ -81,13 +89,18 @@ def test_profiles_load_and_plan():
     ("engines", {"lammps": {"preset": "jelly"}}, "engines.lammps.preset 'jelly' is not a preset"),
     ("engines", {"lammps": {"preset": "medium", "frequencies": [0.3]}},
      "engines.lammps.frequencies 0.3 is not in the profile's frequencies"),
+    ("engines", {"edmd": {"tc": 0.001}, "edmd_again": {"tc": 1e-3}},
+     "engines.edmd_again {'tc': 0.001} runs the same setting (edmd_tc0.001) as engines.edmd"),
+    ("engines", {"lammps_": {"preset": "hard"}}, "engines 'lammps_' is not an engine"),
+    ("engines_default", ["edmd", "lammps_soft"],
+     "engines_default 'lammps_soft' is not an engine of the profile"),
 ])
 def test_bad_profile_names_key_and_value(tmp_path, key, value, message):
     p = json.loads((sweep.PROFILES / "quick.json").read_text())
     p[key] = value
     path = tmp_path / "bad.json"
     path.write_text(json.dumps(p))
-    with pytest.raises(sweep.SweepError, match=message):
+    with pytest.raises(sweep.SweepError, match=re.escape(f"profile '{path}': {message}")):
         sweep.load_profile(path)
     proc = run_cli(["--profile", str(path), "--dry-run"])
     assert proc.returncode == 2 and message in proc.stderr
@@ -307,3 +320,94 @@ def test_claims_on_a_table_with_known_answers(tmp_path):
     write_csv(path, header, flat)
     got = {c: verdict for c, num, verdict, src in claims.claims({"bulk": path})}
     assert got["V has a maximum, then falls"].startswith("not reached")
+
+
+def _table(path, fs, d, values, engine="edmd_tc0.001"):
+    """A sweep table with the observables from ``values(f)`` and a 1 % SEM."""
+    from sandswim.crosscheck import write_csv
+    header = ["engine", "dplus", "F", "period"]
+    for o in sweep.OBSERVABLES:
+        header += [o, f"{o}_sem"]
+    rows = []
+    for f in fs:
+        vals = values(f)
+        row = [engine, d, f, d / (4 * f)]
+        for o in sweep.OBSERVABLES:
+            x = vals.get(o, 1.0)
+            row += [x, abs(x) * 0.01]
+        rows.append(row)
+    write_csv(path, header, rows)
+    return path
+
+
+def test_drag_claim_tells_a_constant_drag_from_a_velocity_dependent_one(tmp_path):
+    """Reference: the no-slip argument of claims.py. The dragged disk moves about
+    the same distance each stroke at a speed ~ F, so a drag independent of velocity
+    gives dragging works independent of F (slope 0), and a drag ~ v^0.3 a slope 0.3."""
+    from sandswim.sweep import claims
+    fs = [0.0125, 0.025, 0.05, 0.1, 0.5, 2.0]
+    name = "Drag does not depend on velocity (the dragged disks' work, A and C, against F)"
+
+    def verdict(law):
+        path = _table(tmp_path / "bulk.csv", fs, 4.0,
+                      lambda f: {"V": f / (1 + f * f), "dx": 2.0, "W": 10.0 + f,
+                                 "WA_A": law(f), "WP_C": law(f)})
+        got = {c: (num, v) for c, num, v, src in claims.claims({"bulk": path})}
+        return got[name]
+
+    num, v = verdict(lambda f: 50.0)
+    assert v == "agrees" and "0 ± " in num.replace("-0 ", "0 ")
+    num, v = verdict(lambda f: 50.0 * f ** 0.3)
+    assert v == "differs" and "0.3 ± " in num
+
+
+def test_trace_claim_measures_the_inflating_power_ramp(tmp_path):
+    """Reference: a disk inflating at a constant rate against a constant pressure
+    spends p (pi/2) D dD/dt, a line from D- to D+ (end/start = D+/D- = 2);
+    a rectangular profile (constant power) has no slope."""
+    from sandswim.crosscheck import write_csv
+    from sandswim.sweep import claims, trace
+    n, period = 20, 1.0
+
+    def write(power):
+        rows = []
+        for k in range(4 * n):
+            t0, t1 = k * period / n, (k + 1) * period / n
+            phase = k // n + 1
+            tau = (0.5 * (t0 + t1)) / period - (phase - 1)
+            pa = power(tau) if phase == 2 else 1.0
+            pp = power(tau) if phase == 4 else 1.0
+            rows.append([t0, t1, phase, pa, pp, 0.0, 0.0])
+        path = tmp_path / "bulk_edmd_tc0.001_D4_F0.125_seed1.csv"
+        write_csv(path, trace.COLUMNS, rows)
+        return {c + " " + src: (num, v) for c, num, v, src in
+                claims.trace_claims({"edmd_tc0.001": path})}
+
+    got = write(lambda tau: 10.0 * (1.0 + tau))
+    assert len(got) == 2
+    for num, v in got.values():
+        assert v == "agrees" and "end/start 2 " in num
+    rng = __import__("numpy").random.default_rng(1)
+    got = write(lambda tau: 10.0 + rng.normal(0.0, 0.5))
+    assert all(v == "differs" for num, v in got.values())
+
+
+def test_free_surface_claim_and_page_block(tmp_path):
+    """The fast-deflation claim compares dy of the two free-surface tables F by F;
+    the page's claims block is rewritten in place, the rest of the page kept."""
+    from sandswim.sweep import claims
+    fs = [0.05, 0.125]
+    normal = _table(tmp_path / "free_surface.csv", fs, 4.0, lambda f: {"dy": 0.0})
+    down = _table(tmp_path / "free_surface_deflate.csv", fs, 4.0, lambda f: {"dy": -1.0})
+    rows = claims.free_surface_claims({"free_surface": normal, "free_surface_deflate": down})
+    assert [r[2] for r in rows] == ["agrees"] and "F = 0.125: -1 ± " in rows[0][1]
+    same = claims.free_surface_claims({"free_surface": normal, "free_surface_deflate": normal})
+    assert same[0][2] == "differs"
+    page = tmp_path / "results.md"
+    page.write_text("# head\n<!-- claims: quick -->\nold\n<!-- /claims -->\ntail\n")
+    text = claims.markdown(rows, [], "cmd")
+    claims.write_page(page, "quick", text)
+    assert claims.page_block(page, "quick") == text
+    assert page.read_text().startswith("# head\n") and page.read_text().endswith("tail\n")
+    with pytest.raises(sweep.SweepError, match="no '<!-- claims: paper -->'"):
+        claims.write_page(page, "paper", text)

@@ -126,18 +126,27 @@ def _check_profile(p, name):
     for v in p["seeds"]:
         if not (isinstance(v, int) and v >= 0):
             bad("seeds", v, "must hold whole numbers >= 0")
-    for engine, setting in p["engines"].items():
-        if engine not in ENGINES:
-            bad("engines", engine, f"is not an engine: {' or '.join(ENGINES)}")
+    names = {}
+    for key, setting in p["engines"].items():
+        try:
+            engine = engine_kind(key)
+        except SweepError:
+            bad("engines", key, f"is not an engine: {' or '.join(ENGINES)}, or one of them "
+                "with a _NAME (edmd_converged, lammps_hard)")
         if engine == "edmd" and not (float(setting.get("tc", -1)) >= 0):
-            bad("engines.edmd.tc", setting.get("tc"), "must be >= 0")
+            bad(f"engines.{key}.tc", setting.get("tc"), "must be >= 0")
         if engine == "lammps":
             from .. import presets
             if setting.get("preset") not in presets.ORDER:
-                bad("engines.lammps.preset", setting.get("preset"),
+                bad(f"engines.{key}.preset", setting.get("preset"),
                     f"is not a preset: one of {', '.join(presets.ORDER)}")
             if not (isinstance(setting.get("ranks", 1), int) and setting.get("ranks", 1) >= 1):
-                bad("engines.lammps.ranks", setting.get("ranks"), "must be a whole number >= 1")
+                bad(f"engines.{key}.ranks", setting.get("ranks"), "must be a whole number >= 1")
+        folder = setting_name(p, key)
+        if folder in names:
+            bad(f"engines.{key}", setting, f"runs the same setting ({folder}) as engines."
+                f"{names[folder]}: their runs would share one folder")
+        names[folder] = key
     scopes = [(f"cases.{k}", v) for k, v in p["cases"].items()]
     scopes += [(f"engines.{k}", v) for k, v in p["engines"].items()]
     for where, scope in scopes:
@@ -154,6 +163,10 @@ def _check_profile(p, name):
         if not (isinstance(tr.get("frequency"), (int, float)) and tr["frequency"] > 0):
             bad("trace.frequency", tr.get("frequency"), "must be a positive number")
     for case, c in p["cases"].items():
+        for key in c.get("engines", []):
+            if key not in p["engines"]:
+                bad(f"cases.{case}.engines", key, f"is not an engine of the profile: "
+                    f"{', '.join(p['engines'])}")
         if "bed" in c and c["bed"] not in p["cases"]:
             bad(f"cases.{case}.bed", c["bed"], "is not a case of the profile")
         for key in ("scene", "width_per_dplus", "depth_per_dplus", "swimmer_depth"):
@@ -162,12 +175,50 @@ def _check_profile(p, name):
         if not 0 < c["swimmer_depth"] < 1:
             bad(f"cases.{case}.swimmer_depth", c["swimmer_depth"],
                 "is the swimmer's depth as a fraction of the bed's, in (0, 1)")
+    for key in p.get("engines_default", []):
+        if key not in p["engines"]:
+            bad("engines_default", key, f"is not an engine of the profile: "
+                f"{', '.join(p['engines'])}")
+
+
+def engine_kind(key):
+    """The engine of a profile's engine key: ``edmd``, ``lammps``, or one of them
+    with a name (``edmd_converged`` -> ``edmd``), so a profile can run one engine
+    at two settings.
+
+    Example:
+        >>> engine_kind("lammps_hard"), engine_kind("edmd")
+        ('lammps', 'edmd')
+    """
+    kind = key.partition("_")[0]
+    if kind not in ENGINES or key.endswith("_"):
+        raise SweepError(f"engine {key!r} is not {' or '.join(ENGINES)} (or one of them "
+                         "with a _NAME)")
+    return kind
 
 
 def setting_name(profile, engine):
-    """The engine's folder name: ``edmd_tc0.001`` or ``lammps_medium``."""
+    """The folder name of a profile's engine key: ``edmd_tc0.001`` or ``lammps_medium``."""
     s = profile["engines"][engine]
-    return f"edmd_tc{_text(s['tc'])}" if engine == "edmd" else f"lammps_{s['preset']}"
+    if engine_kind(engine) == "edmd":
+        return f"edmd_tc{_text(s['tc'])}"
+    return f"lammps_{s['preset']}"
+
+
+def engine_key(profile, name):
+    """The profile's engine key whose setting is the folder ``name`` (None if none)."""
+    for key in profile["engines"]:
+        if setting_name(profile, key) == name:
+            return key
+    return None
+
+
+def engine_ranks(profile, name):
+    """The MPI ranks of a run folder's setting: the engine key's ``ranks`` (LAMMPS), else 1."""
+    key = engine_key(profile, name)
+    if key is None or engine_kind(key) != "lammps":
+        return 1
+    return int(profile["engines"][key].get("ranks", 1))
 
 
 def parse_setting(name):
@@ -210,7 +261,7 @@ def bed_file(case, dplus, seed):
 
 
 def points(profile, case=None, engines=None):
-    """Every run of the profile (optionally one case, some engines).
+    """Every run of the profile (optionally one case, some engine keys).
 
     Example:
         >>> ps = points(load_profile("quick"), case="bulk")
@@ -229,7 +280,10 @@ def points(profile, case=None, engines=None):
                              f"'{profile['name']}': {', '.join(profile['engines'])}")
     out = []
     for c in cases:
+        only = profile["cases"][c].get("engines")
         for e in engines:
+            if only is not None and e not in only:
+                continue
             grid = {key: grid_values(profile, c, e, key) for key in GRID_KEYS}
             out += [Point(c, setting_name(profile, e), float(d), float(f), int(s))
                     for d in grid["dplus"] for f in grid["frequencies"] for s in grid["seeds"]]
@@ -369,7 +423,7 @@ def run_point(profile, point, out=".", ranks=None, progress=True, launcher="mpir
     scene.base = run_dir
     strokes_path = _stroke_file(run_dir, engine)
     if ranks is None:
-        ranks = profile["engines"].get(engine, {}).get("ranks", 1) if engine == "lammps" else 1
+        ranks = engine_ranks(profile, point.engine)
     args, session = [], time.strftime("%Y%m%d-%H%M%S")
     if engine == "lammps":
         restart = _latest_restart(run_dir)
@@ -713,7 +767,7 @@ def size(profile, case=None, engines=None):
     costs = profile.get("cpu_per_time", {})
     out = {}
     for p in points(profile, case, engines):
-        engine, _ = parse_setting(p.engine)
+        engine = engine_key(profile, p.engine)
         c = costs.get(engine, {}).get(_text(p.dplus))
         if c is None:
             raise SweepError(f"profile '{profile['name']}': cpu_per_time.{engine}.{_text(p.dplus)} "

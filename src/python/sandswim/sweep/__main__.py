@@ -61,6 +61,9 @@ def main(argv=None):
     _run_parser(p)
     p = sub.add_parser("claims", help="the paper's claims measured on the tables (Markdown)")
     _run_parser(p)
+    p.add_argument("--page", default=None,
+                   help="write the table into this Markdown page, between its "
+                        "'<!-- claims: PROFILE -->' and '<!-- /claims -->' lines")
     p = sub.add_parser("figures", help="the figures from the tables (PNG and PDF)")
     _run_parser(p)
     p.add_argument("--to", default="docs/figures", help="folder for the figures")
@@ -83,16 +86,13 @@ def main(argv=None):
             from . import claims, default_out
             import pathlib
             folder = pathlib.Path(a.out) if a.out else default_out(profile)
-            tables = {}
-            for case in profile["cases"]:
-                for name in (f"{case}.csv", f"{case}.partial.csv"):
-                    if (folder / "tables" / name).exists():
-                        tables[case] = folder / "tables" / name
-                        break
-            if not tables:
-                raise SweepError(f"no table under {folder / 'tables'}: run the sweep first")
-            print(claims.markdown(claims.claims(tables),
-                                  f"python3 -m sandswim sweep claims --profile {a.profile}"))
+            text = claims.markdown(*claims.measure(profile, folder),
+                                   f"python3 -m sandswim sweep claims --profile {a.profile}")
+            if a.page:
+                claims.write_page(a.page, profile["name"], text)
+                print(a.page)
+            else:
+                print(text)
             return 0
         if a.cmd == "trace":
             from . import trace

@@ -11,6 +11,7 @@ location (an arg max) is asked for.  A claim that the table cannot test
 """
 
 import math
+import pathlib
 
 import numpy as np
 
@@ -71,8 +72,79 @@ def _fmt(x, e=None, digits=3):
     return f"{x:.{digits}g} ± {e:.2g}"
 
 
-def claims(tables, low_f=0.1):
-    """[(claim, our number, verdict, source)] from {case: table path}."""
+def linear_fit(x, y):
+    """Least-squares line y = a + b x: (a, b, the standard error of b).
+
+    Example:
+        >>> a, b, e = linear_fit(np.array([0., 1., 2.]), np.array([1., 3., 5.]))
+        >>> round(a, 12), round(b, 12), e < 1e-12
+        (1.0, 2.0, True)
+    """
+    xm, ym = np.mean(x), np.mean(y)
+    sxx = float(np.sum((x - xm) ** 2))
+    b = float(np.sum((x - xm) * (y - ym)) / sxx)
+    a = float(ym - b * xm)
+    resid = y - a - b * x
+    return a, b, float(math.sqrt(np.sum(resid ** 2) / max(len(x) - 2, 1) / sxx))
+
+
+# the inflating disk of each phase (the paper: anterior in B, posterior in D)
+INFLATING = (("P_A", 2, "anterior, B"), ("P_P", 4, "posterior, D"))
+
+
+def trace_claims(traces, ratio=2.0):
+    """The inflating disk's power over its phase, from figure 4's trace files.
+
+    Against a constant pressure p the disk's power is p dA/dt = p (pi/2) D dD/dt,
+    and D grows linearly in time (``src/model/stroke.h``), so the power grows
+    linearly from D- to D+: its end-to-start ratio is D+/D- (``ratio``, the
+    paper's 2).  The line is fitted to the windows of the phase; the verdict
+    asks for a slope above twice its standard error.
+    """
+    out = []
+    for setting, path in sorted(traces.items()):
+        rows = read_csv(path)
+        t0 = rows[0]["t0"]
+        period = (rows[-1]["t1"] - t0) / 4.0
+        for key, phase, name in INFLATING:
+            sel = [r for r in rows if int(r["phase"]) == phase]
+            tau = np.array([0.5 * (r["t0"] + r["t1"]) - t0 for r in sel]) / period - (phase - 1)
+            a, b, e = linear_fit(tau, np.array([r[key] for r in sel]))
+            end, start = a + b, a
+            out.append((f"The inflating disk's power grows linearly in time ({name})",
+                        f"slope {_fmt(b, e)} per phase; fitted end/start {_fmt(end / start)} "
+                        f"(constant pressure: {ratio:g})" if start > 0 else
+                        f"slope {_fmt(b, e)} per phase; fitted start {_fmt(start)} <= 0",
+                        "agrees" if b > 2 * e else "differs",
+                        f"figure 4's trace {pathlib.Path(path).stem}"))
+    return out
+
+
+def free_surface_claims(tables):
+    """The fast-deflation stroke steers the swimmer down: dy(deflate) - dy(normal) per F."""
+    if "free_surface" not in tables or "free_surface_deflate" not in tables:
+        return []
+    normal = curves(read_csv(tables["free_surface"]))
+    fast = curves(read_csv(tables["free_surface_deflate"]))
+    out = []
+    for key in sorted(set(normal) & set(fast)):
+        engine, dplus = key
+        fs = sorted(set(normal[key]) & set(fast[key]))
+        diffs = [(f, fast[key][f]["dy"] - normal[key][f]["dy"],
+                  math.hypot(fast[key][f]["dy_sem"], normal[key][f]["dy_sem"])) for f in fs]
+        down = sum(1 for _, d, e in diffs if d < -2 * e)
+        text = "; ".join(f"F = {f:g}: {_fmt(d, e)}" for f, d, e in diffs)
+        out.append(("Fast deflation steers the swimmer downward (free surface)",
+                    f"dy per stroke, fast minus normal deflation: {text}",
+                    "agrees" if down == len(diffs) else
+                    (f"partly: {down} of {len(diffs)} F" if down else "differs"),
+                    f"free surface, {engine}, D+ = {dplus:g}"))
+    return out
+
+
+def claims(tables, low_f=0.1, traces=None):
+    """[(claim, our number, verdict, source)] from {case: table path} and
+    figure 4's {setting: trace path}."""
     out = []
     bulk = curves(read_csv(tables["bulk"])) if "bulk" in tables else {}
     for (engine, dplus), c in sorted(bulk.items()):
@@ -136,6 +208,21 @@ def claims(tables, low_f=0.1):
         out.append(("W has a peak near the velocity maximum",
                     f"W max at F = {f[kw]:g}, V max at F = {fmax:g}",
                     "agrees" if abs(math.log(f[kw] / fmax)) <= math.log(2.5) else "differs", src))
+        # the dragged disk (anterior in A, posterior in C) moves ~ the same distance
+        # each stroke in the no-slip regime at a speed ~ F: a drag independent of
+        # velocity gives a dragging work independent of F (log-log slope 0)
+        _, wd, wde = _arrays(c, "WA_A")
+        _, wc, wce = _arrays(c, "WP_C")
+        if low.sum() >= 3:
+            y, e = wd + wc, np.hypot(wde, wce)
+            s, se = loglog_slope(f[low], y[low], e[low])
+            out.append(("Drag does not depend on velocity (the dragged disks' work, A and C, "
+                        "against F)",
+                        f"slope of log W_drag on log F {_fmt(s, se)} for F <= {low_f:g} "
+                        f"(W_drag/S {_fmt(y[low][0] / s_area, e[low][0] / s_area)} at F = "
+                        f"{f[low][0]:g}, {_fmt(y[low][-1] / s_area, e[low][-1] / s_area)} at "
+                        f"F = {f[low][-1]:g})",
+                        "agrees" if abs(s) <= max(2 * se, 0.05) else "differs", src))
         for key, name in (("WP_A", "anchoring (posterior, A)"), ("WP_B", "deflating (posterior, B)")):
             _, y, ye = _arrays(c, key)
             near = (f >= 0.5 * low_f) & (f <= 2 * low_f)
@@ -170,12 +257,71 @@ def claims(tables, low_f=0.1):
         out.append(("W ∝ S across sizes", f"W ratio {_fmt(m_w, e_w)} (S ratio {(d1 / d0) ** 2:g})",
                     "agrees" if abs(m_w - (d1 / d0) ** 2) <= max(2 * e_w, 0.1 * (d1 / d0) ** 2)
                     else "differs", src))
+    out += free_surface_claims(tables)
+    out += trace_claims(traces or {})
     return out
 
 
-def markdown(rows, command):
+def inputs(profile, folder):
+    """The tables ({case: path}, a complete table before a partial one) and the
+    traces ({setting: path}) of a sweep's results folder."""
+    from . import SweepError, setting_name, trace
+    folder = pathlib.Path(folder)
+    tables, partial = {}, []
+    for case in profile["cases"]:
+        for name in (f"{case}.csv", f"{case}.partial.csv"):
+            if (folder / "tables" / name).exists():
+                tables[case] = folder / "tables" / name
+                if name.endswith(".partial.csv"):
+                    partial.append(case)
+                break
+    if not tables:
+        raise SweepError(f"no table under {folder / 'tables'}: run the sweep first")
+    traces = {}
+    if "trace" in profile:
+        for key in profile["engines"]:
+            f = folder / trace.trace_file(profile, setting_name(profile, key))
+            if f.exists():
+                traces[setting_name(profile, key)] = f
+    return tables, traces, partial
+
+
+def measure(profile, folder):
+    """(rows, partial cases) of the claims on a results folder."""
+    tables, traces, partial = inputs(profile, folder)
+    return claims(tables, traces=traces), partial
+
+
+def markdown(rows, partial, command):
     lines = ["| claim of the paper | our number | verdict | engine, setting |",
              "|---|---|---|---|"]
     lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
+    if partial:
+        lines += ["", f"PARTIAL: the tables of {', '.join(partial)} miss runs."]
     lines += ["", f"Regenerate: `{command}`"]
     return "\n".join(lines)
+
+
+def write_page(page, name, text):
+    """Put ``text`` between the page's ``<!-- claims: NAME -->`` and ``<!-- /claims -->``."""
+    from . import SweepError
+    page = pathlib.Path(page)
+    src = page.read_text()
+    start, end = f"<!-- claims: {name} -->", "<!-- /claims -->"
+    i = src.find(start)
+    j = src.find(end, i + 1)
+    if i < 0 or j < 0:
+        raise SweepError(f"--page {page}: no '{start}' ... '{end}' block to fill")
+    new = src[:i + len(start)] + "\n" + text + "\n" + src[j:]
+    tmp = page.with_name(page.name + ".tmp")
+    tmp.write_text(new)
+    tmp.replace(page)
+
+
+def page_block(page, name):
+    """The text of a page's claims block (what :func:`write_page` put there)."""
+    src = pathlib.Path(page).read_text()
+    start = f"<!-- claims: {name} -->"
+    i = src.find(start)
+    j = src.find("<!-- /claims -->", i + 1)
+    return src[i + len(start):j].strip("\n") if i >= 0 and j >= 0 else None
