@@ -128,10 +128,20 @@ def test_snakemake_runs_skips_and_extends(tmp_path):
     # the void area (sandswim.packing on the dumps) is a finite area, below the
     # region it is counted in (an annulus of D+/2 around each disk: 2 x 3 pi (D+/2)^2)
     assert all(0.0 <= r["void"] < 6 * math.pi * 9 for r in rows)
+    # the bed's top: the lid starts on the bed's surface (bed info) and a stroke at
+    # F = 2 lifts it a few per cent (the quick sweep: under 6 % at D+ = 4 and 6)
+    from sandswim import beds
+    surface = beds.read_info(beds.info_path(out / "beds/bulk_D6_seed1.data"))["bed_surface"]
+    assert all(abs(r["top"] - surface) < 0.1 * surface for r in rows)
     table = sweep.read_result(out / "tables/bulk.csv")[1]
     assert len(table) == 1 and table[0]["strokes"] == 2.0
     # the gathered mean is the mean of the result rows (strokes 1..2, discard 0)
     assert table[0]["W"] == pytest.approx(sum(r["W"] for r in rows) / 2, rel=1e-12)
+
+    # refresh derives the result again from the run folder: the same file
+    before = result.read_text()
+    assert sweep.refresh(sweep.load_profile(prof), out) == [result]
+    assert result.read_text() == before
 
     # a second sweep does nothing: every target exists
     mtime = result.stat().st_mtime_ns
@@ -215,7 +225,7 @@ def test_free_surface_snapshot_and_drift(tmp_path):
     p.update(name="tiny_free", dplus=[6], frequencies=[2.0], strokes=1, discard=0, seeds=[1])
     p.pop("trace")
     for c in ("free_surface", "free_surface_deflate"):
-        p["cases"][c].update(dplus=[6], frequencies=[2.0])
+        p["cases"][c].update(dplus=[6], frequencies=[2.0], engines=["edmd"])
     del p["cases"]["bulk"]
     p["engines"] = {"edmd": {"tc": 0.001}}
     p["engines_default"] = ["edmd"]
@@ -249,6 +259,7 @@ def test_power_trace_adds_up_to_the_stroke_work(tmp_path, engine):
     p.update(name="tiny_trace", dplus=[6], frequencies=[2.0], seeds=[1])
     p["cases"] = {"bulk": dict(p["cases"]["bulk"])}
     p["engines"] = {"edmd": {"tc": 0.001}, "lammps": {"preset": "medium"}}
+    p["engines_default"] = ["edmd", "lammps"]
     p["trace"] = {"case": "bulk", "dplus": 6, "frequency": 2.0, "seed": 1, "warm": 1,
                   "samples": 5}
     prof = tmp_path / "trace.json"

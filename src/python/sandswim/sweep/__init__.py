@@ -46,7 +46,7 @@ import numpy as np
 from .. import _model
 
 __all__ = ["load_profile", "Point", "points", "bed_file", "make_bed", "run_point",
-           "gather", "sweep", "snakemake_command", "SweepError"]
+           "gather", "refresh", "sweep", "snakemake_command", "SweepError"]
 
 HERE = pathlib.Path(__file__).resolve().parent
 PROFILES = HERE / "profiles"
@@ -553,41 +553,55 @@ def swimmer_track(run_dir, engine, ids, phase_time, frames, by_frame=None):
 VOID_DEFAULTS = {"cell": 0.25, "sigma": 0.5, "threshold": 0.7, "radius_per_dplus": 0.5}
 
 
-def stroke_void(by_frame, ids, strokes, frames, dplus, ytop, settings=None):
-    """The void area around the swimmer, the mean over each stroke's frames.
+def measure_void(frame, ids, dplus, settings=None, fields=None):
+    """The void measures of one frame (:func:`sandswim.packing.measure_frame`'s dict).
 
     The ruler is :mod:`sandswim.packing` (``src/field``, the same C++ code as
-    ``compute packing/grid``): the packing fraction on cells of ``cell``
+    ``compute packing/grid``): the packing fraction on cells of about ``cell``
     smoothed with a Gaussian of width ``sigma``; the void is the area of the
     cells below ``threshold`` within ``radius_per_dplus`` D+ of either disk's
-    surface (``docs/packing.md``).  The grid spans the box in x and
-    [0, ``ytop``] in y in both engines (their dump boxes differ at the top).
-    The swimmer's own disks are left out of the field (the bed's void).
-    A stroke's frames are the 4 x frames dumped in it after its start.
+    surface (``docs/packing.md``).  The swimmer's own disks are left out of the
+    field (the bed's void).  The grid spans the box in x and, in y, the floor
+    to the bed's top in this frame (the highest grain's top): the bed under a
+    lid that a fast stroke lifts is measured whole, the empty box above it is
+    not taken for void, and both engines get one ruler although their dump
+    boxes end differently (EDMD's at the lid, LAMMPS' above it).  The top is a
+    wall of the field (mirrored, ``docs/packing.md``).  ``fields``: a dict that
+    keeps one :func:`sandswim.packing.PackingField` per grid size (its FFT plans
+    reused over the frames).
     """
     from .. import packing
     s = dict(VOID_DEFAULTS, **(settings or {}))
-    any_frame = next(iter(by_frame.values()), None)
-    if any_frame is None:
-        return [float("nan")] * strokes
-    width = any_frame["box"][0][1] - any_frame["box"][0][0]
-    nx, ny = max(int(round(width / s["cell"])), 8), max(int(round(ytop / s["cell"])), 8)
-    field = packing.PackingField(nx, ny, s["sigma"])
+    grains = ~np.isin(frame["id"], ids)
+    top = float(np.max(frame["y"][grains] + frame["radius"][grains]))
+    top = min(top, frame["box"][1][1])
+    width = frame["box"][0][1] - frame["box"][0][0]
+    nx, ny = max(int(round(width / s["cell"])), 8), max(int(round(top / s["cell"])), 8)
+    fields = {} if fields is None else fields
+    if (nx, ny) not in fields:
+        fields[(nx, ny)] = packing.PackingField(nx, ny, s["sigma"])
+    m = packing.measure_frame(frame, nx, ny, s["sigma"], s["threshold"],
+                              s["radius_per_dplus"] * dplus, group=grains,
+                              ybounds=(0.0, top), swimmer_ids=tuple(ids),
+                              field=fields[(nx, ny)])
+    m.update(threshold=s["threshold"], radius=s["radius_per_dplus"] * dplus, top=top)
+    return m
+
+
+def stroke_void(by_frame, ids, strokes, frames, dplus, settings=None):
+    """The void area around the swimmer and the bed's top (:func:`measure_void`),
+    each the mean over each stroke's frames (the 4 x frames dumped in it after
+    its start): two lists, NaN for a stroke with a frame missing."""
+    fields = {}
     per = 4 * frames
-    out = []
+    void, top = [], []
     for k in range(1, strokes + 1):
-        areas = []
-        for j in range((k - 1) * per + 1, k * per + 1):
-            f = by_frame.get(j)
-            if f is None:
-                continue
-            grains = ~np.isin(f["id"], ids)
-            m = packing.measure_frame(f, nx, ny, s["sigma"], s["threshold"],
-                                      s["radius_per_dplus"] * dplus, group=grains,
-                                      ybounds=(0.0, ytop), swimmer_ids=tuple(ids), field=field)
-            areas.append(m["void_area"])
-        out.append(float(np.mean(areas)) if len(areas) == per else float("nan"))
-    return out
+        ms = [measure_void(by_frame[j], ids, dplus, settings, fields)
+              for j in range((k - 1) * per + 1, k * per + 1) if j in by_frame]
+        whole = len(ms) == per
+        void.append(float(np.mean([m["void_area"] for m in ms])) if whole else float("nan"))
+        top.append(float(np.mean([m["top"] for m in ms])) if whole else float("nan"))
+    return void, top
 
 
 def read_dump_complete(path):
@@ -618,27 +632,30 @@ def stroke_drift(track, strokes, frames, start_y=None):
     return out
 
 
+def run_frames(profile, point, run_dir, period):
+    """A run's bed info, swimmer IDs and dumped frames ({frame number: frame},
+    :func:`dump_frames`)."""
+    from .. import beds
+    engine, _ = parse_setting(point.engine)
+    bed = pathlib.Path(run_dir).resolve().parents[5] / point.bed(profile)
+    info = beds.read_info(beds.info_path(bed))
+    ids = [int(info["swimmer_anterior"]), int(info["swimmer_posterior"])]
+    return info, ids, dump_frames(run_dir, engine, period, int(profile.get("frames", 1)))
+
+
 def write_result(profile, point, run_dir, strokes):
     """The result file: the first ``strokes`` rows of the stroke file, with metadata,
     and the swimmer's vertical drift dy per stroke (from the dumps)."""
-    from .. import beds
     from ..crosscheck import write_csv
     from ..strokes import read_strokes
     engine, setting = parse_setting(point.engine)
     s = read_strokes(_stroke_file(run_dir, engine))
     frames = int(profile.get("frames", 1))
-    bed = pathlib.Path(run_dir).resolve().parents[5] / point.bed(profile)
-    info = beds.read_info(beds.info_path(bed))
-    ids = [int(info["swimmer_anterior"]), int(info["swimmer_posterior"])]
-    by_frame = dump_frames(run_dir, engine, s.params["period"], frames)
+    info, ids, by_frame = run_frames(profile, point, run_dir, s.params["period"])
     track = swimmer_track(run_dir, engine, ids, s.params["period"], frames, by_frame)
     dy = stroke_drift(track, strokes, frames, start_y=info.get("swimmer_y"))
-    # the grid's top: the bed's surface (the lid's start height), or lower where
-    # a dump's box ends below it (EDMD's box ends at the lid); one grid a run
-    tops = [f["box"][1][1] for f in by_frame.values()]
-    ytop = min([info["bed_surface"], *tops])
-    void = stroke_void(by_frame, ids, strokes, frames, point.dplus, ytop, profile.get("void"))
-    rows = [[s[c][i] for c in s.columns] + [dy[i], void[i]] for i in range(strokes)]
+    void, top = stroke_void(by_frame, ids, strokes, frames, point.dplus, profile.get("void"))
+    rows = [[s[c][i] for c in s.columns] + [dy[i], void[i], top[i]] for i in range(strokes)]
     path = pathlib.Path(run_dir) / RESULT
     comments = [f"sandswim sweep result: profile {profile['name']}",
                 f"case {point.case}", f"engine {engine}", f"setting {point.engine}",
@@ -649,8 +666,25 @@ def write_result(profile, point, run_dir, strokes):
     comments.append("dy: the swimmer midpoint's vertical drift over the stroke (dumps)")
     comments.append("void: the void area around the swimmer, mean over the stroke's frames "
                     f"(sandswim.packing; {dict(VOID_DEFAULTS, **profile.get('void', {}))})")
-    write_csv(path, list(s.columns) + ["dy", "void"], rows, comments)
+    comments.append("top: the bed's top (the highest grain's), mean over the stroke's frames; "
+                    "under the lid, the lid's height")
+    write_csv(path, list(s.columns) + ["dy", "void", "top"], rows, comments)
     return path
+
+
+def refresh(profile, out=".", case=None, engines=None):
+    """Derive every finished run's result file again from its run folder (the
+    stroke file and the dumps), running no engine: after the analysis changed
+    (the void's ruler, the drift).  The strokes kept are the result's own, so a
+    refreshed result holds the same stroke rows.  Returns the files rewritten."""
+    out = pathlib.Path(out)
+    done = []
+    for p in points(profile, case, engines):
+        f = out / p.result
+        if f.exists():
+            meta, _ = read_result(f)
+            done.append(write_result(profile, p, out / p.dir, int(meta["strokes"])))
+    return done
 
 
 def read_result(path):
@@ -669,7 +703,7 @@ def read_result(path):
 # ---- gathering ----------------------------------------------------------------
 
 OBSERVABLES = ("dx", "W", "V", "E", "WA_A", "WA_B", "WA_C", "WA_D",
-               "WP_A", "WP_B", "WP_C", "WP_D", "dy", "void")
+               "WP_A", "WP_B", "WP_C", "WP_D", "dy", "void", "top")
 
 
 def mean_sem(per_seed):
@@ -713,6 +747,11 @@ def gather(profile, out=".", case=None, engines=None, allow_missing=False):
                 missing.append(p.result)
                 continue
             meta, rows = read_result(f)
+            lacking = [o for o in OBSERVABLES if rows and o not in rows[0]]
+            if lacking:
+                raise SweepError(f"{f} has no column {', '.join(lacking)}: it was written by "
+                                 "an older sandswim; `sandswim sweep refresh` derives it again "
+                                 "from its run folder")
             key = (p.engine, p.dplus, p.frequency)
             groups.setdefault(key, []).append((p.seed, meta, rows[discard:]))
         if missing and not allow_missing:

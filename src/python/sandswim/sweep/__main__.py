@@ -24,8 +24,8 @@ def _run_parser(p):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] not in ("run", "point", "bed", "gather", "figures", "trace", "claims",
-                                   "size"):
+    if not argv or argv[0] not in ("run", "point", "bed", "gather", "refresh", "figures", "trace",
+                                   "claims", "size"):
         argv = ["run", *argv]
     ap = argparse.ArgumentParser(prog="python3 -m sandswim sweep", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -54,6 +54,9 @@ def main(argv=None):
     _run_parser(p)
     p.add_argument("--allow-missing", action="store_true",
                    help="write CASE.partial.csv when runs are missing")
+    p = sub.add_parser("refresh", help="derive the finished runs' result files again from "
+                       "their run folders (no engine runs)")
+    _run_parser(p)
     p = sub.add_parser("trace", help="the profile's power/velocity trace in one engine (a job)")
     _run_parser(p)
     p.add_argument("--engine-setting", required=True, help="e.g. edmd_tc0.001, lammps_medium")
@@ -94,6 +97,11 @@ def main(argv=None):
             else:
                 print(text)
             return 0
+        if a.cmd == "refresh":
+            from . import default_out, refresh
+            for path in refresh(profile, a.out or default_out(profile), a.case, a.engines):
+                print(path)
+            return 0
         if a.cmd == "trace":
             from . import trace
             parse_setting(a.engine_setting)
@@ -114,6 +122,9 @@ def main(argv=None):
                     print(path)
             if "free_surface" in profile["cases"]:
                 for path in figures.snapshot(profile, folder, a.to):
+                    print(path)
+            if "bulk" in profile["cases"] and (a.case in (None, "bulk")):
+                for path in figures.field(profile, folder, a.to):
                     print(path)
             if "trace" in profile:
                 from . import setting_name, trace

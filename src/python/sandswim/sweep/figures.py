@@ -9,10 +9,13 @@
 3. ``work``: W/S against F (bold), with the posterior disk's per-phase
    works / S as thin lines: anchoring (A), deflating (B), dragged (C),
    inflating (D), as in the paper's Fig. 5.
-7. ``void``: V and the void area around the swimmer (``sandswim.packing``,
-   the stroke's mean) against F, one above the other (issue 12).
+7. ``void``: V, the void area around the swimmer (``sandswim.packing``,
+   the stroke's mean) and the bed's top (the lid's height: the bed's
+   dilation) against F, one above the other (issue 12).
 6. ``drift``: the swimmer's vertical drift per unit time dy/4T against F
    (it is buoyant where the bed is denser than about 0.68).
+8. ``field`` (:func:`field`): the packing fraction around the swimmer at a
+   slow and a fast stroke, both engines (issue 12).
 5. ``snapshot`` (:func:`snapshot`): the free surface over the swimmer at one
    F and the midpoint's trajectory, beside the same with the fast-deflation
    stroke (cases ``free_surface`` and ``free_surface_deflate``).
@@ -127,18 +130,21 @@ def draw(table, to, case, formats=("png", "pdf")):
     ax.legend(fontsize=8)
     save(fig, "drift")
 
-    fig, (ax_v, ax_void) = plt.subplots(2, 1, figsize=(5.5, 6.0), sharex=True)
+    fig, (ax_v, ax_void, ax_top) = plt.subplots(3, 1, figsize=(5.5, 8.0), sharex=True)
     for (engine, dplus), rs in curves.items():
         ax_v.errorbar(_col(rs, "F"), _col(rs, "V"), yerr=_col(rs, "V_sem"), marker="o", ms=4,
                       capsize=2, label=_label(engine, dplus))
         ax_void.errorbar(_col(rs, "F"), _col(rs, "void") / _area(dplus),
                          yerr=_col(rs, "void_sem") / _area(dplus), marker="s", ms=4, capsize=2,
                          label=_label(engine, dplus))
+        ax_top.errorbar(_col(rs, "F"), _col(rs, "top") / dplus, yerr=_col(rs, "top_sem") / dplus,
+                        marker="^", ms=4, capsize=2, label=_label(engine, dplus))
     ax_v.set_xscale("log")
     ax_v.set_yscale("log")
     ax_v.set_ylabel("V = dx/4T")
     ax_void.set_ylabel("void area / S")
-    ax_void.set_xlabel("scaled frequency F = D+/4T")
+    ax_top.set_ylabel("bed's top (lid) / D+")
+    ax_top.set_xlabel("scaled frequency F = D+/4T")
     ax_v.set_title(f"{case}: velocity and the void around the swimmer")
     ax_v.legend(fontsize=8)
     save(fig, "void")
@@ -207,6 +213,78 @@ def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=(
         written.append(path)
     plt.close(fig)
     return written
+
+
+def field(profile, out, to, case="bulk", dplus=None, frequencies=None, seed=None,
+          engines=None, formats=("png", "pdf")):
+    """Issue 12's picture: the smoothed packing fraction around the swimmer at a
+    slow and a fast stroke, in each engine, measured with the sweep's void ruler
+    (:func:`sandswim.sweep.measure_void`: its grid, smoothing and threshold).
+
+    The frame is the end of phase B (the anterior disk inflated, the posterior
+    deflated) of each run's last stroke.  ``frequencies``: default the case's F
+    nearest the paper's 0.125 and its largest; ``dplus``: default the smallest D+
+    that every engine ran; ``engines``: default the profile's first setting of
+    each engine.  A run that is missing is an error.
+    """
+    from .. import packing
+    from . import (Point, SweepError, engine_kind, grid_values, measure_void, run_frames,
+                   setting_name)
+    out, to = pathlib.Path(out), pathlib.Path(to)
+    if engines is None:
+        engines, kinds = [], set()
+        for key in profile.get("engines_default") or profile["engines"]:
+            if engine_kind(key) not in kinds:
+                kinds.add(engine_kind(key))
+                engines.append(key)
+    if dplus is None:
+        dplus = min(set.intersection(*[set(grid_values(profile, case, e, "dplus"))
+                                       for e in engines]))
+    if frequencies is None:
+        fs = sorted(set.intersection(*[set(grid_values(profile, case, e, "frequencies"))
+                                       for e in engines]))
+        frequencies = [min(fs, key=lambda v: abs(math.log(v / 0.125))), fs[-1]]
+    seed = seed if seed is not None else grid_values(profile, case, engines[0], "seeds")[0]
+    frames = int(profile.get("frames", 1))
+    measured, titles = [], []
+    for e in engines:
+        for f in frequencies:
+            point = Point(case, setting_name(profile, e), float(dplus), float(f), int(seed))
+            run_dir = out / point.dir
+            meta = read_csv_meta(run_dir / "result.csv")
+            if not meta:
+                raise SweepError(f"the field figure needs the finished run {run_dir}")
+            _, ids, by_frame = run_frames(profile, point, run_dir, float(meta["period"]))
+            k = (int(meta["strokes"]) - 1) * 4 * frames + 2 * frames
+            if k not in by_frame:
+                raise SweepError(f"{run_dir}: no dumped frame at the end of phase B of the "
+                                 f"last stroke (frame {k})")
+            m = measure_void(_centred(by_frame[k], ids), ids, dplus, profile.get("void"))
+            measured.append(m)
+            titles.append(f"{point.engine}, F = {f:g}, D+ = {dplus:g}, seed {seed}: end of "
+                          f"phase B, stroke {meta['strokes']}; void {m['void_area']:.3g} "
+                          f"= {m['void_area'] / _area(dplus):.2f} S")
+    to.mkdir(parents=True, exist_ok=True)
+    written = []
+    for fmt in formats:
+        path = to / f"sweep_{case}_field.{fmt}"
+        packing.plot_frames(measured, path, titles=titles, window=(3.5 * dplus, 4.0 * dplus))
+        written.append(path)
+    return written
+
+
+def _centred(frame, ids):
+    """The frame shifted along the periodic x so that the swimmer's midpoint (the
+    minimum image of its two disks) is at the box's centre; the field is
+    translation invariant in x, so the picture shows the swimmer whole."""
+    (xlo, xhi), width = frame["box"][0], frame["box"][0][1] - frame["box"][0][0]
+    sel = [int(np.flatnonzero(frame["id"] == i)[0]) for i in ids]
+    xa, xp = frame["x"][sel]
+    d = (xp - xa) - width * round((xp - xa) / width)
+    shift = 0.5 * (xlo + xhi) - (xa + 0.5 * d)
+    out = dict(frame)
+    out["x"] = np.mod(frame["x"] - xlo + shift, width) + xlo
+    return out
 
 
 def read_csv_meta(path):
