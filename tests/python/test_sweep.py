@@ -331,6 +331,12 @@ def test_claims_on_a_table_with_known_answers(tmp_path):
     write_csv(path, header, flat)
     got = {c: verdict for c, num, verdict, src in claims.claims({"bulk": path})}
     assert got["V has a maximum, then falls"].startswith("not reached")
+    # a grid that starts at F = 0.1 cannot show the quasi-static end: not tested
+    write_csv(path, header, [r for r in rows if r[header.index("F")] >= 0.1])
+    got = {c: verdict for c, num, verdict, src in claims.claims({"bulk": path})}
+    assert got["W has a finite quasi-static limit"].startswith("not tested")
+    assert got["W has a minimum at a low, non-zero F (below the work's peak)"].startswith(
+        "not tested")
 
 
 def _table(path, fs, d, values, engine="edmd_tc0.001"):

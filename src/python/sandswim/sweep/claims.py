@@ -187,8 +187,15 @@ def claims(tables, low_f=0.1, traces=None):
         _, eff, effe = _arrays(c, "E")
         fe, ewins = boot_argmax(f, eff, effe)
         ke = int(np.argmax(eff))
+        below = f < fmax
+        local = ""
+        if fe >= fmax and below.sum() >= 2:
+            kl = int(np.argmax(eff[below]))
+            local = (f"; below the V maximum E peaks at F = {f[below][kl]:g} "
+                     f"({_fmt(eff[below][kl], effe[below][kl])} against {_fmt(eff[ke], effe[ke])})")
         out.append(("E has its maximum at a lower F than V, in the no-slip regime",
-                    f"E max at F = {fe:g} (bootstrap {ewins[ke]:.0%}), V max at F = {fmax:g}",
+                    f"E max at F = {fe:g} (bootstrap {ewins[ke]:.0%}), V max at F = {fmax:g}"
+                    + local,
                     "agrees" if fe < fmax else "differs", src))
         _, w, we = _arrays(c, "W")
         s_area = math.pi * dplus * dplus / 4.0
@@ -196,14 +203,17 @@ def claims(tables, low_f=0.1, traces=None):
         below_peak = slice(0, max(int(np.argmax(w)), 1))
         kmin = int(np.argmin(w[below_peak]))
         fmin, mwins = boot_argmax(f[below_peak], w[below_peak], we[below_peak], sign=-1.0)
+        # the quasi-static end needs the grid to reach well below the no-slip F
+        slow = f[0] <= low_f / 4
+        untested = f"not tested: the grid starts at F = {f[0]:g}"
         out.append(("W has a finite quasi-static limit",
                     f"W/S at the lowest F = {f[0]:g}: {_fmt(w[0] / s_area, we[0] / s_area)}",
-                    "agrees" if w[0] > 3 * we[0] else "differs", src))
+                    ("agrees" if w[0] > 3 * we[0] else "differs") if slow else untested, src))
         out.append(("W has a minimum at a low, non-zero F (below the work's peak)",
                     f"min W/S {_fmt(w[kmin] / s_area, we[kmin] / s_area)} at F = {fmin:g} "
                     f"(bootstrap {mwins[kmin]:.0%}); W/S at F = {f[0]:g}: {_fmt(w[0] / s_area)}",
-                    "agrees" if 0 < kmin and w[0] - w[kmin] > 2 * math.hypot(
-                        we[0], we[kmin]) else "differs", src))
+                    ("agrees" if 0 < kmin and w[0] - w[kmin] > 2 * math.hypot(
+                        we[0], we[kmin]) else "differs") if slow else untested, src))
         kw = int(np.argmax(w))
         out.append(("W has a peak near the velocity maximum",
                     f"W max at F = {f[kw]:g}, V max at F = {fmax:g}",
