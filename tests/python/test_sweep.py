@@ -428,3 +428,15 @@ def test_free_surface_claim_and_page_block(tmp_path):
     assert page.read_text().startswith("# head\n") and page.read_text().endswith("tail\n")
     with pytest.raises(sweep.SweepError, match="no '<!-- claims: paper -->'"):
         claims.write_page(page, "paper", text)
+
+
+def test_cpu_of_a_killed_session_is_counted_as_lost(tmp_path):
+    """A session killed with its engine leaves its engine log and no CPU line:
+    the run's CPU is then a lower bound and the result says how many are lost."""
+    (tmp_path / "engine.20261221-150000.log").write_text("")
+    (tmp_path / "engine.20261221-160000.log").write_text("")
+    (tmp_path / "cpu_seconds.txt").write_text("20261221-160000 12.5 13.0 rc 0\n")
+    assert sweep.cpu_seconds(tmp_path) == (12.5, 1)
+    (tmp_path / "cpu_seconds.txt").write_text("20261221-150000 2.0 2.1 rc 1\n"
+                                              "20261221-160000 12.5 13.0 rc 0\n")
+    assert sweep.cpu_seconds(tmp_path) == (12.5, 0)     # a failed session is not work done

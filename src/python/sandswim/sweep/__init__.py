@@ -480,15 +480,23 @@ def _watch(proc, strokes_path, total, label, progress):
 
 
 def cpu_seconds(run_dir):
-    """CPU seconds of the sessions of a run (killed sessions are not counted)."""
-    total = 0.0
-    path = pathlib.Path(run_dir) / "cpu_seconds.txt"
+    """CPU seconds of the sessions of a run that finished (exit 0), and the
+    number of its sessions that did not record theirs: each session opens an
+    ``engine.SESSION.log`` and, when the engine exits, writes a line to
+    ``cpu_seconds.txt``; a session killed with its engine leaves the log and
+    no line, so the total is then a lower bound (and says so)."""
+    total, recorded = 0.0, set()
+    run_dir = pathlib.Path(run_dir)
+    path = run_dir / "cpu_seconds.txt"
     if path.exists():
         for line in path.read_text().splitlines():
             words = line.split()
-            if len(words) >= 5 and words[4] == "0":
-                total += float(words[1])
-    return total
+            if len(words) >= 5:
+                recorded.add(words[0])
+                if words[4] == "0":
+                    total += float(words[1])
+    sessions = {f.name[len("engine."):-len(".log")] for f in run_dir.glob("engine.*.log")}
+    return total, len(sessions - recorded)
 
 
 def _dump_files(run_dir, engine):
@@ -662,7 +670,8 @@ def write_result(profile, point, run_dir, strokes):
                 f"dplus {_text(point.dplus)}", f"frequency {_text(point.frequency)}",
                 f"seed {point.seed}", f"strokes {strokes}",
                 f"period {_text(s.params['period'])}",
-                f"cpu_seconds {cpu_seconds(run_dir)!r}"]
+                f"cpu_seconds {cpu_seconds(run_dir)[0]!r}",
+                f"cpu_lost_sessions {cpu_seconds(run_dir)[1]}"]
     comments.append("dy: the swimmer midpoint's vertical drift over the stroke (dumps)")
     comments.append("void: the void area around the swimmer, mean over the stroke's frames "
                     f"(sandswim.packing; {dict(VOID_DEFAULTS, **profile.get('void', {}))})")
@@ -758,7 +767,7 @@ def gather(profile, out=".", case=None, engines=None, allow_missing=False):
             raise SweepError(f"{len(missing)} runs of case {c} have no result yet, e.g. "
                              f"{missing[0]}")
         header = ["engine", "dplus", "F", "period", "seeds", "strokes", "sem_over",
-                  "cpu_seconds"]
+                  "cpu_seconds", "cpu_lost_sessions"]
         for o in OBSERVABLES:
             header += [o, f"{o}_sem"]
         table = []
@@ -766,7 +775,8 @@ def gather(profile, out=".", case=None, engines=None, allow_missing=False):
             meta = runs[0][1]
             row = [engine, dplus, f, float(meta["period"]), len(runs),
                    sum(len(r) for _, _, r in runs), None,
-                   sum(float(m["cpu_seconds"]) for _, m, _ in runs)]
+                   sum(float(m["cpu_seconds"]) for _, m, _ in runs),
+                   sum(int(m.get("cpu_lost_sessions", 0)) for _, m, _ in runs)]
             for o in OBSERVABLES:
                 m, e, over = mean_sem([[r[o] for r in rows] for _, _, rows in runs])
                 row[6] = over
@@ -776,7 +786,9 @@ def gather(profile, out=".", case=None, engines=None, allow_missing=False):
         comments = [f"sandswim sweep table: profile {profile['name']}, case {c}",
                     f"mean +- SEM over strokes {discard + 1}..{profile['strokes']} of each run; "
                     "sem_over: seeds (SEM of the seeds' means) or strokes (one seed)",
-                    "V = dx / (4T), E = S dx / W (S = the swimmer's largest area), F = D+/4T"]
+                    "V = dx / (4T), E = S dx / W (S = the swimmer's largest area), F = D+/4T",
+                    "cpu_seconds: the runs' engine CPU, a lower bound where cpu_lost_sessions "
+                    "> 0 (sessions killed before they recorded theirs)"]
         if missing:
             comments.append(f"PARTIAL: {len(missing)} runs missing: " + " ".join(missing))
         target = out / "tables" / name
