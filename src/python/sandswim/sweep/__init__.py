@@ -61,6 +61,11 @@ class SweepError(ValueError):
     """A bad profile or request; the message names the key and the value."""
 
 
+class RunsMissing(SweepError):
+    """A figure drawn from the runs' dumps, whose run folder is not there (the
+    raw runs stay out of git; the tables and traces are committed)."""
+
+
 def _text(x):
     """A number's text in paths and tables: the shortest round trip.
 

@@ -120,12 +120,20 @@ def main(argv=None):
                     table = partial
                 for path in figures.draw(table, a.to, case):
                     print(path)
+            # figures 5 and 8 draw frames of the runs' dumps, which stay out of
+            # git: from a folder without its runs they are skipped, and said so
+            drawn = []
             if "free_surface" in profile["cases"]:
-                for path in figures.snapshot(profile, folder, a.to):
-                    print(path)
+                drawn.append(("5 (the free surface)", figures.snapshot))
             if "bulk" in profile["cases"] and (a.case in (None, "bulk")):
-                for path in figures.field(profile, folder, a.to):
-                    print(path)
+                drawn.append(("8 (the packing field)", figures.field))
+            for name, draw in drawn:
+                try:
+                    for path in draw(profile, folder, a.to):
+                        print(path)
+                except figures.RunsMissing as e:
+                    print(f"sandswim sweep figures: figure {name} skipped: {e}",
+                          file=sys.stderr)
             if "trace" in profile:
                 from . import setting_name, trace
                 files = {}

@@ -30,8 +30,10 @@ import numpy as np
 
 from .. import _model
 from ..crosscheck import read_csv
+from . import RunsMissing
 
 NO_SLIP = _model.PAPER["NO_SLIP_VELOCITY_PER_F"]
+
 POSTERIOR_PHASES = (("WP_A", "anchoring (A)"), ("WP_B", "deflating (B)"),
                     ("WP_C", "dragged (C)"), ("WP_D", "inflating (D)"))
 
@@ -61,7 +63,12 @@ def draw(table, to, case, formats=("png", "pdf")):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from . import OBSERVABLES, SweepError
     rows = read_csv(table)
+    lacking = [o for o in OBSERVABLES if rows and o not in rows[0]]
+    if lacking:
+        raise SweepError(f"{table} has no column {', '.join(lacking)}: it was gathered by an "
+                         "older sandswim; `sandswim sweep refresh` then `gather` make it anew")
     curves = _curves(rows)
     to = pathlib.Path(to)
     to.mkdir(parents=True, exist_ok=True)
@@ -178,7 +185,8 @@ def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=(
         run_dir = out / point.dir
         files = [g for g in _dump_files(run_dir, parse_setting(point.engine)[0]) if g.exists()]
         if not files or not (run_dir / "result.csv").exists():
-            raise SweepError(f"figure 5 needs the finished run {run_dir} (its dump and result)")
+            raise RunsMissing(f"figure 5 needs the finished run {run_dir} (its dump and "
+                              "result)")
         frame = read_dump(files[-1])[-1]
         info = beds.read_info(beds.info_path(out / point.bed(profile)))
         ids = [int(info["swimmer_anterior"]), int(info["swimmer_posterior"])]
@@ -228,8 +236,8 @@ def field(profile, out, to, case="bulk", dplus=None, frequencies=None, seed=None
     each engine.  A run that is missing is an error.
     """
     from .. import packing
-    from . import (Point, SweepError, engine_kind, grid_values, measure_void, run_frames,
-                   setting_name)
+    from . import (Point, SweepError, _dump_files, engine_kind, grid_values, measure_void,
+                   parse_setting, run_frames, setting_name)
     out, to = pathlib.Path(out), pathlib.Path(to)
     if engines is None:
         engines, kinds = [], set()
@@ -252,8 +260,10 @@ def field(profile, out, to, case="bulk", dplus=None, frequencies=None, seed=None
             point = Point(case, setting_name(profile, e), float(dplus), float(f), int(seed))
             run_dir = out / point.dir
             meta = read_csv_meta(run_dir / "result.csv")
-            if not meta:
-                raise SweepError(f"the field figure needs the finished run {run_dir}")
+            if not meta or not any(g.exists() for g in _dump_files(
+                    run_dir, parse_setting(point.engine)[0])):
+                raise RunsMissing(f"the field figure needs the finished run {run_dir} (its "
+                                  "dump and result)")
             _, ids, by_frame = run_frames(profile, point, run_dir, float(meta["period"]))
             k = (int(meta["strokes"]) - 1) * 4 * frames + 2 * frames
             if k not in by_frame:
