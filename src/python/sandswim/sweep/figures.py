@@ -34,6 +34,7 @@ from . import RunsMissing
 
 NO_SLIP = _model.PAPER["NO_SLIP_VELOCITY_PER_F"]
 
+F_LABEL = "scaled frequency F = D+/4T"
 POSTERIOR_PHASES = (("WP_A", "anchoring (A)"), ("WP_B", "deflating (B)"),
                     ("WP_C", "dragged (C)"), ("WP_D", "inflating (D)"))
 
@@ -81,79 +82,67 @@ def draw(table, to, case, formats=("png", "pdf")):
             written.append(path)
         plt.close(fig)
 
+    def lines(ax, key, scale=lambda dplus, rs: 1.0, marker="o"):
+        """One curve per engine setting and D+ of ``key`` / scale, with its SEM;
+        the DEM's dashed, each curve's colour the same in every figure."""
+        for i, ((engine, dplus), rs) in enumerate(curves.items()):
+            sc = scale(dplus, rs)
+            ax.errorbar(_col(rs, "F"), _col(rs, key) / sc, yerr=_col(rs, f"{key}_sem") / sc,
+                        color=f"C{i}", ls="--" if engine.startswith("lammps") else "-",
+                        marker=marker, ms=4, capsize=2, label=_label(engine, dplus))
+
+    def finish(ax, ylabel, title=None, logy=False, zero=False, fontsize=8):
+        ax.set_xscale("log")
+        if logy:
+            ax.set_yscale("log")
+        if zero:
+            ax.axhline(0.0, color="0.6", lw=0.5)
+        ax.set_ylabel(ylabel)
+        if title:
+            ax.set_title(f"{case}: {title}")
+            ax.legend(fontsize=fontsize)
+
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     fs = _col(rows, "F")
     grid = np.geomspace(fs.min(), fs.max(), 50)
-    ax.plot(grid, NO_SLIP * grid, "k--", lw=1, label=f"no slip, V = {NO_SLIP:g} F")
-    for (engine, dplus), rs in curves.items():
-        ax.errorbar(_col(rs, "F"), _col(rs, "V"), yerr=_col(rs, "V_sem"), marker="o",
-                    ms=4, capsize=2, label=_label(engine, dplus))
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("scaled frequency F = D+/4T")
-    ax.set_ylabel("swimming velocity V = dx/4T")
-    ax.set_title(f"{case}: velocity")
-    ax.legend(fontsize=8)
+    ax.plot(grid, NO_SLIP * grid, "k:", lw=1, label=f"no slip, V = {NO_SLIP:g} F")
+    lines(ax, "V")
+    finish(ax, "swimming velocity V = dx/4T", "velocity", logy=True)
+    ax.set_xlabel(F_LABEL)
     save(fig, "velocity")
 
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
-    for (engine, dplus), rs in curves.items():
-        ax.errorbar(_col(rs, "F"), _col(rs, "E"), yerr=_col(rs, "E_sem"), marker="o", ms=4,
-                    capsize=2, label=_label(engine, dplus))
-    ax.set_xscale("log")
-    ax.set_xlabel("scaled frequency F = D+/4T")
-    ax.set_ylabel("efficiency E = S dx / W")
-    ax.set_title(f"{case}: efficiency")
-    ax.legend(fontsize=8)
+    lines(ax, "E")
+    finish(ax, "efficiency E = S dx / W", "efficiency")
+    ax.set_xlabel(F_LABEL)
     save(fig, "efficiency")
 
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    lines(ax, "W", scale=lambda dplus, rs: _area(dplus))
     for i, ((engine, dplus), rs) in enumerate(curves.items()):
-        s = _area(dplus)
-        color = f"C{i}"
-        ax.errorbar(_col(rs, "F"), _col(rs, "W") / s, yerr=_col(rs, "W_sem") / s, color=color,
-                    marker="o", ms=4, lw=2.2, capsize=2, label=f"W/S, {_label(engine, dplus)}")
         for k, (key, name) in enumerate(POSTERIOR_PHASES):
-            ax.plot(_col(rs, "F"), _col(rs, key) / s, color=color, lw=0.8,
+            ax.plot(_col(rs, "F"), _col(rs, key) / _area(dplus), color=f"C{i}", lw=0.7,
                     ls=("-", "--", ":", "-.")[k], label=f"posterior {name}" if i == 0 else None)
-    ax.axhline(0.0, color="0.6", lw=0.5)
-    ax.set_xscale("log")
-    ax.set_xlabel("scaled frequency F = D+/4T")
-    ax.set_ylabel("work per stroke / S")
-    ax.set_title(f"{case}: work (bold) and the posterior disk's phases (thin)")
-    ax.legend(fontsize=7)
+    finish(ax, "work per stroke / S", "work W/S (markers) and the posterior disk's phases "
+           "(thin)", zero=True, fontsize=6)
+    ax.set_xlabel(F_LABEL)
     save(fig, "work")
 
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
-    for (engine, dplus), rs in curves.items():
-        period4 = 4.0 * _col(rs, "period")
-        ax.errorbar(_col(rs, "F"), _col(rs, "dy") / period4, yerr=_col(rs, "dy_sem") / period4,
-                    marker="o", ms=4, capsize=2, label=_label(engine, dplus))
-    ax.axhline(0.0, color="0.6", lw=0.5)
-    ax.set_xscale("log")
-    ax.set_xlabel("scaled frequency F = D+/4T")
-    ax.set_ylabel("vertical drift dy/4T (up > 0)")
-    ax.set_title(f"{case}: the swimmer's vertical drift")
-    ax.legend(fontsize=8)
+    lines(ax, "dy", scale=lambda dplus, rs: 4.0 * _col(rs, "period"))
+    finish(ax, "vertical drift dy/4T (up > 0)", "the swimmer's vertical drift", zero=True)
+    ax.set_xlabel(F_LABEL)
     save(fig, "drift")
 
     fig, (ax_v, ax_void, ax_top) = plt.subplots(3, 1, figsize=(5.5, 8.0), sharex=True)
-    for (engine, dplus), rs in curves.items():
-        ax_v.errorbar(_col(rs, "F"), _col(rs, "V"), yerr=_col(rs, "V_sem"), marker="o", ms=4,
-                      capsize=2, label=_label(engine, dplus))
-        ax_void.errorbar(_col(rs, "F"), _col(rs, "void") / _area(dplus),
-                         yerr=_col(rs, "void_sem") / _area(dplus), marker="s", ms=4, capsize=2,
-                         label=_label(engine, dplus))
-        ax_top.errorbar(_col(rs, "F"), _col(rs, "top") / dplus, yerr=_col(rs, "top_sem") / dplus,
-                        marker="^", ms=4, capsize=2, label=_label(engine, dplus))
-    ax_v.set_xscale("log")
-    ax_v.set_yscale("log")
-    ax_v.set_ylabel("V = dx/4T")
-    ax_void.set_ylabel("void area / S")
-    ax_top.set_ylabel("bed's top (lid) / D+")
-    ax_top.set_xlabel("scaled frequency F = D+/4T")
-    ax_v.set_title(f"{case}: velocity and the void around the swimmer")
-    ax_v.legend(fontsize=8)
+    lines(ax_v, "V")
+    lines(ax_void, "void", scale=lambda dplus, rs: _area(dplus), marker="s")
+    lines(ax_top, "top", scale=lambda dplus, rs: dplus, marker="^")
+    finish(ax_v, "V = dx/4T", "velocity, the void around the swimmer, the bed's top",
+           logy=True)
+    finish(ax_void, "void area / S")
+    finish(ax_top, "bed's top (lid) / D+")
+    ax_top.set_xlabel(F_LABEL)
     save(fig, "void")
     return written
 
