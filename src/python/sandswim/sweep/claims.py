@@ -144,7 +144,11 @@ def free_surface_claims(tables):
 
 def claims(tables, low_f=0.1, traces=None):
     """[(claim, our number, verdict, source)] from {case: table path} and
-    figure 4's {setting: trace path}."""
+    figure 4's {setting: trace path}.
+
+    The sizes' scaling (dx ~ D+, W ~ S = D+^2) is the paper's estimate, not a
+    law: it agrees within 10 % of the ratio, and the exponent is given so that a
+    significant departure can be read."""
     out = []
     bulk = curves(read_csv(tables["bulk"])) if "bulk" in tables else {}
     for (engine, dplus), c in sorted(bulk.items()):
@@ -261,10 +265,17 @@ def claims(tables, low_f=0.1, traces=None):
         m_w, e_w = np.mean(r_w), np.std(r_w, ddof=1) / math.sqrt(len(r_w)) if len(r_w) > 1 \
             else float("nan")
         src = f"bulk, {engine}, D+ = {d0:g} and {d1:g}, F <= {low_f:g}"
-        out.append(("dx ∝ D+ across sizes", f"dx ratio {_fmt(m_dx, e_dx)} (D+ ratio {d1 / d0:g})",
+        lr = math.log(d1 / d0)
+
+        def power(m, e):
+            """The exponent of D+ that a ratio m +- e means."""
+            return _fmt(math.log(m) / lr, e / m / lr)
+        out.append(("dx ∝ D+ across sizes", f"dx ratio {_fmt(m_dx, e_dx)} (D+ ratio {d1 / d0:g}): "
+                    f"dx ~ D+^{power(m_dx, e_dx)}",
                     "agrees" if abs(m_dx - d1 / d0) <= max(2 * e_dx, 0.1 * d1 / d0) else "differs",
                     src))
-        out.append(("W ∝ S across sizes", f"W ratio {_fmt(m_w, e_w)} (S ratio {(d1 / d0) ** 2:g})",
+        out.append(("W ∝ S across sizes", f"W ratio {_fmt(m_w, e_w)} (S ratio {(d1 / d0) ** 2:g}): "
+                    f"W ~ D+^{power(m_w, e_w)}",
                     "agrees" if abs(m_w - (d1 / d0) ** 2) <= max(2 * e_w, 0.1 * (d1 / d0) ** 2)
                     else "differs", src))
     out += free_surface_claims(tables)
