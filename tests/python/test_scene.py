@@ -252,6 +252,42 @@ def test_generated_edmd_scene_loads_with_the_beds_numbers(tmp_path):
     assert sim.lid_height >= info["bed_lid_height"]
 
 
+@pytest.mark.parametrize("preset, warned", [("hard", True), ("medium", False)])
+def test_deck_warns_when_the_bed_was_settled_with_another_preset(tmp_path, preset, warned):
+    """The example bed is settled with the medium preset (its bed_info says so):
+    a run with the hard preset is told, in its log, that the bed's overlaps are
+    sized for medium and how to settle it with hard (reference: the quick
+    sweep's hard runs on medium beds, which burst; docs/results.md)."""
+    from conftest import LAUNCHER
+    src = EXAMPLES / "bulk"
+    for f in ("bulk.scene", "data.bulk", "data.bulk.lmp"):
+        (tmp_path / f).write_bytes((src / f).read_bytes())
+    assert beds.read_info(tmp_path / "data.bulk.lmp")["bed_preset"] == "medium"
+    s = Scene.from_file(tmp_path / "bulk.scene")
+    s.set("preset", preset)
+    s.set("image", False)
+    path = s.write_engine_file("lammps")
+    proc = subprocess.run([str(LAUNCHER), "-in", path.name, "-var", "steps", "1",
+                           "-var", "potentials", str(SOURCE / "potentials"), "-log", "none"],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=300,
+                          env=env_with_python())
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    line = ("WARNING: the bed was settled with preset medium, this run uses hard: its "
+            "overlaps (up to ")
+    assert (line in proc.stdout) == warned, proc.stdout[-2000:]
+    if warned:
+        assert "(python3 -m sandswim.beds bed --preset hard)" in proc.stdout
+        # a bed whose info does not name its preset (an older bed tool's) is not checked
+        info = tmp_path / "data.bulk.lmp"
+        info.write_text("".join(ln for ln in info.read_text().splitlines(True)
+                                if "bed_preset" not in ln))
+        again = subprocess.run([str(LAUNCHER), "-in", path.name, "-var", "steps", "1",
+                                "-var", "potentials", str(SOURCE / "potentials"), "-log",
+                                "none"], cwd=tmp_path, capture_output=True, text=True,
+                               timeout=300, env=env_with_python())
+        assert again.returncode == 0 and "WARNING: the bed was settled" not in again.stdout
+
+
 @pytest.mark.parametrize("module", ["sandswim.scene", "sandswim.scene_deck"])
 def test_module_doctest(module):
     import doctest

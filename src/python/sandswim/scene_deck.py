@@ -169,6 +169,7 @@ class Deck:
         return lines + [
             "include         ${bed_info}" if self.own_info else "include         ${bed}.lmp",
             "include         ${potentials}/${contacts}.lmp",
+            *self.bed_preset_check(),
             "group           grains type 1",
             "group           swimmer type 2",
             "",
@@ -182,6 +183,25 @@ class Deck:
             "neighbor        0.3 bin",
             "neigh_modify    every 1 delay 0 check yes",
             ""]
+
+    def bed_preset_check(self):
+        """A warning in the log when the bed was settled with another preset than
+        the run's: its overlaps were sized for that preset's stiffness, so a
+        stiffer preset bursts them (the quick sweep's hard runs on medium beds
+        threw the lid to twice its height at F >= 1) and a softer one lets the
+        bed sink.  Only for a bed whose info names its preset."""
+        if "bed_preset" not in (self.s.bed_info or {}):
+            return []
+        return [
+            "# a bed settled with another contact preset holds overlaps sized for that",
+            "# preset: settle it with this one (python3 -m sandswim.beds ... --preset)",
+            "# (a bed given with -var bed whose info does not name its preset is not checked)",
+            'if "$(is_defined(variable,bed_preset))" then &',
+            '  """if "${bed_preset} != ${contacts}" then "print \'WARNING: the bed was settled '
+            'with preset ${bed_preset}, this run uses ${contacts}: its overlaps (up to '
+            '${bed_overlap_grain}) are sized for ${bed_preset}; a stiffer preset bursts them, a '
+            'softer one lets the bed sink. Settle the bed with ${contacts} (python3 -m '
+            'sandswim.beds bed --preset ${contacts})\'" """']
 
     def timing(self):
         s = self.s

@@ -257,12 +257,33 @@ class Point:
         return str(self.dir / RESULT)
 
     def bed(self, profile):
-        """The bed file (a case may share another case's beds: ``cases.X.bed``)."""
-        return bed_file(profile["cases"][self.case].get("bed", self.case), self.dplus, self.seed)
+        """The bed file (a case may share another case's beds: ``cases.X.bed``).
+
+        A DEM run starts from a bed settled with its own contact preset: a bed
+        settled with a softer one holds overlaps that the stiffer contacts turn
+        into a burst (the hard preset on a medium bed stores 100 times the
+        elastic energy the bed was settled with, and at F >= 1 the lid was
+        thrown to twice its height before the run ended).  EDMD runs, and DEM
+        runs at the profile's ``bed_preset``, share the default bed.
+        """
+        return bed_file(profile["cases"][self.case].get("bed", self.case), self.dplus, self.seed,
+                        bed_preset(profile, self.engine))
 
 
-def bed_file(case, dplus, seed):
-    return f"beds/{case}_D{_text(dplus)}_seed{seed}.data"
+def bed_preset(profile, setting):
+    """The preset a run folder's bed is settled with, when it is not the profile's
+    ``bed_preset`` (None then): a DEM setting's own preset."""
+    engine, values = parse_setting(setting)
+    if engine == "lammps" and values["preset"] != profile.get("bed_preset", "medium"):
+        return values["preset"]
+    return None
+
+
+def bed_file(case, dplus, seed, preset=None):
+    """``beds/CASE_D{D+}_seed{S}.data``, or ``..._seed{S}_{PRESET}.data`` for a bed
+    settled with another preset than the profile's ``bed_preset``."""
+    suffix = f"_{preset}" if preset else ""
+    return f"beds/{case}_D{_text(dplus)}_seed{seed}{suffix}.data"
 
 
 def points(profile, case=None, engines=None):
@@ -320,8 +341,9 @@ def grid_values(profile, case, engine, key):
 
 # ---- beds ---------------------------------------------------------------------
 
-def make_bed(profile, case, dplus, seed, out):
-    """The bed with a swimmer of the case at D+ (bed tool, ``docs/beds.md``)."""
+def make_bed(profile, case, dplus, seed, out, preset=None):
+    """The bed with a swimmer of the case at D+ (bed tool, ``docs/beds.md``),
+    settled with ``preset`` (default: the profile's ``bed_preset``)."""
     from .. import beds
     c = profile["cases"][case]
     lid = _case_scene(profile, case).lid
@@ -330,7 +352,7 @@ def make_bed(profile, case, dplus, seed, out):
     plain = out.with_name(out.stem + "_plain.data")
     depth = c["depth_per_dplus"] * dplus
     spec = beds.BedSpec(width=c["width_per_dplus"] * dplus, depth=depth, lid=lid,
-                        preset=profile.get("bed_preset", "medium"), seed=int(seed))
+                        preset=preset or profile.get("bed_preset", "medium"), seed=int(seed))
     if not plain.exists() or not pathlib.Path(beds.info_path(plain)).exists():
         beds.make_bed(spec, plain)
     info = beds.read_info(beds.info_path(plain))

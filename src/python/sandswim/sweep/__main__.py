@@ -50,6 +50,8 @@ def main(argv=None):
     _run_parser(p)
     p.add_argument("--dplus", type=float, required=True)
     p.add_argument("--seed", type=int, required=True)
+    p.add_argument("--preset", default=None,
+                   help="settle with this contact preset (default: the profile's bed_preset)")
     p = sub.add_parser("gather", help="the case's table from the result files")
     _run_parser(p)
     p.add_argument("--allow-missing", action="store_true",
@@ -150,8 +152,13 @@ def main(argv=None):
             point = Point(a.case, a.engine_setting, a.dplus, a.frequency, a.seed)
             print(run_point(profile, point, out, a.ranks, progress=not a.quiet))
         elif a.cmd == "bed":
+            from .. import presets
+            if a.preset is not None and a.preset not in presets.ORDER:
+                raise SweepError(f"--preset {a.preset!r} is not a preset: one of "
+                                 f"{', '.join(presets.ORDER)}")
+            preset = a.preset if a.preset != profile.get("bed_preset", "medium") else None
             info = make_bed(profile, a.case, a.dplus, a.seed,
-                            f"{out}/{bed_file(a.case, a.dplus, a.seed)}")
+                            f"{out}/{bed_file(a.case, a.dplus, a.seed, preset)}", preset)
             print(info)
         else:
             for path in gather(profile, out, a.case, a.engines, a.allow_missing).values():
