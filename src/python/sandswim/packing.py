@@ -217,7 +217,7 @@ def read_field_file(path):
     return frames
 
 
-def plot_frames(measured, path, titles=None, window=None, vrange=(0.5, 1.0)):
+def plot_frames(measured, path, titles=None, window=None, vrange=(0.5, 1.0), dpi=110):
     """A PNG of the smoothed field of each measured frame (one above the other):
     the anterior disk drawn red, the posterior orange, the region's outer edge
     dashed, the void (phi < threshold) outlined white.
@@ -257,7 +257,7 @@ def plot_frames(measured, path, titles=None, window=None, vrange=(0.5, 1.0)):
         ax.set_title(titles[k] if titles else f"step {m.get('step')}", fontsize=9)
         fig.colorbar(im, ax=ax, label="φ (smoothed)", shrink=0.8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=dpi)
     plt.close(fig)
 
 

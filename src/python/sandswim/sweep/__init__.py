@@ -839,7 +839,7 @@ def size(profile, case=None, engines=None):
 
     Example:
         >>> hours, total = size(load_profile("quick"))
-        >>> 0 < total < 2
+        >>> 1 < total < 4          # measured: 1.73 core-hours, some sessions lost
         True
     """
     costs = profile.get("cpu_per_time", {})
@@ -851,8 +851,26 @@ def size(profile, case=None, engines=None):
             raise SweepError(f"profile '{profile['name']}': cpu_per_time.{engine}.{_text(p.dplus)} "
                              "is missing: measure it (docs/sweep.md) before sizing the profile")
         t = profile["strokes"] * p.dplus / p.frequency
-        out[(p.case, p.engine)] = out.get((p.case, p.engine), 0.0) + c * t / 3600.0
+        out[(p.case, p.engine)] = (out.get((p.case, p.engine), 0.0)
+                                   + rate_at(c, p.frequency) * t / 3600.0)
     return out, sum(out.values())
+
+
+def rate_at(rate, frequency):
+    """A ``cpu_per_time`` entry at F: a number, or {F: rate} interpolated
+    linearly in log F and log rate, held at the end values outside (the cost of
+    a time unit grows as F falls: the bed has time to form more contacts).
+
+    Example:
+        >>> round(rate_at({"0.1": 1.0, "1": 0.1}, 0.316), 2), rate_at({"0.1": 1.0}, 4.0)
+        (0.32, 1.0)
+    """
+    if not isinstance(rate, dict):
+        return float(rate)
+    pts = sorted((float(f), float(r)) for f, r in rate.items())
+    fs = np.log([f for f, _ in pts])
+    rs = np.log([r for _, r in pts])
+    return float(np.exp(np.interp(math.log(frequency), fs, rs)))
 
 
 # ---- the sweep ----------------------------------------------------------------

@@ -78,7 +78,7 @@ def draw(table, to, case, formats=("png", "pdf")):
     def save(fig, name):
         for fmt in formats:
             path = to / f"sweep_{case}_{name}.{fmt}"
-            fig.savefig(path, dpi=120, bbox_inches="tight")
+            fig.savefig(path, dpi=100, bbox_inches="tight")
             written.append(path)
         plt.close(fig)
 
@@ -206,7 +206,7 @@ def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=(
     to.mkdir(parents=True, exist_ok=True)
     for fmt in formats:
         path = to / f"sweep_free_surface_snapshot.{fmt}"
-        fig.savefig(path, dpi=120, bbox_inches="tight")
+        fig.savefig(path, dpi=90, bbox_inches="tight")
         written.append(path)
     plt.close(fig)
     return written
@@ -267,7 +267,8 @@ def field(profile, out, to, case="bulk", dplus=None, frequencies=None, seed=None
     written = []
     for fmt in formats:
         path = to / f"sweep_{case}_field.{fmt}"
-        packing.plot_frames(measured, path, titles=titles, window=(3.5 * dplus, 4.0 * dplus))
+        packing.plot_frames(measured, path, titles=titles, window=(3.5 * dplus, 4.0 * dplus),
+                            dpi=80)
         written.append(path)
     return written
 

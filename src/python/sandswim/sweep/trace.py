@@ -122,38 +122,41 @@ def trace(engine, engine_file, params, width, ids=None, warm=1, samples=20, star
 
 
 def plot(traces, to, formats=("png", "pdf")):
-    """Figure 4 from trace files {label: path}: power (top) and velocity (bottom)."""
+    """Figure 4 from trace files {label: path}: one row per engine setting, the
+    power (left) and the velocity (right) of both disks over the stroke."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from ..crosscheck import read_csv
-    fig, (ax_p, ax_v) = plt.subplots(2, 1, figsize=(6.5, 6), sharex=True)
-    for i, (label, path) in enumerate(sorted(traces.items())):
+    items = sorted(traces.items())
+    fig, axes = plt.subplots(len(items), 2, figsize=(10, 2.3 * len(items) + 0.6), sharex=True,
+                             sharey="col", squeeze=False)
+    for (label, path), (ax_p, ax_v) in zip(items, axes):
         rows = read_csv(path)
         t0 = rows[0]["t0"]
         period = (rows[-1]["t1"] - t0) / 4.0
         tm = np.array([0.5 * (r["t0"] + r["t1"]) - t0 for r in rows]) / period
-        for key, ls, disk in (("P_A", "-", "anterior"), ("P_P", "--", "posterior")):
-            ax_p.plot(tm, [r[key] for r in rows], ls, color=f"C{i}", label=f"{disk}, {label}")
-        for key, ls, disk in (("vA_x", "-", "anterior"), ("vP_x", "--", "posterior")):
-            ax_v.plot(tm, [r[key] for r in rows], ls, color=f"C{i}", label=f"{disk}, {label}")
-    for ax in (ax_p, ax_v):
-        for k in range(1, 4):
-            ax.axvline(k, color="0.7", lw=0.6)
-        ax.axhline(0.0, color="0.7", lw=0.4)
-    for k, name in enumerate("ABCD"):
-        ax_p.text(k + 0.5, 1.02, name, transform=ax_p.get_xaxis_transform(), ha="center")
-    ax_p.set_ylabel("power on the bed")
-    ax_v.set_ylabel("velocity along x")
-    ax_v.set_xlabel("time in the stroke / T")
-    ax_p.legend(fontsize=7)
-    ax_v.legend(fontsize=7)
+        for ax, keys in ((ax_p, ("P_A", "P_P")), (ax_v, ("vA_x", "vP_x"))):
+            for key, color, disk in zip(keys, ("tab:red", "tab:orange"), ("anterior", "posterior")):
+                ax.plot(tm, [r[key] for r in rows], color=color, lw=1.1, label=disk)
+            for k in range(1, 4):
+                ax.axvline(k, color="0.7", lw=0.6)
+            ax.axhline(0.0, color="0.7", lw=0.4)
+        ax_p.set_ylabel(f"{label}\npower on the bed", fontsize=8)
+        ax_v.set_ylabel("velocity along x", fontsize=8)
+    for ax in axes[0]:
+        for k, name in enumerate("ABCD"):
+            ax.text(k + 0.5, 1.04, name, transform=ax.get_xaxis_transform(), ha="center")
+    axes[0][0].legend(fontsize=7, loc="upper right")
+    for ax in axes[-1]:
+        ax.set_xlabel("time in the stroke / T")
+    fig.tight_layout()
     to = pathlib.Path(to)
     to.mkdir(parents=True, exist_ok=True)
     written = []
     for fmt in formats:
         path = to / f"sweep_power_profile.{fmt}"
-        fig.savefig(path, dpi=120, bbox_inches="tight")
+        fig.savefig(path, dpi=100, bbox_inches="tight")
         written.append(path)
     plt.close(fig)
     return written
