@@ -273,19 +273,25 @@ def test_deck_warns_when_the_bed_was_settled_with_another_preset(tmp_path, prese
                           env=env_with_python())
     assert proc.returncode == 0, proc.stdout[-2000:]
     line = ("WARNING: the bed was settled with preset medium, this run uses hard: its "
-            "overlaps (up to ")
+            "overlaps are sized for medium")
     assert (line in proc.stdout) == warned, proc.stdout[-2000:]
     if warned:
         assert "(python3 -m sandswim.beds bed --preset hard)" in proc.stdout
-        # a bed whose info does not name its preset (an older bed tool's) is not checked
+        # not checked: a bed whose info does not name its preset (an older bed
+        # tool's), and an EDMD-made bed (no overlaps; its info has only the
+        # preset and the bed's numbers, not the settling's, as rung 5's beds)
         info = tmp_path / "data.bulk.lmp"
-        info.write_text("".join(ln for ln in info.read_text().splitlines(True)
-                                if "bed_preset" not in ln))
-        again = subprocess.run([str(LAUNCHER), "-in", path.name, "-var", "steps", "1",
-                                "-var", "potentials", str(SOURCE / "potentials"), "-log",
-                                "none"], cwd=tmp_path, capture_output=True, text=True,
-                               timeout=300, env=env_with_python())
-        assert again.returncode == 0 and "WARNING: the bed was settled" not in again.stdout
+        text = info.read_text()
+        for kept in ([ln for ln in text.splitlines(True) if "bed_preset" not in ln],
+                     [ln.replace("string medium", "string edmd") for ln in
+                      text.splitlines(True) if "bed_overlap" not in ln]):
+            info.write_text("".join(kept))
+            again = subprocess.run([str(LAUNCHER), "-in", path.name, "-var", "steps", "1",
+                                    "-var", "potentials", str(SOURCE / "potentials"), "-log",
+                                    "none"], cwd=tmp_path, capture_output=True, text=True,
+                                   timeout=300, env=env_with_python())
+            assert again.returncode == 0, again.stdout[-2000:]
+            assert "WARNING: the bed was settled" not in again.stdout
 
 
 @pytest.mark.parametrize("module", ["sandswim.scene", "sandswim.scene_deck"])

@@ -195,12 +195,13 @@ class Deck:
         return [
             "# a bed settled with another contact preset holds overlaps sized for that",
             "# preset: settle it with this one (python3 -m sandswim.beds ... --preset)",
-            "# (a bed given with -var bed whose info does not name its preset is not checked)",
+            "# (a bed given with -var bed whose info does not name its preset is not checked;",
+            "# an EDMD-made bed, bed_preset edmd, has no overlaps to burst)",
             'if "$(is_defined(variable,bed_preset))" then &',
-            '  """if "${bed_preset} != ${contacts}" then "print \'WARNING: the bed was settled '
-            'with preset ${bed_preset}, this run uses ${contacts}: its overlaps (up to '
-            '${bed_overlap_grain}) are sized for ${bed_preset}; a stiffer preset bursts them, a '
-            'softer one lets the bed sink. Settle the bed with ${contacts} (python3 -m '
+            '  """if "${bed_preset} != ${contacts} && ${bed_preset} != edmd" then "print '
+            '\'WARNING: the bed was settled with preset ${bed_preset}, this run uses '
+            '${contacts}: its overlaps are sized for ${bed_preset}; a stiffer preset bursts '
+            'them, a softer one lets the bed sink. Settle the bed with ${contacts} (python3 -m '
             'sandswim.beds bed --preset ${contacts})\'" """']
 
     def timing(self):
