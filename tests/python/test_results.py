@@ -9,9 +9,9 @@
   from their mean.  The tolerance is 2 SEM, the page's error bar at 2 sigma:
   a change to the engines or the analysis that moves a point by more than
   its seed-to-seed scatter fails here.
-* The claims block of ``docs/results.md`` is what ``sandswim sweep claims``
-  computes from the committed tables and traces now: the page cannot drift
-  from its numbers.
+* The claims blocks of ``docs/results.md`` (the quick and the sizes profile)
+  are what ``sandswim sweep claims`` computes from the committed tables and
+  traces now: the page cannot drift from its numbers.
 """
 
 import pathlib
@@ -68,13 +68,14 @@ def test_committed_point_reruns_inside_its_error_bar(tmp_path, engine, dplus, fr
             f"{want[key]:.6g} +- {want[key + '_sem']:.3g} (2 SEM {bar:.3g})")
 
 
-def test_results_page_claims_are_the_committed_tables_claims():
+@pytest.mark.parametrize("name", ["quick", "sizes"])
+def test_results_page_claims_are_the_committed_tables_claims(name):
     from sandswim.sweep import claims
-    profile = sweep.load_profile("quick")
-    text = claims.markdown(*claims.measure(profile, RESULTS),
-                           "python3 -m sandswim sweep claims --profile quick")
-    block = claims.page_block(PAGE, "quick")
-    assert block is not None, f"{PAGE} has no claims block for the quick profile"
+    profile = sweep.load_profile(name)
+    text = claims.markdown(*claims.measure(profile, RESULTS.parent / name),
+                           f"python3 -m sandswim sweep claims --profile {name}")
+    block = claims.page_block(PAGE, name)
+    assert block is not None, f"{PAGE} has no claims block for the {name} profile"
     assert block == text, ("docs/results.md's claims differ from the committed tables': "
-                           "rerun `build/sandswim sweep claims --profile quick --page "
-                           "docs/results.md`")
+                           f"rerun `build/sandswim sweep claims --profile {name} --out "
+                           f"results/sweep/{name} --page docs/results.md`")

@@ -58,7 +58,7 @@ def run_cli(args, **kw):
 
 
 def test_profiles_load_and_plan():
-    for name in ("quick", "paper"):
+    for name in ("quick", "paper", "sizes"):
         p = sweep.load_profile(name)
         pts = sweep.points(p)
         # one run per case x engine x D+ x F x seed (each list narrowed by the

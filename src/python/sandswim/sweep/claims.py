@@ -147,8 +147,9 @@ def claims(tables, low_f=0.1, traces=None):
     figure 4's {setting: trace path}.
 
     The sizes' scaling (dx ~ D+, W ~ S = D+^2) is the paper's estimate, not a
-    law: it agrees within 10 % of the ratio, and the exponent is given so that a
-    significant departure can be read."""
+    law: the exponent of D+ (a weighted fit over every size, on the mean over
+    the no-slip frequencies that all sizes ran) agrees within 2 standard
+    errors or 10 % of the estimate's exponent."""
     out = []
     bulk = curves(read_csv(tables["bulk"])) if "bulk" in tables else {}
     for (engine, dplus), c in sorted(bulk.items()):
@@ -248,36 +249,30 @@ def claims(tables, low_f=0.1, traces=None):
                             f"{name}: {_fmt(a)} for F < {0.5 * low_f:g}, {_fmt(b)} near 0.1 "
                             f"({rel:+.0%})",
                             "agrees" if abs(rel) < 0.15 else "differs", src))
-    # sizes: dx ~ D+, W ~ S
+    # sizes: dx ~ D+, W ~ S: the exponent of D+, fitted over every size on the
+    # frequencies that all sizes ran in the no-slip range
     by_engine = {}
     for (engine, dplus), c in bulk.items():
         by_engine.setdefault(engine, {})[dplus] = c
     for engine, sizes in sorted(by_engine.items()):
         if len(sizes) < 2:
             continue
-        d0, d1 = sorted(sizes)[:2]
-        common = sorted(set(sizes[d0]) & set(sizes[d1]))
+        ds = sorted(sizes)
+        common = sorted(set.intersection(*[set(sizes[d]) for d in ds]))
         low = [f for f in common if f <= low_f] or common
-        r_dx = [sizes[d1][f]["dx"] / sizes[d0][f]["dx"] for f in low]
-        r_w = [sizes[d1][f]["W"] / sizes[d0][f]["W"] for f in low]
-        m_dx, e_dx = np.mean(r_dx), np.std(r_dx, ddof=1) / math.sqrt(len(r_dx)) if len(r_dx) > 1 \
-            else float("nan")
-        m_w, e_w = np.mean(r_w), np.std(r_w, ddof=1) / math.sqrt(len(r_w)) if len(r_w) > 1 \
-            else float("nan")
-        src = f"bulk, {engine}, D+ = {d0:g} and {d1:g}, F <= {low_f:g}"
-        lr = math.log(d1 / d0)
-
-        def power(m, e):
-            """The exponent of D+ that a ratio m +- e means."""
-            return _fmt(math.log(m) / lr, e / m / lr)
-        out.append(("dx ∝ D+ across sizes", f"dx ratio {_fmt(m_dx, e_dx)} (D+ ratio {d1 / d0:g}): "
-                    f"dx ~ D+^{power(m_dx, e_dx)}",
-                    "agrees" if abs(m_dx - d1 / d0) <= max(2 * e_dx, 0.1 * d1 / d0) else "differs",
-                    src))
-        out.append(("W ∝ S across sizes", f"W ratio {_fmt(m_w, e_w)} (S ratio {(d1 / d0) ** 2:g}): "
-                    f"W ~ D+^{power(m_w, e_w)}",
-                    "agrees" if abs(m_w - (d1 / d0) ** 2) <= max(2 * e_w, 0.1 * (d1 / d0) ** 2)
-                    else "differs", src))
+        src = (f"bulk, {engine}, D+ = {', '.join(f'{d:g}' for d in ds)}, "
+               f"F = {', '.join(f'{f:g}' for f in low)}")
+        for key, name, want in (("dx", "dx ∝ D+ across sizes", 1.0),
+                                ("W", "W ∝ S across sizes", 2.0)):
+            m = np.array([np.mean([sizes[d][f][key] for f in low]) for d in ds])
+            e = np.array([math.sqrt(sum(sizes[d][f][key + "_sem"] ** 2 for f in low)) / len(low)
+                          for d in ds])
+            a, ae = loglog_slope(np.array(ds), m, e)
+            out.append((name, f"{key} ~ D+^{_fmt(a, ae)} (the paper's estimate: {want:g}; "
+                        f"{key} at D+ = {ds[0]:g}: {_fmt(m[0], e[0])}, at {ds[-1]:g}: "
+                        f"{_fmt(m[-1], e[-1])})",
+                        "agrees" if abs(a - want) <= max(2 * ae, 0.1 * want) else "differs",
+                        src))
     out += free_surface_claims(tables)
     out += trace_claims(traces or {})
     return out
@@ -308,9 +303,14 @@ def inputs(profile, folder):
 
 
 def measure(profile, folder):
-    """(rows, partial cases) of the claims on a results folder."""
+    """(rows, partial cases) of the claims on a results folder; a profile's
+    ``claims`` list keeps only the claims it was made for (the sizes profile:
+    the two size claims)."""
     tables, traces, partial = inputs(profile, folder)
-    return claims(tables, traces=traces), partial
+    rows = claims(tables, traces=traces)
+    if "claims" in profile:
+        rows = [r for r in rows if r[0] in profile["claims"]]
+    return rows, partial
 
 
 def markdown(rows, partial, command):
