@@ -49,21 +49,27 @@ def gas_data(path, n_side=16, spacing=1.3, speed=1.0, seed=7):
     return types
 
 
-DECK = """units lj
+# the decks' shared parts (format templates: {{ }} are LAMMPS' own braces)
+HEAD = """units lj
 dimension 2
 atom_style sphere
 atom_modify map array
 boundary p p p
 comm_modify vel yes
-read_data {data}
-include {potentials}/hard.lmp
+"""
+HARD_PAIR = """include {potentials}/hard.lmp
 pair_style granular
 pair_coeff * * hooke ${{kn_grain}} ${{tsuji_grain}} damping tsuji tangential linear_nohistory 0 0
-neighbor 0.3 bin
-neigh_modify every 1 delay 0 check yes
-fix nve all nve/sphere disc
+"""
+INTEGRATE = """fix nve all nve/sphere disc
 fix twod all enforce2d
-timestep {dt}
+"""
+
+
+DECK = HEAD + """read_data {data}
+""" + HARD_PAIR + """neighbor 0.3 bin
+neigh_modify every 1 delay 0 check yes
+""" + INTEGRATE + """timestep {dt}
 fix g all check/timestep/gran {n} {keywords}
 {extra}
 thermo_style custom step {columns}
@@ -166,13 +172,7 @@ def test_a_timestep_past_the_stability_limit_is_an_error_even_with_action_warn(t
 
 # ---- (b) an overlap too deep: the step, the atoms, the overlap ------------------------------------
 
-COLLISION = """units lj
-dimension 2
-atom_style sphere
-atom_modify map array
-boundary p p p
-comm_modify vel yes
-region box block 0 20 0 20 -0.5 0.5 units box
+COLLISION = HEAD + """region box block 0 20 0 20 -0.5 0.5 units box
 create_box 2 box
 create_atoms 2 single 9.5 10 0 units box
 create_atoms 2 single 10.5 10 0 units box
@@ -180,18 +180,13 @@ create_atoms 1 single 3 3 0 units box
 set type 1 diameter 1.15
 set type 2 diameter 0.85
 set group all density/disc 1.0
-include {potentials}/hard.lmp
-pair_style granular
-pair_coeff * * hooke ${{kn_grain}} ${{tsuji_grain}} damping tsuji tangential linear_nohistory 0 0
-neighbor 0.3 bin
+""" + HARD_PAIR + """neighbor 0.3 bin
 neigh_modify every 1 delay 0 check yes
 group a id 1
 group b id 2
 velocity a set {v} 0 0
 velocity b set -{v} 0 0
-fix nve all nve/sphere disc
-fix twod all enforce2d
-timestep ${{dt_preset}}
+""" + INTEGRATE + """timestep ${{dt_preset}}
 fix g all check/timestep/gran 1 {keywords}
 variable overlap equal 0.85-(x[2]-x[1])
 thermo_style custom step f_g[2] f_g[5] v_overlap f_g[6] f_g[7]
@@ -249,13 +244,7 @@ def test_an_impact_too_fast_for_the_preset_names_the_step_the_atoms_and_the_over
 
 # ---- (c) an atom too fast for the step -------------------------------------------------------------
 
-FAST = """units lj
-dimension 2
-atom_style sphere
-atom_modify map array
-boundary p p p
-comm_modify vel yes
-region box block 0 40 0 40 -0.5 0.5 units box
+FAST = HEAD + """region box block 0 40 0 40 -0.5 0.5 units box
 create_box 2 box
 create_atoms 1 single 5 5 0 units box
 create_atoms 1 single 5 20 0 units box
@@ -263,14 +252,9 @@ create_atoms 2 single 30 30 0 units box
 set type 1 diameter 1.15
 set type 2 diameter 0.85
 set group all density/disc 1.0
-include {potentials}/hard.lmp
-pair_style granular
-pair_coeff * * hooke ${{kn_grain}} ${{tsuji_grain}} damping tsuji tangential linear_nohistory 0 0
-group fast id 2
+""" + HARD_PAIR + """group fast id 2
 velocity fast set {v} 0 0
-fix nve all nve/sphere disc
-fix twod all enforce2d
-timestep ${{dt_preset}}
+""" + INTEGRATE + """timestep ${{dt_preset}}
 fix g all check/timestep/gran 5 {keywords}
 thermo_style custom step f_g[3] f_g[8] f_g[9]
 thermo_modify format float %.17g
@@ -307,13 +291,7 @@ def test_an_atom_too_fast_for_the_timestep_is_named_with_its_speed(tmp_path):
 # ---- the steps per contact of every type pair: the Hooke law of contact.h ----------------------------
 
 # two atoms of each type; the lightest of type 1 has d 1.0, of type 2 d 0.85
-PAIRS = """units lj
-dimension 2
-atom_style sphere
-atom_modify map array
-boundary p p p
-comm_modify vel yes
-region box block 0 20 0 20 -0.5 0.5 units box
+PAIRS = HEAD + """region box block 0 20 0 20 -0.5 0.5 units box
 create_box 2 box
 create_atoms 1 single 2 2 0 units box
 create_atoms 1 single 6 2 0 units box
@@ -325,9 +303,7 @@ set atom 3 diameter 0.9
 set atom 4 diameter 0.85
 set group all density/disc 1.0
 {pair}
-fix nve all nve/sphere disc
-fix twod all enforce2d
-timestep {dt}
+""" + INTEGRATE + """timestep {dt}
 fix g all check/timestep/gran 10 {keywords}
 thermo_style custom step f_g[1] f_g[4]
 thermo_modify format float %.17g

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 sandswim = pytest.importorskip("sandswim")
+from sandswim import beds  # noqa: E402
 from sandswim.crosscheck import drag, read_csv, settled  # noqa: E402
 
 # a small bed (12 x 8 sites, a disk of diameter 2.5) and schedule: about 4 s of CPU for
@@ -45,14 +46,9 @@ def test_bed_has_the_disk_and_no_overlaps(small):
     and the disk is the last atom, of the asked diameter, at rest."""
     bed = drag.read_bed(drag.bed_path(small))
     x, d = bed["positions"], bed["diameters"]
-    width = bed["box"][1] - bed["box"][0]
-    dx = x[:, None, :] - x[None, :, :]
-    dx[..., 0] -= width * np.round(dx[..., 0] / width)
-    gap = np.sqrt(np.sum(dx * dx, axis=-1)) - 0.5 * (d[:, None] + d[None, :])
-    np.fill_diagonal(gap, np.inf)
-    assert gap.min() > -1e-9
-    assert np.all(x[:, 1] + 0.5 * d <= bed["lid_height"] + 1e-9)
-    assert np.all(x[:, 1] - 0.5 * d >= -1e-9)
+    # the bed tool's brute-force measure (periodic x): grain-grain, floor, lid
+    worst = beds.overlaps(x, 0.5 * d, bed["box"][1] - bed["box"][0], bed["lid_height"])
+    assert max(worst) < 1e-9, worst
     assert bed["ids"][-1] == bed["disk_id"] and bed["types"][-1] == 2
     assert d[-1] == SMALL.diameter and np.all(bed["velocities"][-1] == 0.0)
     assert int(np.sum(bed["types"] == 2)) == 1

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 sandswim = pytest.importorskip("sandswim")
+from sandswim import beds  # noqa: E402
 from sandswim.crosscheck import read_csv, settled  # noqa: E402
 
 RHO_G = settled.LID_DENSITY * settled.GRAVITY          # 100: the paper's lid weight per width
@@ -53,14 +54,9 @@ def test_bed_is_a_hard_disk_bed_without_overlaps(small):
     above every disk (checked brute force from the file)."""
     bed = settled.read_bed(settled.bed_path(small))
     x, d = bed["positions"], bed["diameters"]
-    width = bed["box"][1] - bed["box"][0]
-    dx = x[:, None, :] - x[None, :, :]
-    dx[..., 0] -= width * np.round(dx[..., 0] / width)
-    gap = np.sqrt(np.sum(dx * dx, axis=-1)) - 0.5 * (d[:, None] + d[None, :])
-    np.fill_diagonal(gap, np.inf)
-    assert gap.min() > -1e-9
-    assert np.all(x[:, 1] + 0.5 * d <= bed["lid_height"] + 1e-9)
-    assert np.all(x[:, 1] - 0.5 * d >= -1e-9)
+    # the bed tool's brute-force measure (periodic x): grain-grain, floor, lid
+    worst = beds.overlaps(x, 0.5 * d, bed["box"][1] - bed["box"][0], bed["lid_height"])
+    assert max(worst) < 1e-9, worst
 
 
 def test_edmd_lid_pressure_is_the_lids_momentum_balance(small):

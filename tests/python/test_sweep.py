@@ -372,10 +372,13 @@ def test_drag_claim_tells_a_constant_drag_from_a_velocity_dependent_one(tmp_path
         got = {c: (num, v) for c, num, v, src in claims.claims({"bulk": path})}
         return got[name]
 
+    def slope(num):
+        return float(re.search(r"slope of log W_drag on log F (\S+) ± ", num).group(1))
+
     num, v = verdict(lambda f: 50.0)
-    assert v == "agrees" and "0 ± " in num.replace("-0 ", "0 ")
+    assert v == "agrees" and abs(slope(num)) < 1e-9
     num, v = verdict(lambda f: 50.0 * f ** 0.3)
-    assert v == "differs" and "0.3 ± " in num
+    assert v == "differs" and slope(num) == pytest.approx(0.3, rel=1e-3)
 
 
 def test_trace_claim_measures_the_inflating_power_ramp(tmp_path):
