@@ -348,7 +348,8 @@ void FixCheckTimestepGran::check_contact_times()
   }
   values[STEPS_PER_CONTACT] = found ? worst.steps : 0.0;
   values[DT_ADVISED] = found ? worst.dt_advised : 0.0;
-  if (!found) return;
+  // the message is made only when there is something to report
+  if (!found || !(worst.unstable() || worst.under_resolved())) return;
 
   const std::string contact = fmt::format("type {}-{} contact", wi, wj);
   const std::string masses = wi == wj

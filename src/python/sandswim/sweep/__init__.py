@@ -692,13 +692,13 @@ def write_result(profile, point, run_dir, strokes):
     void, top = stroke_void(by_frame, ids, strokes, frames, point.dplus, profile.get("void"))
     rows = [[s[c][i] for c in s.columns] + [dy[i], void[i], top[i]] for i in range(strokes)]
     path = pathlib.Path(run_dir) / RESULT
+    cpu, lost = cpu_seconds(run_dir)
     comments = [f"sandswim sweep result: profile {profile['name']}",
                 f"case {point.case}", f"engine {engine}", f"setting {point.engine}",
                 f"dplus {_text(point.dplus)}", f"frequency {_text(point.frequency)}",
                 f"seed {point.seed}", f"strokes {strokes}",
                 f"period {_text(s.params['period'])}",
-                f"cpu_seconds {cpu_seconds(run_dir)[0]!r}",
-                f"cpu_lost_sessions {cpu_seconds(run_dir)[1]}"]
+                f"cpu_seconds {cpu!r}", f"cpu_lost_sessions {lost}"]
     comments.append("dy: the swimmer midpoint's vertical drift over the stroke (dumps)")
     comments.append("void: the void area around the swimmer, mean over the stroke's frames "
                     f"(sandswim.packing; {dict(VOID_DEFAULTS, **profile.get('void', {}))})")
@@ -721,6 +721,15 @@ def refresh(profile, out=".", case=None, engines=None):
             meta, _ = read_result(f)
             done.append(write_result(profile, p, out / p.dir, int(meta["strokes"])))
     return done
+
+
+def require_observables(path, rows, fix):
+    """A result or table written by an older sandswim lacks a column: say which,
+    and what remakes it (``fix``, after `sandswim sweep refresh`)."""
+    lacking = [o for o in OBSERVABLES if rows and o not in rows[0]]
+    if lacking:
+        raise SweepError(f"{path} has no column {', '.join(lacking)}: it was written by an "
+                         f"older sandswim; `sandswim sweep refresh` {fix}")
 
 
 def read_result(path):
@@ -783,11 +792,7 @@ def gather(profile, out=".", case=None, engines=None, allow_missing=False):
                 missing.append(p.result)
                 continue
             meta, rows = read_result(f)
-            lacking = [o for o in OBSERVABLES if rows and o not in rows[0]]
-            if lacking:
-                raise SweepError(f"{f} has no column {', '.join(lacking)}: it was written by "
-                                 "an older sandswim; `sandswim sweep refresh` derives it again "
-                                 "from its run folder")
+            require_observables(f, rows, "derives it again from its run folder")
             key = (p.engine, p.dplus, p.frequency)
             groups.setdefault(key, []).append((p.seed, meta, rows[discard:]))
         if missing and not allow_missing:

@@ -64,12 +64,9 @@ def draw(table, to, case, formats=("png", "pdf")):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from . import OBSERVABLES, SweepError
+    from . import require_observables
     rows = read_csv(table)
-    lacking = [o for o in OBSERVABLES if rows and o not in rows[0]]
-    if lacking:
-        raise SweepError(f"{table} has no column {', '.join(lacking)}: it was gathered by an "
-                         "older sandswim; `sandswim sweep refresh` then `gather` make it anew")
+    require_observables(table, rows, "then `gather` make it anew")
     curves = _curves(rows)
     to = pathlib.Path(to)
     to.mkdir(parents=True, exist_ok=True)
@@ -157,9 +154,7 @@ def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.collections import EllipseCollection
-    from .. import beds
-    from ..edmd import read_dump
-    from . import Point, _dump_files, parse_setting, setting_name, swimmer_track
+    from . import Point, _dump_files, parse_setting, run_frames, setting_name, swimmer_track
     out, to = pathlib.Path(out), pathlib.Path(to)
     cases = [c for c in ("free_surface", "free_surface_deflate") if c in profile["cases"]]
     engine = engine or profile.get("engines_default", ["edmd"])[0]
@@ -173,12 +168,14 @@ def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=(
         point = Point(case, setting_name(profile, engine), float(dplus), float(f), int(s))
         run_dir = out / point.dir
         files = [g for g in _dump_files(run_dir, parse_setting(point.engine)[0]) if g.exists()]
-        if not files or not (run_dir / "result.csv").exists():
+        meta = read_csv_meta(run_dir / "result.csv")
+        if not files or not meta:
             raise RunsMissing(f"figure 5 needs the finished run {run_dir} (its dump and "
                               "result)")
-        frame = read_dump(files[-1])[-1]
-        info = beds.read_info(beds.info_path(out / point.bed(profile)))
-        ids = [int(info["swimmer_anterior"]), int(info["swimmer_posterior"])]
+        period = float(meta["period"])
+        # the dumps read once: the last frame and the track
+        _, ids, by_frame = run_frames(profile, point, run_dir, period)
+        frame = by_frame[max(by_frame)]
         d = 2.0 * frame["radius"]
         swim = np.isin(frame["id"], ids)
         colors = np.where(swim, "tab:red", "tan")
@@ -186,10 +183,8 @@ def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=(
                                             offsets=np.column_stack([frame["x"], frame["y"]]),
                                             transOffset=ax.transData, facecolors=colors,
                                             edgecolors="0.4", linewidths=0.2))
-        meta = read_csv_meta(run_dir / "result.csv")
-        period = float(meta["period"])
         track = swimmer_track(run_dir, parse_setting(point.engine)[0], ids, period,
-                              int(profile.get("frames", 1)))
+                              int(profile.get("frames", 1)), by_frame)
         ks = sorted(track)
         xs = np.array([track[k][0] for k in ks])
         ys = np.array([track[k][1] for k in ks])
