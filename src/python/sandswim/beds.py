@@ -456,13 +456,27 @@ def _settle(lmp, ngrains, max_time, lid, chunk=1.0, quiet_chunks=2):
                        f"lid speed {lid_v:.3g}")
 
 
+def mean_grain_area():
+    """pi/4 <d^2>, d uniform on [DMIN, DMAX]."""
+    return math.pi / 4.0 * (_PAPER["GRAIN_DIAMETER"] ** 2 + (DMAX - DMIN) ** 2 / 12.0)
+
+
+def grain_count(width, depth):
+    """The grains of a bed of this width and target depth: the packing guess
+    over the mean disk area pi/4 <d^2>, d uniform on [DMIN, DMAX].
+
+    Example:
+        >>> grain_count(160, 82)
+        13264
+    """
+    return int(round(PACKING_GUESS * width * depth / mean_grain_area()))
+
+
 def _lattice(spec):
     """The seeded initial lattice of a bed: (n, box, atoms); checks the spec."""
     check_spec(spec)
     rng = np.random.default_rng(spec.seed)
-    # mean disk area: pi/4 <d^2>, d uniform on [DMIN, DMAX]
-    area_per_grain = math.pi / 4.0 * (_PAPER["GRAIN_DIAMETER"] ** 2 + (DMAX - DMIN) ** 2 / 12.0)
-    n = int(round(PACKING_GUESS * spec.width * spec.depth / area_per_grain))
+    n = grain_count(spec.width, spec.depth)
     ncol = int(spec.width // SPACING)
     if ncol < 2:
         raise BedInputError([("width", spec.width)], f"holds fewer than 2 grains across "
@@ -472,7 +486,7 @@ def _lattice(spec):
                             f"make {n:.3g} grains, more than the tool's limit {MAX_GRAINS}")
     if n < 1:
         raise BedInputError([("depth", spec.depth)], f"holds no grain at {{width}} "
-                            f"{spec.width:g} (one grain per {area_per_grain / PACKING_GUESS:.3g} "
+                            f"{spec.width:g} (one grain per {mean_grain_area() / PACKING_GUESS:.3g} "
                             "of area)")
     nrow = int(math.ceil(n / ncol))
     dx = spec.width / ncol

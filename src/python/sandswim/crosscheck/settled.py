@@ -76,6 +76,7 @@ class Spec:
     columns: int = 32
     layers: int = 14
     seed: int = 1
+    spacing: float = 1.2               # the lattice's site spacing (edmd.lattice_bed)
     temperature: float = 0.1           # the lattice's initial velocities
     settle_chunk: float = 5.0
     settle_samples: int = 50
@@ -153,13 +154,17 @@ def _edmd_scene(**extra):
                 restitution_grain=RESTITUTION, tc=TC, **extra)
 
 
-def make_bed(path, spec=DEFAULT):
-    """Settle the EDMD bed and write it to ``path`` (see the module's text)."""
+def make_bed(path, spec=DEFAULT, progress=None):
+    """Settle the EDMD bed and write it to ``path`` (see the module's text).
+
+    ``progress``, if given, is called with one line of text per settling
+    chunk (time, mean lid height, its change, CPU seconds so far)."""
     from .. import datafile, edmd
-    lattice = edmd.lattice_bed(columns=spec.columns, layers=spec.layers, seed=spec.seed)
+    lattice = edmd.lattice_bed(columns=spec.columns, layers=spec.layers, spacing=spec.spacing,
+                               seed=spec.seed)
     sim = edmd.from_arrays(lattice, temperature=spec.temperature, seed=spec.seed,
                            **_edmd_scene())
-    history, previous = [], None
+    history, previous, cpu0 = [], None, time.process_time()
     while True:
         heights = []
         for _ in range(spec.settle_samples):
@@ -169,6 +174,10 @@ def make_bed(path, spec=DEFAULT):
         change = abs(mean - previous) if previous is not None else float("inf")
         history.append((sim.time, mean, change))
         previous = mean
+        if progress is not None:
+            progress(f"settling: t {sim.time:.4g}, mean lid height {mean:.6f}, change "
+                     f"{change:.3g} (tolerance {spec.settle_tol:g}), CPU "
+                     f"{time.process_time() - cpu0:.1f} s")
         if sim.time >= spec.settle_min_time - 1e-9 and change < spec.settle_tol:
             break
         if sim.time >= spec.settle_max_time - 1e-9:
@@ -189,7 +198,8 @@ def make_bed(path, spec=DEFAULT):
         comments=[f"lid_height {sim.lid_height!r}", f"lid_velocity {sim.lid_velocity!r}",
                   f"settled_at {sim.time!r}",
                   f"made by EDMD: lattice_bed columns {spec.columns} layers {spec.layers} "
-                  f"seed {spec.seed}, temperature {spec.temperature}, gravity {GRAVITY}, "
+                  + (f"spacing {spec.spacing!r} " if spec.spacing != DEFAULT.spacing else "")
+                  + f"seed {spec.seed}, temperature {spec.temperature}, gravity {GRAVITY}, "
                   f"lid_density {LID_DENSITY}, restitution_grain {RESTITUTION}, tc {TC}",
                   f"settled: chunk-mean lid height changed by < {spec.settle_tol} over "
                   f"{spec.settle_chunk} time units (after t >= {spec.settle_min_time})",

@@ -230,8 +230,9 @@ def bed_spec(profile, seed):
     return settled.Spec(columns=profile.columns, layers=profile.layers, seed=seed)
 
 
-def insert_swimmer(bed_file, out_file, dplus):
-    """Cut the swimmer into a settled hard-disk bed (see the module's text).
+def insert_swimmer(bed_file, out_file, dplus, depth_fraction=0.5):
+    """Cut the swimmer into a settled hard-disk bed (see the module's text), its
+    axis ``depth_fraction`` of the lid height below the lid (0.5: mid-height).
 
     Returns the info dict written to ``OUT_FILE.lmp``."""
     from .. import beds, datafile
@@ -241,7 +242,7 @@ def insert_swimmer(bed_file, out_file, dplus):
     box = list(bed["box"])
     width, lid = box[1] - box[0], bed["lid_height"]
     dminus, lminus, _ = stroke_shape(dplus)
-    xm, ym = box[0] + 0.5 * width, 0.5 * lid
+    xm, ym = box[0] + 0.5 * width, (1.0 - depth_fraction) * lid
     centres = np.array([[xm + 0.5 * lminus, ym], [xm - 0.5 * lminus, ym]])   # anterior, posterior
     sizes = np.array([dminus, dplus])
     keep = np.ones(len(d), bool)

@@ -159,6 +159,14 @@ def _check_profile(p, name):
             for v in scope.get(key, []):
                 if v not in p[key]:
                     bad(f"{where}.{key}", v, f"is not in the profile's {key} {p[key]}")
+    for where, scope in [("", p)] + [(w + ".", v) for w, v in scopes]:
+        for d, fs in scope.get("frequencies_by_dplus", {}).items():
+            key = f"{where}frequencies_by_dplus.{d}"
+            if not any(_text(v) == d for v in p["dplus"]):
+                bad(key, fs, f"names a D+ not in the profile's dplus {p['dplus']}")
+            for v in fs:
+                if v not in p["frequencies"]:
+                    bad(key, v, f"is not in the profile's frequencies {p['frequencies']}")
     if "trace" in p:
         tr = p["trace"]
         if tr.get("case") not in p["cases"]:
@@ -312,8 +320,26 @@ def points(profile, case=None, engines=None):
                 continue
             grid = {key: grid_values(profile, c, e, key) for key in GRID_KEYS}
             out += [Point(c, setting_name(profile, e), float(d), float(f), int(s))
-                    for d in grid["dplus"] for f in grid["frequencies"] for s in grid["seeds"]]
+                    for d in grid["dplus"] for f in grid["frequencies"] for s in grid["seeds"]
+                    if pair_allowed(profile, c, e, d, f)]
     return out
+
+
+def pair_allowed(profile, case, engine, dplus, frequency):
+    """False where a ``frequencies_by_dplus`` list (the profile's, the case's or
+    the engine's: ``{"20": [0.125, 0.25]}``) leaves this F out at this D+, so a
+    large swimmer can skip the slow, costly end of the grid.
+
+    Example:
+        >>> p = load_profile("paper_subset")
+        >>> pair_allowed(p, "bulk", "edmd", 20, 0.05), pair_allowed(p, "bulk", "edmd", 10, 0.05)
+        (False, True)
+    """
+    for scope in (profile, profile["cases"][case], profile["engines"][engine]):
+        allowed = scope.get("frequencies_by_dplus", {}).get(_text(dplus))
+        if allowed is not None and frequency not in allowed:
+            return False
+    return True
 
 
 GRID_KEYS = ("dplus", "frequencies", "seeds")
@@ -341,11 +367,20 @@ def grid_values(profile, case, engine, key):
 
 # ---- beds ---------------------------------------------------------------------
 
+BED_ENGINES = ("lammps", "edmd")
+
+
 def make_bed(profile, case, dplus, seed, out, preset=None):
     """The bed with a swimmer of the case at D+ (bed tool, ``docs/beds.md``),
-    settled with ``preset`` (default: the profile's ``bed_preset``)."""
+    settled with ``preset`` (default: the profile's ``bed_preset``).
+
+    A profile with ``"bed_engine": "edmd"`` settles its default beds (not a
+    DEM setting's own-preset bed) as hard disks instead: :func:`make_edmd_bed`.
+    """
     from .. import beds
     c = profile["cases"][case]
+    if preset is None and profile.get("bed_engine", "lammps") == "edmd":
+        return make_edmd_bed(profile, case, dplus, seed, out)
     lid = _case_scene(profile, case).lid
     out = pathlib.Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -358,6 +393,48 @@ def make_bed(profile, case, dplus, seed, out, preset=None):
     info = beds.read_info(beds.info_path(plain))
     surface = info["bed_surface"]
     return beds.insert_swimmer(plain, out, dplus=dplus, depth=c["swimmer_depth"] * surface)
+
+
+def make_edmd_bed(profile, case, dplus, seed, out, progress=None):
+    """A hard-disk bed with a swimmer of the case at D+, made by EDMD.
+
+    The cross-check's recipe (``sandswim.crosscheck.settled.make_bed``): a
+    seeded lattice of the bed tool's grain count for the case's width and
+    depth (packing guess ``beds.PACKING_GUESS``), dropped under the paper's
+    lid with TC t_c = 1e-3 and settled until the lid's chunk-mean height
+    changes by < 1e-4; then the swimmer is cut in at the case's
+    ``swimmer_depth`` below the lid by removing the grains that overlap it
+    (``sandswim.crosscheck.swimmer.insert_swimmer``).  No overlap anywhere,
+    so neither engine starts from stored elastic energy.  The case must
+    have a lid.
+    """
+    from .. import beds
+    from ..crosscheck import settled, swimmer
+    c = profile["cases"][case]
+    if not _case_scene(profile, case).lid:
+        raise SweepError(f"profile '{profile['name']}': bed_engine 'edmd' makes beds under "
+                         f"the lid; case {case!r} has a free surface")
+    out = pathlib.Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    plain = out.with_name(out.stem + "_plain.data")
+    width, depth = c["width_per_dplus"] * dplus, c["depth_per_dplus"] * dplus
+    n = beds.grain_count(width, depth)
+    columns = int(width // settled.DEFAULT.spacing)
+    spec = settled.Spec(columns=columns, layers=max(1, int(round(n / columns))), seed=int(seed),
+                        spacing=width / columns,
+                        settle_max_time=max(settled.DEFAULT.settle_max_time, 4.0 * depth))
+    if progress is None:
+        progress = lambda line: print(f"{out.name}: {line}", file=sys.stderr, flush=True)
+    if not plain.exists():
+        cpu = time.process_time()
+        settled.make_bed(plain, spec, progress=progress)
+        progress(f"settled {spec.columns * spec.layers} grains in "
+                 f"{time.process_time() - cpu:.1f} CPU s")
+    cpu = time.process_time()
+    info = swimmer.insert_swimmer(plain, out, dplus, depth_fraction=c["swimmer_depth"])
+    progress(f"swimmer cut in ({info['removed']} grains removed) in "
+             f"{time.process_time() - cpu:.1f} CPU s")
+    return info
 
 
 # ---- one run ------------------------------------------------------------------
