@@ -68,6 +68,7 @@ import numpy as np
 
 from . import _model
 from . import datafile as _datafile
+from . import lammps_deck as L
 from . import presets as _presets
 
 GRAIN_TYPE = 1
@@ -403,32 +404,23 @@ def _state(lmp):
 def _scene(lmp, data, preset_file, lid, lid_density, lid_height=None, lid_velocity=0.0,
            grains="all"):
     """read_data, the preset's contacts, gravity and walls (and the lid)."""
-    lmp.commands_string(f"""
-        dimension 2
-        units lj
-        atom_style sphere
-        atom_modify map array
-        boundary p fm p
-        comm_modify vel yes
-        read_data {data}
-        include {preset_file}
-        group grains type {GRAIN_TYPE}
-        group swimmer type {SWIMMER_TYPE}
-        compute bedke grains ke
-        pair_style granular
-        pair_coeff * * hooke ${{kn_grain}} ${{tsuji_grain}} damping tsuji tangential linear_nohistory 0 0
-        pair_coeff * {SWIMMER_TYPE} hooke ${{kn_swimmer}} 0.0 damping velocity tangential linear_nohistory 0 0
-        neighbor 0.3 bin
-        neigh_modify every 1 delay 0 check yes
-        fix integrate {grains} nve/sphere disc
-        fix twod all enforce2d
-        fix gravity all gravity {GRAVITY} vector 0 -1 0
-        fix bottom all wall/gran granular hooke ${{kn_wall}} 0.0 damping velocity tangential linear_nohistory 0 0 yplane 0.0 NULL
-        timestep ${{dt_preset}}
-    """)
+    lmp.commands_string(L.deck(
+        L.header(),
+        L.command("read_data", str(data)),
+        L.command("include", str(preset_file)),
+        L.command("group", "grains type", str(GRAIN_TYPE)),
+        L.command("group", "swimmer type", str(SWIMMER_TYPE)),
+        L.command("compute", "bedke grains ke"),
+        L.contact_law(),
+        L.elastic_pair(f"* {SWIMMER_TYPE}"),
+        L.neighbor(),
+        L.integrator(grains),
+        L.gravity(GRAVITY),
+        L.floor(),
+        L.command("timestep", "${dt_preset}")))
     if lid:
-        h = f" height {lid_height!r} velocity {lid_velocity!r}" if lid_height is not None else ""
-        lmp.command(f"fix lid all wall/lid kn ${{kn_wall}} density {lid_density}{h}")
+        h = {} if lid_height is None else dict(height=lid_height, velocity=lid_velocity)
+        lmp.commands_string(L.deck(L.lid(density=lid_density, **h)))
 
 
 def _settle(lmp, ngrains, max_time, lid, chunk=1.0, quiet_chunks=2):
@@ -528,13 +520,11 @@ def _settle_bed(spec, out, n, box, atoms, work):
     t_settle = _settle(lmp, n, spec.max_time, lid=False)
     if spec.lid:
         # lower the lid onto the settled grains, then let it compress the bed
-        lmp.command(f"fix lid all wall/lid kn ${{kn_wall}} density {spec.lid_density} "
-                    f"damp {spec.damp}")
+        lmp.commands_string(L.deck(L.lid(density=spec.lid_density, damp=spec.damp)))
         t_settle += _settle(lmp, n, spec.max_time, lid=True)
         lid_height = lmp.extract_fix("lid", 0, 1, 0)
         lmp.command("unfix lid")
-        lmp.command(f"fix lid all wall/lid kn ${{kn_wall}} density {spec.lid_density} "
-                    f"height {lid_height!r}")
+        lmp.commands_string(L.deck(L.lid(density=spec.lid_density, height=lid_height)))
     # the last stretch with the true dynamics only: no drag anywhere
     lmp.command("unfix drag")
     t_settle += _settle(lmp, n, spec.max_time, lid=spec.lid)
@@ -820,25 +810,23 @@ def _relax_swimmer(plan, work):
     lmp.command(f"fix drag grains viscous {damp}")
     if lid:
         lmp.command("unfix lid")
-        lmp.command(f"fix lid all wall/lid kn ${{kn_wall}} density {info['bed_lid_density']} "
-                    f"height {info['bed_lid_height']!r} damp {damp}")
+        lmp.commands_string(L.deck(L.lid(density=info["bed_lid_density"],
+                                         height=info["bed_lid_height"], damp=damp)))
     lmp.command(f"run {int(round(relax_time / dt))} post no")
     t = relax_time + _settle(lmp, ngrain, max_time, lid=lid)
     # release the disks: fix swimmer holds the initial shape (its stroke clock
     # never starts) while bed and swimmer find their common force balance
     lmp.command("unfix integrate")
-    lmp.command("pair_coeff * 2 hooke ${kn_swimmer} 0.0 damping velocity "
-                "tangential linear_nohistory 0 0 cutoff 0.5")
+    lmp.commands_string(L.deck(L.elastic_pair(f"* {SWIMMER_TYPE}", cutoff=0.5)))
     lmp.command(f"fix hold swimmer swimmer dplus {dplus!r} period 1.0 kn ${{kn_swimmer}} "
                 f"anterior {anterior} start 1.0e30")
-    lmp.command("fix integrate all nve/sphere disc")
+    lmp.command(L.integrator()[0])
     t += _settle(lmp, ngrain + 2, max_time, lid=lid)
     lmp.command("unfix drag")
     if lid:
         height = lmp.extract_fix("lid", 0, 1, 0)
         lmp.command("unfix lid")
-        lmp.command(f"fix lid all wall/lid kn ${{kn_wall}} density {info['bed_lid_density']} "
-                    f"height {height!r}")
+        lmp.commands_string(L.deck(L.lid(density=info["bed_lid_density"], height=height)))
     t += _settle(lmp, ngrain, max_time, lid=lid)
     tag, typ, xs, v, r, m = _state(lmp)
     lid_height = lmp.extract_fix("lid", 0, 1, 0) if lid else None

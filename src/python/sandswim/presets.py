@@ -40,6 +40,7 @@ import pathlib
 import sys
 
 from . import _model
+from .paths import potentials_dir, source_dir  # noqa: F401 (presets.source_dir: kept)
 
 # name -> grain-grain normal stiffness kn (force per overlap, LJ units with
 # grain diameter 1, area density 1, g = 1): three decades
@@ -55,23 +56,6 @@ STEPS_PER_CONTACT = 150
 # the lightest pair: two grains of the smallest diameter, 1.0 - 0.15
 SMALLEST_DIAMETER = _model.grain_diameter_min()
 LARGEST_DIAMETER = _model.grain_diameter_max()
-
-
-def source_dir():
-    """The sandswim source tree (for src/model and potentials/)."""
-    env = os.environ.get("SANDSWIM_SOURCE")
-    if env:
-        return pathlib.Path(env)
-    try:
-        from . import _paths
-        return pathlib.Path(_paths.SOURCE_DIR)
-    except ImportError:  # running from src/python without a build
-        return pathlib.Path(__file__).resolve().parents[3]
-
-
-def potentials_dir():
-    """Where the preset include files live: ``<source>/potentials``."""
-    return source_dir() / "potentials"
 
 
 def preset_path(name):
