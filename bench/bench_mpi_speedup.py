@@ -170,39 +170,22 @@ def parse_thermo_column(text, column):
 
 def deck(bed, variant, warmup, steps, potentials):
     """The deck of one variant (the lines of the scene deck, examples/bulk/in.bulk)."""
+    from sandswim import lammps_deck as L
     swimmer = variant == "swimmer"
-    lines = f"""# bench_mpi_speedup.py, variant {variant}
-units           lj
-dimension       2
-atom_style      sphere
-atom_modify     map array
-boundary        p fm p
-comm_modify     vel yes
-read_data       {bed}
-include         {bed}.lmp
-include         {potentials}/${{bed_preset}}.lmp
-group           grains type 1
-group           swimmer type 2
-{"" if swimmer else "delete_atoms    group swimmer"}
-pair_style      granular
-pair_coeff      * * hooke ${{kn_grain}} ${{tsuji_grain}} damping tsuji tangential linear_nohistory 0 0
-pair_coeff      * 2 hooke ${{kn_swimmer}} 0.0 damping velocity tangential linear_nohistory 0 0 cutoff 0.5
-neighbor        0.3 bin
-neigh_modify    every 1 delay 0 check yes
-variable        period equal ${{swimmer_dplus}}/(4.0*{FREQUENCY})
-timestep        ${{dt_preset}}
-"""
+    lines = L.deck(
+        f"# bench_mpi_speedup.py, variant {variant}", L.header(),
+        L.command("read_data", bed), L.command("include", f"{bed}.lmp"),
+        L.command("include", f"{potentials}/${{bed_preset}}.lmp"),
+        L.command("group", "grains type 1"), L.command("group", "swimmer type 2"),
+        "" if swimmer else L.command("delete_atoms", "group swimmer"),
+        L.contact_law(), L.elastic_pair("* 2", cutoff=0.5), L.neighbor(),
+        L.command("variable", f"period equal ${{swimmer_dplus}}/(4.0*{FREQUENCY})"),
+        L.command("timestep", "${dt_preset}"))
     if swimmer:
         lines += ("fix             sw swimmer swimmer dplus ${swimmer_dplus} period ${period} "
                   "kn ${kn_swimmer} anterior ${swimmer_anterior}\n")
-    lines += """fix             integrate all nve/sphere disc
-fix             twod all enforce2d
-fix             gravity all gravity 1 vector 0 -1 0
-fix             bottom all wall/gran granular hooke ${kn_wall} 0.0 damping velocity &
-                tangential linear_nohistory 0 0 yplane 0.0 NULL
-fix             lid all wall/lid kn ${kn_wall} density ${bed_lid_density} &
-                height ${bed_lid_height} velocity ${bed_lid_velocity}
-"""
+    lines += L.deck(L.integrator(), L.gravity(1), L.floor(),
+                    L.lid(height="${bed_lid_height}", velocity="${bed_lid_velocity}"))
     cols = "step time f_lid[1] ke" + (" f_sw[45]" if swimmer else "")
     lines += f"""thermo_style    custom {cols}
 thermo_modify   norm no

@@ -38,6 +38,7 @@ sys.path.insert(0, os.path.join(BUILD, "python"))
 import numpy as np  # noqa: E402
 
 import sandswim  # noqa: E402
+from sandswim import lammps_deck as L  # noqa: E402
 from sandswim import packing  # noqa: E402
 
 LX, LY = 140.0, 70.0
@@ -75,18 +76,9 @@ set type 2 density/disc 0.68
 group grains type 1
 velocity grains create 0.05 4928459 loop geom
 include {SOURCE}/potentials/medium.lmp
-pair_style granular
-pair_coeff * * hooke ${{kn_grain}} ${{tsuji_grain}} damping tsuji tangential linear_nohistory 0 0
-pair_coeff * 2 hooke ${{kn_swimmer}} 0.0 damping velocity tangential linear_nohistory 0 0 cutoff 0.5
-neighbor 0.3 bin
-neigh_modify every 1 delay 0 check yes
-timestep ${{dt_preset}}
+{L.deck(L.contact_law(), L.elastic_pair("* 2", cutoff=0.5), L.neighbor())}timestep ${{dt_preset}}
 fix sw swimmer swimmer dplus {DPLUS} period {PERIOD} kn ${{kn_swimmer}}
-fix integrate all nve/sphere disc
-fix twod all enforce2d
-fix walls all wall/gran granular hooke ${{kn_wall}} 0.0 damping velocity &
-    tangential linear_nohistory 0 0 yplane 0.0 {LY}
-compute pg all packing/grid {GRID}
+{L.deck(L.integrator(), L.floor(fix_id="walls", top=LY))}compute pg all packing/grid {GRID}
 thermo 1000000
 run 0
 """

@@ -34,6 +34,7 @@ BUILD = os.environ.get("SANDSWIM_BUILD",
 sys.path.insert(0, os.path.join(BUILD, "python"))
 
 import sandswim  # noqa: E402
+from sandswim import lammps_deck as L  # noqa: E402
 
 BOX = 100.0
 DPLUS = 10.0
@@ -69,21 +70,18 @@ set type 2 diameter {dminus}
 set type 2 density/disc 0.68
 group grains type 1
 velocity grains create 0.5 4928459 loop geom
-pair_style granular
-pair_coeff * * hooke 1.0e5 0.5 tangential linear_nohistory 0 0 damping tsuji
 """
+    lines += L.deck(L.contact_law(1.0e5, 0.5))
     if variant == "swimmer":
-        lines += ("pair_coeff * 2 hooke 1.0e5 0.5 tangential linear_nohistory 0 0 damping tsuji "
-                  "cutoff 1.0\n")
+        # (fix swimmer excludes these pairs: only the small cutoff matters)
+        lines += L.deck(L.elastic_pair("* 2", 1.0e5, cutoff=1.0))
     if variant == "bare":
         lines += "delete_atoms group swim\n"
     else:
         lines += f"fix sw swim swimmer dplus {DPLUS} period {PERIOD} kn 1.0e5\n"
     lines += f"""neighbor 0.2 bin
 neigh_modify every 1 delay 0 check yes
-fix nve all nve/sphere disc
-fix twod all enforce2d
-timestep {DT}
+{L.deck(L.integrator())}timestep {DT}
 thermo 0
 run 200
 """

@@ -124,11 +124,12 @@ def gravity(g, group="all"):
     return [command("fix", "gravity", group, "gravity", g, "vector 0 -1 0")]
 
 
-def floor(group="all", kn="${kn_wall}", fix_id="bottom"):
-    """The specular bottom wall at y = 0: an elastic Hooke wall, frictionless."""
+def floor(group="all", kn="${kn_wall}", fix_id="bottom", top=None):
+    """The specular bottom wall at y = 0: an elastic Hooke wall, frictionless
+    (and a second such wall at y = ``top``, if given)."""
     return [command("fix", fix_id, group, "wall/gran granular hooke", kn,
                     "0.0 damping velocity &"),
-            f"{'':<{COLUMN}}{NO_FRICTION} yplane 0.0 NULL"]
+            f"{'':<{COLUMN}}{NO_FRICTION} yplane 0.0 {'NULL' if top is None else value(top)}"]
 
 
 def lid(group="all", kn="${kn_wall}", density="${bed_lid_density}", height=None,

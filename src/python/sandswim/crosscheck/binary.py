@@ -44,6 +44,7 @@ import numpy as np
 from . import read_csv, write_csv
 from .runs import run_all
 from .. import _model, presets
+from .. import lammps_deck as L
 
 STEPS_PER_CONTACT = (20, 30, 50, 100, 150)
 CALIBRATIONS = ("none", "verlet", "phase_mean")
@@ -192,15 +193,10 @@ def measure(preset, dt, tsuji_input, pairs=PAIRS, speeds=SPEEDS, nphase=NPHASE):
     lmp = sandswim.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
     try:
         nrow = len(pairs) * len(speeds) * nphase
-        lmp.commands_string(f"""
-            dimension 2
-            units lj
-            atom_style sphere
-            atom_modify map array
-            boundary s s p
-            region box block -20 20 -5 {10 * nrow} -0.5 0.5
-            create_box 1 box
-        """)
+        lmp.commands_string(L.deck(
+            L.header(boundary="s s p", comm_vel=False),
+            L.command("region", "box block -20 20 -5", str(10 * nrow), "-0.5 0.5"),
+            "create_box 1 box"))
         cases, t_end, row = [], 0.0, 0
         for (d1, d2) in pairs:
             for v in speeds:
@@ -220,17 +216,10 @@ def measure(preset, dt, tsuji_input, pairs=PAIRS, speeds=SPEEDS, nphase=NPHASE):
         # long enough for the heaviest pair's contact to close, twice over
         meff_max = 0.5 * disk_mass(max(max(p) for p in pairs))
         t_end += 2.0 * math.pi * math.sqrt(meff_max / kn)
-        lmp.commands_string(f"""
-            comm_modify vel yes
-            pair_style granular
-            pair_coeff * * hooke {kn!r} {tsuji_input!r} damping tsuji tangential linear_nohistory 0 0
-            neighbor 0.5 bin
-            neigh_modify every 1 delay 0 check yes
-            fix nve all nve/sphere disc
-            fix 2d all enforce2d
-            timestep {dt!r}
-            run {int(math.ceil(t_end / dt)) + 10}
-        """)
+        lmp.commands_string(L.deck(
+            L.command("comm_modify", "vel yes"), L.contact_law(kn, tsuji_input),
+            L.neighbor(skin=0.5), L.integrator(), L.command("timestep", dt),
+            L.command("run", str(int(math.ceil(t_end / dt)) + 10))))
         n = lmp.extract_global("nlocal")
         tag = np.array(lmp.numpy.extract_atom("id", nelem=n))
         vel = np.array(lmp.numpy.extract_atom("v", nelem=n, dim=3))[np.argsort(tag)]

@@ -35,6 +35,7 @@ import numpy as np
 from . import read_csv, write_csv
 from .runs import run_all
 from .. import _model, presets
+from .. import lammps_deck as L
 
 E_GRAIN = 0.9
 PHI = 0.3
@@ -155,24 +156,10 @@ def run_dem(data, times, preset):
     lmp = sandswim.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
     out = []
     try:
-        lmp.commands_string(f"""
-            dimension 2
-            units lj
-            atom_style sphere
-            atom_modify map array
-            boundary p p p
-            read_data {data}
-            comm_modify vel yes
-            pair_style granular
-            pair_coeff * * hooke {kn!r} {tsuji!r} damping tsuji tangential linear_nohistory 0 0
-            neighbor 0.3 bin
-            neigh_modify every 1 delay 0 check yes
-            fix nve all nve/sphere disc
-            fix 2d all enforce2d
-            timestep {dt!r}
-            thermo 0
-            run 0
-        """)
+        lmp.commands_string(L.deck(
+            L.header(boundary="p p p"), L.command("read_data", str(data)),
+            L.contact_law(kn, tsuji), L.neighbor(), L.integrator(),
+            L.command("timestep", dt), "thermo 0", "run 0"))
         done = 0
         for s in steps:
             if s > done:

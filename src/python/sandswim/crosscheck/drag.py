@@ -58,6 +58,7 @@ from . import read_csv, write_csv
 from . import settled
 from .runs import run_all
 from .. import presets
+from .. import lammps_deck as L
 
 GRAVITY = settled.GRAVITY
 LID_DENSITY = settled.LID_DENSITY
@@ -195,14 +196,13 @@ def _dem_deck(bed, values, damp, hold_steps):
     contact with the grains, the bed held in x, the disk moved, its force."""
     return settled._dem_deck(
         bed, values, damp, grains="grains",
-        groups="        group grains type 1\n        group disk type 2",
-        pair_extra=(f"        pair_coeff 1 2 hooke {values['kn_swimmer']!r} 0.0 damping velocity &\n"
-                    "            tangential linear_nohistory 0 0"),
-        fixes_extra=(f"        fix hold grains momentum {hold_steps} linear 1 0 0\n"
-                     "        fix move disk move linear 0.0 0.0 0.0\n"
-                     "        compute drag disk reduce sum fx fy\n"
-                     "        compute xu disk property/atom xu\n"
-                     "        compute disk_x disk reduce sum c_xu"))
+        groups=[L.command("group", "grains type 1"), L.command("group", "disk type 2")],
+        pair_extra=L.elastic_pair("1 2", values["kn_swimmer"]),
+        fixes_extra=[L.command("fix", "hold grains momentum", hold_steps, "linear 1 0 0"),
+                     L.command("fix", "move disk move linear 0.0 0.0 0.0"),
+                     L.command("compute", "drag disk reduce sum fx fy"),
+                     L.command("compute", "xu disk property/atom xu"),
+                     L.command("compute", "disk_x disk reduce sum c_xu")])
 
 
 def _blocks_dem(bed, spec, speed, preset, log="none"):
@@ -217,14 +217,10 @@ def _blocks_dem(bed, spec, speed, preset, log="none"):
                                       hold))
         lmp.command(f"run {int(round(spec.relax / dt))} pre no post no")
         h, v = lmp.extract_fix("lid", 0, 1, 0), lmp.extract_fix("lid", 0, 1, 1)
-        lmp.commands_string(f"""
-            unfix lid
-            fix lid grains wall/lid kn {values['kn_wall']!r} density {LID_DENSITY!r} &
-                height {h!r} velocity {v!r}
-            unfix move
-            reset_timestep 0
-            fix move disk move linear {float(speed)!r} 0.0 0.0
-        """)    # (fix move after reset_timestep: it counts its time from its creation step)
+        lmp.commands_string(L.deck(
+            "unfix lid", L.lid("grains", values["kn_wall"], LID_DENSITY, height=h, velocity=v),
+            "unfix move", "reset_timestep 0",
+            L.command("fix", "move disk move linear", float(speed), "0.0 0.0")))    # (fix move after reset_timestep: it counts its time from its creation step)
         # (a full setup: the fixes and the timestep changed)
         lmp.command(f"run {int(round(spec.transient / speed / dt))} post no")
         yield "transient", None

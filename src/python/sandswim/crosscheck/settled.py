@@ -58,6 +58,7 @@ import numpy as np
 
 from . import read_csv, write_csv
 from .. import _model, presets
+from .. import lammps_deck as L
 
 PAPER = _model.PAPER
 LID_DENSITY = PAPER["LID_LINE_DENSITY"]
@@ -236,37 +237,27 @@ def _edmd_blocks(bed, spec):
                             phi=np.mean(phis, axis=0))
 
 
-def _dem_deck(bed, values, damp, grains="all", groups="", pair_extra="", fixes_extra=""):
+def _dem_deck(bed, values, damp, grains="all", groups=(), pair_extra=(), fixes_extra=()):
     """The DEM deck of a settled bed under the lid (rungs 3 and 4): the preset's
     pair law, the floor and the lid (damped by ``damp``) on the atoms ``grains``;
-    ``groups``, ``pair_extra`` and ``fixes_extra`` are a rung's own lines."""
-    return f"""
-        units lj
-        dimension 2
-        atom_style sphere
-        atom_modify map array
-        boundary p fm p
-        comm_modify vel yes
-        read_data {bed['path']}
-{groups}
-        pair_style granular
-        pair_coeff * * hooke {values['kn_grain']!r} {values['tsuji_grain']!r} damping tsuji &
-            tangential linear_nohistory 0 0
-{pair_extra}
-        neighbor 0.3 bin
-        neigh_modify every 1 delay 0 check yes
-        fix integrate {grains} nve/sphere disc
-        fix twod all enforce2d
-        fix gravity {grains} gravity {GRAVITY!r} vector 0 -1 0
-        fix bottom {grains} wall/gran granular hooke {values['kn_wall']!r} 0.0 damping velocity &
-            tangential linear_nohistory 0 0 yplane 0.0 NULL
-        fix lid {grains} wall/lid kn {values['kn_wall']!r} density {LID_DENSITY!r} &
-            height {bed['lid_height']!r} velocity 0.0 damp {damp!r}
-{fixes_extra}
-        timestep {values['dt_preset']!r}
-        thermo 0
-        run 0
-    """
+    ``groups``, ``pair_extra`` and ``fixes_extra`` are a rung's own lines
+    (built from :mod:`sandswim.lammps_deck`, as every deck of the package)."""
+    return L.deck(
+        L.header(),
+        L.command("read_data", str(bed["path"])),
+        list(groups),
+        L.contact_law(values["kn_grain"], values["tsuji_grain"]),
+        list(pair_extra),
+        L.neighbor(),
+        L.integrator(grains),
+        L.gravity(GRAVITY, grains),
+        L.floor(grains, values["kn_wall"]),
+        L.lid(grains, values["kn_wall"], LID_DENSITY, height=bed["lid_height"], velocity=0.0,
+              damp=damp),
+        list(fixes_extra),
+        L.command("timestep", values["dt_preset"]),
+        L.command("thermo", "0"),
+        L.command("run", "0"))
 
 
 def _dem_blocks(bed, spec, preset):
@@ -281,12 +272,9 @@ def _dem_blocks(bed, spec, preset):
         lmp.commands_string(_dem_deck(bed, values, DAMP_PER_SQRT_KN * math.sqrt(kn)))
         lmp.command(f"run {int(round(spec.relax_time / dt))} pre no post no")
         h, v = lmp.extract_fix("lid", 0, 1, 0), lmp.extract_fix("lid", 0, 1, 1)
-        lmp.commands_string(f"""
-            unfix lid
-            fix lid all wall/lid kn {values['kn_wall']!r} density {LID_DENSITY!r} &
-                height {h!r} velocity {v!r}
-            reset_timestep 0
-        """)
+        lmp.commands_string(L.deck("unfix lid", L.lid("all", values["kn_wall"], LID_DENSITY,
+                                                     height=h, velocity=v),
+                                   "reset_timestep 0"))
         yield "relaxed", None
         every = max(1, int(round(spec.block / spec.snapshots / dt)))
         lmp.command(f"fix avg all ave/time 1 {every} {every} f_lid[1] f_lid[4]")
