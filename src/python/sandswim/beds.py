@@ -361,11 +361,12 @@ def overlaps(x, r, width, lid_height=None):
     n = len(r)
     order = np.argsort(x[:, 0])
     xs, rs = x[order], r[order]
+    rmax = float(np.max(r)) if n else 0.0
     worst = 0.0
     for i in range(n):
         dx = xs[:, 0] - xs[i, 0]
         dx -= width * np.round(dx / width)
-        near = np.abs(dx) < 2 * DMAX + 10
+        near = np.abs(dx) < rs[i] + rmax   # any pair that can touch (swimmer disks too)
         near[i] = False
         dist = np.hypot(dx[near], xs[near, 1] - xs[i, 1])
         ov = rs[i] + rs[near] - dist
@@ -602,6 +603,9 @@ def _finish(out, work, preset, seed, width, tag, typ, x, v, r, lid_height, lid_v
 # ---------------------------------------------------------------------------
 
 # what swimmer needs from a bed's FILE.lmp (numbers unless said)
+# the bed_preset of a hard-disk bed made by EDMD (sandswim.crosscheck.settled): no
+# overlaps, so a swimmer is cut in without relaxing the bed (insert_swimmer)
+HARD_DISKS = "edmd"
 BED_INFO_KEYS = ("bed_preset", "bed_seed", "bed_lid", "bed_surface", "bed_lid_height",
                  "bed_lid_velocity", "bed_lid_density")
 
@@ -667,9 +671,10 @@ def load_bed(bed):
         if not isinstance(info[k], float) or not math.isfinite(info[k]):
             raise refuse(f"has an info file {ipath.name} with {k} {_value_text(info[k])}, "
                          "not a finite number")
-    if info["bed_preset"] not in _presets.ORDER:
+    if info["bed_preset"] not in _presets.ORDER + (HARD_DISKS,):
         raise refuse(f"has an info file {ipath.name} with bed_preset "
-                     f"{_value_text(info['bed_preset'])}, not one of {', '.join(_presets.ORDER)}")
+                     f"{_value_text(info['bed_preset'])}, not one of "
+                     f"{', '.join(_presets.ORDER + (HARD_DISKS,))}")
     if not info["bed_surface"] > 0.0:
         raise refuse(f"has an info file {ipath.name} with bed_surface "
                      f"{_value_text(info['bed_surface'])}, not positive")
@@ -680,7 +685,7 @@ def load_bed(bed):
 
 
 def _carve_plan(bed, out, dplus, depth, x, relax_time, max_time, damp, replace_swimmer,
-                overwrite_bed):
+                overwrite_bed, gap=0.0):
     """Check every argument of insert_swimmer and carve the swimmer in (no LAMMPS)."""
     dplus = _number("dplus", dplus)
     shape = _model.StrokeParams.paper(dplus, 1.0)    # D- and L0- from D+ (stroke.h)
@@ -743,7 +748,7 @@ def _carve_plan(bed, out, dplus, depth, x, relax_time, max_time, damp, replace_s
         dx = atoms["x"][:, 0] - centre[0]
         dx -= width * np.round(dx / width)
         dist = np.hypot(dx, atoms["x"][:, 1] - centre[1])
-        keep &= dist >= 0.5 * d + 0.5 * atoms["diameter"]
+        keep &= dist >= 0.5 * d + 0.5 * atoms["diameter"] + gap
     ngrain = int(keep.sum())
     if ngrain == 0:
         raise BedInputError([("dplus", dplus)], "leaves no grain in the bed")
@@ -761,11 +766,11 @@ def _carve_plan(bed, out, dplus, depth, x, relax_time, max_time, damp, replace_s
     return {"out": out, "box": box, "atoms": new, "info": info, "width": width, "lid": lid,
             "dplus": dplus, "dminus": dminus, "ngrain": ngrain, "anterior": anterior,
             "posterior": posterior, "relax_time": relax_time, "max_time": max_time,
-            "damp": damp}
+            "damp": damp, "removed": int((~keep).sum()), "gap": gap, "x": x, "y": y}
 
 
 def insert_swimmer(bed, out, dplus, depth, x=None, relax_time=20.0, max_time=400.0, damp=0.5,
-                   replace_swimmer=False, overwrite_bed=False, workdir=None):
+                   replace_swimmer=False, overwrite_bed=False, workdir=None, gap=0.0):
     """Carve a swimmer into a settled bed and relax the bed around it.
 
     The swimmer takes the paper's initial shape (L0-, D-, D+) = (2.5 D-, D+/2,
@@ -781,14 +786,44 @@ def insert_swimmer(bed, out, dplus, depth, x=None, relax_time=20.0, max_time=400
     may turn slightly while free; fix swimmer takes the swimming direction
     from the disks' positions when its clock starts.
 
+    A hard-disk bed (``bed_preset edmd``, made by EDMD:
+    ``sandswim.crosscheck.settled``) holds no overlaps and has no contact
+    preset to relax with: the swimmer is cut in, every grain closer than
+    ``gap`` to either disk removed and nothing else moved, so the bed stays
+    a valid hard-disk state (checked: no overlap anywhere) with the lid at
+    its height, at rest.
+
     Every argument is checked first (:class:`BedInputError`): a bed that
     already holds a swimmer is refused unless ``replace_swimmer`` (its disks
     are removed first), and OUT may be BED only with ``overwrite_bed``.
+    Either way OUT is written first and OUT.lmp last, its completion mark.
     """
     plan = _carve_plan(bed, out, dplus, depth, x, relax_time, max_time, damp, replace_swimmer,
-                       overwrite_bed)
+                       overwrite_bed, gap=_number("gap", gap, nonnegative=True))
     with _work_folder(plan["out"], workdir) as work:
+        if plan["info"]["bed_preset"] == HARD_DISKS:
+            return _cut_swimmer(plan, work)
         return _relax_swimmer(plan, work)
+
+
+def _cut_swimmer(plan, work):
+    """Write a hard-disk bed with the swimmer cut in (insert_swimmer's EDMD-bed part)."""
+    info, atoms, lid = plan["info"], plan["atoms"], plan["lid"]
+    r = 0.5 * atoms["diameter"]
+    worst = max(v for v in overlaps(atoms["x"][:, :2], r, plan["width"],
+                                    info["bed_lid_height"] if lid else None) if v is not None)
+    if worst > 0.0:
+        raise RuntimeError(f"the hard-disk bed {plan['out'].name} with the swimmer cut in overlaps "
+                       f"by {worst:.3g}: not a hard-disk state")
+    surface = info["bed_lid_height"] if lid else info["bed_surface"]
+    swimmer = {"anterior": plan["anterior"], "posterior": plan["posterior"],
+               "dplus": plan["dplus"], "dminus": plan["dminus"], "x": plan["x"],
+               "y": plan["y"], "depth": surface - plan["y"], "relax": 0.0}
+    out = _finish(plan["out"], work, HARD_DISKS, int(info["bed_seed"]), plan["width"],
+                  atoms["id"], atoms["type"], atoms["x"], atoms["v"], r,
+                  info["bed_lid_height"] if lid else None, 0.0, info["bed_lid_density"], 0.0,
+                  swimmer)
+    return dict(out, removed=plan["removed"], worst=-worst)
 
 
 def _relax_swimmer(plan, work):

@@ -145,7 +145,7 @@ def read_bed(path):
     system = datafile.read_data_file(path)
     for c in system["comments"]:
         key, _, value = c.partition(" ")
-        if key in ("lid_height", "settled_at"):
+        if key in ("lid_height", "lid_velocity", "settled_at"):
             system[key] = float(value)
     return system
 
@@ -208,7 +208,38 @@ def make_bed(path, spec=DEFAULT, progress=None):
                       f"{t:.4g} {h:.8f} {c:.2e}" for t, h, c in history),
                   f"worst overlap {worst!r}"])
     tmp.replace(path)
+    write_info(path)          # last: the bed tool's completion mark (beds.load_bed)
     return path
+
+
+def write_info(path):
+    """The bed tool's info file ``PATH.lmp`` of an EDMD-made bed (``bed_preset
+    edmd``: a hard-disk bed, which ``beds.insert_swimmer`` cuts a swimmer into),
+    from the bed's own comments; written whole, after the bed."""
+    from .. import beds
+    bed = read_bed(path)
+    x, d = np.array(bed["positions"], float), np.array(bed["diameters"], float)
+    box = list(bed["box"])
+    width, lid = box[1] - box[0], bed["lid_height"]
+    seed = 0.0
+    for c in bed["comments"]:
+        words = c.split()
+        if "seed" in words[:-1]:
+            seed = float(words[words.index("seed") + 1].rstrip(","))
+    worst = beds.overlaps(x, 0.5 * d, width, lid)
+    values = {"bed_preset": beds.HARD_DISKS, "bed_seed": seed, "bed_width": width,
+              "bed_ngrains": float(len(d)), "bed_surface": lid,
+              "bed_phi": float(np.sum(math.pi * d ** 2 / 4.0)) / (width * lid),
+              "bed_lid": 1.0, "bed_lid_height": lid,
+              "bed_lid_velocity": float(bed.get("lid_velocity", 0.0)),
+              "bed_lid_density": LID_DENSITY, "bed_overlap_grain": worst[0],
+              "bed_overlap_bottom": worst[1], "bed_overlap_lid": worst[2]}
+    final = beds.info_path(path)
+    tmp = final.with_name(final.name + ".tmp")
+    beds._write_info(path, values, [f"a hard-disk bed settled by EDMD under the lid "
+                                    f"(sandswim.crosscheck.settled), {len(d)} grains"], path=tmp)
+    tmp.replace(final)
+    return final
 
 
 def _edmd_blocks(bed, spec):

@@ -232,72 +232,19 @@ def bed_spec(profile, seed):
 
 def insert_swimmer(bed_file, out_file, dplus, depth_fraction=0.5):
     """Cut the swimmer into a settled hard-disk bed (see the module's text), its
-    axis ``depth_fraction`` of the lid height below the lid (0.5: mid-height).
+    axis ``depth_fraction`` of the lid height below the lid (0.5: mid-height):
+    the bed tool's own insertion (``beds.insert_swimmer``; an EDMD-made bed has
+    no overlaps, so the grains within ``GAP`` of a disk are removed and nothing
+    else moves).
 
-    Returns the info dict written to ``OUT_FILE.lmp``."""
-    from .. import beds, datafile
-    bed = settled.read_bed(bed_file)
-    x, d = np.array(bed["positions"], float), np.array(bed["diameters"], float)
-    v = np.array(bed["velocities"], float)
-    box = list(bed["box"])
-    width, lid = box[1] - box[0], bed["lid_height"]
-    dminus, lminus, _ = stroke_shape(dplus)
-    xm, ym = box[0] + 0.5 * width, (1.0 - depth_fraction) * lid
-    centres = np.array([[xm + 0.5 * lminus, ym], [xm - 0.5 * lminus, ym]])   # anterior, posterior
-    sizes = np.array([dminus, dplus])
-    keep = np.ones(len(d), bool)
-    for c, s in zip(centres, sizes):
-        dx = x[:, 0] - c[0]
-        dx -= width * np.round(dx / width)
-        gap = np.hypot(dx, x[:, 1] - c[1]) - 0.5 * (d + s)
-        keep &= gap > GAP
-    if 0.5 * dplus + GAP > min(ym, lid - ym):
-        raise ValueError(f"swimmer: D+ {dplus} does not fit under the lid at {lid}")
-    xs = np.vstack([x[keep], centres])
-    ds = np.concatenate([d[keep], sizes])
-    vs = np.vstack([v[keep], np.zeros((2, 2))])
-    n = len(ds)
-    types = np.array([1] * (n - 2) + [2, 2])
-    area = np.concatenate([np.ones(n - 2), [SWIMMER_DENSITY] * 2])
-    # hard-disk validity: every pair (brute force, periodic x), floor and lid
-    r = 0.5 * ds
-    ddx = xs[:, None, 0] - xs[None, :, 0]
-    ddx -= width * np.round(ddx / width)
-    sep = np.hypot(ddx, xs[:, None, 1] - xs[None, :, 1]) - (r[:, None] + r[None, :])
-    np.fill_diagonal(sep, np.inf)
-    worst = max(-float(sep.min()), float(np.max(r - xs[:, 1])),
-                float(np.max(xs[:, 1] + r - lid)))
-    if worst > 0.0:
-        raise RuntimeError(f"swimmer: the bed with the swimmer overlaps by {worst}")
-    removed = int(np.count_nonzero(~keep))
-    out_file = pathlib.Path(out_file)
-    tmp = out_file.with_name(out_file.name + f".tmp.{os.getpid()}")
-    datafile.write_data_file(
-        tmp, xs, ds, datafile.density_column(area, ds), box, velocities=vs, types=types,
-        title="sandswim crosscheck rung 5: a settled hard-disk bed with a swimmer cut in",
-        comments=[f"lid_height {lid!r}", "lid_velocity 0.0",
-                  f"bed {pathlib.Path(bed_file).name}: {len(d)} grains, settled at "
-                  f"t = {bed['settled_at']!r}",
-                  f"swimmer: D+ {dplus:g}, D- {dminus:g}, L0- {lminus:g}, axis at y {ym!r}, "
-                  f"midpoint x {xm!r}; {removed} grains closer than {GAP} removed",
-                  f"worst overlap {worst!r} (negative: a gap)"],
-        atom_types=2)
-    info = dict(preset="none", seed=float(bed.get("seed", 0.0)), width=width,
-                ngrains=n - 2, surface=lid, phi=float(np.sum(np.pi * r[:-2] ** 2)) / (width * lid),
-                lid=1.0, lid_height=lid, lid_velocity=0.0,
-                lid_density=PAPER["LID_LINE_DENSITY"])
-    values = {"bed_preset": "edmd", "bed_width": width, "bed_ngrains": n - 2,
-              "bed_phi": info["phi"], "bed_lid": 1.0, "bed_lid_height": lid,
-              "bed_lid_velocity": 0.0, "bed_lid_density": PAPER["LID_LINE_DENSITY"],
-              "swimmer_anterior": float(n - 1), "swimmer_posterior": float(n),
-              "swimmer_dplus": float(dplus), "swimmer_x": xm, "swimmer_y": ym,
-              "swimmer_depth": lid - ym}
-    beds._write_info(out_file, values, [
-        f"rung 5: {pathlib.Path(bed_file).name} with a swimmer cut in ({removed} grains "
-        f"removed), lid at the settled height, at rest"], path=str(tmp) + ".lmp")
-    os.replace(str(tmp) + ".lmp", beds.info_path(out_file))
-    os.replace(tmp, out_file)
-    return dict(values, removed=removed, worst=worst)
+    Returns the bed's info (``OUT_FILE.lmp``) with ``removed`` and ``worst``
+    (the worst overlap, negative: a gap)."""
+    from .. import beds
+    if not beds.info_path(bed_file).exists():       # a rung 3 bed made before its info
+        settled.write_info(bed_file)
+    lid = settled.read_bed(bed_file)["lid_height"]
+    return beds.insert_swimmer(bed_file, out_file, dplus=dplus, depth=depth_fraction * lid,
+                               gap=GAP)
 
 
 def make_bed(out, profile, seed):

@@ -432,6 +432,7 @@ def make_edmd_bed(profile, case, dplus, seed, out, progress=None):
                  f"{time.process_time() - cpu:.1f} CPU s")
     cpu = time.process_time()
     info = swimmer.insert_swimmer(plain, out, dplus, depth_fraction=c["swimmer_depth"])
+    # (beds.insert_swimmer: the bed tool's one insertion, which cuts into a hard-disk bed)
     progress(f"swimmer cut in ({info['removed']} grains removed) in "
              f"{time.process_time() - cpu:.1f} CPU s")
     return info
