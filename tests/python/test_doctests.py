@@ -10,8 +10,11 @@ import pytest
 
 sandswim = pytest.importorskip("sandswim")
 
-MODULES = sorted(["sandswim"] + [f"sandswim.{m.name}" for m in
-                                 pkgutil.iter_modules(sandswim.__path__)])
+# every module, those of the subpackages (scene, sweep, crosscheck) included;
+# __main__ modules run their command line on import and are left out
+MODULES = sorted(["sandswim"] + [m.name for m in
+                                 pkgutil.walk_packages(sandswim.__path__, "sandswim.")
+                                 if not m.name.endswith("__main__")])
 
 
 def test_every_module_is_collected():

@@ -36,6 +36,7 @@ from . import read_csv, write_csv
 from .runs import run_all
 from .. import _model, presets
 from .. import lammps_deck as L
+from ..stats import mean_sem as _mean_sem
 
 E_GRAIN = 0.9
 PHI = 0.3
@@ -310,12 +311,6 @@ def enskog_frequency(T=T0, phi=PHI, d=1.0):
 T0_COLUMNS = ("engine", "kn", "t_c", "t_c_omega_E", "seeds", "t0_fit", "t0_fit_sem",
               "t0_fit_from_E", "t0_fit_from_E_sem", "ratio_to_edmd", "ratio_to_edmd_sem",
               "ratio_to_kinetic_theory", "ratio_to_kinetic_theory_sem")
-
-
-def _mean_sem(x):
-    x = np.asarray(x, float)
-    return float(x.mean()), (float(x.std(ddof=1) / math.sqrt(len(x))) if len(x) > 1 else
-                             float("nan"))
 
 
 def gather_t0(out, dem_presets=DEM_PRESETS, seeds=SEEDS):

@@ -59,6 +59,7 @@ import numpy as np
 from . import read_csv, write_csv
 from .. import _model, presets
 from .. import lammps_deck as L
+from ..stats import mean_sem  # noqa: F401 (settled.mean_sem)
 
 PAPER = _model.PAPER
 LID_DENSITY = PAPER["LID_LINE_DENSITY"]
@@ -383,13 +384,6 @@ def run_one(out, engine, spec=DEFAULT, tick=None):
         "phi_A_B: disk area cut by the bin [A, B) / bin area (overlaps counted twice); "
         f"phi_bulk: the slab [{WALL_MARGIN}, lid - {WALL_MARGIN}]"])
     return path, True
-
-
-def mean_sem(x):
-    """Mean and standard error of the mean (NaN for fewer than two values)."""
-    x = np.asarray(x, float)
-    sem = float(x.std(ddof=1) / math.sqrt(len(x))) if len(x) > 1 else float("nan")
-    return float(x.mean()), sem
 
 
 def read_run(path):

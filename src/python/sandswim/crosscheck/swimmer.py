@@ -62,6 +62,7 @@ import numpy as np
 from . import read_csv, write_csv, atomic_file
 from . import settled
 from .. import _model, presets
+from ..stats import mean_sem
 
 PAPER = _model.PAPER
 GAP = 0.02                 # grains closer than this to a swimmer disk's surface are removed
@@ -446,15 +447,6 @@ def read_run(path):
 # ---------------------------------------------------------------------------
 # the tables
 # ---------------------------------------------------------------------------
-
-def mean_sem(x):
-    """Mean and SEM (NaN SEM for fewer than two values)."""
-    x = np.asarray(x, float)
-    if len(x) == 0:
-        return math.nan, math.nan
-    sem = float(x.std(ddof=1) / math.sqrt(len(x))) if len(x) > 1 else math.nan
-    return float(x.mean()), sem
-
 
 TABLE_KEYS = ("setting", "engine", "preset", "dt_factor", "kn", "dt", "tc", "timescale",
               "frequency", "lid", "seeds", "strokes_used")

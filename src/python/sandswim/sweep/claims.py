@@ -38,11 +38,12 @@ def _arrays(curve, key):
 def loglog_slope(f, y, e):
     """Weighted least-squares slope of log y against log f, and its standard error.
 
-    Example:
+    Example (an exact power law with 1 % SEMs: no scatter, so the error is the
+    SEMs', 0.01 / sqrt(sum (log f - mean)^2) = 0.0102):
         >>> s, err = loglog_slope(np.array([1., 2., 4.]), np.array([3., 6., 12.]),
         ...                       np.array([.03, .06, .12]))
-        >>> round(s, 9), err < 1e-6
-        (1.0, True)
+        >>> round(s, 9), round(err, 4)
+        (1.0, 0.0102)
     """
     ok = (y > 0) & np.isfinite(e)
     x, ly = np.log(f[ok]), np.log(y[ok])

@@ -1,0 +1,138 @@
+"""One run of a sweep: its scene (the case's example scene on the run's bed and
+stroke), the engine run and resumed from its restart files, its result.
+"""
+
+import os
+import pathlib
+import re
+import resource
+import subprocess
+import sys
+import time
+
+from .profile import NAME, SweepError, _case_scene, engine_ranks, parse_setting
+from .results import _completed, _stroke_file, write_result
+
+
+def run_scene(profile, point, run_dir, strokes):
+    """The run's scene: the case's example scene on the run's bed and stroke."""
+    from ..scene import Scene
+    run_dir = pathlib.Path(run_dir)
+    base = _case_scene(profile, point.case)
+    scene = Scene.from_text(base.to_text(), name=NAME, base=run_dir,
+                            source=f"{base.source} (sweep)")
+    bed = pathlib.Path(point.bed(profile)).resolve()
+    engine, setting = parse_setting(point.engine)
+    scene.set("data", os.path.relpath(bed, run_dir.resolve()))
+    scene.set("bed_info", os.path.relpath(str(bed) + ".lmp", run_dir.resolve()))
+    scene.unset("period")
+    scene.set("frequency", point.frequency)
+    scene.set("run_strokes", strokes)
+    scene.set("image", False)
+    scene.set("frames", profile.get("frames", 1))
+    scene.set("strokes", "strokes.txt")
+    scene.set("dump", "dump.run.lammpstrj")
+    scene.set("restart_every", 1)
+    scene.set("checkpoint", "restart")
+    for key, value in profile["cases"][point.case].get("set", {}).items():
+        scene.set(key, value)
+    if engine == "edmd":
+        scene.set("tc", setting["tc"])
+    else:
+        scene.set("preset", setting["preset"])
+    return scene
+
+
+def _latest_restart(run_dir):
+    """The LAMMPS restart file restart.<step> with the largest step, or None."""
+    best = None
+    for f in pathlib.Path(run_dir).glob("restart.*"):
+        m = re.fullmatch(r"restart\.(\d+)", f.name)
+        if m and (best is None or int(m.group(1)) > best[0]):
+            best = (int(m.group(1)), f)
+    return best[1] if best else None
+
+
+def _edmd_end_time(scene):
+    for line in scene.edmd_scene().splitlines():
+        words = line.split("#")[0].split()
+        if len(words) == 2 and words[0] == "run_time":
+            return float(words[1])
+    raise SweepError("the EDMD scene has no run_time")
+
+
+def run_point(profile, point, out=".", ranks=None, progress=True, launcher="mpirun"):
+    """Run one point (resuming it where it stopped) and write its result file.
+
+    Returns the result's path.  Raises :class:`SweepError` when the engine
+    fails (its log is named) or stops short of the strokes asked for.
+    """
+    out = pathlib.Path(out)
+    run_dir = out / point.dir
+    run_dir.mkdir(parents=True, exist_ok=True)
+    strokes = int(profile["strokes"])
+    engine, setting = parse_setting(point.engine)
+    cwd = pathlib.Path.cwd()
+    os.chdir(out)                       # bed paths are relative to the output folder
+    try:
+        scene = run_scene(profile, point, point.dir, strokes)
+        scene.to_file(point.dir / f"{NAME}.scene")
+    finally:
+        os.chdir(cwd)
+    scene.base = run_dir
+    strokes_path = _stroke_file(run_dir, engine)
+    if ranks is None:
+        ranks = engine_ranks(profile, point.engine)
+    args, session = [], time.strftime("%Y%m%d-%H%M%S")
+    if engine == "lammps":
+        restart = _latest_restart(run_dir)
+        if restart is not None:
+            args += ["-var", "resume", restart.name]
+        args += ["-var", "strokes", str(strokes), "-log", f"log.{session}.lammps",
+                 "-screen", "none"]
+    else:
+        ckpt = run_dir / "restart.edmd"
+        if ckpt.exists():
+            args += ["--resume", ckpt.name, "--run-time", repr(_edmd_end_time(scene))]
+        args += ["--quiet"]
+    argv, cwd = scene.command(engine, 1, args)
+    if engine == "lammps" and ranks > 1:
+        argv = [launcher, "-np", str(ranks), *argv]
+    log = run_dir / f"engine.{session}.log"
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.monotonic()
+    with open(log, "w") as fh:
+        proc = subprocess.Popen(argv, cwd=cwd, stdout=fh, stderr=subprocess.STDOUT)
+        _watch(proc, strokes_path, strokes, f"{point.dir}", progress)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    with open(run_dir / "cpu_seconds.txt", "a") as fh:
+        fh.write(f"{session} {cpu!r} {time.monotonic() - start!r} rc {proc.returncode}\n")
+    if proc.returncode != 0:
+        raise SweepError(f"{point.dir}: {engine} stopped with exit {proc.returncode}; "
+                         f"see {log}")
+    done = _completed(strokes_path)
+    if done < strokes:
+        raise SweepError(f"{point.dir}: {engine} finished with {done} of {strokes} strokes; "
+                         f"see {log}")
+    return write_result(profile, point, run_dir, strokes)
+
+
+def _watch(proc, strokes_path, total, label, progress):
+    """Wait for the engine; a live line: stroke k of n and the time remaining."""
+    bar = None
+    if progress:
+        try:
+            from tqdm import tqdm
+            bar = tqdm(total=total, desc=label, unit="stroke", file=sys.stderr,
+                       initial=min(_completed(strokes_path), total), mininterval=1.0)
+        except ImportError:
+            bar = None
+    while proc.poll() is None:
+        time.sleep(2.0)
+        if bar is not None:
+            k = min(_completed(strokes_path), total)
+            if k > bar.n:
+                bar.update(k - bar.n)
+    if bar is not None:
+        bar.close()

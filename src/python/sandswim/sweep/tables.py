@@ -1,0 +1,85 @@
+"""A sweep's tables: mean +- SEM per engine setting, D+ and F over the runs'
+results (``gather``), and results derived again from their run folders
+(``refresh``).
+"""
+
+import pathlib
+
+from .results import OBSERVABLES, read_result, require_observables, write_result
+from .profile import SweepError, points
+from ..stats import seed_mean_sem
+
+
+def refresh(profile, out=".", case=None, engines=None):
+    """Derive every finished run's result file again from its run folder (the
+    stroke file and the dumps), running no engine: after the analysis changed
+    (the void's ruler, the drift).  The strokes kept are the result's own, so a
+    refreshed result holds the same stroke rows.  Returns the files rewritten."""
+    out = pathlib.Path(out)
+    done = []
+    for p in points(profile, case, engines):
+        f = out / p.result
+        if f.exists():
+            meta, _ = read_result(f)
+            done.append(write_result(profile, p, out / p.dir, int(meta["strokes"])))
+    return done
+
+
+def gather(profile, out=".", case=None, engines=None, allow_missing=False):
+    """The case's table (``tables/CASE.csv``): mean +- SEM per engine, D+ and F.
+
+    The first ``discard`` strokes of each run are dropped (the transient).
+    Missing runs are an error unless ``allow_missing`` (then the table says
+    which are missing and is named ``CASE.partial.csv``).
+    """
+    from ..crosscheck import write_csv
+    out = pathlib.Path(out)
+    discard = int(profile.get("discard", 0))
+    paths = {}
+    for c in ([case] if case else list(profile["cases"])):
+        groups, missing = {}, []
+        for p in points(profile, c, engines):
+            f = out / p.result
+            if not f.exists():
+                missing.append(p.result)
+                continue
+            meta, rows = read_result(f)
+            require_observables(f, rows, "derives it again from its run folder")
+            key = (p.engine, p.dplus, p.frequency)
+            groups.setdefault(key, []).append((p.seed, meta, rows[discard:]))
+        if missing and not allow_missing:
+            raise SweepError(f"{len(missing)} runs of case {c} have no result yet, e.g. "
+                             f"{missing[0]}")
+        header = ["engine", "dplus", "F", "period", "seeds", "strokes", "sem_over",
+                  "cpu_seconds", "cpu_lost_sessions"]
+        for o in OBSERVABLES:
+            header += [o, f"{o}_sem"]
+        table = []
+        for (engine, dplus, f), runs in sorted(groups.items()):
+            meta = runs[0][1]
+            row = [engine, dplus, f, float(meta["period"]), len(runs),
+                   sum(len(r) for _, _, r in runs), None,
+                   sum(float(m["cpu_seconds"]) for _, m, _ in runs),
+                   sum(int(m.get("cpu_lost_sessions", 0)) for _, m, _ in runs)]
+            for o in OBSERVABLES:
+                m, e, over = seed_mean_sem([[r[o] for r in rows] for _, _, rows in runs])
+                row[6] = over
+                row += [m, e]
+            table.append(row)
+        name = f"{c}.partial.csv" if missing else f"{c}.csv"
+        comments = [f"sandswim sweep table: profile {profile['name']}, case {c}",
+                    f"mean +- SEM over strokes {discard + 1}..{profile['strokes']} of each run; "
+                    "sem_over: seeds (SEM of the seeds' means) or strokes (one seed)",
+                    "V = dx / (4T), E = S dx / W (S = the swimmer's largest area), F = D+/4T",
+                    "cpu_seconds: the runs' engine CPU, a lower bound where cpu_lost_sessions "
+                    "> 0 (sessions killed before they recorded theirs)"]
+        if missing:
+            comments.append(f"PARTIAL: {len(missing)} runs missing: " + " ".join(missing))
+        target = out / "tables" / name
+        write_csv(target, header, table, comments)
+        if not missing:
+            stale = out / "tables" / f"{c}.partial.csv"
+            if stale.exists():
+                stale.unlink()
+        paths[c] = target
+    return paths
