@@ -30,6 +30,7 @@ import numpy as np
 from . import _edmd
 from .datafile import density_column, read_data_file, write_data_file
 from .strokes import read_strokes
+from .dumps import read_dump  # noqa: F401 (its home is sandswim.dumps)
 
 Engine = _edmd.Engine
 InputError = _edmd.InputError
@@ -121,47 +122,6 @@ def _scene(keys):
             value = repr(value)
         out[key] = str(value)
     return out
-
-
-def read_dump(path):
-    """Read a LAMMPS-style text dump (either engine) as a list of frames.
-
-    Each frame is a dict with ``time`` (None if absent), ``step``, ``box``
-    ((xlo, xhi), (ylo, yhi), (zlo, zhi)) and one numpy array per column.
-    """
-    frames = []
-    with open(path) as f:
-        lines = f.read().splitlines()
-    i = 0
-    while i < len(lines):
-        frame = {"time": None}
-        while i < len(lines) and lines[i].startswith("ITEM:"):
-            item = lines[i][5:].strip()
-            if item == "TIME":
-                frame["time"] = float(lines[i + 1])
-                i += 2
-            elif item == "TIMESTEP":
-                frame["step"] = int(lines[i + 1])
-                i += 2
-            elif item == "NUMBER OF ATOMS":
-                n = int(lines[i + 1])
-                i += 2
-            elif item.startswith("BOX BOUNDS"):
-                frame["box"] = tuple(tuple(float(v) for v in lines[i + 1 + k].split()[:2])
-                                     for k in range(3))
-                i += 4
-            elif item.startswith("ATOMS"):
-                names = item.split()[1:]
-                block = np.array([[float(w) for w in lines[i + 1 + k].split()]
-                                  for k in range(n)], float).reshape(n, len(names))
-                for k, name in enumerate(names):
-                    frame[name] = block[:, k]
-                i += 1 + n
-                break
-            else:
-                raise ValueError(f"{path}: unknown dump item '{item}'")
-        frames.append(frame)
-    return frames
 
 
 def run_cli(scene_path, *args, check=True, timeout=600):

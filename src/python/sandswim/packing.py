@@ -6,7 +6,7 @@ the exact deposit of each disk's area on the grid's cells, the Gaussian
 smoothing by FFT (FFTW, mirrored at walls) and the void measures.  This
 module reads the dumps of both engines (LAMMPS ``dump custom`` with the
 columns ``id type radius x y``; the EDMD engine's dumps) with the one dump
-reader :func:`sandswim.edmd.read_dump`.  See docs/packing.md.
+reader :func:`sandswim.dumps.read_dump`.  See docs/packing.md.
 
     >>> import numpy as np
     >>> from sandswim import packing
@@ -72,7 +72,7 @@ def _group(frame, group):
 def field_of_frame(frame, field, group=None, ybounds=None):
     """Deposit a frame's disks onto ``field`` (cleared first) and smooth it.
 
-    ``frame``: a dict of :func:`sandswim.edmd.read_dump` (``box``, ``x``,
+    ``frame``: a dict of :func:`sandswim.dumps.read_dump` (``box``, ``x``,
     ``y``, ``radius``).  ``group``: a boolean mask (or a function of the
     frame giving one) of the atoms to deposit (default: all, as ``compute
     packing/grid`` with group ``all``).  ``ybounds``: (lo, hi) of the grid in
@@ -169,7 +169,7 @@ def measure_dump(path, nx, ny, sigma, threshold, radius, nshell=1, nprofile=64, 
     boundary (walls or periodic) is the dump's BOX BOUNDS flag.
     ``frames``: a slice or list of frame indices (default all).
     """
-    from .edmd import read_dump
+    from .dumps import read_dump
     flags = box_flags(path)
     all_frames = read_dump(path)
     if frames is not None:

@@ -7,6 +7,8 @@ import re
 
 import numpy as np
 
+from ..dumps import read_dump, read_dump_complete
+
 
 
 def _dump_files(run_dir, engine):
@@ -19,14 +21,13 @@ def _dump_files(run_dir, engine):
 
 
 def dump_frames(run_dir, engine, phase_time, frames):
-    """{frame number: frame} of the run's dumps (:func:`sandswim.edmd.read_dump` frames).
+    """{frame number: frame} of the run's dumps (:func:`sandswim.dumps.read_dump` frames).
 
     Frame k is at time k T/frames (the decks and EDMD dump once every
     T/frames; LAMMPS' steps are turned into frame numbers by the frame
     spacing, EDMD's times by T/frames).  A resumed LAMMPS run's dump is a
     file of its own; a frame written twice (the restart step) is one frame.
     """
-    from ..edmd import read_dump
     out, spacing = {}, None
     for path in _dump_files(run_dir, engine):
         if not path.exists():
@@ -120,19 +121,6 @@ def stroke_void(by_frame, ids, strokes, frames, dplus, settings=None):
         void.append(float(np.mean([m["void_area"] for m in ms])) if whole else float("nan"))
         top.append(float(np.mean([m["top"] for m in ms])) if whole else float("nan"))
     return void, top
-
-
-def read_dump_complete(path):
-    """The whole frames of a dump that a killed run left with a torn last frame."""
-    from ..edmd import read_dump
-    text = pathlib.Path(path).read_text()
-    cut = text.rfind("ITEM: TIMESTEP") if "ITEM: TIME\n" not in text else text.rfind("ITEM: TIME\n")
-    tmp = pathlib.Path(path).with_name(pathlib.Path(path).name + ".whole")
-    tmp.write_text(text[:cut])
-    try:
-        return read_dump(tmp)
-    finally:
-        tmp.unlink()
 
 
 def stroke_drift(track, strokes, frames, start_y=None):
