@@ -85,7 +85,7 @@ def _frames(path, lines):
             if not lines[i].startswith("ITEM:"):
                 raise DumpError(f"{where}: line {i + 1}: expected an ITEM: line, got "
                                 f"{lines[i][:60]!r}")
-            frame = {"time": None}
+            frame, first = {"time": None}, i
             while i < len(lines) and lines[i].startswith("ITEM:"):
                 item = lines[i][5:].strip()
                 if item == "TIME":
@@ -123,6 +123,9 @@ def _frames(path, lines):
                     break
                 else:
                     raise DumpError(f"{where}: unknown dump item '{item}'")
+            else:
+                raise DumpError(f"{where}: line {first + 1}: the dump ends inside a frame "
+                                "with no ITEM: ATOMS block (truncated)")
             frames.append(frame)
     except ValueError as e:
         if isinstance(e, DumpError):
