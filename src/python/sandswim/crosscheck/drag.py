@@ -1,8 +1,8 @@
 """Rung 4: drag on a slowly moving large disk, DEM against EDMD.
 
-One EDMD-made bed is the initial state of every run (:func:`make_bed`):
+One EDMD-made bed is the initial state of every run (:func:`make_drag_bed`):
 
-* **The bed**: rung 3's recipe (:func:`sandswim.crosscheck.settled.make_bed`
+* **The bed**: rung 3's recipe (:func:`sandswim.crosscheck.settled.make_hard_disk_bed`
   with ``Spec.bed``: ``edmd.lattice_bed`` of 20 x 14 sites, diameters
   1 +- 0.15, settled under the paper's lid, g = 1, restitution 0.7, TC
   t_c = 1e-3).  A disk of diameter ``Spec.diameter`` (area density 1, type 2,
@@ -98,12 +98,12 @@ def _settled_bed_path(out):
     return pathlib.Path(out) / "runs" / "drag_settled_bed.data"
 
 
-def make_bed(out, spec=DEFAULT):
+def make_drag_bed(spec, out):
     """The settled bed (rung 3's recipe), the disk put in, settled again; its path."""
     from .. import datafile, edmd
     base = _settled_bed_path(out)
     if not base.exists():
-        settled.make_bed(base, spec.bed)
+        settled.make_hard_disk_bed(spec.bed, base)
     bed = settled.read_bed(base)
     x, d = np.asarray(bed["positions"], float), np.asarray(bed["diameters"], float)
     box = list(bed["box"])
@@ -284,7 +284,7 @@ def _run_one(out, engine, speed, spec, log="none"):
     path = run_path(out, engine, speed)
     bed_file = bed_path(out)
     if not bed_file.exists():
-        make_bed(out, spec)
+        make_drag_bed(spec, out)
     bed = read_bed(bed_file)
     bed["path"] = str(bed_file)
     cpu0 = time.process_time()
@@ -408,7 +408,7 @@ def sweep(out, engine_list=None, spec=DEFAULT, progress=True):
     """The bed (if missing) and every engine and speed not yet done, then the table."""
     engine_list = engine_list or engines()
     if not bed_path(out).exists():
-        make_bed(out, spec)
+        make_drag_bed(spec, out)
     # slowest speed last: the bar moves early and the costly runs come at the end
     jobs = [(out, e, v, spec) for v in sorted(spec.speeds, reverse=True) for e in engine_list]
     run_all(jobs, run_one, lambda o, e, v, s: f"{e} v {v:g}", "drag", progress=progress)

@@ -2,7 +2,7 @@
 
 One hard-disk bed, made by EDMD, is the initial state of every run.
 
-* **The bed** (:func:`make_bed`): ``edmd.lattice_bed`` (``Spec.columns`` x
+* **The bed** (:func:`make_hard_disk_bed`): ``edmd.lattice_bed`` (``Spec.columns`` x
   ``Spec.layers`` sites, spacing 1.2, diameters uniform on 1 +- 0.15, periodic x, a floor
   at y = 0), thermalised at T = 0.1 and dropped under the paper's lid
   (line density 100, g = 1, grain restitution 0.7, TC t_c = 1e-3; floor
@@ -156,7 +156,7 @@ def _edmd_scene(**extra):
                 restitution_grain=RESTITUTION, tc=TC, **extra)
 
 
-def make_bed(path, spec=DEFAULT, progress=None):
+def make_hard_disk_bed(spec, path, progress=None):
     """Settle the EDMD bed and write it to ``path`` (see the module's text).
 
     ``progress``, if given, is called with one line of text per settling
@@ -357,7 +357,7 @@ def run_one(out, engine, spec=DEFAULT, tick=None):
         return path, False
     bed_file = bed_path(out)
     if not bed_file.exists():
-        make_bed(bed_file, spec)
+        make_hard_disk_bed(spec, bed_file)
     bed = read_bed(bed_file)
     bed["path"] = str(bed_file)
     edges = bin_edges(bed["lid_height"])

@@ -3,7 +3,7 @@
 One hard-disk bed per seed, made by EDMD, is the initial state of every run of
 that seed, in both engines.
 
-* **The bed** (:func:`make_bed`): rung 3's recipe (:func:`settled.make_bed`:
+* **The bed** (:func:`make_swimmer_bed`): rung 3's recipe (:func:`settled.make_hard_disk_bed`:
   ``edmd.lattice_bed`` of ``Profile.columns`` x ``Profile.layers`` sites,
   thermalised at T = 0.1, dropped under the paper's lid, TC t_c = 1e-3, settled
   until the chunk-mean lid height changes by < 1e-4 in 5 time units) with the
@@ -248,7 +248,7 @@ def insert_swimmer(bed_file, out_file, dplus, depth_fraction=0.5):
                                gap=GAP)
 
 
-def make_bed(out, profile, seed):
+def make_swimmer_bed(profile, seed, out):
     """The seed's bed with the swimmer (made when missing); returns its path."""
     bed, with_swimmer = bed_paths(out, profile, seed)
     bed.parent.mkdir(parents=True, exist_ok=True)
@@ -257,7 +257,7 @@ def make_bed(out, profile, seed):
         if bed_spec(profile, seed) == settled.DEFAULT and rung3.exists():
             shutil.copyfile(rung3, bed)          # rung 3's bed: the same recipe and seed
         else:
-            settled.make_bed(bed, bed_spec(profile, seed))
+            settled.make_hard_disk_bed(bed_spec(profile, seed), bed)
     if not with_swimmer.exists():
         insert_swimmer(bed, with_swimmer, profile.dplus)
     return with_swimmer
@@ -388,7 +388,7 @@ def run_one(out, setting, frequency, seed, strokes, profile, lid=True, tick=None
     path = run_path(out, setting, frequency, seed, lid)
     if path.exists():
         return path, False
-    bed = make_bed(out, profile, seed)
+    bed = make_swimmer_bed(profile, seed, out)
     info = setting_info(setting)
     work = folder(out) / "work" / f"{path.stem}.{os.getpid()}"
     if work.exists():
@@ -662,7 +662,7 @@ def sweep(out, profile, workers=2, progress=True):
     out = pathlib.Path(out)
     jobs = profile.jobs()
     for seed in sorted({j[2] for j in jobs}):
-        make_bed(out, profile, seed)
+        make_swimmer_bed(profile, seed, out)
     measured = _measured(out)
     todo = [j for j in jobs if not run_path(out, j[0], j[1], j[2], j[4]).exists()]
     est = {j: _estimate(j[0], j[1], j[3], profile, measured) for j in todo}

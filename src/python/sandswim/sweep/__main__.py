@@ -10,7 +10,7 @@
 import argparse
 import sys
 
-from . import (SweepError, Point, bed_file, gather, load_profile, make_bed, run_point, sweep,
+from . import (SweepError, Point, bed_file, gather, load_profile, make_point_bed, run_point, sweep,
                parse_setting)
 
 
@@ -157,7 +157,7 @@ def main(argv=None):
                 raise SweepError(f"--preset {a.preset!r} is not a preset: one of "
                                  f"{', '.join(presets.ORDER)}")
             preset = a.preset if a.preset != profile.get("bed_preset", "medium") else None
-            info = make_bed(profile, a.case, a.dplus, a.seed,
+            info = make_point_bed(profile, a.case, a.dplus, a.seed,
                             f"{out}/{bed_file(a.case, a.dplus, a.seed, preset)}", preset)
             print(info)
         else:

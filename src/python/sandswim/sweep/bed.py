@@ -12,7 +12,7 @@ from .profile import SweepError, _case_scene
 BED_ENGINES = ("lammps", "edmd")
 
 
-def make_bed(profile, case, dplus, seed, out, preset=None):
+def make_point_bed(profile, case, dplus, seed, out, preset=None):
     """The bed with a swimmer of the case at D+ (bed tool, ``docs/beds.md``),
     settled with ``preset`` (default: the profile's ``bed_preset``).
 
@@ -40,7 +40,7 @@ def make_bed(profile, case, dplus, seed, out, preset=None):
 def make_edmd_bed(profile, case, dplus, seed, out, progress=None):
     """A hard-disk bed with a swimmer of the case at D+, made by EDMD.
 
-    The cross-check's recipe (``sandswim.crosscheck.settled.make_bed``): a
+    The cross-check's recipe (``sandswim.crosscheck.settled.make_hard_disk_bed``): a
     seeded lattice of the bed tool's grain count for the case's width and
     depth (packing guess ``beds.PACKING_GUESS``), dropped under the paper's
     lid with TC t_c = 1e-3 and settled until the lid's chunk-mean height
@@ -69,7 +69,7 @@ def make_edmd_bed(profile, case, dplus, seed, out, progress=None):
         progress = lambda line: print(f"{out.name}: {line}", file=sys.stderr, flush=True)
     if not plain.exists():
         cpu = time.process_time()
-        settled.make_bed(plain, spec, progress=progress)
+        settled.make_hard_disk_bed(spec, plain, progress=progress)
         progress(f"settled {spec.columns * spec.layers} grains in "
                  f"{time.process_time() - cpu:.1f} CPU s")
     cpu = time.process_time()
