@@ -185,7 +185,7 @@ def fixed_settle(width, depth, seed, out):
         ke.append(lmp.extract_compute("bedke", 0, 0) / ngrains)
         return t
 
-    beds._settle = settle_fixed
+    beds.settle._settle = settle_fixed       # (the settling module's own reference)
     spec = beds.BedSpec(width=width, depth=depth, lid=True, preset="medium", seed=seed)
     out = beds.check_out(out)
     n, box, atoms = beds._lattice(spec)
@@ -242,7 +242,7 @@ def fixed_relax(bed, out, dplus, depth):
         ke.append(lmp.extract_compute("bedke", 0, 0) / ngrains)
         return FIXED_RELAX
 
-    beds._settle = settle_fixed
+    beds.swimmer._settle = settle_fixed      # (the insertion module's own reference)
     plan = beds._carve_plan(bed, out, dplus, depth, None, 0.0, max_time=400.0, damp=0.5,
                             replace_swimmer=False, overwrite_bed=False)
     with beds._work_folder(plan["out"], None) as work:

@@ -351,7 +351,8 @@ def test_a_failed_data_write_keeps_the_old_files(tmp_path, monkeypatch):
                 fh.truncate(100)
             raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
 
-    monkeypatch.setattr(beds, "write_data", half_then_full)
+    # (write_data is called by the settling module, sandswim.beds.settle)
+    monkeypatch.setattr(beds.settle, "write_data", half_then_full)
     with pytest.raises(OSError, match="No space left"):
         beds.make_bed(SPEC, out)
     assert out.read_text() == "old data\n"
@@ -365,7 +366,7 @@ def test_a_failed_info_write_keeps_the_old_data(tmp_path, monkeypatch):
     def full(*args, **kw):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
-    monkeypatch.setattr(beds, "_write_info", full)
+    monkeypatch.setattr(beds.settle, "_write_info", full)
     with pytest.raises(OSError):
         beds.make_bed(SPEC, out)
     assert out.read_text() == "old data\n"
