@@ -4,19 +4,24 @@
    Styles are found the LAMMPS way: each src/lammps/fix_*.h declares
    FixStyle(name,Class) under FIX_CLASS, and CMake lists those headers in
    style_sandswim_fix.h (compute_*.h: ComputeStyle under COMPUTE_CLASS,
-   style_sandswim_compute.h).  Registration inserts creators into
-   lmp->modify->fix_map and compute_map, as LAMMPS' own PLUGIN package does.
+   style_sandswim_compute.h; pair_*.h: PairStyle under PAIR_CLASS,
+   style_sandswim_pair.h).  Registration inserts creators into
+   lmp->modify->fix_map and compute_map and lmp->force->pair_map, as
+   LAMMPS' own PLUGIN package does.
 ------------------------------------------------------------------------- */
 
 #include "sandswim.h"
 
+#include "force.h"
 #include "lammps.h"
 #include "lammpsplugin.h"
 #include "modify.h"
 
 #include "style_sandswim_compute.h"    // IWYU pragma: keep
 #include "style_sandswim_fix.h"        // IWYU pragma: keep
+#include "style_sandswim_pair.h"       // IWYU pragma: keep
 
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -24,10 +29,16 @@ using namespace LAMMPS_NS;
 
 namespace {
 
-// one creator and one table entry for every kind of style (Fix, Compute)
+// one creator and one table entry for every kind of style (Fix, Compute;
+// a Pair's constructor takes no arguments)
 template <typename Base, typename T> Base *creator(LAMMPS *lmp, int narg, char **arg)
 {
   return new T(lmp, narg, arg);
+}
+
+template <typename T> Pair *pair_creator(LAMMPS *lmp)
+{
+  return new T(lmp);
 }
 
 template <typename Base> struct StyleEntry {
@@ -63,6 +74,25 @@ const std::vector<StyleEntry<Compute>> &compute_styles()
   return styles;
 }
 
+struct PairEntry {
+  const char *name;
+  Pair *(*creator)(LAMMPS *);
+};
+
+const std::vector<PairEntry> &pair_styles()
+{
+  static const std::vector<PairEntry> styles = [] {
+    std::vector<PairEntry> list;
+#define PAIR_CLASS
+#define PairStyle(key, Class) list.push_back({#key, &pair_creator<Class>})
+#include "style_sandswim_pair.h"
+#undef PairStyle
+#undef PAIR_CLASS
+    return list;
+  }();
+  return styles;
+}
+
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -72,6 +102,7 @@ void sandswim::register_styles(LAMMPS *lmp)
   for (const auto &style : fix_styles()) (*lmp->modify->fix_map)[style.name] = style.creator;
   for (const auto &style : compute_styles())
     (*lmp->modify->compute_map)[style.name] = style.creator;
+  for (const auto &style : pair_styles()) (*lmp->force->pair_map)[style.name] = style.creator;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -99,6 +130,11 @@ extern "C" const char *sandswim_styles()
       list += style.name;
       list.push_back('\0');
     }
+    for (const auto &style : pair_styles()) {
+      list += "pair ";
+      list += style.name;
+      list.push_back('\0');
+    }
     list.push_back('\0');
   }
   return list.c_str();
@@ -109,6 +145,7 @@ extern "C" const char *sandswim_styles()
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto register_plugin = reinterpret_cast<lammpsplugin_regfunc>(regfunc);
+  // fix and compute creators take (lmp, narg, arg): v2; pair creators (lmp): v1
   auto add = [&](const char *kind, const char *info, const char *name, void *factory) {
     lammpsplugin_t plugin;
     plugin.version = static_cast<LAMMPS *>(lmp)->version;
@@ -116,7 +153,10 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
     plugin.name = name;
     plugin.info = info;
     plugin.author = "sandswim developers";
-    plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(factory);
+    if (strcmp(kind, "pair") == 0)
+      plugin.creator.v1 = reinterpret_cast<lammpsplugin_factory1 *>(factory);
+    else
+      plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(factory);
     plugin.handle = handle;
     (*register_plugin)(&plugin, lmp);
   };
@@ -125,5 +165,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
         reinterpret_cast<void *>(style.creator));
   for (const auto &style : compute_styles())
     add("compute", "sandswim compute style: the packing field of granular media", style.name,
+        reinterpret_cast<void *>(style.creator));
+  for (const auto &style : pair_styles())
+    add("pair", "sandswim pair style: frictionless 2d disks", style.name,
         reinterpret_cast<void *>(style.creator));
 }
