@@ -61,6 +61,9 @@ foreach(h ${SANDSWIM_PAIR_HEADERS})
 endforeach()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/style_sandswim_pair.h
      CONTENT "${_style_txt}")
+# a pair style's sqrt() of a distance or a mass need not set errno: without
+# the errno branch, sqrt is one instruction (the same correctly rounded value)
+set_source_files_properties(${SANDSWIM_PAIR_SOURCES} PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 # --- the plugin library ------------------------------------------------------
 # libsandswim.so is not linked against liblammps: the LAMMPS that loads it

@@ -142,13 +142,13 @@ void PairGranularDisk::compute(int eflag, int vflag)
 
 template <int EVFLAG, int NEWTON_PAIR, int FREEZE> void PairGranularDisk::eval()
 {
-  const double *const x = atom->x[0];
-  const double *const v = atom->v[0];
-  double *const f = atom->f[0];
-  const double *const radius = atom->radius;
-  const double *const rmass = atom->rmass;
-  const int *const type = atom->type;
-  const int *const mask = atom->mask;
+  const double *_noalias const x = atom->x[0];
+  const double *_noalias const v = atom->v[0];
+  double *_noalias const f = atom->f[0];
+  const double *_noalias const radius = atom->radius;
+  const double *_noalias const rmass = atom->rmass;
+  const int *_noalias const type = atom->type;
+  const int *_noalias const mask = atom->mask;
   const int nlocal = atom->nlocal;
   const int stride = atom->ntypes + 1;
   const int frozen = freeze_group_bit;
@@ -162,8 +162,10 @@ template <int EVFLAG, int NEWTON_PAIR, int FREEZE> void PairGranularDisk::eval()
     const int i = ilist[ii];
     const double xtmp = x[3 * i];
     const double ytmp = x[3 * i + 1];
+    const double vxtmp = v[3 * i];
+    const double vytmp = v[3 * i + 1];
     const double radi = radius[i];
-    const Law *const lawi = law + type[i] * stride;
+    const Law *_noalias const lawi = law + type[i] * stride;
     const int *const jlist = firstneigh[i];
     const int jnum = numneigh[i];
     // f[i] is summed here in pair granular's order (no other pair touches it)
@@ -184,9 +186,7 @@ template <int EVFLAG, int NEWTON_PAIR, int FREEZE> void PairGranularDisk::eval()
       const double rinv = 1.0 / r;
       const double nx = delx * rinv;
       const double ny = dely * rinv;
-      const double vr1 = v[3 * i] - v[3 * j];
-      const double vr2 = v[3 * i + 1] - v[3 * j + 1];
-      const double vnnr = vr1 * nx + vr2 * ny;
+      const double vnnr = (vxtmp - v[3 * j]) * nx + (vytmp - v[3 * j + 1]) * ny;
       const double delta = radsum - r;
       double prefactor = c.damp;
       if (c.damping == TSUJI) {
@@ -200,7 +200,7 @@ template <int EVFLAG, int NEWTON_PAIR, int FREEZE> void PairGranularDisk::eval()
         prefactor = c.damp * sqrt(meff * c.kn);
       }
       double fn = c.kn * delta - prefactor * vnnr;
-      if (c.limit_damping && fn < 0.0) fn = 0.0;
+      fn = fn < c.fn_floor ? c.fn_floor : fn;
       const double fx = nx * fn;
       const double fy = ny * fn;
 
@@ -244,7 +244,7 @@ void PairGranularDisk::allocate()
       cutoff_type[i][j] = -1.0;
       damping[i][j] = VELOCITY;
       limit_damping[i][j] = 0;
-      law[i * (n + 1) + j] = Law{0.0, 0.0, VELOCITY, 0};
+      law[i * (n + 1) + j] = Law{0.0, 0.0, -HUGE_VAL, VELOCITY};
     }
   onerad_dynamic = new double[n + 1];
   onerad_frozen = new double[n + 1];
@@ -519,8 +519,8 @@ double PairGranularDisk::init_one(int i, int j)
   gamma_velocity[i][j] = gamma_velocity[j][i] = damping[i][j] == VELOCITY ? damp[i][j] : 0.0;
 
   const int stride = atom->ntypes + 1;
-  law[i * stride + j] = law[j * stride + i] =
-      Law{kn[i][j], damp[i][j], damping[i][j], limit_damping[i][j]};
+  const double fn_floor = limit_damping[i][j] ? 0.0 : -HUGE_VAL;
+  law[i * stride + j] = law[j * stride + i] = Law{kn[i][j], damp[i][j], fn_floor, damping[i][j]};
 
   // the cutoff: the keyword's, the global one, or from the largest radii
   double cutoff = 0.0;
@@ -644,7 +644,7 @@ double PairGranularDisk::single(int i, int j, int itype, int jtype, double rsq,
     prefactor = c.damp * sqrt(meff * c.kn);
   }
   double fn = c.kn * delta - prefactor * vnnr;
-  if (c.limit_damping && fn < 0.0) fn = 0.0;
+  fn = fn < c.fn_floor ? c.fn_floor : fn;
   fforce = fn * rinv;
   svector[SINGLE_DELX] = delx;
   svector[SINGLE_DELX + 1] = dely;

@@ -45,12 +45,13 @@ class PairGranularDisk : public Pair {
   enum Damping { VELOCITY = 0, TSUJI = 1 };
 
   // one type pair's law as the hot loop reads it: F = kn delta - damp D vnnr,
-  // D = 1 (velocity) or sqrt(meff kn) (tsuji)
+  // D = 1 (velocity) or sqrt(meff kn) (tsuji), and F at least fn_floor (0 with
+  // limit_damping, else -infinity); 32 bytes
   struct Law {
     double kn;
     double damp;
+    double fn_floor;
     int damping;
-    int limit_damping;
   };
 
  protected:
