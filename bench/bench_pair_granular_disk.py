@@ -39,8 +39,6 @@ SOURCE = HERE.parent
 BUILD = pathlib.Path(os.environ.get("SANDSWIM_BUILD", SOURCE / "build")).resolve()
 sys.path.insert(0, str(BUILD / "python"))
 
-import numpy as np  # noqa: E402
-
 import sandswim  # noqa: E402
 
 STYLES = ("granular", "granular/disk")
@@ -70,7 +68,8 @@ neighbor 0.3 bin
 neigh_modify every 1 delay 0 check yes
 fix integrate all nve/sphere
 fix gravity all gravity 1.0 vector 0 -1 0
-fix floor all wall/gran granular hooke ${{kn_wall}} 0.0 damping velocity tangential linear_nohistory 0 0 yplane 0.0 NULL
+fix floor all wall/gran granular hooke ${{kn_wall}} 0.0 damping velocity &
+  tangential linear_nohistory 0 0 yplane 0.0 NULL
 fix 2d all enforce2d
 timestep ${{dt_preset}}
 thermo_style custom step

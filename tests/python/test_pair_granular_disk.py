@@ -16,10 +16,14 @@ Every bed is a seeded jittered lattice of polydisperse disks (d on
 velocities, periodic in x and y.
 """
 
+import shutil
+import subprocess
+
 import numpy as np
 import pytest
 
-from conftest import run_lammps
+import sandswim
+from conftest import env_with_python, run_lammps
 
 KN, TSUJI = 1.0e4, 0.6352235565347779     # potentials/medium.lmp
 KN_SWIMMER, GAMMA_SWIMMER = 2.0e4, 3.0     # velocity damping, a nonzero coefficient
@@ -225,7 +229,8 @@ neighbor 0.3 bin
 neigh_modify every 1 delay 0 check yes
 fix integrate all {integrator}
 fix gravity all gravity 1.0 vector 0 -1 0
-fix floor all wall/gran granular hooke {kn} 0.0 damping velocity tangential linear_nohistory 0 0 yplane 0.0 NULL
+fix floor all wall/gran granular hooke {kn} 0.0 damping velocity &
+  tangential linear_nohistory 0 0 yplane 0.0 NULL
 fix 2d all enforce2d
 timestep 1.1e-4
 run 1000
@@ -393,3 +398,32 @@ def test_pair_modify_and_pair_style_cutoff(tmp_path, bed):
     atoms, virial = run_style(tmp_path, "granular/disk", "off",
                               extra="pair_modify shift yes compute no")
     assert (atoms[:, 1:] == 0.0).all() and (virial == 0.0).all()
+
+
+def test_registered_on_the_python_and_stock_lmp_paths(tmp_path, bed, reference, monkeypatch):
+    """The style is registered with the fixes and computes: it is in
+    sandswim.styles(), and a sandswim.lammps() instance and the stock lmp
+    (through sandswim.preamble()) compute the launcher's forces.  (plugin
+    load: lammpsplugin_init registers it as a pair plugin, v1 creator;
+    test_loading.py's plugin host, when built, loads the same library.)"""
+    assert "pair granular/disk" in sandswim.styles()
+    tmp, _ = bed
+    script = deck("granular/disk")
+    work = tmp_path / "python"
+    work.mkdir()
+    (work / "data.bed").write_text((tmp / "data.bed").read_text())
+    monkeypatch.chdir(work)
+    lmp = sandswim.lammps(cmdargs=["-log", "none", "-screen", "none"])
+    lmp.commands_string(script)
+    lmp.close()
+    assert np.array_equal(read_atoms(work / "atoms.txt"), reference[0])
+    stock = shutil.which("lmp")
+    if stock is None:
+        pytest.skip("stock lmp not installed")
+    work = tmp_path / "stock"
+    work.mkdir()
+    (work / "data.bed").write_text((tmp / "data.bed").read_text())
+    (work / "in.test").write_text(sandswim.preamble() + script)
+    subprocess.run([stock, "-in", "in.test", "-log", "none"], cwd=work, check=True,
+                   capture_output=True, env=env_with_python(), timeout=120)
+    assert np.array_equal(read_atoms(work / "atoms.txt"), reference[0])
