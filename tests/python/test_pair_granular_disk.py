@@ -390,13 +390,16 @@ def test_extract_kn_and_damp_for_fix_adapt(tmp_path):
     np.testing.assert_allclose(forces["adapted"], 2.0 * forces["base"], rtol=1e-12, atol=1e-9)
 
 
-def test_pair_modify_and_pair_style_cutoff(tmp_path, bed):
-    """pair_modify (shift, compute no) is accepted; compute no leaves the forces
-    zero; the global cutoff sets the type pairs without a cutoff keyword."""
+def test_pair_modify(tmp_path, bed, reference):
+    """pair_modify's general options work: shift (no energy offset to remove:
+    the force and energy vanish at contact) changes no force; compute no leaves
+    forces, virial and energy zero."""
     tmp, _ = bed
     (tmp_path / "data.bed").write_text((tmp / "data.bed").read_text())
+    atoms, _ = run_style(tmp_path, "granular/disk", "shift", extra="pair_modify shift yes")
+    assert np.array_equal(atoms, reference[0])
     atoms, virial = run_style(tmp_path, "granular/disk", "off",
-                              extra="pair_modify shift yes compute no")
+                              extra="pair_modify compute no")
     assert (atoms[:, 1:] == 0.0).all() and (virial == 0.0).all()
 
 
