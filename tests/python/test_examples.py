@@ -359,3 +359,43 @@ def test_edmd_scene_resumes_from_its_checkpoint(tmp_path):
     assert [ln for ln in resumed if ln != "# restart after stroke 0"] == \
         (tmp_path / "whole" / "strokes.edmd").read_text().splitlines()
     assert list(read_strokes(tmp_path / "cut" / "strokes.edmd")["stroke"]) == [1.0]
+
+
+def readme_own_deck():
+    """The README's "A swimmer in your own deck" block."""
+    text = (SOURCE / "README.md").read_text()
+    section = text[text.index("## A swimmer in your own deck"):]
+    return section[section.index("```\n") + 4:section.index("\n```", section.index("```\n"))] + "\n"
+
+
+def test_readme_own_deck_runs_beside_data_bulk(tmp_path):
+    """The README's own-deck block, pasted into a fresh file beside data.bulk, runs
+    (reference: it must, the README says so), strokes the swimmer (the disks'
+    diameters f_sw[5], f_sw[6] start at the bed's D-, D+) and writes no warning."""
+    here = tmp_path / "examples" / "bulk"
+    here.mkdir(parents=True)
+    (tmp_path / "potentials").symlink_to(SOURCE / "potentials")
+    for f in ("data.bulk", "data.bulk.lmp"):
+        shutil.copy(SOURCE / "examples" / "bulk" / f, here / f)
+    (here / "in.own").write_text(readme_own_deck())
+    proc = subprocess.run([str(LAUNCHER), "-in", "in.own", "-log", "log.own"], cwd=here,
+                          capture_output=True, text=True, timeout=600, env=env_with_python())
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-2000:]
+    assert "WARNING" not in proc.stdout, proc.stdout[-3000:]
+    assert "Loop time" in proc.stdout
+
+
+def test_readme_own_deck_has_the_writers_contact_law():
+    """Its pair, wall and lid lines are the one deck writer's (sandswim.lammps_deck),
+    so the README cannot drift from what the generated decks run."""
+    from sandswim import lammps_deck as L
+    block = readme_own_deck()
+    joined = " ".join(block.replace("&\n", " ").split("\n"))
+    norm = lambda s: " ".join(s.split())    # noqa: E731
+    lines = [norm(ln.split("#")[0]) for ln in block.replace("&\n", " ").splitlines()]
+    for piece in (L.contact_law(), L.elastic_pair("* 2", cutoff=0.5), L.neighbor(),
+                  L.integrator(), L.guard(), L.floor(),
+                  L.lid(height="${bed_lid_height}", velocity="${bed_lid_velocity}")):
+        for command in ([L.one_command(piece)] if any(p.endswith("&") for p in piece)
+                        else piece):
+            assert norm(command) in lines, (command, joined[:200])
