@@ -37,6 +37,11 @@ __all__ = ["command", "deck", "one_command", "header", "contact_law", "elastic_p
            "neighbor", "integrator", "gravity", "floor", "lid", "guard", "value"]
 
 COLUMN = 16        # a command's arguments start in this column (the decks' layout)
+# the pair styles of the grains' law: the plugin's kernel for frictionless disks
+# (docs/pair_granular_disk.rst) and stock pair granular, its reference; both
+# read the same pair_coeff words and give the same forces to round-off
+PAIR_STYLES = ("granular/disk", "granular")
+PAIR_STYLE = "granular"
 # the frictionless, history-free tangential part of every granular line
 NO_FRICTION = "tangential linear_nohistory 0 0"
 
@@ -89,11 +94,15 @@ def header(boundary="p fm p", atom_map=True, comm_vel=True):
     return lines
 
 
-def contact_law(kn="${kn_grain}", damp="${tsuji_grain}", types="* *"):
-    """The grains' contact law: ``pair_style granular`` with a Hooke normal spring
-    ``kn`` and Tsuji damping (``damp``: Tsuji's input, ``presets``), frictionless
-    and history-free (the presets' law; ``potentials/README.md``)."""
-    return [command("pair_style", "granular"),
+def contact_law(kn="${kn_grain}", damp="${tsuji_grain}", types="* *", style=None):
+    """The grains' contact law: a Hooke normal spring ``kn`` and Tsuji damping
+    (``damp``: Tsuji's input, ``presets``), frictionless and history-free (the
+    presets' law; ``potentials/README.md``), in pair style ``style`` (default
+    :data:`PAIR_STYLE`; one of :data:`PAIR_STYLES`, or a deck's ``${pair}`` knob)."""
+    style = PAIR_STYLE if style is None else style
+    if style not in PAIR_STYLES and not style.startswith("${"):
+        raise ValueError(f"lammps_deck: pair style '{style}' is one of {', '.join(PAIR_STYLES)}")
+    return [command("pair_style", style),
             command("pair_coeff", types, "hooke", kn, damp, "damping tsuji", NO_FRICTION)]
 
 
