@@ -300,3 +300,52 @@ def test_module_doctest(module):
     import importlib
     failures, tried = doctest.testmod(importlib.import_module(module))
     assert failures == 0 and tried > 0
+
+
+def bed_scene(tmp_path, **keys):
+    """A scene on a copy of the bulk example's bed in tmp_path."""
+    import shutil
+    for f in ("data.bulk", "data.bulk.lmp"):
+        shutil.copy(EXAMPLES / "bulk" / f, tmp_path / f)
+    s = Scene(name="bed", base=tmp_path, data="data.bulk", mass_rule="volume",
+              initial_overlap="relax", gravity=1, lid=True, **keys)
+    s.description = ["the bulk bed, no swimmer"]
+    return s
+
+
+def test_a_scene_without_a_swimmer_runs_in_both_engines(tmp_path):
+    """A scene is a scene without a swimmer too: both engines run the bed under the
+    lid for its duration and dump its frames (reference: the scene's own keys,
+    frames over the duration).  The bed's top: in the DEM within 1 % of the
+    committed lid height (the bed was settled with this preset: at rest); in EDMD
+    above it but within 5 % (``initial_overlap relax`` moves the DEM bed's
+    overlapping grains apart, about 1 % of a diameter per contact over some 20
+    layers, so hard disks take more room)."""
+    from sandswim.dumps import read_dump
+    s = bed_scene(tmp_path, swimmer=False, duration=0.2, frames=2, image=False)
+    deck = s.lammps_deck()
+    assert "fix             sw " not in deck and "strokes" not in deck.split("# ----")[1]
+    assert s.edmd_keys()["run_time"] == "0.2" and s.edmd_keys()["dump_every"] == "0.1"
+    lmp = s.run("lammps", args=["-log", "log.bed", "-screen", "none"], capture_output=True,
+                text=True, timeout=600, env=env_with_python())
+    assert lmp.returncode == 0, (tmp_path / "log.bed").read_text()[-2000:]
+    ed = s.run("edmd", capture_output=True, text=True, timeout=600)
+    assert ed.returncode == 0, ed.stderr
+    lid = beds.read_info(tmp_path / "data.bulk.lmp")["bed_lid_height"]
+    tops = {}
+    for dump in ("dump.bed.lammpstrj", "dump.bed.edmd"):
+        frames = read_dump(tmp_path / dump)
+        assert len(frames) >= 2, dump
+        tops[dump] = float(max(frames[-1]["y"] + frames[-1]["radius"]))
+    assert tops["dump.bed.lammpstrj"] == pytest.approx(lid, rel=0.01)
+    assert lid < tops["dump.bed.edmd"] < 1.05 * lid
+
+
+def test_a_scene_without_a_swimmer_needs_its_duration(tmp_path):
+    s = bed_scene(tmp_path, swimmer=False)
+    with pytest.raises(SceneError, match="without a swimmer needs 'duration T'"):
+        s.lammps_deck()
+    with pytest.raises(SceneError, match="without a swimmer needs 'duration T'"):
+        s.edmd_scene()
+    with pytest.raises(SceneError, match="key 'duration' is the run of a scene without a swimmer"):
+        bed_scene(tmp_path, swimmer=True, duration=1.0, frequency=0.125)

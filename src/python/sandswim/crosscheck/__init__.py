@@ -36,7 +36,7 @@ import csv
 import os
 import pathlib
 
-__all__ = ["atomic_file", "write_csv", "read_csv"]
+__all__ = ["atomic_file", "write_csv", "read_csv", "save_figure"]
 
 
 @contextlib.contextmanager
@@ -89,6 +89,19 @@ def read_csv(path):
     for row in csv.DictReader(lines):
         out.append({k: _number(v) for k, v in row.items()})
     return out
+
+
+def save_figure(fig, path, title, axes=()):
+    """A rung's figure: each of ``axes`` gets its legend, the figure its title;
+    laid out, written to ``path`` and closed.  Returns ``path``."""
+    import matplotlib.pyplot as plt
+    for ax in axes:
+        ax.legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
 
 
 def _text(x):

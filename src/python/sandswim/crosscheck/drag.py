@@ -54,7 +54,7 @@ import time
 
 import numpy as np
 
-from . import read_csv, write_csv
+from . import read_csv, save_figure, write_csv
 from . import settled
 from .runs import run_all
 from .. import presets
@@ -437,12 +437,7 @@ def plot(out, path):
     ax.set_ylabel("drag -<F_x> (mean +- SEM over blocks)")
     ax.axvline(1.0, color="grey", lw=0.5)
     ax.text(1.05, ax.get_ylim()[0], " sqrt(g d)", color="grey", fontsize=8, va="bottom")
-    ax.legend(fontsize=8)
     bx.set_xlabel("speed V")
     bx.set_ylabel("CPU s per unit distance")
-    bx.legend(fontsize=8)
-    fig.suptitle("rung 4: drag on a disk (d = 4) pulled through the bed under the lid")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, "rung 4: drag on a disk (d = 4) pulled through the bed under "
+                       "the lid", (ax, bx))

@@ -56,7 +56,7 @@ import time
 
 import numpy as np
 
-from . import read_csv, write_csv
+from . import read_csv, save_figure, write_csv
 from .. import _model, presets
 from .. import lammps_deck as L
 from ..stats import mean_sem  # noqa: F401 (settled.mean_sem)
@@ -518,9 +518,5 @@ def plot(out, path):
     bx.loglog(kn, [r["layers_pd_over_kn"] for r in dem], "k:", label="layers x p d / kn")
     bx.set_xlabel("kn")
     bx.set_ylabel("lid drop")
-    bx.legend(fontsize=8)
-    fig.suptitle("rung 3: a settled bed under the lid, one EDMD-made bed, both engines")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, "rung 3: a settled bed under the lid, one EDMD-made bed, "
+                       "both engines", (bx,))

@@ -73,17 +73,12 @@ def edmd_keys(scene):
 def edmd_scene(scene):
     """The EDMD scene file text (docs/edmd.md)."""
     s = scene
-    src = s._src_name()
     edmd_file = f"{s.name}.edmd"
     what = f"{s.run_strokes} strokes" if s.swimmer else f"{_fmt(s.duration)} time units"
-    out = [f"# {d}".rstrip() for d in s.description]
-    out += [
-        "#",
-        f"# The EDMD scene of {src}, written by",
-        f"#   python -m sandswim.scene edmd {src} > {edmd_file}",
+    out = s.written_by("EDMD scene", "edmd", edmd_file, lambda src: [
         f"# (edit {src} and regenerate; tests/python/test_scene.py checks that the",
-        "# committed one is current).",
-        "#",
+        "# committed one is current)."])
+    out += [
         f"#   {s._bin('sandswim-edmd')} {edmd_file}"
         f"{' ' * max(1, 27 - len(edmd_file))}# {what}"]
     if s.swimmer:

@@ -132,15 +132,9 @@ class Deck:
 
     def header(self):
         s, f, lmp = self.s, self.file, self.lmp
-        src = s._src_name()
-        lines = [f"# {d}".rstrip() for d in s.description]
-        lines += [
-            "#",
-            f"# The LAMMPS deck of {src}, written by",
-            f"#   python -m sandswim.scene deck {src} > {f}",
+        lines = s.written_by("LAMMPS deck", "deck", f, lambda src: [
             f"# (edit {src} and regenerate, or edit this deck; tests/python/test_scene.py",
-            "# checks that the committed one is current).",
-            "#"]
+            "# checks that the committed one is current)."])
         if not self.swimmer:
             return lines + [
                 f"#   {lmp} -in {f}{' ' * max(1, 28 - len(f))}# {_fmt(s.duration)} time units "

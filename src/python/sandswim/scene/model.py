@@ -379,6 +379,17 @@ class SceneModel:
         return pathlib.Path(self.source).name if self.source != "Scene()" else \
             f"{self.name}.scene"
 
+    def written_by(self, what, verb, file, note):
+        """The head of a file written from this scene: its description, then what
+        wrote it and how to write it again (``note``: the line after the command)."""
+        src = self._src_name()
+        return [f"# {d}".rstrip() for d in self.description] + [
+            "#",
+            f"# The {what} of {src}, written by",
+            f"#   python -m sandswim.scene {verb} {src} > {file}",
+            *note(src),
+            "#"]
+
     def _bin(self, exe):
         """An engine's path as the writers' usage lines show it (the source tree's build/)."""
         return os.path.join(relative_to(self.base, source_dir() / "build"), exe)
