@@ -20,6 +20,7 @@
 
 #include "fix_swimmer.h"
 #include "packing_field.h"
+#include "style_args.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -71,20 +72,22 @@ ComputePackingGrid::ComputePackingGrid(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, "Compute packing/grid: keyword {} needs a value: {}", arg[i], SYNTAX);
     return arg[i + 1];
   };
+  sandswim::StyleArgs args(lmp, "Compute packing/grid");
   int iarg = 5;
   while (iarg < narg) {
     const std::string kw = arg[iarg];
+    args.once(kw, iarg + 1 < narg ? arg[iarg + 1] : "");
     if (kw == "sigma") {
-      sigma = utils::numeric(FLERR, value(iarg), false, lmp);
+      sigma = args.finite(kw, value(iarg));
       iarg += 2;
     } else if (kw == "swimmer") {
       swimmer_id = value(iarg);
       iarg += 2;
     } else if (kw == "threshold") {
-      threshold = utils::numeric(FLERR, value(iarg), false, lmp);
+      threshold = args.finite(kw, value(iarg));
       iarg += 2;
     } else if (kw == "radius") {
-      radius = utils::numeric(FLERR, value(iarg), false, lmp);
+      radius = args.finite(kw, value(iarg));
       iarg += 2;
     } else if (kw == "shells") {
       nshell = utils::inumeric(FLERR, value(iarg), false, lmp);
@@ -93,16 +96,16 @@ ComputePackingGrid::ComputePackingGrid(LAMMPS *lmp, int narg, char **arg) :
       nprofile = utils::inumeric(FLERR, value(iarg), false, lmp);
       iarg += 2;
     } else if (kw == "memory") {
-      const double mb = utils::numeric(FLERR, value(iarg), false, lmp);
-      if (!(mb > 0.0) || !std::isfinite(mb))
+      const double mb = args.finite(kw, value(iarg));
+      if (!(mb > 0.0))
         error->all(FLERR, "Compute packing/grid: memory {} must be > 0 (MB)", arg[iarg + 1]);
       max_bytes = mb * 1.0e6;
       iarg += 2;
     } else if (kw == "ybounds") {
       if (iarg + 2 >= narg)
         error->all(FLERR, "Compute packing/grid: keyword ybounds needs two values: {}", SYNTAX);
-      ybound_lo = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      ybound_hi = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      ybound_lo = args.finite(kw, arg[iarg + 1]);
+      ybound_hi = args.finite(kw, arg[iarg + 2]);
       if (!(ybound_hi > ybound_lo))
         error->all(FLERR, "Compute packing/grid: ybounds {} {} is empty (need lo < hi)",
                    arg[iarg + 1], arg[iarg + 2]);

@@ -21,6 +21,7 @@
 
 #include "contact.h"
 #include "contact_time.h"
+#include "style_args.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -37,7 +38,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -94,17 +94,6 @@ template struct Grant<NormalModel, &PairGranular::normal_model>;
 template struct Grant<DampingModel, &PairGranular::damping_model>;
 template struct Grant<NormalCoeffs, &PairGranular::normal_coeffs>;
 
-// a number for keyword key, finite, or an error naming the keyword and value
-double finite_number(LAMMPS *lmp, const std::string &key, const char *text)
-{
-  if (!utils::is_double(text) && !utils::is_integer(text))
-    lmp->error->all(FLERR, "Fix check/timestep/gran: {} {} must be a number", key, text);
-  const double v = utils::numeric(FLERR, text, false, lmp);
-  if (!std::isfinite(v))
-    lmp->error->all(FLERR, "Fix check/timestep/gran: {} {} must be a finite number", key, text);
-  return v;
-}
-
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -125,26 +114,23 @@ FixCheckTimestepGran::FixCheckTimestepGran(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "Fix check/timestep/gran: N {} must be a positive integer", arg[3]);
 
   double kn = 0.0, restitution = 0.0;
-  std::map<std::string, std::string> given;
+  sandswim::StyleArgs args(lmp, "Fix check/timestep/gran");
   for (int iarg = 4; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg)
       error->all(FLERR, "Fix check/timestep/gran: keyword {} needs a value", key);
     const char *val = arg[iarg + 1];
-    if (given.count(key))
-      error->all(FLERR, "Fix check/timestep/gran: keyword {} given twice ({} {} and {} {})", key,
-                 key, given[key], key, val);
-    given[key] = val;
+    args.once(key, val);
     if (key == "steps") {
-      min_steps = finite_number(lmp, key, val);
+      min_steps = args.number(key, val);
       if (!(min_steps > 0.0))
         error->all(FLERR, "Fix check/timestep/gran: steps {} must be positive", val);
     } else if (key == "overlap") {
-      overlap_bound = finite_number(lmp, key, val);
+      overlap_bound = args.number(key, val);
       if (!(overlap_bound > 0.0))
         error->all(FLERR, "Fix check/timestep/gran: overlap {} must be positive", val);
     } else if (key == "travel") {
-      travel_bound = finite_number(lmp, key, val);
+      travel_bound = args.number(key, val);
       if (!(travel_bound > 0.0))
         error->all(FLERR, "Fix check/timestep/gran: travel {} must be positive", val);
     } else if (key == "action") {
@@ -155,22 +141,22 @@ FixCheckTimestepGran::FixCheckTimestepGran(LAMMPS *lmp, int narg, char **arg) :
       else
         error->all(FLERR, "Fix check/timestep/gran: action {} must be warn or error", val);
     } else if (key == "kn") {
-      kn = finite_number(lmp, key, val);
+      kn = args.number(key, val);
       if (!(kn > 0.0)) error->all(FLERR, "Fix check/timestep/gran: kn {} must be positive", val);
     } else if (key == "restitution") {
-      restitution = finite_number(lmp, key, val);
+      restitution = args.number(key, val);
       const std::string problem = sandswim::restitution_problem("restitution", restitution);
       if (!problem.empty()) error->all(FLERR, "Fix check/timestep/gran: " + problem);
     } else {
       error->all(FLERR, "Fix check/timestep/gran: unknown keyword {}", key);
     }
   }
-  if (given.count("kn") != given.count("restitution"))
+  if (args.has("kn") != args.has("restitution"))
     error->all(FLERR,
                "Fix check/timestep/gran: keyword {} needs {} too (the Hooke law to check: "
                "e.g. kn ${{kn_grain}} restitution ${{restitution_grain}} of the preset)",
-               given.count("kn") ? "kn" : "restitution", given.count("kn") ? "restitution" : "kn");
-  if (given.count("kn")) {
+               args.has("kn") ? "kn" : "restitution", args.has("kn") ? "restitution" : "kn");
+  if (args.has("kn")) {
     user_law = 1;
     user_kn = kn;
     user_eta = sandswim::hooke_eta_for_restitution(restitution);

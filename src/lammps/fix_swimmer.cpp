@@ -24,6 +24,7 @@
 #include "outputs.h"
 #include "paper.h"
 #include "restart_fields.h"
+#include "style_args.h"
 #include "stroke.h"
 #include "stroke_file.h"
 
@@ -42,7 +43,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -324,11 +324,7 @@ void FixSwimmer::parse_args(int narg, char **arg)
   start_time = 0.0;
   start_set = 0;
   anterior_tag = 0;
-  int have_dplus = 0, have_period = 0;
-
-  // canonical name -> the spelling and value it was given with
-  std::map<std::string, std::pair<std::string, std::string>> given;
-
+  sandswim::StyleArgs args(lmp, "Fix swimmer");
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
@@ -338,26 +334,10 @@ void FixSwimmer::parse_args(int narg, char **arg)
     for (const auto &alias : ALIASES)
       if (key == alias.first) name = alias.second;
 
-    // a keyword (or its alias) once only
-    const auto seen = given.find(name);
-    if (seen != given.end()) {
-      const std::string &first = seen->second.first;
-      if (first == key)
-        error->all(FLERR, "Fix swimmer: keyword {} given twice ({} {} and {} {})", key, first,
-                   seen->second.second, key, val);
-      const std::string &alias = first == name ? key : first;
-      error->all(FLERR,
-                 "Fix swimmer: keyword {} given twice ({} {} and {} {}; {} is an alias of {})",
-                 name, first, seen->second.second, key, val, alias, name);
-    }
-    given[name] = {key, val};
-
-    // a finite number for this keyword, or an error naming it and the value
+    // a keyword (or its alias) once only; a finite number for this keyword
+    args.once(name, key, val);
     auto finite = [&]() {
-      const double v = utils::numeric(FLERR, val, false, lmp);
-      if (!std::isfinite(v))
-        error->all(FLERR, "Fix swimmer: {} {} must be a finite number", key, val);
-      return v;
+      return args.finite(key, val);
     };
     auto positive = [&]() {
       const double v = finite();
@@ -366,10 +346,8 @@ void FixSwimmer::parse_args(int narg, char **arg)
     };
     if (name == "dplus") {
       dplus = positive();
-      have_dplus = 1;
     } else if (name == "period") {
       period = positive();
-      have_period = 1;
     } else if (name == "dminus") {
       dminus_set = positive();
     } else if (name == "lminus") {
@@ -411,8 +389,8 @@ void FixSwimmer::parse_args(int narg, char **arg)
     iarg += 2;
   }
 
-  if (!have_dplus) error->all(FLERR, "Fix swimmer: dplus is required");
-  if (!have_period) error->all(FLERR, "Fix swimmer: period is required");
+  if (!args.has("dplus")) error->all(FLERR, "Fix swimmer: dplus is required");
+  if (!args.has("period")) error->all(FLERR, "Fix swimmer: period is required");
 }
 
 /* ---------------------------------------------------------------------- */

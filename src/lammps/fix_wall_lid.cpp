@@ -21,6 +21,7 @@
 #include "contact_time.h"
 #include "paper.h"
 #include "restart_fields.h"
+#include "style_args.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -36,7 +37,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -91,33 +91,19 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
   dtv = dtf = 0.0;
 
   // parse keywords
-  int kn_given = 0;
-  int velocity_given = 0;
-  std::map<std::string, std::string> given;    // keyword -> its first value
+  sandswim::StyleArgs args(lmp, "Fix wall/lid");
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg) error->all(FLERR, "Fix wall/lid: keyword {} needs a value", key);
     const char *value = arg[iarg + 1];
-    const auto seen = given.find(key);
-    if (seen != given.end())
-      error->all(FLERR, "Fix wall/lid: keyword {} given twice ({} {} and {} {})", key, key,
-                 seen->second, key, value);
-    given[key] = value;
-    // a finite number for this keyword, or an error naming it and the value
-    auto finite = [&](const char *text) {
-      const double v = utils::numeric(FLERR, text, false, lmp);
-      if (!std::isfinite(v))
-        error->all(FLERR, "Fix wall/lid: {} {} must be a finite number", key, text);
-      return v;
-    };
+    args.once(key, value);
     if (key == "kn") {
-      kn = finite(value);
+      kn = args.finite(key, value);
       if (!(kn > 0.0)) error->all(FLERR, "Fix wall/lid: kn {} must be positive", kn);
-      kn_given = 1;
       iarg += 2;
     } else if (key == "density") {
-      density = finite(value);
+      density = args.finite(key, value);
       if (!(density > 0.0)) error->all(FLERR, "Fix wall/lid: density {} must be positive", density);
       iarg += 2;
     } else if (key == "restitution") {
@@ -126,16 +112,15 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
       if (!why.empty()) error->all(FLERR, "Fix wall/lid: {}", why);
       iarg += 2;
     } else if (key == "height") {
-      height = finite(value);
+      height = args.finite(key, value);
       height_set = 1;
       iarg += 2;
     } else if (key == "damp") {
-      drag = finite(value);
+      drag = args.finite(key, value);
       if (!(drag >= 0.0)) error->all(FLERR, "Fix wall/lid: damp {} must not be negative", drag);
       iarg += 2;
     } else if (key == "velocity") {
-      velocity = finite(value);
-      velocity_given = 1;
+      velocity = args.finite(key, value);
       iarg += 2;
     } else if (key == "mode") {
       const std::string m = value;
@@ -151,9 +136,7 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
         if (utils::strmatch(arg[iarg + 2], "^v_")) {
           pressure_str = utils::strdup(arg[iarg + 2] + 2);
         } else {
-          pressure = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-          if (!std::isfinite(pressure))
-            error->all(FLERR, "Fix wall/lid: pressure {} must be a finite number", arg[iarg + 2]);
+          pressure = args.finite("pressure", arg[iarg + 2]);
           if (!(pressure > 0.0))
             error->all(FLERR, "Fix wall/lid: pressure {} must be positive", pressure);
         }
@@ -173,7 +156,7 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
         iarg += 3;
       } else {
         gravity_source = GRAVITY_VALUE;
-        gravity_value = finite(value);
+        gravity_value = args.finite(key, value);
         if (!(gravity_value > 0.0))
           error->all(FLERR, "Fix wall/lid: gravity {} must be positive (it acts along -{})",
                      gravity_value, axis == 1 ? "y" : "z");
@@ -185,8 +168,8 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
   }
 
   // error checks that need no run
-  if (!kn_given) error->all(FLERR, "Fix wall/lid: keyword kn is required (the preset's kn_wall)");
-  if (velocity_given && mode == FIXED)
+  if (!args.has("kn")) error->all(FLERR, "Fix wall/lid: keyword kn is required (the preset's kn_wall)");
+  if (args.has("velocity") && mode == FIXED)
     error->all(FLERR,
                "Fix wall/lid: keyword velocity {} cannot be used with mode fixed (a fixed "
                "lid does not move)",
