@@ -1,7 +1,8 @@
 /* ----------------------------------------------------------------------
    sandswim - swimmers in granular media
-   fix swimmer: the exact resume of a damped bed (docs/fix_swimmer.rst,
-   "Restart")
+   fix swimmer: restart (docs/fix_swimmer.rst, "Restart"): the fields of
+   the restart file (one table, visit_restart), and the exact resume of a
+   damped bed:
 
    Velocity Verlet evaluates the forces of step n at the half-step
    velocities v(n-1/2); a restart file holds v(n).  A resumed run's setup
@@ -23,6 +24,10 @@
 
 #include "fix_swimmer.h"
 
+#include "ledger.h"
+#include "restart_fields.h"
+#include "stroke.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
@@ -31,15 +36,92 @@
 #include "update.h"
 
 #include <cstring>
+#include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
+using sandswim::StrokeParams;
 
 namespace {
+// restart data: 2 = one table of fields (visit_restart), the ledger's included
+constexpr double RESTART_VERSION = 2.0;
 // per atom: [0..2] v(n-1/2), [3..5] v(n), [6] valid flag
 constexpr int VHALF = 0, VFULL = 3, VALID = 6;
 // a restart record per atom: its length, the flag, v(n-1/2)
 constexpr int NRECORD = 5;
 }    // namespace
+
+/* ----------------------------------------------------------------------
+   every field a restart file stores, in one order (restart_fields.h):
+   the stroke parameters it was written with, the stroke clock by its base
+   and its origin in simulation time, the roles, the unwrapped positions,
+   the accumulators and the stroke ledger
+------------------------------------------------------------------------- */
+
+template <class V> void FixSwimmer::visit_restart(V &&v)
+{
+  for (double &p : restart_params) v(p);
+  v(clock_set);
+  v(clock_base);
+  v(step_base);
+  v(dt_base);
+  v(clock_origin);
+  v(tags[0]);
+  v(tags[1]);
+  v(unwrap_set);
+  for (auto &xd : xunwrap)
+    for (double &c : xd) v(c);
+  for (double &w : work_translate) v(w);
+  for (double &w : work_inflate) v(w);
+  v(work_bond_actuate);
+  v(work_actuator);
+  v(energy_mass);
+  ledger->visit(v);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSwimmer::write_restart(FILE *fpr)
+{
+  const StrokeParams &p = params();
+  const double now[6] = {p.dplus, p.dminus, p.lminus, p.lplus, p.period, p.deflate};
+  for (int m = 0; m < 6; m++) restart_params[m] = now[m];
+  const std::vector<double> list = sandswim::restart_pack(RESTART_VERSION, [this](auto &v) {
+    visit_restart(v);
+  });
+  if (comm->me == 0) {
+    const int size = static_cast<int>(list.size() * sizeof(double));
+    fwrite(&size, sizeof(int), 1, fpr);
+    fwrite(list.data(), sizeof(double), list.size(), fpr);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSwimmer::restart(char *buf)
+{
+  auto fields = [this](auto &v) {
+    visit_restart(v);
+  };
+  const std::string why = sandswim::restart_problem(buf, RESTART_VERSION, fields);
+  if (!why.empty()) error->all(FLERR, "Fix swimmer {}: {}", id, why);
+  sandswim::restart_unpack(buf, fields);
+
+  // the same base (a restarted run counts the clock as the single run did); a
+  // new timestep is picked up at setup
+  const StrokeParams &p = params();
+  const double now[6] = {p.dplus, p.dminus, p.lminus, p.lplus, p.period, p.deflate};
+  const char *names[6] = {"dplus", "dminus", "lminus", "lplus", "period", "deflate"};
+  for (int m = 0; m < 6; m++)
+    if (restart_params[m] != now[m] && comm->me == 0)
+      error->warning(FLERR, "Fix swimmer: {} {} differs from the restart file's {}", names[m],
+                     now[m], restart_params[m]);
+  find_local();
+  restored = 1;
+  // the per-atom half-step velocities of this step, for the next setup
+  capture_step = update->ntimestep;
+  resume_pending = 1;
+}
 
 /* ---------------------------------------------------------------------- */
 

@@ -168,7 +168,8 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
   }
 
   // error checks that need no run
-  if (!args.has("kn")) error->all(FLERR, "Fix wall/lid: keyword kn is required (the preset's kn_wall)");
+  if (!args.has("kn"))
+    error->all(FLERR, "Fix wall/lid: keyword kn is required (the preset's kn_wall)");
   if (args.has("velocity") && mode == FIXED)
     error->all(FLERR,
                "Fix wall/lid: keyword velocity {} cannot be used with mode fixed (a fixed "

@@ -44,8 +44,8 @@ class StyleArgs {
       const std::string &first = seen->second.first;
       const std::string &first_value = seen->second.second;
       if (first == key)
-        lmp->error->all(FLERR, "{}: keyword {} given twice ({} {} and {} {})", command, key,
-                        first, first_value, key, value);
+        lmp->error->all(FLERR, "{}: keyword {} given twice ({} {} and {} {})", command, key, first,
+                        first_value, key, value);
       const std::string &alias = first == name ? key : first;
       lmp->error->all(FLERR, "{}: keyword {} given twice ({} {} and {} {}; {} is an alias of {})",
                       command, name, first, first_value, key, value, alias, name);
