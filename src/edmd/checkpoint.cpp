@@ -197,7 +197,7 @@ namespace edmd {
       ar.vec(s.cold);
       ar.vec(s.sev);
       ar.vec(s.scount);
-      s.heap.serialize(ar);
+      s.calendar.serialize(ar);
       ar.pod(s.now);
       ar.pod(s.shell);
       ar.pod(s.rmax);

@@ -7,7 +7,7 @@
 #ifndef SANDSWIM_EDMD_COLLISIONS_H
 #define SANDSWIM_EDMD_COLLISIONS_H
 
-#include "predictions.h"
+#include "next_event.h"
 #include "swimmer.h"
 #include "watchdog.h"
 

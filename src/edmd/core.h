@@ -2,7 +2,7 @@
    sandswim - event-driven engine: state and event kernels (internal)
 
    Algorithm (docs/edmd.md has the long form):
-   - one event per slot (disk, lid, swimmer clock) in an indexed heap;
+   - one event per slot (disk, lid, swimmer clock) in the event calendar;
      an event names its partner and the partner's collision counter at
      prediction time; a popped event whose partner has changed its
      trajectory since is stale and only makes its owner predict again
@@ -29,7 +29,7 @@
      infinitely massive in its collisions and not falling; a special body
      with a member list like a swimmer disk, its collisions predicted by
      its grains (a parabola relative to it under gravity: a quartic,
-     predict.h driven_pair_time); its scenes run two kernels of their own
+     event_times.h driven_pair_time); its scenes run two kernels of their own
      (driven.cpp), so the 16 above are compiled as without it
 ------------------------------------------------------------------------- */
 
@@ -40,8 +40,9 @@
 #include "collisions.h"         // pair, floor, lid and driven-disk collisions
 #include "driven.h"             // the driven disk's kernels (driven.cpp)
 #include "event_loop.h"         // run_until<F>
+#include "event_times.h"        // exact event times: pure functions of two bodies
 #include "neighbour_lists.h"    // list rebuilds at shell exits
-#include "predictions.h"        // the next event of a disk or the lid
+#include "next_event.h"         // the event table; the next event of a disk or the lid
 #include "state.h"              // disks, State, advance()
 #include "swimmer.h"            // the stroke clock, ledger boundaries (swimmer.cpp)
 #include "watchdog.h"           // collapse and runaway watchdogs (watchdog.cpp)

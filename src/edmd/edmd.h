@@ -171,7 +171,7 @@ namespace edmd {
     Pressures pressures() const;
 
     OverlapReport check_overlaps(double tolerance = 0.0) const;
-    // heap order and neighbour-list symmetry (tests)
+    // calendar order and neighbour-list symmetry (tests)
     std::string check_invariants() const;
 
     void write_dump(const std::string &path, bool append) const;

@@ -639,9 +639,9 @@ namespace edmd {
   std::string Engine::check_invariants() const
   {
     const State &s = *s_;
-    if (!s.heap.valid()) return "event heap order broken";
+    if (!s.calendar.valid()) return "event calendar order broken";
     for (int i = 0; i < s.n; ++i) {
-      if (s.heap.time_of(i) < s.now - 1e-9)
+      if (s.calendar.time_of(i) < s.now - 1e-9)
         return "event of atom " + std::to_string(s.id[i]) + " in the past";
       if (s.aux[i].kind != GRAIN) continue;
       const int32_t *l = &s.nb[static_cast<std::size_t>(i) * s.cap];

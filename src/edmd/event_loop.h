@@ -24,8 +24,8 @@ namespace edmd {
   template <class F> void run_until(State &s, double tend)
   {
     while (true) {
-      const int slot = s.heap.top();
-      const double t = s.heap.top_time();
+      const int slot = s.calendar.top();
+      const double t = s.calendar.top_time();
       if (!(t <= tend)) break;
       SANDSWIM_EDMD_DEBUG_CHECK(t >= s.now - 1e-12 * (1.0 + std::fabs(s.now)),
                                 "edmd: event in the past");
@@ -91,7 +91,7 @@ namespace edmd {
             break;
           }
           // no event: park it far away
-          s.heap.update(slot, NEVER);
+          s.calendar.update(slot, NEVER);
           break;
       }
     }

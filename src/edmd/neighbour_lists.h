@@ -9,7 +9,7 @@
 #define SANDSWIM_EDMD_NEIGHBOUR_LISTS_H
 
 #include "driven.h"
-#include "predictions.h"
+#include "next_event.h"
 
 #include <algorithm>
 #include <cmath>

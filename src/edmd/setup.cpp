@@ -239,7 +239,7 @@ namespace edmd {
 
     template <class F> void init_events(State &s)
     {
-      s.heap.reset(s.nslot, NEVER);
+      s.calendar.reset(s.nslot, NEVER);
       for (int i = 0; i < s.n; ++i) {
         s.disk[i].type = EV_NONE;
         s.disk[i].partner = -1;

@@ -10,7 +10,7 @@
 
 #include "event_calendar.h"
 #include "ledger.h"
-#include "predict.h"
+#include "event_times.h"
 #include "scene.h"
 #include "stroke.h"
 #include "stroke_file.h"
@@ -68,7 +68,7 @@ namespace edmd {
   };
 
   // one cache line per disk: what a neighbour's prediction reads, and the
-  // disk's own event (its time lives in the heap) and collision counter
+  // disk's own event (its time lives in the calendar) and collision counter
   struct alignas(64) Disk {
     double x, y;        // position at time t (x in [0, Lx))
     double vx, vy;      // velocity at time t
@@ -255,7 +255,7 @@ namespace edmd {
     std::vector<Cold> cold;
     std::vector<Event> sev;          // events of the lid and clock slots
     std::vector<uint32_t> scount;    // counters of the lid and clock slots
-    EventCalendar heap;
+    EventCalendar calendar;
     double now = 0.0;
 
     // neighbour lists

@@ -8,7 +8,7 @@
 #ifndef SANDSWIM_EDMD_SWIMMER_H
 #define SANDSWIM_EDMD_SWIMMER_H
 
-#include "predictions.h"
+#include "next_event.h"
 
 #include <cmath>
 
@@ -41,7 +41,7 @@ namespace edmd {
     e.type = EV_CLOCK;
     e.partner = -1;
     e.pcount = 0;
-    s.heap.update(s.CLOCK, t);
+    s.calendar.update(s.CLOCK, t);
   }
 
   /* ----------------------------------------------------------------------

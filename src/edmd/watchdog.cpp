@@ -6,7 +6,7 @@
 #include "watchdog.h"
 
 #include "messages.h"
-#include "predictions.h"
+#include "next_event.h"
 
 #include <algorithm>
 #include <sstream>

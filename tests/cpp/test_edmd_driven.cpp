@@ -9,7 +9,7 @@
 #include "builders.h"
 #include "edmd.h"
 #include "edmd_test_support.h"
-#include "predict.h"
+#include "event_times.h"
 
 #include <gtest/gtest.h>
 

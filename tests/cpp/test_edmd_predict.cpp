@@ -6,7 +6,7 @@
 
 #include "event_calendar.h"
 #include "event_heap.h"
-#include "predict.h"
+#include "event_times.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 /* ----------------------------------------------------------------------
-   sandswim - event-driven engine: exact event-time predictions
+   sandswim - event-driven engine: exact event times (a disk meeting a disk, the floor, the lid or its shell)
 
    Pure functions, no engine state, so each one is unit-tested against
    brute-force time stepping (tests/cpp/test_edmd_predict.cpp).
@@ -11,8 +11,8 @@
    see the parabola.
 ------------------------------------------------------------------------- */
 
-#ifndef SANDSWIM_EDMD_PREDICT_H
-#define SANDSWIM_EDMD_PREDICT_H
+#ifndef SANDSWIM_EDMD_EVENT_TIMES_H
+#define SANDSWIM_EDMD_EVENT_TIMES_H
 
 #include <algorithm>
 #include <cmath>

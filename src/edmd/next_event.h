@@ -1,12 +1,13 @@
 /* ----------------------------------------------------------------------
-   sandswim - event-driven engine (internal): predictions: the event
+   sandswim - event-driven engine (internal): the next event: the event
    table's bookkeeping, each disk's next event (pairs, floor, lid, shell
    exit; a swimmer disk's with its growth) and the lid's
-   (core.h has the overview of the algorithm)
+   (from the exact times of event_times.h; core.h has the overview of the
+   algorithm)
 ------------------------------------------------------------------------- */
 
-#ifndef SANDSWIM_EDMD_PREDICTIONS_H
-#define SANDSWIM_EDMD_PREDICTIONS_H
+#ifndef SANDSWIM_EDMD_NEXT_EVENT_H
+#define SANDSWIM_EDMD_NEXT_EVENT_H
 
 #include "state.h"
 
@@ -34,7 +35,7 @@ namespace edmd {
     d.type = type;
     d.partner = partner;
     d.pcount = partner >= 0 ? count_of(s, partner) : 0u;
-    s.heap.update(i, s.now + tau);
+    s.calendar.update(i, s.now + tau);
   }
 
   // event of the lid or the clock slot
@@ -45,15 +46,15 @@ namespace edmd {
     e.type = type;
     e.partner = partner;
     e.pcount = partner >= 0 ? count_of(s, partner) : 0u;
-    s.heap.update(slot, e.t);
+    s.calendar.update(slot, e.t);
   }
 
-  // any slot's event, with its time from the heap
+  // any slot's event, with its time from the calendar
   inline Event event_of(const State &s, int slot)
   {
     if (slot >= s.n) return s.sev[slot - s.n];
     const Disk &d = s.disk[slot];
-    return Event{s.heap.time_of(slot), d.type, d.partner, d.pcount, 0u};
+    return Event{s.calendar.time_of(slot), d.type, d.partner, d.pcount, 0u};
   }
 
   /* ----------------------------------------------------------------------
