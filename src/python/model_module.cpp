@@ -5,6 +5,7 @@
    it computes nothing the engines compute differently.
 ------------------------------------------------------------------------- */
 
+#include "bed_info.h"
 #include "contact.h"
 #include "ledger.h"
 #include "outputs.h"
@@ -18,7 +19,9 @@
 #include <pybind11/stl.h>
 
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <optional>
 #include <string>
@@ -524,6 +527,77 @@ void export_Ledger(py::module &m)
   m.attr("LEDGER_NFIELD") = StrokeLedger::NFIELD;
 }
 
+/* ----------------------------------------------------------------------
+   the bed tool's info file FILE.lmp (bed_info.h, the one reader; the EDMD
+   scene's bed_info reads it too): a file that cannot be opened is an
+   OSError, a bad line a ValueError with the reader's message
+------------------------------------------------------------------------- */
+
+BedInfo bed_info_at(const py::object &path_like)
+{
+  const std::string path = py::module_::import("os").attr("fspath")(path_like).cast<std::string>();
+  errno = 0;
+  std::ifstream in(path);
+  if (!in) {
+    if (errno != 0)
+      PyErr_SetFromErrnoWithFilename(PyExc_OSError, path.c_str());
+    else
+      PyErr_SetString(PyExc_OSError, ("cannot open bed info file '" + path + "'").c_str());
+    throw py::error_already_set();
+  }
+  try {
+    return parse_bed_info(in, path);
+  } catch (const BedInfoError &e) {
+    throw py::value_error(e.what());
+  }
+}
+
+void export_BedInfo(py::module &m)
+{
+  m.def(
+      "read_bed_info",
+      [](const py::object &path) {
+        py::dict out;
+        for (const BedInfoVariable &v : bed_info_at(path).variables)
+          if (!v.is_string) out[py::str(v.name)] = v.number;
+        return out;
+      },
+      py::arg("path"),
+      R"(The numbers (equal variables) of a bed's info file FILE.lmp: {name: value}, in the file's order.
+
+String variables (``variable bed_preset string medium``) are read, not refused, and returned by
+read_bed_info_strings. Raises ValueError naming file:line, the variable and the value for a
+malformed line, a style other than equal or string, a value that is not a finite number or a
+name given twice; OSError if the file cannot be opened.
+
+Example:
+    >>> import pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "data.bed.lmp"
+    >>> _ = p.write_text("# a bed\nvariable bed_preset string medium\nvariable bed_lid_height equal 21.5\n")
+    >>> read_bed_info(p), read_bed_info_strings(p)
+    ({'bed_lid_height': 21.5}, {'bed_preset': 'medium'})
+)");
+  m.def(
+      "read_bed_info_strings",
+      [](const py::object &path) {
+        py::dict out;
+        for (const BedInfoVariable &v : bed_info_at(path).variables)
+          if (v.is_string) out[py::str(v.name)] = v.text;
+        return out;
+      },
+      py::arg("path"),
+      "The string variables of a bed's info file: {name: text}, in the file's order (as "
+      "read_bed_info checks the file).");
+  py::dict keys;
+  py::list atom_ids;
+  for (const BedInfoSceneKey &k : BED_INFO_SCENE_KEYS) {
+    keys[py::str(k.variable)] = k.scene_key;
+    if (k.atom_id) atom_ids.append(k.variable);
+  }
+  m.attr("BED_INFO_SCENE_KEYS") = keys;                 // bed variable -> scene key (= fix keyword)
+  m.attr("BED_INFO_ATOM_IDS") = py::tuple(atom_ids);    // of those, the atom IDs
+}
+
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -555,4 +629,5 @@ Example:
   export_Outputs(m);
   export_StrokeFile(m);
   export_Ledger(m);
+  export_BedInfo(m);
 }
