@@ -4,6 +4,7 @@
 
 #include "scene.h"
 
+#include "bed_info.h"
 #include "contact.h"
 
 #include <algorithm>
@@ -57,64 +58,319 @@ namespace edmd {
       return buf;
     }
 
-    const char *const KEYS[] = {"data",
-                                "bed_info",
-                                "mass_rule",
-                                "boundary_y",
-                                "wall_bottom",
-                                "gravity",
-                                "restitution_grain",
-                                "restitution_swimmer",
-                                "restitution_wall",
-                                "lid_restitution",
-                                "tc",
-                                "lid",
-                                "lid_density",
-                                "lid_height",
-                                "lid_velocity",
-                                "swimmer",
-                                "anterior",
-                                "posterior",
-                                "dplus",
-                                "dminus",
-                                "lminus",
-                                "lplus",
-                                "period",
-                                "deflate",
-                                "bond_k",
-                                "swimmer_density",
-                                "swimmer_mass",
-                                "bond_dt",
-                                "start",
-                                "driven",
-                                "driven_vx",
-                                "driven_vy",
-                                "driven_shell",
-                                "momentum_every",
-                                "shell",
-                                "swimmer_shell",
-                                "lid_shell",
-                                "watchdog_window",
-                                "watchdog_events",
-                                "watchdog_block",
-                                "watchdog_rate",
-                                "watchdog_stall",
-                                "initial_overlap",
-                                "overlap_tolerance",
-                                "temperature",
-                                "seed",
-                                "run_time",
-                                "dump_every",
-                                "dump",
-                                "strokes",
-                                "thermo_every",
-                                "thermo",
-                                "checkpoint_every",
-                                "checkpoint"};
+    // a key's value as given, with the parsers of its kinds; each message
+    // names the key as given (an alias or the canonical name)
+    struct Given {
+      const std::string &key;
+      const std::string &value;
 
-    // documented aliases (docs/edmd.md): alias -> canonical key
-    const char *const ALIASES[][2] = {{"swimmer_start", "start"},
-                                      {"restitution_lid", "lid_restitution"}};
+      double number() const { return to_number(key, value); }
+      double positive() const
+      {
+        const double v = number();
+        if (!(v > 0.0)) throw InputError("key '" + key + "' must be positive, got " + value);
+        return v;
+      }
+      double nonnegative() const
+      {
+        const double v = number();
+        if (v < 0.0) throw InputError("key '" + key + "' must not be negative, got " + value);
+        return v;
+      }
+      // the model's one range of a restitution, (0, 1] (contact.h)
+      double restitution() const
+      {
+        const double v = number();
+        const std::string why = restitution_problem(key, v);
+        if (!why.empty()) throw InputError("key '" + key + "': " + why);
+        return v;
+      }
+      long integer() const { return to_integer(key, value); }
+      bool on_off() const { return to_switch(key, value); }
+    };
+
+    /* ----------------------------------------------------------------------
+   one scene key: the one table below is the parser (Scene::set), the
+   writer (Scene::to_text, in this order), the key list (Scene::keys,
+   Python's scene_keys) and what Scene::problem checks for every key
+   (restitution ranges, the driven disk's keys)
+------------------------------------------------------------------------- */
+
+    struct SceneKey {
+      const char *name;                                  // canonical
+      void (*set)(Scene &, const Given &);               // parse and store, or throw InputError
+      std::string (*text)(const Scene &);                // the value to_text writes; "" = none
+      const char *alias = nullptr;                       // a documented alias (docs/edmd.md)
+      double (*restitution)(const Scene &) = nullptr;    // a restitution: its range is checked
+      bool of_driven = false;    // only with 'driven ID': written with it, refused without
+    };
+
+    // the kinds of key, each a member of Scene
+    template <double Scene::*M, double (Given::*PARSE)() const>
+    constexpr SceneKey double_key(const char *name)
+    {
+      return {name,
+              [](Scene &s, const Given &g) {
+                s.*M = (g.*PARSE)();
+              },
+              [](const Scene &s) {
+                return fmt(s.*M);
+              }};
+    }
+    template <double Scene::*M> constexpr SceneKey number(const char *name)
+    {
+      return double_key<M, &Given::number>(name);
+    }
+    template <double Scene::*M> constexpr SceneKey positive(const char *name)
+    {
+      return double_key<M, &Given::positive>(name);
+    }
+    template <double Scene::*M> constexpr SceneKey nonnegative(const char *name)
+    {
+      return double_key<M, &Given::nonnegative>(name);
+    }
+    template <double Scene::*M>
+    constexpr SceneKey restitution(const char *name, const char *alias = nullptr)
+    {
+      SceneKey k = double_key<M, &Given::restitution>(name);
+      k.alias = alias;
+      k.restitution = [](const Scene &s) {
+        return s.*M;
+      };
+      return k;
+    }
+    // a file name; an empty one is not written
+    template <std::string Scene::*M> constexpr SceneKey text(const char *name)
+    {
+      return {name,
+              [](Scene &s, const Given &g) {
+                s.*M = g.value;
+              },
+              [](const Scene &s) {
+                return s.*M;
+              }};
+    }
+    template <bool Scene::*M> constexpr SceneKey on_off(const char *name)
+    {
+      return {name,
+              [](Scene &s, const Given &g) {
+                s.*M = g.on_off();
+              },
+              [](const Scene &s) {
+                return std::string(s.*M ? "on" : "off");
+              }};
+    }
+    // a number written only once set (SET: whether it was)
+    template <double Scene::*M, bool Scene::*SET> constexpr SceneKey number_if_set(const char *name)
+    {
+      return {name,
+              [](Scene &s, const Given &g) {
+                s.*M = g.number();
+                s.*SET = true;
+              },
+              [](const Scene &s) {
+                return s.*SET ? fmt(s.*M) : std::string();
+              }};
+    }
+    // a stroke parameter (positive) the scene may leave to the paper's proportions
+    template <double StrokeParams::*M, bool Scene::*SET>
+    constexpr SceneKey stroke_override(const char *name)
+    {
+      return {name,
+              [](Scene &s, const Given &g) {
+                s.stroke.*M = g.positive();
+                s.*SET = true;
+              },
+              [](const Scene &s) {
+                return s.*SET ? fmt(s.stroke.*M) : std::string();
+              }};
+    }
+    // a required stroke parameter (positive), written once given
+    template <double StrokeParams::*M> constexpr SceneKey stroke_required(const char *name)
+    {
+      return {name,
+              [](Scene &s, const Given &g) {
+                s.stroke.*M = g.positive();
+              },
+              [](const Scene &s) {
+                return s.stroke.*M > 0.0 ? fmt(s.stroke.*M) : std::string();
+              }};
+    }
+    // an atom ID of the data file, written once given
+    template <long Scene::*M> constexpr SceneKey atom_id(const char *name)
+    {
+      return {name,
+              [](Scene &s, const Given &g) {
+                s.*M = g.integer();
+              },
+              [](const Scene &s) {
+                return s.*M >= 0 ? std::to_string(s.*M) : std::string();
+              }};
+    }
+    // a key of the driven disk (written only with 'driven ID', refused without)
+    constexpr SceneKey of_driven(SceneKey k)
+    {
+      k.of_driven = true;
+      return k;
+    }
+
+    constexpr SceneKey KEYS[] = {
+        text<&Scene::data_file>("data"),
+        text<&Scene::bed_info>("bed_info"),
+        {"mass_rule",
+         [](Scene &s, const Given &g) {
+           if (!parse_data_density(g.value, s.mass_rule))
+             throw InputError("key 'mass_rule' is area or volume, got '" + g.value + "'");
+         },
+         [](const Scene &s) {
+           return std::string(data_density_name(s.mass_rule));
+         }},
+        {"boundary_y",
+         [](Scene &s, const Given &g) {
+           if (g.value == "periodic")
+             s.periodic_y = true;
+           else if (g.value == "wall")
+             s.periodic_y = false;
+           else
+             throw InputError("key 'boundary_y' is periodic or wall, got '" + g.value + "'");
+         },
+         [](const Scene &s) {
+           return std::string(s.periodic_y ? "periodic" : "wall");
+         }},
+        number_if_set<&Scene::wall_bottom, &Scene::wall_bottom_set>("wall_bottom"),
+        nonnegative<&Scene::gravity>("gravity"),
+        restitution<&Scene::restitution_grain>("restitution_grain"),
+        restitution<&Scene::restitution_swimmer>("restitution_swimmer"),
+        restitution<&Scene::restitution_wall>("restitution_wall"),
+        restitution<&Scene::lid_restitution>("lid_restitution", "restitution_lid"),
+        nonnegative<&Scene::tc>("tc"),
+        on_off<&Scene::lid>("lid"),
+        positive<&Scene::lid_density>("lid_density"),
+        number_if_set<&Scene::lid_height, &Scene::lid_height_set>("lid_height"),
+        number<&Scene::lid_velocity>("lid_velocity"),
+        on_off<&Scene::swimmer>("swimmer"),
+        atom_id<&Scene::anterior>("anterior"),
+        atom_id<&Scene::posterior>("posterior"),
+        stroke_required<&StrokeParams::dplus>("dplus"),
+        stroke_override<&StrokeParams::dminus, &Scene::dminus_set>("dminus"),
+        stroke_override<&StrokeParams::lminus, &Scene::lminus_set>("lminus"),
+        stroke_override<&StrokeParams::lplus, &Scene::lplus_set>("lplus"),
+        stroke_required<&StrokeParams::period>("period"),
+        {"deflate",
+         [](Scene &s, const Given &g) {
+           s.stroke.deflate = g.number();
+           if (!(s.stroke.deflate > 0.0 && s.stroke.deflate <= 1.0))
+             throw InputError("key 'deflate' must be in (0, 1], got " + g.value);
+         },
+         [](const Scene &s) {
+           return fmt(s.stroke.deflate);
+         }},
+        positive<&Scene::bond_k>("bond_k"),
+        positive<&Scene::swimmer_density>("swimmer_density"),
+        {"swimmer_mass",
+         [](Scene &s, const Given &g) {
+           if (!parse_swimmer_mass(g.value, s.swimmer_mass))
+             throw InputError("key 'swimmer_mass' is area or fixed, got '" + g.value + "'");
+         },
+         [](const Scene &s) {
+           return std::string(swimmer_mass_name(s.swimmer_mass));
+         }},
+        nonnegative<&Scene::bond_dt>("bond_dt"),
+        [] {
+          SceneKey k = number<&Scene::start>("start");
+          k.alias = "swimmer_start";
+          return k;
+        }(),
+        {"driven",
+         [](Scene &s, const Given &g) {
+           s.driven = g.integer();
+           if (s.driven < 1)
+             throw InputError(
+                 "key 'driven' is the atom ID of the driven disk (a positive integer), got " +
+                 g.value);
+         },
+         [](const Scene &s) {
+           return s.driven >= 0 ? std::to_string(s.driven) : std::string();
+         }},
+        of_driven(number<&Scene::driven_vx>("driven_vx")),
+        of_driven(number<&Scene::driven_vy>("driven_vy")),
+        of_driven(nonnegative<&Scene::driven_shell>("driven_shell")),
+        {"momentum_every",
+         [](Scene &s, const Given &g) {
+           s.momentum_every = g.nonnegative();
+         },
+         [](const Scene &s) {
+           return s.momentum_every > 0.0 ? fmt(s.momentum_every) : std::string();
+         }},
+        nonnegative<&Scene::shell>("shell"),
+        nonnegative<&Scene::swimmer_shell>("swimmer_shell"),
+        nonnegative<&Scene::lid_shell>("lid_shell"),
+        positive<&Scene::watchdog_window>("watchdog_window"),
+        {"watchdog_events",
+         [](Scene &s, const Given &g) {
+           s.watchdog_events = g.integer();
+           if (s.watchdog_events < 2)
+             throw InputError("key 'watchdog_events' must be at least 2, got " + g.value);
+         },
+         [](const Scene &s) {
+           return std::to_string(s.watchdog_events);
+         }},
+        {"watchdog_block",
+         [](Scene &s, const Given &g) {
+           s.watchdog_block = g.integer();
+           if (s.watchdog_block != 0 && s.watchdog_block < 100)
+             throw InputError("key 'watchdog_block' is 0 (automatic) or at least 100, got " +
+                              g.value);
+         },
+         [](const Scene &s) {
+           return std::to_string(s.watchdog_block);
+         }},
+        positive<&Scene::watchdog_rate>("watchdog_rate"),
+        nonnegative<&Scene::watchdog_stall>("watchdog_stall"),
+        {"initial_overlap",
+         [](Scene &s, const Given &g) {
+           if (g.value != "error" && g.value != "shrink" && g.value != "relax")
+             throw InputError("key 'initial_overlap' is error, shrink or relax, got '" + g.value +
+                              "'");
+           s.initial_overlap = g.value;
+         },
+         [](const Scene &s) {
+           return s.initial_overlap;
+         }},
+        nonnegative<&Scene::overlap_tolerance>("overlap_tolerance"),
+        {"temperature",
+         [](Scene &s, const Given &g) {
+           s.temperature = g.nonnegative();
+         },
+         [](const Scene &s) {
+           return s.temperature >= 0.0 ? fmt(s.temperature) : std::string();
+         }},
+        {"seed",
+         [](Scene &s, const Given &g) {
+           const long v = g.integer();
+           if (v < 0) throw InputError("key 'seed' must not be negative, got " + g.value);
+           s.seed = static_cast<uint64_t>(v);
+         },
+         [](const Scene &s) {
+           return std::to_string(s.seed);
+         }},
+        nonnegative<&Scene::run_time>("run_time"),
+        nonnegative<&Scene::dump_every>("dump_every"),
+        text<&Scene::dump_file>("dump"),
+        text<&Scene::strokes_file>("strokes"),
+        nonnegative<&Scene::thermo_every>("thermo_every"),
+        text<&Scene::thermo_file>("thermo"),
+        nonnegative<&Scene::checkpoint_every>("checkpoint_every"),
+        text<&Scene::checkpoint_file>("checkpoint"),
+    };
+
+    // the row of a canonical key, or nullptr
+    const SceneKey *find_key(const std::string &name)
+    {
+      for (const SceneKey &k : KEYS)
+        if (name == k.name) return &k;
+      return nullptr;
+    }
 
   }    // namespace
 
@@ -122,8 +378,8 @@ namespace edmd {
 
   std::string Scene::canonical(const std::string &key)
   {
-    for (const auto &a : ALIASES)
-      if (key == a[0]) return a[1];
+    for (const SceneKey &k : KEYS)
+      if (k.alias && key == k.alias) return k.name;
     return key;
   }
 
@@ -136,7 +392,9 @@ namespace edmd {
 
   std::vector<std::string> Scene::keys()
   {
-    return std::vector<std::string>(std::begin(KEYS), std::end(KEYS));
+    std::vector<std::string> out;
+    for (const SceneKey &k : KEYS) out.emplace_back(k.name);
+    return out;
   }
 
   /* ----------------------------------------------------------------------
@@ -147,169 +405,15 @@ namespace edmd {
   {
     // dispatch on the canonical name; messages name the key as given
     const std::string ckey = canonical(key);
-    auto number = [&]() {
-      return to_number(key, value);
-    };
-    auto positive = [&]() {
-      const double v = number();
-      if (!(v > 0.0)) throw InputError("key '" + key + "' must be positive, got " + value);
-      return v;
-    };
-    auto nonnegative = [&]() {
-      const double v = number();
-      if (v < 0.0) throw InputError("key '" + key + "' must not be negative, got " + value);
-      return v;
-    };
-    // the model's one range of a restitution, (0, 1] (contact.h)
-    auto restitution = [&]() {
-      const double v = number();
-      const std::string why = restitution_problem(key, v);
-      if (!why.empty()) throw InputError("key '" + key + "': " + why);
-      return v;
-    };
-
-    if (ckey == "data")
-      data_file = value;
-    else if (ckey == "bed_info")
-      bed_info = value;
-    else if (ckey == "mass_rule") {
-      if (!parse_data_density(value, mass_rule))
-        throw InputError("key 'mass_rule' is area or volume, got '" + value + "'");
-    } else if (ckey == "boundary_y") {
-      if (value == "periodic")
-        periodic_y = true;
-      else if (value == "wall")
-        periodic_y = false;
-      else
-        throw InputError("key 'boundary_y' is periodic or wall, got '" + value + "'");
-    } else if (ckey == "wall_bottom") {
-      wall_bottom = number();
-      wall_bottom_set = true;
-    } else if (ckey == "gravity")
-      gravity = nonnegative();
-    else if (ckey == "restitution_grain")
-      restitution_grain = restitution();
-    else if (ckey == "restitution_swimmer")
-      restitution_swimmer = restitution();
-    else if (ckey == "restitution_wall")
-      restitution_wall = restitution();
-    else if (ckey == "lid_restitution")
-      lid_restitution = restitution();
-    else if (ckey == "tc")
-      tc = nonnegative();
-    else if (ckey == "lid")
-      lid = to_switch(key, value);
-    else if (ckey == "lid_density")
-      lid_density = positive();
-    else if (ckey == "lid_height") {
-      lid_height = number();
-      lid_height_set = true;
-    } else if (ckey == "lid_velocity")
-      lid_velocity = number();
-    else if (ckey == "swimmer")
-      swimmer = to_switch(key, value);
-    else if (ckey == "anterior")
-      anterior = to_integer(key, value);
-    else if (ckey == "posterior")
-      posterior = to_integer(key, value);
-    else if (ckey == "dplus")
-      stroke.dplus = positive();
-    else if (ckey == "dminus") {
-      stroke.dminus = positive();
-      dminus_set = true;
-    } else if (ckey == "lminus") {
-      stroke.lminus = positive();
-      lminus_set = true;
-    } else if (ckey == "lplus") {
-      stroke.lplus = positive();
-      lplus_set = true;
-    } else if (ckey == "period")
-      stroke.period = positive();
-    else if (ckey == "deflate") {
-      stroke.deflate = number();
-      if (!(stroke.deflate > 0.0 && stroke.deflate <= 1.0))
-        throw InputError("key 'deflate' must be in (0, 1], got " + value);
-    } else if (ckey == "bond_k")
-      bond_k = positive();
-    else if (ckey == "swimmer_density")
-      swimmer_density = positive();
-    else if (ckey == "swimmer_mass") {
-      if (!parse_swimmer_mass(value, swimmer_mass))
-        throw InputError("key 'swimmer_mass' is area or fixed, got '" + value + "'");
-    } else if (ckey == "bond_dt")
-      bond_dt = nonnegative();
-    else if (ckey == "start")
-      start = number();
-    else if (ckey == "driven") {
-      driven = to_integer(key, value);
-      if (driven < 1)
-        throw InputError("key 'driven' is the atom ID of the driven disk (a positive integer), "
-                         "got " +
-                         value);
-    } else if (ckey == "driven_vx")
-      driven_vx = number();
-    else if (ckey == "driven_vy")
-      driven_vy = number();
-    else if (ckey == "driven_shell")
-      driven_shell = nonnegative();
-    else if (ckey == "momentum_every")
-      momentum_every = nonnegative();
-    else if (ckey == "shell")
-      shell = nonnegative();
-    else if (ckey == "swimmer_shell")
-      swimmer_shell = nonnegative();
-    else if (ckey == "lid_shell")
-      lid_shell = nonnegative();
-    else if (ckey == "watchdog_window")
-      watchdog_window = positive();
-    else if (ckey == "watchdog_rate")
-      watchdog_rate = positive();
-    else if (ckey == "watchdog_stall")
-      watchdog_stall = nonnegative();
-    else if (ckey == "watchdog_block") {
-      watchdog_block = to_integer(key, value);
-      if (watchdog_block != 0 && watchdog_block < 100)
-        throw InputError("key 'watchdog_block' is 0 (automatic) or at least 100, got " + value);
-    } else if (ckey == "watchdog_events") {
-      watchdog_events = to_integer(key, value);
-      if (watchdog_events < 2)
-        throw InputError("key 'watchdog_events' must be at least 2, got " + value);
-    } else if (ckey == "initial_overlap") {
-      if (value != "error" && value != "shrink" && value != "relax")
-        throw InputError("key 'initial_overlap' is error, shrink or relax, got '" + value + "'");
-      initial_overlap = value;
-    } else if (ckey == "overlap_tolerance")
-      overlap_tolerance = nonnegative();
-    else if (ckey == "temperature")
-      temperature = nonnegative();
-    else if (ckey == "seed") {
-      const long v = to_integer(key, value);
-      if (v < 0) throw InputError("key 'seed' must not be negative, got " + value);
-      seed = static_cast<uint64_t>(v);
-    } else if (ckey == "run_time")
-      run_time = nonnegative();
-    else if (ckey == "dump_every")
-      dump_every = nonnegative();
-    else if (ckey == "dump")
-      dump_file = value;
-    else if (ckey == "strokes")
-      strokes_file = value;
-    else if (ckey == "thermo_every")
-      thermo_every = nonnegative();
-    else if (ckey == "thermo")
-      thermo_file = value;
-    else if (ckey == "checkpoint_every")
-      checkpoint_every = nonnegative();
-    else if (ckey == "checkpoint")
-      checkpoint_file = value;
-    else
-      throw InputError("unknown key '" + key + "' (the keys are listed in docs/edmd.md)");
+    const SceneKey *k = find_key(ckey);
+    if (!k) throw InputError("unknown key '" + key + "' (the keys are listed in docs/edmd.md)");
+    k->set(*this, Given{key, value});
     if (!has(ckey)) given.push_back(ckey);
   }
 
   /* ----------------------------------------------------------------------
-   the bed tool's info file: "variable NAME equal VALUE" and "variable NAME
-   string VALUE" lines ('#' comments); the numbers the scene does not set
+   the bed tool's info file (model: bed_info.h, its one reader): the
+   numbers the scene does not set, by the one map BED_INFO_SCENE_KEYS
 ------------------------------------------------------------------------- */
 
   void Scene::apply_bed_info()
@@ -320,61 +424,35 @@ namespace edmd {
     if (!in)
       throw InputError((bed_info_origin.empty() ? std::string() : bed_info_origin + ": ") +
                        "bed_info: cannot open bed info file '" + path + "'");
-    // bed variable -> scene key
-    const char *const TAKEN[][2] = {{"bed_lid_height", "lid_height"},
-                                    {"bed_lid_density", "lid_density"},
-                                    {"swimmer_anterior", "anterior"},
-                                    {"swimmer_posterior", "posterior"},
-                                    {"swimmer_dplus", "dplus"}};
+    BedInfo info;
+    try {
+      info = parse_bed_info(in, path);
+    } catch (const BedInfoError &e) {
+      throw InputError(e.what());
+    }
     std::vector<std::pair<std::string, std::string>> found;    // key, value text
-    std::string line;
-    int lineno = 0;
-    while (std::getline(in, line)) {
-      ++lineno;
-      const std::string where = path + ":" + std::to_string(lineno) + ": ";
-      const auto hash = line.find('#');
-      if (hash != std::string::npos) line.erase(hash);
-      std::istringstream words(line);
-      std::string command, name, style, value, extra;
-      if (!(words >> command)) continue;
-      if (command != "variable" || !(words >> name >> style >> value) || (words >> extra))
-        throw InputError(where +
-                         "expected 'variable NAME equal VALUE' or 'variable NAME "
-                         "string VALUE', got '" +
-                         line + "'");
-      if (style != "equal" && style != "string")
-        throw InputError(where + "variable " + name + ": style '" + style +
-                         "' is not equal or string");
-      double v = 0.0;
-      if (style == "equal") {
-        const char *s = value.c_str();
-        char *end = nullptr;
-        errno = 0;
-        v = std::strtod(s, &end);
-        if (end == s || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-          throw InputError(where + "variable " + name + " needs a number, got '" + value + "'");
-      }
-      for (const auto &nk : TAKEN) {
-        if (name != nk[0]) continue;
-        if (style != "equal")
-          throw InputError(where + "variable " + name + " needs a number (equal style)");
-        std::string text = value;
-        if (name == "swimmer_anterior" || name == "swimmer_posterior") {
-          if (v != std::floor(v) || std::fabs(v) > 9.0e15)
-            throw InputError(where + "variable " + name + " is an atom ID, got '" + value + "'");
-          text = std::to_string(static_cast<long>(v));
+    for (const BedInfoVariable &v : info.variables)            // in the file's order
+      for (const BedInfoSceneKey &nk : BED_INFO_SCENE_KEYS) {
+        if (v.name != nk.variable) continue;
+        const std::string where = path + ":" + std::to_string(v.line) + ": ";
+        if (v.is_string)
+          throw InputError(where + "variable " + v.name + " needs a number (equal style)");
+        std::string text = v.text;
+        if (nk.atom_id) {
+          if (v.number != std::floor(v.number) || std::fabs(v.number) > 9.0e15)
+            throw InputError(where + "variable " + v.name + " is an atom ID, got '" + v.text + "'");
+          text = std::to_string(static_cast<long>(v.number));
         }
-        found.emplace_back(nk[1], text);
+        found.emplace_back(nk.scene_key, text);
         try {
-          if (!has(nk[1])) {
+          if (!has(nk.scene_key)) {
             Scene probe;    // range checks of the key, without touching this scene yet
-            probe.set(nk[1], text);
+            probe.set(nk.scene_key, text);
           }
         } catch (const InputError &e) {
-          throw InputError(where + "variable " + name + ": " + e.what());
+          throw InputError(where + "variable " + v.name + ": " + e.what());
         }
       }
-    }
     for (const auto &kv : found)
       if (!has(kv.first)) set(kv.first, kv.second);
   }
@@ -396,14 +474,11 @@ namespace edmd {
   std::string Scene::problem() const
   {
     // the model's range of every restitution (also for values set directly)
-    const std::pair<const char *, double> es[] = {{"restitution_grain", restitution_grain},
-                                                  {"restitution_swimmer", restitution_swimmer},
-                                                  {"restitution_wall", restitution_wall},
-                                                  {"lid_restitution", lid_restitution}};
-    for (const auto &e : es) {
-      const std::string why = restitution_problem(e.first, e.second);
-      if (!why.empty()) return why;
-    }
+    for (const SceneKey &k : KEYS)
+      if (k.restitution) {
+        const std::string why = restitution_problem(k.name, k.restitution(*this));
+        if (!why.empty()) return why;
+      }
     if (periodic_y && lid) return "a lid needs boundary_y wall, not periodic";
     if (periodic_y && gravity > 0.0)
       return "gravity " + fmt(gravity) + " needs boundary_y wall (a floor), not periodic";
@@ -419,9 +494,9 @@ namespace edmd {
       if (!why.empty()) return "stroke: " + why;
     }
     if (driven < 0) {
-      for (const char *k : {"driven_vx", "driven_vy", "driven_shell"})
-        if (has(k))
-          return std::string(k) + " is set but no 'driven ID' (the driven disk's atom ID)";
+      for (const SceneKey &k : KEYS)
+        if (k.of_driven && has(k.name))
+          return std::string(k.name) + " is set but no 'driven ID' (the driven disk's atom ID)";
     } else if (swimmer) {
       return "driven " + std::to_string(driven) +
           ": a scene has a driven disk or a swimmer, not both";
@@ -439,65 +514,11 @@ namespace edmd {
   std::string Scene::to_text() const
   {
     std::ostringstream o;
-    auto kv = [&](const char *k, const std::string &v) {
-      if (!v.empty()) o << k << ' ' << v << '\n';
-    };
-    kv("data", data_file);
-    kv("bed_info", bed_info);
-    kv("mass_rule", data_density_name(mass_rule));
-    kv("boundary_y", periodic_y ? "periodic" : "wall");
-    if (wall_bottom_set) kv("wall_bottom", fmt(wall_bottom));
-    kv("gravity", fmt(gravity));
-    kv("restitution_grain", fmt(restitution_grain));
-    kv("restitution_swimmer", fmt(restitution_swimmer));
-    kv("restitution_wall", fmt(restitution_wall));
-    kv("lid_restitution", fmt(lid_restitution));
-    kv("tc", fmt(tc));
-    kv("lid", lid ? "on" : "off");
-    kv("lid_density", fmt(lid_density));
-    if (lid_height_set) kv("lid_height", fmt(lid_height));
-    kv("lid_velocity", fmt(lid_velocity));
-    kv("swimmer", swimmer ? "on" : "off");
-    if (anterior >= 0) kv("anterior", std::to_string(anterior));
-    if (posterior >= 0) kv("posterior", std::to_string(posterior));
-    if (stroke.dplus > 0.0) kv("dplus", fmt(stroke.dplus));
-    if (dminus_set) kv("dminus", fmt(stroke.dminus));
-    if (lminus_set) kv("lminus", fmt(stroke.lminus));
-    if (lplus_set) kv("lplus", fmt(stroke.lplus));
-    if (stroke.period > 0.0) kv("period", fmt(stroke.period));
-    kv("deflate", fmt(stroke.deflate));
-    kv("bond_k", fmt(bond_k));
-    kv("swimmer_density", fmt(swimmer_density));
-    kv("swimmer_mass", swimmer_mass_name(swimmer_mass));
-    kv("bond_dt", fmt(bond_dt));
-    kv("start", fmt(start));
-    if (driven >= 0) {
-      kv("driven", std::to_string(driven));
-      kv("driven_vx", fmt(driven_vx));
-      kv("driven_vy", fmt(driven_vy));
-      kv("driven_shell", fmt(driven_shell));
+    for (const SceneKey &k : KEYS) {
+      if (k.of_driven && driven < 0) continue;
+      const std::string v = k.text(*this);
+      if (!v.empty()) o << k.name << ' ' << v << '\n';
     }
-    if (momentum_every > 0.0) kv("momentum_every", fmt(momentum_every));
-    kv("shell", fmt(shell));
-    kv("swimmer_shell", fmt(swimmer_shell));
-    kv("lid_shell", fmt(lid_shell));
-    kv("watchdog_window", fmt(watchdog_window));
-    kv("watchdog_events", std::to_string(watchdog_events));
-    kv("watchdog_block", std::to_string(watchdog_block));
-    kv("watchdog_rate", fmt(watchdog_rate));
-    kv("watchdog_stall", fmt(watchdog_stall));
-    kv("initial_overlap", initial_overlap);
-    kv("overlap_tolerance", fmt(overlap_tolerance));
-    if (temperature >= 0.0) kv("temperature", fmt(temperature));
-    kv("seed", std::to_string(seed));
-    kv("run_time", fmt(run_time));
-    kv("dump_every", fmt(dump_every));
-    kv("dump", dump_file);
-    kv("strokes", strokes_file);
-    kv("thermo_every", fmt(thermo_every));
-    kv("thermo", thermo_file);
-    kv("checkpoint_every", fmt(checkpoint_every));
-    kv("checkpoint", checkpoint_file);
     return o.str();
   }
 

@@ -3,7 +3,10 @@
 
    A scene file is "key value" text, one pair a line, '#' starts a comment.
    Every key is listed in docs/edmd.md; Scene::set() is the one parser, used
-   by the scene file, the CLI's --set and the Python binding alike.
+   by the scene file, the CLI's --set and the Python binding alike.  The
+   keys are one table in scene.cpp (KEYS): each key's parser, its line in
+   to_text(), its place in keys() and what problem() checks of it follow
+   from its row, so a key is spelled once.
    Features are off unless the scene asks: gravity 0, no lid, no swimmer.
 ------------------------------------------------------------------------- */
 
