@@ -241,21 +241,21 @@ def read_data(path):
 
 
 def read_info(path):
-    """The variables of a bed's include file FILE.lmp, as floats (strings kept)."""
-    out = {}
+    """The variables of a bed's include file FILE.lmp: numbers as floats, strings
+    (``bed_preset``) as str.  Read by the model's one reader
+    (``src/model/bed_info.h``, ``sandswim._model.read_bed_info``), the EDMD
+    engine's too, so both refuse the same bad file with the same message: a
+    malformed line, a value that is not a finite number, a name given twice
+    (:class:`BedInputError`, naming file:line, the variable and the value)."""
     try:
-        text = pathlib.Path(path).read_text(encoding="utf-8")
+        pathlib.Path(path).read_bytes().decode("utf-8")
     except UnicodeDecodeError as e:
         raise BedInputError([("info", path)], f"is not a text file (byte "
                             f"{e.object[e.start]:#04x} at offset {e.start})") from None
-    for ln in text.splitlines():
-        parts = ln.split()
-        if len(parts) == 4 and parts[0] == "variable":
-            try:
-                out[parts[1]] = float(parts[3])
-            except ValueError:
-                out[parts[1]] = parts[3]
-    return out
+    try:
+        return {**_model.read_bed_info_strings(path), **_model.read_bed_info(path)}
+    except ValueError as e:
+        raise BedInputError([], str(e)) from None
 
 
 def info_path(data_path):

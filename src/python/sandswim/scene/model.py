@@ -14,6 +14,7 @@ import math
 import os
 import pathlib
 
+from .. import _model
 from ..paths import relative_to, source_dir
 
 __all__ = ["SceneModel", "SceneError", "PRESETS", "FROM_BED_INFO", "FIX_SWIMMER_OPTIONAL"]
@@ -35,10 +36,9 @@ FIX_SWIMMER_OPTIONAL = ("dminus", "lminus", "lplus", "bond_k", "swimmer_density"
 # EDMD keys whose value the deck cannot represent other than by the default
 DECK_DEFAULT_ONLY = {"boundary_y": "wall", "mass_rule": "volume", "restitution_wall": "1",
                      "wall_bottom": None, "temperature": None}
-# bed_info variables each engine takes when the scene does not set the key
-FROM_BED_INFO = {"anterior": "swimmer_anterior", "posterior": "swimmer_posterior",
-                 "dplus": "swimmer_dplus", "lid_height": "bed_lid_height",
-                 "lid_density": "bed_lid_density"}
+# bed_info variables each engine takes when the scene does not set the key: the
+# model's one map (src/model/bed_info.h), scene key -> bed variable
+FROM_BED_INFO = {key: var for var, key in _model.BED_INFO_SCENE_KEYS.items()}
 
 
 class SceneError(ValueError):
@@ -262,7 +262,10 @@ class SceneModel:
                     raise SceneError(f"{self.where('bed_info')}: bed_info '{f}' not found "
                                      f"(looked for {p})")
                 from ..beds import read_info
-                self._bed_info = read_info(p)
+                try:
+                    self._bed_info = read_info(p)
+                except (ValueError, OSError) as e:
+                    raise SceneError(f"{self.where('bed_info')}: bed_info '{f}': {e}") from None
         return self._bed_info
 
     def _from_bed(self, key):
