@@ -37,14 +37,15 @@ sys.path.insert(0, str(HERE))
 
 import cost  # noqa: E402
 
-HEADER = ["engine", "setting", "round", "atoms", "sim_time", "steps", "dt", "cpu_loop_s",
-          "cpu_total_s", "cpu_per_time", "cpu_per_stroke", "events_per_disk_time",
-          "ratio_to_edmd"]
+HEADER = ["engine", "setting", "pair", "round", "atoms", "sim_time", "steps", "dt",
+          "cpu_loop_s", "cpu_total_s", "cpu_per_time", "cpu_per_stroke", "ns_per_grain_step",
+          "pair_pct", "events_per_disk_time", "ratio_to_edmd"]
 
 
 def row(r, rnd, ratio=""):
-    return [r["engine"], r["preset"], rnd, r["atoms"], r["sim_time"], r["steps"], r["dt"],
-            r["cpu_loop"], r["cpu_total"], r["cpu_per_time"], r["cpu_per_stroke"],
+    return [r["engine"], r["preset"], r.get("pair", ""), rnd, r["atoms"], r["sim_time"],
+            r["steps"], r["dt"], r["cpu_loop"], r["cpu_total"], r["cpu_per_time"],
+            r["cpu_per_stroke"], r.get("ns_per_grain_step", ""), r.get("pair_pct", ""),
             r.get("events_per_disk_time", ""), ratio]
 
 
@@ -55,22 +56,28 @@ def main(argv=None):
                     help="fraction of the first stroke to run (default 0.5)")
     ap.add_argument("--rounds", type=int, default=1)
     ap.add_argument("--presets", default="medium,stiff")
+    ap.add_argument("--pairs", default="granular/disk,granular",
+                    help="the grains' pair styles to run each preset with, side by side "
+                         "(the plugin's granular/disk and stock granular)")
     ap.add_argument("--tc", type=float, default=cost.TC)
     ap.add_argument("--out", default=str(ROOT / "results" / "bench" / "dem_vs_edmd.csv"))
     a = ap.parse_args(argv)
-    presets = [p for p in a.presets.split(",") if p]
+    pairs = [p for p in a.pairs.split(",") if p]
+    presets = [f"{p}|{q}" for p in a.presets.split(",") if p for q in pairs]
     work = pathlib.Path(tempfile.mkdtemp(prefix="bench_dem_edmd_"))
     date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
     load0 = os.getloadavg()[0]
     results = {p: [] for p in presets}
     results["edmd"] = []
     for rnd in range(a.rounds):
-        for p in presets:
-            r = cost.dem(a.bed, work / f"r{rnd}", preset=p, fraction=a.fraction)
-            results[p].append(r)
-            print(f"  DEM {p:7s}: {r['cpu_loop']:7.2f} s CPU for {r['sim_time']:g} time units "
-                  f"({r['steps']} steps of {r['dt']:.4g}): {r['cpu_per_time']:.3f} s per time unit",
-                  flush=True)
+        for key in presets:
+            p, q = key.split("|")
+            r = cost.dem(a.bed, work / f"r{rnd}", preset=p, fraction=a.fraction, pair=q)
+            results[key].append(r)
+            print(f"  DEM {p:7s} {q:14s}: {r['cpu_loop']:7.2f} s CPU for {r['sim_time']:g} time "
+                  f"units ({r['steps']} steps of {r['dt']:.4g}): {r['cpu_per_time']:.3f} s per "
+                  f"time unit, {r['ns_per_grain_step']:.1f} ns per grain-step, pair "
+                  f"{r['pair_pct']:.0f} %", flush=True)
         r = cost.edmd(a.bed, work / f"r{rnd}", tc=a.tc, fraction=a.fraction)
         results["edmd"].append(r)
         print(f"  EDMD tc {a.tc:g}: {r['cpu_loop']:7.2f} s CPU for {r['sim_time']:g} time units "
@@ -95,9 +102,14 @@ def main(argv=None):
     write_csv(a.out, HEADER, rows, comments)
     print(f"# {date}, {a.rounds} round(s), {a.fraction:g} of a stroke, load {load0:.2f}->{load1:.2f}")
     for k in [*presets, "edmd"]:
-        label = f"DEM {k}" if k != "edmd" else f"EDMD t_c = {a.tc:g}"
-        print(f"{label:16s} {med[k]:7.3f} CPU s per time unit, {med[k] * 4 * first['period']:7.1f}"
+        label = f"DEM {k.replace('|', ' ')}" if k != "edmd" else f"EDMD t_c = {a.tc:g}"
+        print(f"{label:28s} {med[k]:7.3f} CPU s per time unit, {med[k] * 4 * first['period']:7.1f}"
               f" s per stroke, ratio to EDMD {med[k] / med['edmd']:.2f}")
+    for p in a.presets.split(","):
+        keys = [f"{p}|{q}" for q in pairs]
+        if len(keys) == 2:
+            print(f"DEM {p}: {pairs[1]} / {pairs[0]} = {med[keys[1]] / med[keys[0]]:.2f} "
+                  "(the whole step, side by side in this run)")
     print(f"wrote {a.out}")
     import shutil
     shutil.rmtree(work, ignore_errors=True)

@@ -38,8 +38,9 @@ FREQUENCY = 0.125
 TC = 1.0e-3
 
 
-def scene(bed, work, name="bench", preset="medium", tc=TC, frequency=FREQUENCY):
-    """The bulk scene on ``bed`` (absolute paths), written for running in ``work``."""
+def scene(bed, work, name="bench", preset="medium", tc=TC, frequency=FREQUENCY, pair=None):
+    """The bulk scene on ``bed`` (absolute paths), written for running in ``work``
+    (``pair``: the grains' pair style, the scene key; default the decks')."""
     from sandswim.scene import Scene
     bed = pathlib.Path(bed).resolve()
     src = Scene.from_file(ROOT / "examples" / "bulk" / "bulk.scene")
@@ -54,6 +55,8 @@ def scene(bed, work, name="bench", preset="medium", tc=TC, frequency=FREQUENCY):
                        ("run_strokes", 1), ("preset", preset), ("timestep", 0),
                        ("tc", tc), ("frequency", frequency)):
         s.set(key, value)
+    if pair is not None:
+        s.set("pair", pair)
     return s
 
 
@@ -69,13 +72,13 @@ def _children_cpu():
     return r.ru_utime + r.ru_stime
 
 
-def dem(bed, work, preset="medium", fraction=0.5, name=None):
+def dem(bed, work, preset="medium", fraction=0.5, name=None, pair=None):
     """DEM cost of ``fraction`` of the first stroke; a dict (see the module doc)."""
     from bench_mpi_speedup import parse_timing
     work = pathlib.Path(work)
     work.mkdir(parents=True, exist_ok=True)
-    name = name or f"dem_{preset}"
-    s = scene(bed, work, name=name, preset=preset)
+    name = name or f"dem_{preset}" + (f"_{pair.replace('/', '_')}" if pair else "")
+    s = scene(bed, work, name=name, preset=preset, pair=pair)
     deck = work / f"in.{name}"
     deck.write_text(s.lammps_deck())
     nsteps = stroke_steps(s)
@@ -97,7 +100,12 @@ def dem(bed, work, preset="medium", fraction=0.5, name=None):
     sim_time = steps * dt
     builds = [int(ln.split("=")[1]) for ln in text.splitlines()
               if ln.startswith("Neighbor list builds =")]
+    pair_share = [b["sections"]["Pair"]["pct"] for b in blocks
+                  if "Pair" in b.get("sections", {})]
     return {"engine": "dem", "preset": preset, "atoms": blocks[-1]["atoms"], "steps": steps,
+            "pair": s.get("pair", "default"),
+            "pair_pct": pair_share[-1] if pair_share else float("nan"),
+            "ns_per_grain_step": cpu_loop / (steps * blocks[-1]["atoms"]) * 1e9,
             "dt": dt, "sim_time": sim_time, "cpu_loop": cpu_loop, "cpu_total": cpu_total,
             "wall_loop": loop, "wall_total": wall, "period": s.period, "dplus": s.dplus,
             "cpu_per_time": cpu_loop / sim_time, "neighbor_builds": sum(builds),

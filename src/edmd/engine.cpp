@@ -289,15 +289,31 @@ namespace edmd {
     }
     int rc;
     if (header) {
+      // with a swimmer, four columns more: each disk's work on its surroundings
+      // since t = 0 and its unwrapped x, so that the power and velocity of both
+      // disks over a stroke (the paper's Fig. 3) come from a run's thermo file
       rc = std::fprintf(fp,
                         "# time events collisions kinetic potential lid_y bond dissipated "
-                        "swimmer_work residual\n");
+                        "swimmer_work residual%s\n",
+                        s.sw.on ? " work_A work_P x_A x_P" : "");
     } else {
       const EnergyTerms E = energy();
       rc = std::fprintf(fp,
-                        "%.10g %" PRIu64 " %" PRIu64 " %.10g %.10g %.10g %.10g %.10g %.10g %.3e\n",
+                        "%.10g %" PRIu64 " %" PRIu64 " %.10g %.10g %.10g %.10g %.10g %.10g %.3e",
                         s.now, s.n_events, s.n_pair, E.kinetic, E.potential, lid_height(), E.bond,
                         E.dissipated, E.swimmer_work(), E.residual);
+      if (rc >= 0 && s.sw.on) {
+        double x[2];
+        for (int k = 0; k < 2; ++k) {
+          double y, vx, vy;
+          const int i = s.sw.disk[k];
+          s.body_at(i, s.now, x[k], y, vx, vy);
+          x[k] += s.imgx[i] * s.Lx + s.xlo;
+        }
+        rc = std::fprintf(fp, " %.17g %.17g %.17g %.17g", s.sw.total_work[0],
+                          s.sw.total_work[1], x[0], x[1]);
+      }
+      if (rc >= 0) rc = std::fprintf(fp, "\n");
     }
     const bool ok = rc >= 0 && (close ? std::fclose(fp) == 0 : std::fflush(fp) == 0);
     if (!ok) throw IOError("cannot write thermo file '" + path + "': " + std::strerror(errno));

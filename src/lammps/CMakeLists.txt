@@ -69,7 +69,7 @@ set_source_files_properties(${SANDSWIM_PAIR_SOURCES} PROPERTIES COMPILE_OPTIONS 
 # libsandswim.so is not linked against liblammps: the LAMMPS that loads it
 # (lmp_sandswim, Python's lammps module, the stock lmp, or "plugin load")
 # provides those symbols, so one library serves all four loading paths.
-add_library(sandswim SHARED sandswim_register.cpp ${SANDSWIM_STYLE_SOURCES}
+add_library(sandswim SHARED sandswim_register.cpp contact_law.cpp ${SANDSWIM_STYLE_SOURCES}
             ${SANDSWIM_COMPUTE_SOURCES} ${SANDSWIM_PAIR_SOURCES})
 target_include_directories(sandswim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_BINARY_DIR}/generated

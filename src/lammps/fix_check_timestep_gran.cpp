@@ -6,8 +6,9 @@
    At setup and on every N-th step (end_of_step; other steps cost nothing):
      contact times  the lightest atom of each type in the group (MPI_MIN,
                     the smallest ID among equals), then per type pair the
-                    Hooke law of pair granular (or the kn and restitution
-                    given) -> contact_time.h -> steps per contact
+                    Hooke law of the pair style (contact_law.h: granular/disk
+                    or granular; or the kn and restitution given) ->
+                    contact_time.h -> steps per contact
      overlaps       the pair style's neighbor list: the deepest overlap
                     relative to the smaller radius (MPI_MAX, ties to the
                     smallest pair of IDs)
@@ -20,6 +21,7 @@
 #include "fix_check_timestep_gran.h"
 
 #include "contact.h"
+#include "contact_law.h"
 #include "contact_time.h"
 #include "style_args.h"
 
@@ -30,7 +32,6 @@
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair.h"
-#include "pair_granular.h"
 #include "update.h"
 #include "utils.h"
 
@@ -59,41 +60,6 @@ constexpr double HARD_FACTOR = 5.0;
 constexpr double REWARN_FACTOR = 2.0;
 constexpr double BIG = std::numeric_limits<double>::max();
 
-// pair granular's model numbers (the enums of pair_granular.cpp, LAMMPS
-// 29 Sep 2021: normal HOOKE, HERTZ, HERTZ_MATERIAL, DMT, JKR; damping
-// VELOCITY, MASS_VELOCITY, VISCOELASTIC, TSUJI)
-enum { GRAN_HOOKE = 0 };
-enum { GRAN_VELOCITY = 0, GRAN_MASS_VELOCITY = 1, GRAN_VISCOELASTIC = 2, GRAN_TSUJI = 3 };
-const char *const NORMAL_MODEL_NAMES[] = {"hooke", "hertz", "hertz/material", "dmt", "jkr"};
-
-/* ----------------------------------------------------------------------
-   read access to pair granular's per-type-pair models and coefficients,
-   which it keeps private and offers no extract() for: an explicit template
-   instantiation may name private members ([temp.explicit]), and the
-   friend it defines hands out the member pointer.  Checked by the
-   compiler against the installed pair_granular.h; the values are the
-   ones pair granular computes with (after init_one's mixing).
-------------------------------------------------------------------------- */
-
-template <typename Tag, typename Tag::type Member> struct Grant {
-  friend typename Tag::type member(Tag) { return Member; }
-};
-struct NormalModel {
-  using type = int **PairGranular::*;
-  friend type member(NormalModel);
-};
-struct DampingModel {
-  using type = int **PairGranular::*;
-  friend type member(DampingModel);
-};
-struct NormalCoeffs {
-  using type = double ***PairGranular::*;
-  friend type member(NormalCoeffs);
-};
-template struct Grant<NormalModel, &PairGranular::normal_model>;
-template struct Grant<DampingModel, &PairGranular::damping_model>;
-template struct Grant<NormalCoeffs, &PairGranular::normal_coeffs>;
-
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -101,7 +67,7 @@ template struct Grant<NormalCoeffs, &PairGranular::normal_coeffs>;
 FixCheckTimestepGran::FixCheckTimestepGran(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), min_steps(sandswim::MIN_STEPS_PER_CONTACT), overlap_bound(DEFAULT_OVERLAP),
     travel_bound(DEFAULT_TRAVEL), action_error(0), user_law(0), user_kn(0.0), user_eta(0.0),
-    pair_granular(0), said_pair(0), said_no_list(0)
+    pair_law_available(0), said_pair(0), said_no_list(0)
 {
   if (narg < 4)
     error->all(FLERR,
@@ -183,29 +149,29 @@ void FixCheckTimestepGran::init()
 {
   if (!atom->radius_flag)
     error->all(FLERR, "Fix check/timestep/gran: needs per-atom radii (atom_style sphere)");
-  pair_granular = force->pair && force->pair_style && strcmp(force->pair_style, "granular") == 0;
+  const sandswim::ContactLaw law(lmp);
+  pair_law_available = law.available();
   if (user_law || said_pair || comm->me != 0) return;
   said_pair = 1;
-  if (!pair_granular) {
+  if (!pair_law_available) {
     error->warning(FLERR,
                    "Fix check/timestep/gran {}: pair style {} is not granular: the contact "
                    "times are not checked; give kn and restitution (e.g. kn ${{kn_grain}} "
                    "restitution ${{restitution_grain}} of the preset) to check them",
-                   id, force->pair_style ? force->pair_style : "none");
+                   id, law.style());
     return;
   }
-  auto *pair = static_cast<PairGranular *>(force->pair);
-  int **normal = pair->*member(NormalModel());
   const int ntypes = atom->ntypes;
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
-      const int model = normal[i][j];
-      if (model != GRAN_HOOKE)
+      sandswim::PairHookeLaw hooke;
+      std::string model;
+      if (!law.hooke(i, j, hooke, &model) && model != "hooke")
         error->warning(FLERR,
-                       "Fix check/timestep/gran {}: the type {}-{} contact of pair granular is "
+                       "Fix check/timestep/gran {}: the type {}-{} contact of pair {} is "
                        "{}, not hooke: its contact time depends on the impact speed and is not "
                        "checked; give kn and restitution to check a Hooke law instead",
-                       id, i, j, model >= 0 && model <= 4 ? NORMAL_MODEL_NAMES[model] : "unknown");
+                       id, i, j, law.style(), model);
     }
 }
 
@@ -242,11 +208,9 @@ void FixCheckTimestepGran::check()
 }
 
 /* ----------------------------------------------------------------------
-   the Hooke law of a type pair: from kn and restitution if given, else from
-   pair granular's hooke model; eta is HookeContact's dimensionless damping
-   for the dashpot F = c D(meff) vn that pair granular applies (tsuji:
-   D = sqrt(meff kn); velocity: 1; mass_velocity: meff; viscoelastic,
-   which grows with the overlap: taken as undamped, the shorter contact time)
+   the Hooke law of a type pair: from kn and restitution if given, else the
+   pair style's (contact_law.h); eta is HookeContact's dimensionless damping
+   of the pair's dashpot at this effective mass (PairHookeLaw::eta_at)
 ------------------------------------------------------------------------- */
 
 bool FixCheckTimestepGran::pair_law(int itype, int jtype, double meff, double &kn,
@@ -257,27 +221,11 @@ bool FixCheckTimestepGran::pair_law(int itype, int jtype, double meff, double &k
     eta = user_eta;
     return true;
   }
-  if (!pair_granular) return false;
-  auto *pair = static_cast<PairGranular *>(force->pair);
-  if ((pair->*member(NormalModel()))[itype][jtype] != GRAN_HOOKE) return false;
-  const double *coeffs = (pair->*member(NormalCoeffs()))[itype][jtype];
-  kn = coeffs[0];
-  if (!(kn > 0.0)) return false;
-  const double c = coeffs[1];
-  switch ((pair->*member(DampingModel()))[itype][jtype]) {
-    case GRAN_TSUJI:
-      eta = c;
-      break;
-    case GRAN_VELOCITY:
-      eta = c / std::sqrt(meff * kn);
-      break;
-    case GRAN_MASS_VELOCITY:
-      eta = c * meff / std::sqrt(meff * kn);
-      break;
-    default:
-      eta = 0.0;
-  }
-  if (!(eta >= 0.0)) eta = 0.0;
+  if (!pair_law_available) return false;
+  sandswim::PairHookeLaw law;
+  if (!sandswim::ContactLaw(lmp).hooke(itype, jtype, law)) return false;
+  kn = law.kn;
+  eta = law.eta_at(meff);
   return true;
 }
 

@@ -54,7 +54,7 @@ class FixCheckTimestepGran : public Fix {
   int action_error;    // 1: a violated bound is an error; 0: a warning
   int user_law;        // 1: kn and restitution given, used for every type pair
   double user_kn, user_eta;
-  int pair_granular;                  // the pair style is granular: its coefficients and list
+  int pair_law_available;             // the pair style gives its law (contact_law.h)
   std::vector<int> pair_law_known;    // per type pair (i*(ntypes+1)+j): 1 = Hooke, checked
   double values[NOUTPUTS];
   double warned[NCRITERIA];    // the value of the last warning (0: none this run)

@@ -337,6 +337,20 @@ LAWS = {
     "keywords": ("pair_style granular\npair_coeff * * hooke 1e3 0 damping velocity "
                  "tangential linear_nohistory 0 0", "kn 1e6 restitution 0.5",
                  {p: (1e6, _model.hooke_eta_for_restitution(0.5)) for p in MEFF}),
+    # the plugin's kernel, pair granular/disk: the same law through its extract()
+    # (src/lammps/contact_law.h), the same expected numbers as pair granular's
+    "disk tsuji": (f"pair_style granular/disk\npair_coeff * * hooke 1e6 {TSUJI} damping tsuji "
+                   "tangential linear_nohistory 0 0", "",
+                   {p: (1e6, _model.tsuji_polynomial(TSUJI)) for p in MEFF}),
+    "disk velocity": ("pair_style granular/disk\npair_coeff * * hooke 1e5 30 damping velocity "
+                      "tangential linear_nohistory 0 0", "",
+                      {p: (1e5, 30 / math.sqrt(m * 1e5)) for p, m in MEFF.items()}),
+    "disk mixed": ("pair_style granular/disk\n"
+                   f"pair_coeff 1 1 hooke 4e6 {TSUJI} damping tsuji tangential linear_nohistory 0 0\n"
+                   f"pair_coeff 2 2 hooke 1e5 {TSUJI} damping tsuji tangential linear_nohistory 0 0",
+                   "", {(1, 1): (4e6, _model.tsuji_polynomial(TSUJI)),
+                        (1, 2): (math.sqrt(4e6 * 1e5), _model.tsuji_polynomial(TSUJI)),
+                        (2, 2): (1e5, _model.tsuji_polynomial(TSUJI))}),
     # a pair style that is not granular: only with kn and restitution
     "gran/hooke": ("pair_style gran/hooke 1e6 NULL 0 NULL 0 0\npair_coeff * *",
                    "kn 1e6 restitution 0.7",

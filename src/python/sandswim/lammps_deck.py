@@ -7,11 +7,15 @@ law, the walls, the lid and the integrator are each typed once:
 * :func:`header`: units, dimension, atom style, boundary, communication;
 * :func:`contact_law`: ``pair_style`` and the grains' ``pair_coeff`` (Hooke
   normal spring with Tsuji damping, frictionless: the presets' law,
-  ``potentials/README.md``), and :func:`elastic_pair` for the swimmer's
-  type pair (undamped, optionally with its own small ``cutoff``);
+  ``potentials/README.md``) in the plugin's kernel ``granular/disk``
+  (``docs/pair_granular_disk.rst``) or stock ``granular``, its reference (the
+  same words and, to round-off, the same forces), and :func:`elastic_pair`
+  for the swimmer's type pair (undamped, optionally with its own small
+  ``cutoff``);
 * :func:`neighbor`: the neighbor settings fix swimmer keeps exact candidate
   lists under;
-* :func:`integrator`: ``nve/sphere disc`` and ``enforce2d``;
+* :func:`integrator`: ``nve`` (translation only: no torque on frictionless
+  disks) and ``enforce2d``;
 * :func:`gravity`, :func:`floor` (the specular bottom wall, ``fix
   wall/gran``) and :func:`lid` (the paper's heavy lid, ``fix wall/lid``);
 * :func:`guard`: the DEM stability guard ``fix check/timestep/gran``.
@@ -25,7 +29,7 @@ or numbers (written so that they read back the same).
 Example:
     >>> from sandswim import lammps_deck as L
     >>> print(L.deck(L.contact_law(), L.elastic_pair("* 2", cutoff=0.5)))
-    pair_style      granular
+    pair_style      granular/disk
     pair_coeff      * * hooke ${kn_grain} ${tsuji_grain} damping tsuji tangential linear_nohistory 0 0
     pair_coeff      * 2 hooke ${kn_swimmer} 0.0 damping velocity tangential linear_nohistory 0 0 cutoff 0.5
     <BLANKLINE>
@@ -41,7 +45,7 @@ COLUMN = 16        # a command's arguments start in this column (the decks' layo
 # (docs/pair_granular_disk.rst) and stock pair granular, its reference; both
 # read the same pair_coeff words and give the same forces to round-off
 PAIR_STYLES = ("granular/disk", "granular")
-PAIR_STYLE = "granular"
+PAIR_STYLE = "granular/disk"
 # the frictionless, history-free tangential part of every granular line
 NO_FRICTION = "tangential linear_nohistory 0 0"
 
@@ -123,8 +127,13 @@ def neighbor(skin=0.3):
 
 
 def integrator(group="all", fix_id="integrate", twod_id="twod"):
-    """Velocity Verlet for disks (``nve/sphere disc``) and the 2D constraint."""
-    return [command("fix", fix_id, group, "nve/sphere disc"),
+    """Velocity Verlet of the disks' translation (``fix nve``) and the 2D constraint.
+
+    Frictionless disks feel no torque (every contact law here is normal only:
+    the grains', the swimmer's, the walls'), so their rotation is never
+    integrated: ``nve`` moves them exactly as ``nve/sphere disc`` does
+    (tests/python/test_pair_granular_disk.py: the same trajectory bit for bit)."""
+    return [command("fix", fix_id, group, "nve"),
             command("fix", twod_id, "all enforce2d")]
 
 

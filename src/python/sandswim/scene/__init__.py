@@ -30,7 +30,10 @@ a scene key and is checked by the EDMD engine's own parser,
   ``potentials/`` include file), ``timestep`` (0, the default: the preset's
   dt_preset; either way rounded down so that a stroke is a whole number of
   steps), ``kn`` (swimmer-grain stiffness; default the preset's),
-  ``image`` yes|no, ``paper_bed`` (the bed that ``-var scale paper`` reads);
+  ``image`` yes|no, ``paper_bed`` (the bed that ``-var scale paper`` reads),
+  ``pair`` granular/disk|granular (the grains' pair style: the plugin's
+  frictionless kernel, the default, or stock pair granular, its reference;
+  the deck's ``-var pair`` knob);
 * the run and what to record: ``run_strokes`` N (default 1), ``frames`` per
   phase (dump frames and pictures, default 1), ``strokes FILE`` (default
   strokes.txt), ``dump FILE`` (default ``dump.<name>.lammpstrj``; ``none``:

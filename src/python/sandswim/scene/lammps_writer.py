@@ -187,6 +187,8 @@ class Deck:
                               "its numbers (the bed tool's FILE.lmp)"))
         lines.append(knob("contacts", s.get("preset", "medium"),
                           "contact preset: soft, medium, stiff, hard (potentials/)"))
+        lines.append(knob("pair", s.get("pair", L.PAIR_STYLE),
+                          "granular/disk (the plugin's kernel); granular: stock, the reference"))
         if self.swimmer:
             lines += [
                 knob("strokes", s.run_strokes),
@@ -238,7 +240,7 @@ class Deck:
             "group           grains type 1"]
         if self.swimmer:
             lines.append("group           swimmer type 2")
-        lines += ["", *L.contact_law()]
+        lines += ["", *L.contact_law(style="${pair}")]
         if self.swimmer:
             lines += ["# swimmer pairs are excluded by fix swimmer, which owns those contacts; the",
                       "# small cutoff keeps the neighbor bins the bed's",

@@ -22,7 +22,7 @@ __all__ = ["SceneModel", "SceneError", "PRESETS", "FROM_BED_INFO", "FIX_SWIMMER_
 PRESETS = ("soft", "medium", "stiff", "hard")
 
 # keys only this module knows (the EDMD engine never sees them)
-DEM_KEYS = ("preset", "timestep", "kn", "image", "paper_bed")
+DEM_KEYS = ("preset", "timestep", "kn", "image", "paper_bed", "pair")
 SCENE_KEYS = ("frequency", "run_strokes", "frames", "restart_every", "duration")
 ALIASES = {"swimmer_start": "start", "restitution_lid": "lid_restitution"}
 # EDMD keys this module sets itself from the scene's other keys
@@ -201,6 +201,10 @@ class SceneModel:
                 bad("is yes or no")
         elif key == "paper_bed":
             pass
+        elif key == "pair":
+            from ..lammps_deck import PAIR_STYLES
+            if text not in PAIR_STYLES:
+                bad("is the grains' pair style: " + " or ".join(PAIR_STYLES))
         else:
             # every other key is the EDMD engine's: its own parser decides
             mod = _edmd()

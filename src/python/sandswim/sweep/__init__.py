@@ -49,8 +49,8 @@ Entry points: ``python3 -m sandswim sweep --profile quick --case bulk``
 from .profile import (CLUSTERS, ENGINES, GRID_KEYS, HERE, NAME, PROFILES, RESULT, SNAKEFILE,
                       Point, RunsMissing, SweepError, _case_scene, _check_profile, _text,
                       bed_file, bed_preset, engine_key, engine_kind, engine_ranks,
-                      grid_values, load_profile, pair_allowed, parse_setting, points,
-                      rate_at, setting_name, size, source_dir)
+                      grid_values, load_profile, pair_allowed, parse_setting, point_cost,
+                      points, rate_at, setting_name, size, source_dir)
 from .bed import BED_ENGINES, make_edmd_bed, make_point_bed
 make_bed = make_point_bed     # the name before the split (sandswim.sweep.make_bed)
 from .measure import (VOID_DEFAULTS, _dump_files, dump_frames, measure_void, read_dump_complete,
@@ -59,7 +59,7 @@ from .results import (OBSERVABLES, _completed, _stroke_file, cpu_seconds, read_r
                       require_observables, run_frames, write_result)
 from .run import _edmd_end_time, _latest_restart, _watch, run_point, run_scene
 from .tables import gather, refresh
-from .workflow import default_out, snakemake_command, sweep
+from .workflow import cheapest_first, default_out, snakemake_command, sweep
 
 __all__ = ["load_profile", "Point", "points", "bed_file", "make_point_bed", "run_point",
            "gather", "refresh", "sweep", "snakemake_command", "SweepError"]

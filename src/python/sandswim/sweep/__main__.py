@@ -36,6 +36,9 @@ def main(argv=None):
     p.add_argument("--cluster", default=None,
                    help="a Snakemake cluster profile: slurm, or a profile folder")
     p.add_argument("--dry-run", action="store_true", help="print the plan, run nothing")
+    p.add_argument("--cheapest-first", action="store_true",
+                   help="ask Snakemake for the runs one by one, cheapest first (the profile's "
+                        "cost model), so a sweep stopped early leaves the most results")
     p.add_argument("snakemake_args", nargs=argparse.REMAINDER,
                    help="after --: passed to snakemake")
     p = sub.add_parser("point", help="one run (a Snakemake job)")
@@ -77,7 +80,8 @@ def main(argv=None):
         profile = load_profile(a.profile)
         if a.cmd == "run":
             extra = a.snakemake_args[1:] if a.snakemake_args[:1] == ["--"] else a.snakemake_args
-            return sweep(profile, a.case, a.engines, a.out, a.cores, a.cluster, a.dry_run, extra)
+            return sweep(profile, a.case, a.engines, a.out, a.cores, a.cluster, a.dry_run, extra,
+                         in_cost_order=a.cheapest_first)
         out = a.out or "."
         if a.cmd == "size":
             from . import size

@@ -129,6 +129,9 @@ def _check_profile(p, name):
             bad("trace.dplus", tr.get("dplus"), f"is not in the profile's dplus {p['dplus']}")
         if not (isinstance(tr.get("frequency"), (int, float)) and tr["frequency"] > 0):
             bad("trace.frequency", tr.get("frequency"), "must be a positive number")
+        if tr.get("from", "separate") not in ("separate", "run"):
+            bad("trace.from", tr.get("from"), "is 'run' (the trace from the point's own EDMD "
+                "run) or 'separate' (a run of its own, the default)")
     for case, c in p["cases"].items():
         for key in c.get("engines", []):
             if key not in p["engines"]:
@@ -349,6 +352,16 @@ def size(profile, case=None, engines=None):
         out[(p.case, p.engine)] = (out.get((p.case, p.engine), 0.0)
                                    + rate_at(c, p.frequency) * t / 3600.0)
     return out, sum(out.values())
+
+
+def point_cost(profile, point):
+    """A point's CPU seconds by the profile's ``cpu_per_time`` (``size``'s model),
+    or None where the profile has no rate for it."""
+    c = profile.get("cpu_per_time", {}).get(engine_key(profile, point.engine) or "", {}).get(
+        _text(point.dplus))
+    if c is None:
+        return None
+    return rate_at(c, point.frequency) * profile["strokes"] * point.dplus / point.frequency
 
 
 def rate_at(rate, frequency):

@@ -40,7 +40,21 @@ def run_scene(profile, point, run_dir, strokes):
         scene.set("tc", setting["tc"])
     else:
         scene.set("preset", setting["preset"])
+    if engine == "edmd" and traced_by_run(profile, point):
+        # the trace from the run itself: its thermo rows carry each disk's work and x
+        tr = profile["trace"]
+        scene.set("thermo_every", scene.period / int(tr.get("samples", 20)))
+        scene.set("thermo", "thermo.edmd")
     return scene
+
+
+def traced_by_run(profile, point):
+    """True for the profile's ``trace`` point when the trace comes from the run's
+    own thermo file (``trace.from`` ``run``: EDMD), not from a separate run."""
+    tr = profile.get("trace")
+    return bool(tr) and tr.get("from") == "run" and (
+        point.case, point.dplus, point.frequency, point.seed) == (
+        tr["case"], float(tr["dplus"]), float(tr["frequency"]), int(tr["seed"]))
 
 
 def _latest_restart(run_dir):

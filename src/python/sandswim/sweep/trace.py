@@ -15,6 +15,13 @@ Each row is one window [t0, t1]:
   middle.
 
 The file is written whole (temporary name, then renamed).
+
+A profile's trace with ``"from": "run"`` (EDMD) is not run again: the run
+of that point writes a thermo row every T/``samples`` with each disk's work
+and x (``docs/edmd.md``, Thermo), and :func:`from_thermo` makes the windows
+of every stroke after the ``discard`` from it and averages them over those
+strokes (columns ``*_sem``: the SEM over the strokes), at no cost beyond the
+run's own.
 """
 
 import math
@@ -26,6 +33,7 @@ from .. import _model
 
 WORK_TOTALS = [f"W{d}_{p}_total" for d in "AP" for p in "ABCD"]
 COLUMNS = ["t0", "t1", "phase", "P_A", "P_P", "vA_x", "vP_x"]
+MEAN_COLUMNS = COLUMNS + ["P_A_sem", "P_P_sem", "vA_x_sem", "vP_x_sem", "strokes"]
 
 
 def _totals_index(name):
@@ -121,6 +129,76 @@ def trace(engine, engine_file, params, width, ids=None, warm=1, samples=20, star
             runner.close()
 
 
+def read_thermo(path):
+    """The rows of an EDMD thermo file as {column: array} (its ``#`` header names them)."""
+    with open(path, encoding="utf-8") as fh:
+        lines = fh.read().splitlines()
+    heads = [ln for ln in lines if ln.startswith("#")]
+    if not heads:
+        raise ValueError(f"{path}: no '# time ...' header: not an EDMD thermo file")
+    names = heads[-1][1:].split()
+    rows = [ln.split() for ln in lines if ln and not ln.startswith("#")]
+    rows = [r for r in rows if len(r) == len(names)]      # a torn last row is left out
+    data = np.array(rows, float).reshape(-1, len(names))
+    return {n: data[:, k] for k, n in enumerate(names)}
+
+
+def from_thermo(path, period, samples, discard=1, start=0.0):
+    """The power and velocity of both disks over a stroke, the mean over every
+    whole stroke after ``discard``, from a run's thermo rows every T/samples.
+
+    Returns (rows, strokes): rows as :data:`MEAN_COLUMNS`, t0/t1 the window's
+    times in the stroke (from 0 to 4T), SEMs over the strokes (NaN for one).
+
+    Example (a disk that moves at 1 and works at 2 per time unit):
+        >>> import tempfile, pathlib
+        >>> p = pathlib.Path(tempfile.mkdtemp()) / "thermo.edmd"
+        >>> ts = np.arange(0, 12.5, 0.5)
+        >>> _ = p.write_text("# time work_A work_P x_A x_P\\n" + "".join(
+        ...     f"{t} {2 * t} {t} {t} 0\\n" for t in ts))
+        >>> rows, n = from_thermo(p, period=1.0, samples=2, discard=1)
+        >>> n, len(rows), rows[0][3], rows[0][5], rows[-1][2]
+        (2, 8, 2.0, 1.0, 4)
+    """
+    th = read_thermo(path)
+    for key in ("work_A", "work_P", "x_A", "x_P"):
+        if key not in th:
+            raise ValueError(f"{path}: no column {key}: not a swimmer run's thermo file "
+                             "(this EDMD writes it with a swimmer on)")
+    t = th["time"]
+    dt = period / samples
+    n = 4 * samples
+    k = np.rint((t - start) / dt).astype(int)
+    on_grid = np.abs(t - start - k * dt) < 1e-6 * dt
+    index = {int(kk): i for i, kk in enumerate(k) if on_grid[i]}
+    strokes = []
+    first = discard
+    s = first
+    while all((s * n + j) in index for j in range(n + 1)):
+        rows = []
+        for j in range(n):
+            a, b = index[s * n + j], index[s * n + j + 1]
+            span = t[b] - t[a]
+            rows.append([(th["work_A"][b] - th["work_A"][a]) / span,
+                         (th["work_P"][b] - th["work_P"][a]) / span,
+                         (th["x_A"][b] - th["x_A"][a]) / span,
+                         (th["x_P"][b] - th["x_P"][a]) / span])
+        strokes.append(rows)
+        s += 1
+    if not strokes:
+        raise ValueError(f"{path}: no whole stroke after the first {discard} at thermo every "
+                         f"{dt:g} (T {period:g} / {samples})")
+    a = np.array(strokes)                              # stroke, window, quantity
+    mean = a.mean(axis=0)
+    sem = (a.std(axis=0, ddof=1) / np.sqrt(len(a))) if len(a) > 1 else np.full_like(mean, np.nan)
+    out = []
+    for j in range(n):
+        t0, t1 = j * dt, (j + 1) * dt
+        phase = _model.phase_number(int(math.floor((0.5 * (t0 + t1)) / period)) % 4)
+        out.append([t0, t1, phase, *mean[j], *sem[j], len(a)])
+    return out, len(a)
+
+
 def plot(traces, to, formats=("png", "pdf")):
     """Figure 4 from trace files {label: path}: one row per engine setting, the
     power (left) and the velocity (right) of both disks over the stroke."""
@@ -162,6 +240,25 @@ def plot(traces, to, formats=("png", "pdf")):
     return written
 
 
+def trace_files(profile, case=None, engines=None):
+    """The trace files a sweep makes: one per engine setting of the profile's
+    ``trace`` point (none if its case is not swept); with ``"from": "run"`` only
+    for the settings whose grid holds that point, since the trace is that run's."""
+    from .profile import points, setting_name
+    if "trace" not in profile or case not in (None, profile["trace"]["case"]):
+        return []
+    keys = engines or profile.get("engines_default") or list(profile["engines"])
+    out = []
+    for e in keys:
+        setting = setting_name(profile, e)
+        if profile["trace"].get("from") == "run":
+            if trace_point(profile, setting) not in points(profile, profile["trace"]["case"],
+                                                           [e]):
+                continue
+        out.append(trace_file(profile, setting))
+    return out
+
+
 def trace_file(profile, engine_setting):
     tr = profile["trace"]
     from . import _text
@@ -169,18 +266,48 @@ def trace_file(profile, engine_setting):
             f"_seed{tr['seed']}.csv")
 
 
+def trace_point(profile, engine_setting):
+    """The sweep point of the profile's ``trace`` in one engine setting."""
+    from .profile import Point
+    tr = profile["trace"]
+    return Point(tr["case"], engine_setting, float(tr["dplus"]), float(tr["frequency"]),
+                 int(tr["seed"]))
+
+
+def trace_input(profile, engine_setting):
+    """What the trace job needs: the run's result (a trace from the run's thermo
+    file, ``"from": "run"``, EDMD), else the bed (a separate run)."""
+    from .run import traced_by_run
+    point = trace_point(profile, engine_setting)
+    if engine_setting.startswith("edmd") and traced_by_run(profile, point):
+        return point.result
+    return point.bed(profile)
+
+
 def run_trace(profile, engine_setting, out="."):
     """The profile's ``trace`` point in one engine: writes ``trace_file``; returns its path."""
     import os
     from .. import beds
     from ..crosscheck import write_csv
-    from . import Point, parse_setting, run_scene
+    from .profile import parse_setting
+    from .run import run_scene, traced_by_run
     tr = profile["trace"]
     engine, _ = parse_setting(engine_setting)
     out = pathlib.Path(out).resolve()
-    point = Point(tr["case"], engine_setting, float(tr["dplus"]), float(tr["frequency"]),
-                  int(tr["seed"]))
+    point = trace_point(profile, engine_setting)
     target = out / trace_file(profile, engine_setting)
+    if engine == "edmd" and traced_by_run(profile, point):
+        period = float(tr["dplus"]) / (4.0 * float(tr["frequency"]))
+        rows, n = from_thermo(out / point.dir / "thermo.edmd", period,
+                              int(tr.get("samples", 20)), int(profile.get("discard", 1)))
+        write_csv(target, MEAN_COLUMNS, rows,
+                  [f"sandswim sweep trace: profile {profile['name']}, {engine_setting}, case "
+                   f"{tr['case']}, D+ {tr['dplus']}, F {tr['frequency']}, seed {tr['seed']}",
+                   f"the mean over strokes {int(profile.get('discard', 1)) + 1}.."
+                   f"{int(profile.get('discard', 1)) + n} of the run {point.dir} (its thermo "
+                   f"rows, {tr.get('samples', 20)} windows a phase); t0, t1 in the stroke; "
+                   "P = window work / length; *_sem over the strokes"])
+        return target
     folder = target.with_suffix("")
     folder.mkdir(parents=True, exist_ok=True)
     cwd = os.getcwd()

@@ -6,7 +6,7 @@ import pathlib
 import subprocess
 import sys
 
-from .profile import CLUSTERS, HERE, SNAKEFILE, load_profile, points, source_dir
+from .profile import CLUSTERS, HERE, SNAKEFILE, load_profile, point_cost, points, source_dir
 
 
 def default_out(profile):
@@ -33,9 +33,22 @@ def snakemake_command(profile, out, case=None, engines=None, cores=None, cluster
     return argv + list(extra)
 
 
+def cheapest_first(profile, case=None, engines=None, out="."):
+    """The points without a result, cheapest first by the profile's cost model
+    (those without a rate last), the seeds of one cost side by side."""
+    todo = [p for p in points(profile, case, engines) if not (pathlib.Path(out) / p.result).exists()]
+    return sorted(todo, key=lambda p: (point_cost(profile, p) is None,
+                                       point_cost(profile, p) or 0.0, p.seed))
+
+
 def sweep(profile="quick", case=None, engines=None, out=None, cores=None, cluster=None,
-          dry_run=False, extra=()):
+          dry_run=False, extra=(), in_cost_order=False):
     """Run a sweep with Snakemake; returns snakemake's exit status.
+
+    ``in_cost_order``: ask Snakemake for the runs one by one, cheapest first
+    (the sweep's cost model), then for the rest (tables, traces), so that a
+    sweep stopped after a while leaves the most results; a failed run is
+    reported and the next one goes on.
 
     Example (the plan only; runs nothing):
         ``sandswim.sweep.sweep("quick", case="bulk", dry_run=True)``
@@ -44,8 +57,24 @@ def sweep(profile="quick", case=None, engines=None, out=None, cores=None, cluste
     points(profile, case, engines)                      # check case and engines first
     out = pathlib.Path(out) if out else default_out(profile)
     out.mkdir(parents=True, exist_ok=True)
-    argv = snakemake_command(profile, out, case, engines, cores, cluster, dry_run, extra)
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(
         [str(HERE.parents[1])] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
-    return subprocess.run(argv, env=env).returncode
+    failed = []
+    if in_cost_order and not dry_run:
+        for p in cheapest_first(profile, case, engines, out):
+            cost = point_cost(profile, p)
+            print(f"sandswim sweep: {p.result} (about {cost:.0f} CPU s)" if cost is not None
+                  else f"sandswim sweep: {p.result}", flush=True)
+            argv = snakemake_command(profile, out, case, engines, cores, cluster, False,
+                                     [*extra, p.result])
+            if subprocess.run(argv, env=env).returncode != 0:
+                failed.append(p.result)
+                print(f"sandswim sweep: {p.result} failed (its log is in its run folder); "
+                      "going on with the next", file=sys.stderr, flush=True)
+    argv = snakemake_command(profile, out, case, engines, cores, cluster, dry_run, extra)
+    rc = subprocess.run(argv, env=env).returncode
+    if failed:
+        print(f"sandswim sweep: {len(failed)} runs failed: {' '.join(failed)}", file=sys.stderr)
+        return rc or 1
+    return rc
