@@ -60,6 +60,10 @@ def main(argv=None):
                     help="the grains' pair styles to run each preset with, side by side "
                          "(the plugin's granular/disk and stock granular)")
     ap.add_argument("--tc", type=float, default=cost.TC)
+    ap.add_argument("--tc-ref", type=float, default=None,
+                    help="also EDMD at this t_c (the converged reference, e.g. 1e-5)")
+    ap.add_argument("--frequency", type=float, default=cost.FREQUENCY,
+                    help="F = D+/4T of the stroke (default 0.125)")
     ap.add_argument("--out", default=str(ROOT / "results" / "bench" / "dem_vs_edmd.csv"))
     a = ap.parse_args(argv)
     pairs = [p for p in a.pairs.split(",") if p]
@@ -72,37 +76,43 @@ def main(argv=None):
     for rnd in range(a.rounds):
         for key in presets:
             p, q = key.split("|")
-            r = cost.dem(a.bed, work / f"r{rnd}", preset=p, fraction=a.fraction, pair=q)
+            r = cost.dem(a.bed, work / f"r{rnd}", preset=p, fraction=a.fraction, pair=q,
+                         frequency=a.frequency)
             results[key].append(r)
             print(f"  DEM {p:7s} {q:14s}: {r['cpu_loop']:7.2f} s CPU for {r['sim_time']:g} time "
                   f"units ({r['steps']} steps of {r['dt']:.4g}): {r['cpu_per_time']:.3f} s per "
                   f"time unit, {r['ns_per_grain_step']:.1f} ns per grain-step, pair "
                   f"{r['pair_pct']:.0f} %", flush=True)
-        r = cost.edmd(a.bed, work / f"r{rnd}", tc=a.tc, fraction=a.fraction)
-        results["edmd"].append(r)
-        print(f"  EDMD tc {a.tc:g}: {r['cpu_loop']:7.2f} s CPU for {r['sim_time']:g} time units "
-              f"({r['events_per_disk_time']:.0f} events per disk per time unit): "
-              f"{r['cpu_per_time']:.3f} s per time unit", flush=True)
+        for key, tc in (("edmd", a.tc), ("edmd_ref", a.tc_ref)):
+            if tc is None:
+                continue
+            r = cost.edmd(a.bed, work / f"r{rnd}", tc=tc, fraction=a.fraction,
+                          frequency=a.frequency)
+            results.setdefault(key, []).append(r)
+            print(f"  EDMD tc {tc:g}: {r['cpu_loop']:7.2f} s CPU for {r['sim_time']:g} time "
+                  f"units ({r['events_per_disk_time']:.0f} events per disk per time unit): "
+                  f"{r['cpu_per_time']:.3f} s per time unit", flush=True)
     load1 = os.getloadavg()[0]
     med = {k: statistics.median(r["cpu_per_time"] for r in v) for k, v in results.items()}
     rows = []
     for k, v in results.items():
         for rnd, r in enumerate(v):
-            rows.append(row(r, rnd + 1, r["cpu_per_time"] / med["edmd"] if k != "edmd" else 1.0))
+            rows.append(row(r, rnd + 1, r["cpu_per_time"] / med["edmd"]))
     from sandswim.crosscheck import write_csv
     first = results["edmd"][0]
     comments = [
         f"bench/bench_dem_vs_edmd.py {' '.join(argv if argv is not None else sys.argv[1:])}",
         f"{date}; bed {pathlib.Path(a.bed).name}; D+ {first['dplus']:g}, T {first['period']:g} "
-        f"(F {cost.FREQUENCY}); the first {a.fraction:g} of stroke 1 from t = 0; load average "
+        f"(F {a.frequency:g}); the first {a.fraction:g} of stroke 1 from t = 0; load average "
         f"{load0:.2f} before, {load1:.2f} after; {os.cpu_count()} CPUs",
         "cpu_loop_s: the engine loop's CPU seconds (DEM: LAMMPS Loop time x CPU use; EDMD: "
         "process CPU of run()); cpu_total_s: the child process (setup included); "
         "cpu_per_stroke = cpu_per_time x 4T; ratio_to_edmd: cpu_per_time / EDMD's (median)"]
     write_csv(a.out, HEADER, rows, comments)
     print(f"# {date}, {a.rounds} round(s), {a.fraction:g} of a stroke, load {load0:.2f}->{load1:.2f}")
-    for k in [*presets, "edmd"]:
-        label = f"DEM {k.replace('|', ' ')}" if k != "edmd" else f"EDMD t_c = {a.tc:g}"
+    for k in [*presets, "edmd", *(["edmd_ref"] if a.tc_ref else [])]:
+        label = (f"DEM {k.replace('|', ' ')}" if not k.startswith("edmd") else
+                 f"EDMD t_c = {a.tc if k == 'edmd' else a.tc_ref:g}")
         print(f"{label:28s} {med[k]:7.3f} CPU s per time unit, {med[k] * 4 * first['period']:7.1f}"
               f" s per stroke, ratio to EDMD {med[k] / med['edmd']:.2f}")
     for p in a.presets.split(","):

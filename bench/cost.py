@@ -72,13 +72,13 @@ def _children_cpu():
     return r.ru_utime + r.ru_stime
 
 
-def dem(bed, work, preset="medium", fraction=0.5, name=None, pair=None):
+def dem(bed, work, preset="medium", fraction=0.5, name=None, pair=None, frequency=FREQUENCY):
     """DEM cost of ``fraction`` of the first stroke; a dict (see the module doc)."""
     from bench_mpi_speedup import parse_timing
     work = pathlib.Path(work)
     work.mkdir(parents=True, exist_ok=True)
     name = name or f"dem_{preset}" + (f"_{pair.replace('/', '_')}" if pair else "")
-    s = scene(bed, work, name=name, preset=preset, pair=pair)
+    s = scene(bed, work, name=name, preset=preset, pair=pair, frequency=frequency)
     deck = work / f"in.{name}"
     deck.write_text(s.lammps_deck())
     nsteps = stroke_steps(s)
@@ -129,12 +129,12 @@ print(json.dumps({"setup_cpu": c1 - c0, "cpu": c2 - c1, "size": sim.size,
 """
 
 
-def edmd(bed, work, tc=TC, fraction=0.5, name=None):
+def edmd(bed, work, tc=TC, fraction=0.5, name=None, frequency=FREQUENCY):
     """EDMD cost of ``fraction`` of the first stroke; a dict (see the module doc)."""
     work = pathlib.Path(work)
     work.mkdir(parents=True, exist_ok=True)
     name = name or f"edmd_tc{tc:g}"
-    s = scene(bed, work, name=name, tc=tc)
+    s = scene(bed, work, name=name, tc=tc, frequency=frequency)
     path = work / f"{name}.edmd"
     path.write_text(s.edmd_scene())
     window = fraction * 4.0 * s.period

@@ -443,3 +443,35 @@ def test_cpu_of_a_killed_session_is_counted_as_lost(tmp_path):
     (tmp_path / "cpu_seconds.txt").write_text("20261221-150000 2.0 2.1 rc 1\n"
                                               "20261221-160000 12.5 13.0 rc 0\n")
     assert sweep.cpu_seconds(tmp_path) == (12.5, 0)     # a failed session is not work done
+
+
+def test_the_trace_from_a_runs_thermo_sums_to_its_strokes_work(tmp_path, monkeypatch):
+    """Figure 3 from the run's own thermo rows (trace ``"from": "run"``): the
+    windows' power times their length sums, over the kept strokes, to the
+    stroke file's W (reference: the ledger's identity, W = both disks' work over
+    the stroke; tolerance 1e-9 relative, the round-off of differences of
+    cumulative works), one row per window, SEMs over the kept strokes."""
+    import numpy as np
+    from sandswim import edmd
+    from sandswim.strokes import read_strokes
+    from sandswim.sweep import trace
+    monkeypatch.chdir(tmp_path)
+    bed = edmd.lattice_bed(columns=24, layers=10, swimmer=True, dplus=4.0, seed=5)
+    period, samples = 2.0, 5
+    sim = edmd.from_arrays(bed, gravity=1.0, lid=True, swimmer=True, anterior=1, posterior=2,
+                           dplus=4.0, period=period, temperature=0.1, seed=5,
+                           thermo="thermo.edmd", thermo_every=period / samples,
+                           strokes="strokes.edmd")
+    sim.run(3 * 4 * period)
+    del sim
+    w = read_strokes(tmp_path / "strokes.edmd")["W"]
+    dt = period / samples
+    rows, n = trace.from_thermo(tmp_path / "thermo.edmd", period, samples, discard=1)
+    assert n == 2 and len(rows) == 4 * samples
+    assert [r[2] for r in rows] == [1] * samples + [2] * samples + [3] * samples + [4] * samples
+    assert sum((r[3] + r[4]) * dt for r in rows) == pytest.approx(np.mean(w[1:3]), rel=1e-9)
+    assert all(r[-1] == 2 and np.isfinite(r[7]) for r in rows)
+    last, n = trace.from_thermo(tmp_path / "thermo.edmd", period, samples, discard=2)
+    assert n == 1 and sum((r[3] + r[4]) * dt for r in last) == pytest.approx(w[2], rel=1e-9)
+    with pytest.raises(ValueError, match="no whole stroke after the first 3"):
+        trace.from_thermo(tmp_path / "thermo.edmd", period, samples, discard=3)
