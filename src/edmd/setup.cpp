@@ -1,6 +1,11 @@
 /* ----------------------------------------------------------------------
    sandswim - event-driven engine: the setup, from a scene and the disks
    of a data file, in named steps (Engine::setup at the end)
+
+   one concept: the engine's setup, each of its 15 steps a function here
+   (placing the disks, the walls, the lid, the swimmer, the driven disk,
+   the cells and lists, the first predictions); split across files, a
+   step would be read away from the order Engine::setup calls them in.
 ------------------------------------------------------------------------- */
 
 #include "edmd.h"

@@ -10,7 +10,7 @@ layers: model <- writers <- runner <- command line.
 import subprocess
 
 from ..paths import build_dir
-from . import edmd_writer, lammps_writer
+from . import edmd_writer, lammps_writer  # the writer modules (no name from the package)
 from .model import SceneError, SceneModel
 
 __all__ = ["Scene", "ENGINES"]
