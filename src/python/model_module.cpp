@@ -125,6 +125,28 @@ struct FieldWriter {
    paper.h
 ------------------------------------------------------------------------- */
 
+// a model rule (an enum with a name and a parser): the enum, NAME_name() and
+// parse_NAME() that raises ValueError naming the scene key and its choices
+template <typename Rule>
+void bind_rule(py::module &m, const char *type, const char *doc,
+               std::initializer_list<std::pair<const char *, Rule>> values, const std::string &name,
+               const char *(*text)(Rule), bool (*parse)(const std::string &, Rule &),
+               const std::string &key, const std::string &choices)
+{
+  py::enum_<Rule> e(m, type, doc);
+  for (const auto &v : values) e.value(v.first, v.second);
+  m.def((name + "_name").c_str(), text, py::arg("rule"));
+  m.def(
+      ("parse_" + name).c_str(),
+      [parse, key, choices](const std::string &word) {
+        Rule rule;
+        if (!parse(word, rule))
+          throw py::value_error(key + " '" + word + "' must be " + choices);
+        return rule;
+      },
+      py::arg("word"));
+}
+
 void export_Paper(py::module &m)
 {
   py::dict paper;
@@ -247,37 +269,19 @@ void export_Stroke(py::module &m)
   m.def("disk_mass", &disk_mass, py::arg("density"), py::arg("diameter"), py::arg("dimension"),
         "Mass of a disk: area (2D) or volume (3D) times density.");
 
-  py::enum_<SwimmerMass>(m, "SwimmerMass", "The swimmer's mass rule.")
-      .value("AREA", SwimmerMass::AREA)
-      .value("FIXED", SwimmerMass::FIXED);
-  m.def("swimmer_mass_name", &swimmer_mass_name, py::arg("rule"));
-  m.def(
-      "parse_swimmer_mass",
-      [](const std::string &word) {
-        SwimmerMass rule;
-        if (!parse_swimmer_mass(word, rule))
-          throw py::value_error("swimmer_mass '" + word + "' must be area or fixed");
-        return rule;
-      },
-      py::arg("word"));
+  bind_rule<SwimmerMass>(m, "SwimmerMass", "The swimmer's mass rule.",
+                         {{"AREA", SwimmerMass::AREA}, {"FIXED", SwimmerMass::FIXED}},
+                         "swimmer_mass", &swimmer_mass_name, &parse_swimmer_mass,
+                         "swimmer_mass", "area or fixed");
   m.def("swimmer_disk_mass", &swimmer_disk_mass, py::arg("rule"), py::arg("density"),
         py::arg("params"), py::arg("disk"), py::arg("diameter"), py::arg("dimension"),
         "Mass of swimmer disk 0 (anterior) / 1 (posterior) at diameter d under the rule "
         "(FIXED: the start shape, anterior at D-, posterior at D+).");
 
-  py::enum_<DataDensity>(m, "DataDensity", "What a data file's density column means.")
-      .value("VOLUME", DataDensity::VOLUME)
-      .value("AREA", DataDensity::AREA);
-  m.def("data_density_name", &data_density_name, py::arg("rule"));
-  m.def(
-      "parse_data_density",
-      [](const std::string &word) {
-        DataDensity rule;
-        if (!parse_data_density(word, rule))
-          throw py::value_error("mass_rule '" + word + "' must be volume or area");
-        return rule;
-      },
-      py::arg("word"));
+  bind_rule<DataDensity>(m, "DataDensity", "What a data file's density column means.",
+                         {{"VOLUME", DataDensity::VOLUME}, {"AREA", DataDensity::AREA}},
+                         "data_density", &data_density_name, &parse_data_density, "mass_rule",
+                         "volume or area");
   m.def("data_file_mass", &data_file_mass, py::arg("rule"), py::arg("density"), py::arg("diameter"),
         "Mass of an atom of a data file under the rule.");
   m.def("data_density_for_area", &data_density_for_area, py::arg("rho_area"), py::arg("diameter"),
