@@ -229,7 +229,7 @@ def _finish(out, work, preset, seed, width, tag, typ, x, v, r, lid_height, lid_v
         f"settled for {t_settle:g} time units",
         f"max overlap: grain-grain {gg:.3g}, bottom wall {bottom:.3g}"
         + (f", lid {lid_ov:.3g}" if lid_ov is not None else ""),
-        "made by python -m sandswim.beds (src/python/sandswim/beds.py)",
+        "made by python -m sandswim.beds (src/python/sandswim/beds/)",
     ]
     if swimmer:
         comments.append(
