@@ -45,8 +45,7 @@ static constexpr double BIG_MASS = 1.0e300;    // "no atom" marker in min reduct
 /* ---------------------------------------------------------------------- */
 
 FixWallDisk::FixWallDisk(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), kn(0.0), gamma(0.0), lo(0.0), hi(0.0), has_lo(0), has_hi(0),
-    reduced(0)
+    Fix(lmp, narg, arg), kn(0.0), gamma(0.0), lo(0.0), hi(0.0), has_lo(0), has_hi(0), reduced(0)
 {
   if (domain->dimension != 2)
     error->all(FLERR,

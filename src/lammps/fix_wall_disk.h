@@ -37,9 +37,9 @@ class FixWallDisk : public Fix {
   enum Output { FORCE_LO, FORCE_HI, NCONTACT_LO, NCONTACT_HI, NOUTPUT };
 
  private:
-  double kn;       // normal stiffness (force/distance)
-  double gamma;    // normal velocity damping (force/velocity), 0: elastic
-  double lo, hi;   // the walls' heights (has_lo, has_hi: given, not NULL)
+  double kn;        // normal stiffness (force/distance)
+  double gamma;     // normal velocity damping (force/velocity), 0: elastic
+  double lo, hi;    // the walls' heights (has_lo, has_hi: given, not NULL)
   int has_lo, has_hi;
 
   // this rank's sums of the last force evaluation, [NOUTPUT] = elastic energy
