@@ -236,17 +236,25 @@ void FixWallLid::init()
   // gravity: only mode dynamic uses it
   gvec = nullptr;
   if (mode == DYNAMIC && gravity_source != GRAVITY_VALUE) {
+    // the scene's gravity: a fix gravity, or fix nve/disk with its gravity keyword
+    auto gives_gravity = [](Fix *f) {
+      if (utils::strmatch(f->style, "^gravity")) return true;
+      if (strcmp(f->style, "nve/disk") != 0) return false;
+      int dim;
+      const auto *g = static_cast<const double *>(f->extract("gravity", dim));
+      return g && *g > 0.0;
+    };
     int ifix = -1;
     if (gravity_source == GRAVITY_FIX) {
       ifix = modify->find_fix(gravity_id);
       if (ifix < 0) error->all(FLERR, "Fix wall/lid: gravity fix {} does not exist", gravity_id);
-      if (!utils::strmatch(modify->fix[ifix]->style, "^gravity"))
+      if (!gives_gravity(modify->fix[ifix]))
         error->all(FLERR, "Fix wall/lid: fix {} is style {}, not gravity", gravity_id,
                    modify->fix[ifix]->style);
     } else {
       int nfound = 0;
       for (int i = 0; i < modify->nfix; i++)
-        if (utils::strmatch(modify->fix[i]->style, "^gravity")) {
+        if (gives_gravity(modify->fix[i])) {
           if (ifix < 0) ifix = i;
           nfound++;
         }

@@ -394,7 +394,7 @@ def test_readme_own_deck_has_the_writers_contact_law():
     norm = lambda s: " ".join(s.split())    # noqa: E731
     lines = [norm(ln.split("#")[0]) for ln in block.replace("&\n", " ").splitlines()]
     for piece in (L.contact_law(), L.elastic_pair("* 2", cutoff=0.5), L.neighbor(),
-                  L.integrator(), L.guard(), L.floor(),
+                  L.integrator(gravity=1), L.guard(), L.floor(),
                   L.lid(height="${bed_lid_height}", velocity="${bed_lid_velocity}")):
         for command in ([L.one_command(piece)] if any(p.endswith("&") for p in piece)
                         else piece):

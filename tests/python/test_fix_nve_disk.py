@@ -159,18 +159,22 @@ def test_gravitational_energy_is_fix_gravitys(tmp_path, bed):
 
 
 def bulk_deck(lean, steps, extra=""):
-    """examples/bulk/in.bulk, with the lean lines of docs/fix_nve_disk.rst if
-    lean (fix wall/lid told gravity 1: no fix gravity is left to find)."""
+    """examples/bulk/in.bulk, which runs the lean lines (fix nve/disk gravity 1
+    and fix wall/disk); not lean: the stock lines they replace (fix nve,
+    fix enforce2d, fix gravity and fix wall/gran at the same places)."""
     text = (SOURCE / "examples" / "bulk" / "in.bulk").read_text()
-    if lean:
-        for old, new in (
-                ("fix             integrate all nve\n",
-                 "fix             integrate all nve/disk gravity 1\n"),
-                ("fix             twod all enforce2d\n", ""),
-                ("fix             gravity all gravity 1 vector 0 -1 0\n", ""),
-                ("velocity ${bed_lid_velocity}\n", "velocity ${bed_lid_velocity} gravity 1\n")):
-            assert old in text
-            text = text.replace(old, new)
+    if not lean:
+        for new, old in (
+                ("fix             integrate all nve/disk gravity 1\n",
+                 "fix             integrate all nve\nfix             twod all enforce2d\n"),
+                ("fix             guard grains check/timestep/gran 1000\n",
+                 "fix             guard grains check/timestep/gran 1000\n"
+                 "fix             gravity all gravity 1 vector 0 -1 0\n"),
+                ("fix             bottom all wall/disk kn ${kn_wall} yplane 0.0 NULL\n",
+                 "fix             bottom all wall/gran granular hooke ${kn_wall} 0.0 damping "
+                 "velocity tangential linear_nohistory 0 0 yplane 0.0 NULL\n")):
+            assert new in text, new
+            text = text.replace(new, old)
     return text.replace("dump_modify     traj sort id\n", "dump_modify     traj sort id\n" + extra)
 
 
@@ -187,9 +191,10 @@ def run_bulk(tmp_path, name, lean, steps=400, extra="", nprocs=1):
 
 def test_bulk_deck_with_swimmer_and_lid(tmp_path):
     """in.bulk (fix swimmer integrated by the group-all integrator, its radii
-    and masses changing each step; fix wall/lid; the floor) with fix nve/disk
-    gravity 1 in place of fix nve, fix enforce2d and fix gravity: the same
-    dump and the same swimmer and lid outputs, bit for bit."""
+    and masses changing each step; fix wall/lid, which takes g from fix
+    nve/disk; the floor) as committed, with fix nve/disk gravity 1 and fix
+    wall/disk, against the stock fix nve, enforce2d, gravity and wall/gran:
+    the same dump and the same swimmer and lid outputs, bit for bit."""
     outputs = ("fix lean_out all print 100 \"$(f_sw[3]:%.17g) $(f_sw[5]:%.17g) "
                "$(f_lid[1]:%.17g) $(f_lid[4]:%.17g)\" file outputs.txt screen no\n"
                "dump final all custom 400 final.txt id x y vx vy fx fy\n"
@@ -203,7 +208,7 @@ def test_bulk_deck_with_swimmer_and_lid(tmp_path):
 
 def test_every_force_of_the_bulk_deck_has_fz_zero(tmp_path):
     """Without fix enforce2d: the pair style, fix swimmer (its contacts' dz = 0),
-    fix wall/gran's yplane floor (dz = 0), fix wall/lid (y only) and the
+    fix wall/disk's yplane floor (dz = 0), fix wall/lid (y only) and the
     gravity keyword add no z force, exactly; z and vz stay 0."""
     dump = ("dump zcheck all custom 20 z.txt id z vz fz\n"
             "dump_modify zcheck format float %.17g\n")

@@ -14,10 +14,11 @@ law, the walls, the lid and the integrator are each typed once:
   ``cutoff``);
 * :func:`neighbor`: the neighbor settings fix swimmer keeps exact candidate
   lists under;
-* :func:`integrator`: ``nve`` (translation only: no torque on frictionless
-  disks) and ``enforce2d``;
-* :func:`gravity`, :func:`floor` (the specular bottom wall, ``fix
-  wall/gran``) and :func:`lid` (the paper's heavy lid, ``fix wall/lid``);
+* :func:`integrator`: ``nve/disk`` (translation in the plane only: no torque
+  and no z on frictionless disks; optionally the scene's gravity);
+* :func:`gravity` (``fix gravity``, for decks that keep it apart),
+  :func:`floor` (the specular bottom wall, ``fix wall/disk``) and
+  :func:`lid` (the paper's heavy lid, ``fix wall/lid``);
 * :func:`guard`: the DEM stability guard ``fix check/timestep/gran``.
 
 A piece returns deck lines (a long command continued with ``&`` as a user
@@ -34,7 +35,7 @@ Example:
     pair_coeff      * 2 hooke ${kn_swimmer} 0.0 damping velocity tangential linear_nohistory 0 0 cutoff 0.5
     <BLANKLINE>
     >>> L.one_command(L.floor(kn=1e4))
-    'fix             bottom all wall/gran granular hooke 10000.0 0.0 damping velocity tangential linear_nohistory 0 0 yplane 0.0 NULL'
+    'fix             bottom all wall/disk kn 10000.0 yplane 0.0 NULL'
 """
 
 __all__ = ["command", "deck", "one_command", "header", "contact_law", "elastic_pair",
@@ -126,15 +127,18 @@ def neighbor(skin=0.3):
     return [command("neighbor", skin, "bin"), command("neigh_modify", "every 1 delay 0 check yes")]
 
 
-def integrator(group="all", fix_id="integrate", twod_id="twod"):
-    """Velocity Verlet of the disks' translation (``fix nve``) and the 2D constraint.
+def integrator(group="all", gravity=None, fix_id="integrate"):
+    """Velocity Verlet of the disks' translation in the plane: ``fix nve/disk``
+    (``docs/fix_nve_disk.rst``), with the scene's gravity g along -y if given.
 
     Frictionless disks feel no torque (every contact law here is normal only:
-    the grains', the swimmer's, the walls'), so their rotation is never
-    integrated: ``nve`` moves them exactly as ``nve/sphere disc`` does
-    (tests/python/test_pair_granular_disk.py: the same trajectory bit for bit)."""
-    return [command("fix", fix_id, group, "nve"),
-            command("fix", twod_id, "all enforce2d")]
+    the grains', the swimmer's, the walls'), and no force here has a z part, so
+    neither rotation nor z is integrated and no ``fix enforce2d`` is needed:
+    ``nve/disk gravity g`` moves the disks bit for bit as ``nve/sphere disc`` +
+    ``enforce2d`` + ``fix gravity g`` at the same place did
+    (tests/python/test_fix_nve_disk.py)."""
+    return [command("fix", fix_id, group, "nve/disk",
+                    *([] if gravity is None else ["gravity", gravity]))]
 
 
 def gravity(g, group="all"):
@@ -143,11 +147,11 @@ def gravity(g, group="all"):
 
 
 def floor(group="all", kn="${kn_wall}", fix_id="bottom", top=None):
-    """The specular bottom wall at y = 0: an elastic Hooke wall, frictionless
-    (and a second such wall at y = ``top``, if given)."""
-    return [command("fix", fix_id, group, "wall/gran granular hooke", kn,
-                    "0.0 damping velocity &"),
-            f"{'':<{COLUMN}}{NO_FRICTION} yplane 0.0 {'NULL' if top is None else value(top)}"]
+    """The specular bottom wall at y = 0: an elastic Hooke wall for frictionless
+    disks (``fix wall/disk``, ``docs/fix_wall_disk.rst``: fix wall/gran's force
+    for this law, bit for bit), and a second such wall at y = ``top`` if given."""
+    return [command("fix", fix_id, group, "wall/disk kn", kn, "yplane 0.0",
+                    "NULL" if top is None else value(top))]
 
 
 def lid(group="all", kn="${kn_wall}", density="${bed_lid_density}", height=None,

@@ -319,15 +319,15 @@ class Deck:
                 f"kn {s.get('kn', '${kn_swimmer}')} &",
                 f"                anterior {self.anterior} deflate ${{deflate}} " +
                 " ".join(extra)]
+        gravity = s.get("gravity") if _number(s.get("gravity", "0")) > 0.0 else None
         lines += [
-            *L.integrator(),
+            "# the disks' translation in the plane (frictionless disks never spin) and gravity",
+            *L.integrator(gravity=gravity),
             "# the DEM stability guard (docs/fix_check_timestep_gran.rst): every 1000 steps the",
             "# timestep against each grain pair's contact time, the deepest overlap and the",
             "# travel per step; a warning (an error past the hard limits) names what to change",
-            *L.guard()]
-        if _number(s.get("gravity", "0")) > 0.0:
-            lines += L.gravity(s.get("gravity"))
-        lines += L.floor()
+            *L.guard(),
+            *L.floor()]
         if self.lid:
             # lid_X of the scene is fix wall/lid's keyword X
             lines += L.lid(density=s.get("lid_density", "${bed_lid_density}"),
