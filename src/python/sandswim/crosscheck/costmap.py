@@ -153,10 +153,26 @@ PRESET_COLOURS = {"soft": "tab:green", "medium": "tab:blue", "stiff": "tab:orang
 DT_MARKERS = {1: "o", 2: "s", 4: "^"}
 
 
+NEW_COSTS = "cost_granular_disk.csv"     # the DEM settings re-measured with the decks' kernel
+
+
+def new_costs(out):
+    """{(setting, F): row} of ``OUT/cost_granular_disk.csv`` ({} if absent): the
+    rung-5 DEM settings' CPU per time unit with pair granular/disk, fix nve/disk
+    and fix wall/disk (the same trajectories, so the same errors)."""
+    path = pathlib.Path(out) / NEW_COSTS
+    if not path.exists():
+        return {}
+    return {(r["setting"], r["frequency"]): r for r in read_csv(path)}
+
+
 def plot_map(out, path, reference=None):
-    """Figure 1: |relative error| against CPU per time unit (see the module's text)."""
+    """Figure 1: |relative error| against CPU per time unit (see the module's text);
+    where ``cost_granular_disk.csv`` has a setting's new cost, a star at it and a
+    line from the old cost (the same error)."""
     plt = _mpl()
     out = pathlib.Path(out)
+    moved = new_costs(out)
     rows = _rows(out)
     errs = errors(out, reference)
     freqs = sorted({e["frequency"] for e in errs})
@@ -181,6 +197,16 @@ def plot_map(out, path, reference=None):
                             color=PRESET_COLOURS.get(e["preset"], "k"), ms=6, capsize=2,
                             label=f"{e['preset']}" + (f" {int(e['dt_factor'])}dt"
                                                        if int(e["dt_factor"]) != 1 else ""))
+                now = moved.get((e["setting"], f))
+                if now is not None:
+                    colour = PRESET_COLOURS.get(e["preset"], "k")
+                    ax.plot([e["cpu_per_time"], now["cpu_per_time"]], [y, y], color=colour,
+                            lw=0.8, ls=":")
+                    ax.plot(now["cpu_per_time"], y, "*", color=colour, ms=10,
+                            label="granular/disk (new cost)")
+                    if (f, "ref") not in moved:
+                        moved[(f, "ref")] = now["ref_cpu_per_time"]
+                        ax.axvline(now["ref_cpu_per_time"], color="k", ls="-.", lw=0.8)
             # EDMD's other t_c against the reference: its own accuracy knob
             for r in edmd_rows:
                 if r["frequency"] != f or r["setting"] == ref:
@@ -231,10 +257,13 @@ def plot_map(out, path, reference=None):
         for h, lab in zip(*ax.get_legend_handles_labels()):
             seen.setdefault(lab, h)
     order = [f"{p}{d}" for p in ("soft", "medium", "stiff", "hard") for d in ("", " 2dt", " 4dt")]
+    order.append("granular/disk (new cost)")
     seen = {k: seen[k] for k in order if k in seen}
     fig.legend(list(seen.values()), list(seen.keys()), loc="lower center", ncol=8, fontsize=8)
     fig.suptitle("accuracy against cost: DEM settings against EDMD at the smallest t_c run "
-                 "(dotted: its cost); dashed: 5 %; x: EDMD at other t_c", fontsize=10)
+                 "(dotted: its cost); dashed: 5 %; x: EDMD at other t_c"
+                 + ("; stars: the DEM with pair granular/disk (dash-dot: EDMD t_c = 1e-5 "
+                    "in the same run)" if moved else ""), fontsize=10)
     fig.tight_layout(rect=(0, 0.06, 1, 0.95))
     fig.savefig(path, dpi=110)
     plt.close(fig)
