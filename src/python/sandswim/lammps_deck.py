@@ -38,6 +38,9 @@ Example:
     'fix             bottom all wall/disk kn 10000.0 yplane 0.0 NULL'
 """
 
+import os
+import pathlib  # noqa: F401 (the examples)
+
 __all__ = ["command", "deck", "one_command", "header", "contact_law", "elastic_pair",
            "neighbor", "integrator", "gravity", "floor", "lid", "guard", "value"]
 
@@ -55,9 +58,11 @@ def value(x):
     """LAMMPS text of a value: text as given, a number as its round trip.
 
     Example:
-        >>> value("${kn_wall}"), value(0.5), value(10000.0)
-        ('${kn_wall}', '0.5', '10000.0')
+        >>> value("${kn_wall}"), value(0.5), value(10000.0), value(pathlib.Path("a/b.data"))
+        ('${kn_wall}', '0.5', '10000.0', 'a/b.data')
     """
+    if isinstance(x, os.PathLike):
+        return os.fspath(x)
     return x if isinstance(x, str) else repr(x)
 
 
