@@ -20,16 +20,10 @@ import numpy as np
 import pytest
 
 from conftest import SOURCE, error_line, run_lammps
-from test_pair_granular_disk import GRAIN_LINE, KN, read_atoms, read_atoms_from_data, write_bed
+from test_pair_granular_disk import (DISK_HEAD, GRAIN_LINE, KN, read_atoms, read_atoms_from_data,
+                                     write_bed)
 
-FALLING_BED = """
-units lj
-dimension 2
-atom_style sphere
-atom_modify map array
-boundary p fm p
-comm_modify vel yes
-read_data data.bed
+FALLING_BED = DISK_HEAD + """read_data data.bed
 pair_style granular/disk
 pair_coeff * * {grain}
 neighbor 0.3 bin
@@ -220,14 +214,7 @@ def test_every_force_of_the_bulk_deck_has_fz_zero(tmp_path):
     assert (values == 0.0).all()
 
 
-RESTART = """
-units lj
-dimension 2
-atom_style sphere
-atom_modify map array
-boundary p fm p
-comm_modify vel yes
-{setup}
+RESTART = DISK_HEAD + """{setup}
 neighbor 0.3 bin
 neigh_modify every 1 delay 0 check yes
 fix integrate all nve/disk gravity 1.0

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 from conftest import env_with_python, error_line, run_lammps
-from test_pair_granular_disk import GRAIN_LINE, KN, read_atoms, write_bed
+from test_pair_granular_disk import DISK_HEAD, GRAIN_LINE, KN, read_atoms, write_bed
 
 KN_WALL = 2.0e4
 
@@ -130,14 +130,7 @@ def test_a_centre_on_the_plane_is_pushed_up(tmp_path):
     assert atoms[0, 2] == KN_WALL * 0.5 and atoms[0, 1] == 0.0
 
 
-FALLING = """
-units lj
-dimension 2
-atom_style sphere
-atom_modify map array
-boundary p fm p
-comm_modify vel yes
-read_data data.bed
+FALLING = DISK_HEAD + """read_data data.bed
 pair_style granular/disk
 pair_coeff * * {grain}
 neighbor 0.3 bin

@@ -214,14 +214,18 @@ def test_single_for_compute_pair_local(tmp_path, bed):
     assert (granular[:, 4] == 0.0).all()
 
 
-NVE_BED = """
+# the head of these tests' decks: 2D disks, a floor at y = 0, periodic x
+DISK_HEAD = """
 units lj
 dimension 2
 atom_style sphere
 atom_modify map array
 boundary p fm p
 comm_modify vel yes
-read_data data.bed
+"""
+
+
+NVE_BED = DISK_HEAD + """read_data data.bed
 pair_style {style}
 pair_coeff * * {grain}
 pair_coeff * 2 {swimmer}
