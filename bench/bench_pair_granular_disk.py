@@ -40,6 +40,7 @@ BUILD = pathlib.Path(os.environ.get("SANDSWIM_BUILD", SOURCE / "build")).resolve
 sys.path.insert(0, str(BUILD / "python"))
 
 import sandswim  # noqa: E402
+from sandswim import lammps_deck as L  # noqa: E402
 
 STYLES = ("granular", "granular/disk")
 # the functions of each style in cg_annotate's list (PairGranular:: is not a
@@ -50,32 +51,19 @@ FUNCTIONS = {"granular": "PairGranular::", "granular/disk": "PairGranularDisk::"
 def deck(style, steps, compute=True):
     data = SOURCE / "examples" / "bulk" / "data.bulk"
     preset = SOURCE / "potentials" / "medium.lmp"
-    return f"""units lj
-dimension 2
-atom_style sphere
-atom_modify map array
-boundary p fm p
-comm_modify vel yes
-read_data {data}
-include {preset}
-group swimmer type 2
-delete_atoms group swimmer
-pair_style {style}
-pair_coeff * * hooke ${{kn_grain}} ${{tsuji_grain}} damping tsuji tangential linear_nohistory 0 0
-pair_coeff * 2 hooke ${{kn_swimmer}} 0.0 damping velocity tangential linear_nohistory 0 0 cutoff 0.5
-{'' if compute else 'pair_modify compute no'}
-neighbor 0.3 bin
-neigh_modify every 1 delay 0 check yes
-fix integrate all nve/sphere
-fix gravity all gravity 1.0 vector 0 -1 0
-fix floor all wall/gran granular hooke ${{kn_wall}} 0.0 damping velocity &
-  tangential linear_nohistory 0 0 yplane 0.0 NULL
-fix 2d all enforce2d
-timestep ${{dt_preset}}
-thermo_style custom step
-thermo 0
-run {steps}
-"""
+    # the pair lines are the deck writer's (its style switched); the rest of the
+    # step as in the stock deck (nve/sphere, gravity, wall/gran, enforce2d): the
+    # pair's share is what this bench measures
+    pair = L.deck(L.contact_law(style=style), L.elastic_pair("* 2", cutoff=0.5))
+    return (L.deck(L.header(), L.command("read_data", data), L.command("include", preset),
+                   "group swimmer type 2", "delete_atoms group swimmer")
+            + pair + ("" if compute else "pair_modify compute no\n")
+            + L.deck(L.neighbor(), "fix integrate all nve/sphere",
+                     "fix gravity all gravity 1.0 vector 0 -1 0",
+                     "fix floor all wall/gran granular hooke ${kn_wall} 0.0 damping velocity "
+                     "tangential linear_nohistory 0 0 yplane 0.0 NULL",
+                     "fix 2d all enforce2d", "timestep ${dt_preset}", "thermo_style custom step",
+                     "thermo 0", f"run {steps}"))
 
 
 def count_pairs(steps):

@@ -93,12 +93,7 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
   eta = sandswim::hooke_eta_for_restitution(restitution);
 
   // the two disks: exactly two atoms, both of finite size
-  const bigint count = group->count(igroup);
-  if (count != NDISK)
-    error->all(FLERR,
-               "Fix swimmer: group {} holds {} atoms, needs exactly 2 (the anterior and "
-               "posterior disk)",
-               group->names[igroup], count);
+  check_disk_count();
 
   const int nlocal = atom->nlocal;
   tagint tmin = MAXTAGINT, tmax = 0;

@@ -170,6 +170,7 @@ class FixSwimmer : public Fix {
   void check_start_overlaps();
   void check_start_bond();
   void check_lid_gap();
+  void check_disk_count();    // the group holds exactly the two disks
   int displacement_bounded() const;
   void open_file();
   void add_exclusion();

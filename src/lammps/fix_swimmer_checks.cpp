@@ -166,12 +166,7 @@ void FixSwimmer::init()
   if (domain->triclinic) error->all(FLERR, "Fix swimmer requires an orthogonal simulation box");
 
   // the group still holds our two disks
-  const bigint count = group->count(igroup);
-  if (count != NDISK)
-    error->all(FLERR,
-               "Fix swimmer: group {} holds {} atoms, needs exactly 2 (the anterior and "
-               "posterior disk)",
-               group->names[igroup], count);
+  check_disk_count();
   find_local();
   int found[NDISK] = {ilocal[0] >= 0 ? 1 : 0, ilocal[1] >= 0 ? 1 : 0}, found_all[NDISK];
   MPI_Allreduce(found, found_all, NDISK, MPI_INT, MPI_SUM, world);
@@ -493,4 +488,18 @@ void FixSwimmer::reset_dt()
 {
   check_timestep();
   check_contact_timestep();
+}
+
+/* ----------------------------------------------------------------------
+   the group holds the swimmer's two disks, no more, no fewer
+------------------------------------------------------------------------- */
+
+void FixSwimmer::check_disk_count()
+{
+  const bigint count = group->count(igroup);
+  if (count != NDISK)
+    error->all(FLERR,
+               "Fix swimmer: group {} holds {} atoms, needs exactly 2 (the anterior and "
+               "posterior disk)",
+               group->names[igroup], count);
 }
