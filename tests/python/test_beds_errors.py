@@ -25,6 +25,7 @@ costs an interpreter start, a LAMMPS run a few seconds.
 import errno
 import os
 import pathlib
+import re
 import signal
 import subprocess
 import sys
@@ -125,14 +126,18 @@ def test_values_lammps_refused_silently_are_named_before_it_starts(args, said, s
 
 
 def test_lammps_error_line_reaches_the_user(small_bed, tmp_path):
-    """D+ 0.001 passes the Python checks (a positive D+ that fits), but fix
-    swimmer refuses it: its bond is unstable at the preset's timestep.  The
-    check lives in fix swimmer only; the tool prints its ERROR line."""
+    """D+ 0.001 passes the Python checks (a positive D+ that fits), but LAMMPS
+    refuses it: its disks are so light that the preset's timestep is past the
+    stability limit, of the floor contact (fix wall/disk checks its lightest
+    atom at init, before fix swimmer; stock fix wall/gran checked nothing) or
+    of the bond (fix swimmer).  The checks live in the fixes only; the tool
+    prints LAMMPS' ERROR line."""
     proc = run_beds(["swimmer", "--bed", str(small_bed[0]), "--dplus", "0.001", "--depth", "2",
                      "--relax", "0", "--out", "o.data"], tmp_path)
     line = one_line(proc, 1)
     assert "LAMMPS stopped while relaxing the bed around the swimmer" in line
-    assert "ERROR: Fix swimmer: timestep" in line and "stability limit" in line
+    assert re.search(r"ERROR: Fix (swimmer|wall/disk): timestep", line), line
+    assert "stability limit" in line
     assert "MPI_ABORT" not in proc.stderr
     assert_nothing_written(tmp_path, "o.data")
 
