@@ -14,9 +14,12 @@
    undamped pi/omega is used, which is shorter, so the check stays on the
    safe side.
 
-   Used by fix swimmer (swimmer-grain contact), fix wall/lid (lid contact)
-   and fix check/timestep/gran (every type pair of the bed); each adds its
-   own prefix and names its masses, the rest of the text is this file's.
+   Used by fix swimmer (swimmer-grain contact), fix wall/lid (lid contact),
+   fix wall/disk (wall contact) and fix check/timestep/gran (every type pair
+   of the bed); each adds its own prefix and names its masses, the rest of
+   the text is this file's, and so are the walls' lightest-atom reduction
+   (lightest_atom_mass) and the error-or-warning of a fix's init
+   (report_contact_timestep).
 ------------------------------------------------------------------------- */
 
 #ifndef SANDSWIM_LAMMPS_CONTACT_TIME_H
@@ -24,9 +27,17 @@
 
 #include "contact.h"
 
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
 #include "fmt/format.h"
+#include "lammps.h"
 
+#include <mpi.h>
+
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace sandswim {
@@ -83,6 +94,32 @@ inline ContactTimestep contact_timestep(double kn, double eta, double meff, doub
   c.steps = c.contact_time / dt;
   c.dt_advised = c.contact_time / min_steps;
   return c;
+}
+
+// the mass of the lightest finite-size atom of a group (per-atom rmass, else
+// the type's mass) over every rank; 0 when the group holds none
+inline double lightest_atom_mass(LAMMPS_NS::LAMMPS *lmp, int groupbit)
+{
+  const LAMMPS_NS::Atom *atom = lmp->atom;
+  constexpr double NONE = std::numeric_limits<double>::max();
+  double mmin = NONE;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((atom->mask[i] & groupbit) && atom->radius[i] > 0.0)
+      mmin = std::min(mmin, atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]]);
+  double mmin_all = NONE;
+  MPI_Allreduce(&mmin, &mmin_all, 1, MPI_DOUBLE, MPI_MIN, lmp->world);
+  return mmin_all < NONE ? mmin_all : 0.0;
+}
+
+// a fix's init check: an error past the stability limit, a warning (rank 0)
+// below the steps per contact; "PREFIX: " + this file's text
+inline void report_contact_timestep(LAMMPS_NS::LAMMPS *lmp, const ContactTimestep &check,
+                                    const std::string &prefix, const std::string &contact,
+                                    const std::string &masses)
+{
+  if (check.unstable()) lmp->error->all(FLERR, prefix + ": " + check.unstable_text(contact, masses));
+  if (check.under_resolved() && lmp->comm->me == 0)
+    lmp->error->warning(FLERR, prefix + ": " + check.under_resolved_text(contact, masses));
 }
 
 }    // namespace sandswim

@@ -340,14 +340,11 @@ void FixSwimmer::check_contact_timestep()
   const double mdisk =
       sandswim::swimmer_disk_mass(mass_rule, density, p, 0, p.dminus, domain->dimension);
   const double meff = sandswim::effective_mass(mdisk, grain_mass_min);
-  const auto check = sandswim::contact_timestep(kn, eta, meff, update->dt);
-  const std::string masses = fmt::format(
-      "of the lightest disk, mass {}, and the lightest grain, mass {}", mdisk, grain_mass_min);
-  if (check.unstable())
-    error->all(FLERR, "Fix swimmer: " + check.unstable_text("swimmer-grain contact", masses));
-  if (check.under_resolved() && comm->me == 0)
-    error->warning(FLERR,
-                   "Fix swimmer: " + check.under_resolved_text("swimmer-grain contact", masses));
+  sandswim::report_contact_timestep(
+      lmp, sandswim::contact_timestep(kn, eta, meff, update->dt), "Fix swimmer",
+      "swimmer-grain contact",
+      fmt::format("of the lightest disk, mass {}, and the lightest grain, mass {}", mdisk,
+                  grain_mass_min));
 }
 
 /* ----------------------------------------------------------------------

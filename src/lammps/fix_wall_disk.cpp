@@ -40,7 +40,6 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr double BIG_MASS = 1.0e300;    // "no atom" marker in min reductions
 
 /* ---------------------------------------------------------------------- */
 
@@ -140,26 +139,11 @@ void FixWallDisk::check_timestep()
 {
   const double dt = update->dt;
   if (!(dt > 0.0)) error->all(FLERR, "Fix wall/disk: timestep {} must be positive", dt);
-  const double *radius = atom->radius;
-  const double *rmass = atom->rmass;
-  const double *mass = atom->mass;
-  const int *type = atom->type;
-  const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  double mmin = BIG_MASS;
-  for (int i = 0; i < nlocal; i++)
-    if ((mask[i] & groupbit) && radius[i] > 0.0)
-      mmin = std::min(mmin, rmass ? rmass[i] : mass[type[i]]);
-  double mmin_all = BIG_MASS;
-  MPI_Allreduce(&mmin, &mmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
-  if (mmin_all == BIG_MASS || !(mmin_all > 0.0)) return;
-  const double eta = gamma / std::sqrt(mmin_all * kn);
-  const auto check = sandswim::contact_timestep(kn, eta, mmin_all, dt);
-  const std::string masses = fmt::format("of the lightest atom, mass {}", mmin_all);
-  if (check.unstable())
-    error->all(FLERR, "Fix wall/disk: " + check.unstable_text("wall contact", masses));
-  if (check.under_resolved() && comm->me == 0)
-    error->warning(FLERR, "Fix wall/disk: " + check.under_resolved_text("wall contact", masses));
+  const double mmin = sandswim::lightest_atom_mass(lmp, groupbit);
+  if (!(mmin > 0.0)) return;
+  sandswim::report_contact_timestep(
+      lmp, sandswim::contact_timestep(kn, gamma / std::sqrt(mmin * kn), mmin, dt),
+      "Fix wall/disk", "wall contact", fmt::format("of the lightest atom, mass {}", mmin));
 }
 
 /* ---------------------------------------------------------------------- */

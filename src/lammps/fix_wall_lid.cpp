@@ -285,23 +285,12 @@ void FixWallLid::check_timestep()
 {
   const double dt = update->dt;
   if (!(dt > 0.0)) error->all(FLERR, "Fix wall/lid: timestep {} must be positive", dt);
-  const double *radius = atom->radius;
-  const double *rmass = atom->rmass;
-  const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  double mmin = BIG_TOP;
-  for (int i = 0; i < nlocal; i++)
-    if ((mask[i] & groupbit) && radius[i] > 0.0) mmin = std::min(mmin, rmass[i]);
-  double mmin_all;
-  MPI_Allreduce(&mmin, &mmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
-  if (mmin_all == BIG_TOP) return;
-  const double meff = mode == FIXED ? mmin_all : sandswim::effective_mass(mmin_all, mass);
-  const auto check = sandswim::contact_timestep(kn, eta, meff, dt);
-  const std::string masses = fmt::format("of the lightest atom, mass {}, and the lid", mmin_all);
-  if (check.unstable())
-    error->all(FLERR, "Fix wall/lid: " + check.unstable_text("lid contact", masses));
-  if (check.under_resolved() && comm->me == 0)
-    error->warning(FLERR, "Fix wall/lid: " + check.under_resolved_text("lid contact", masses));
+  const double mmin = sandswim::lightest_atom_mass(lmp, groupbit);
+  if (!(mmin > 0.0)) return;
+  const double meff = mode == FIXED ? mmin : sandswim::effective_mass(mmin, mass);
+  sandswim::report_contact_timestep(
+      lmp, sandswim::contact_timestep(kn, eta, meff, dt), "Fix wall/lid", "lid contact",
+      fmt::format("of the lightest atom, mass {}, and the lid", mmin));
 }
 
 /* ---------------------------------------------------------------------- */
