@@ -94,6 +94,11 @@ def test_profiles_load_and_plan():
     ("engines", {"lammps_": {"preset": "hard"}}, "engines 'lammps_' is not an engine"),
     ("engines_default", ["edmd", "lammps_soft"],
      "engines_default 'lammps_soft' is not an engine of the profile"),
+    ("bed_engine", "edmdd", "bed_engine 'edmdd' is lammps (the bed tool settles"),
+    ("frequencies_by_dplus", {"4": [0.3]},
+     "frequencies_by_dplus.4 0.3 is not in the profile's frequencies"),
+    ("trace", {"case": "bulk", "dplus": 4, "frequency": 0.125, "seed": 1, "from": "runs"},
+     "trace.from 'runs' is 'run'"),
 ])
 def test_bad_profile_names_key_and_value(tmp_path, key, value, message):
     p = json.loads((sweep.PROFILES / "quick.json").read_text())

@@ -46,12 +46,13 @@ Entry points: ``python3 -m sandswim sweep --profile quick --case bulk``
 (``python3 -m sandswim.sweep`` is the same), or :func:`sweep` from Python.
 """
 
-from .profile import (CLUSTERS, ENGINES, GRID_KEYS, HERE, NAME, PROFILES, RESULT, SNAKEFILE,
+from .profile import (BED_ENGINES, CLUSTERS, ENGINES, GRID_KEYS, HERE, NAME, PROFILES, RESULT,
+                      SNAKEFILE,
                       Point, RunsMissing, SweepError, _case_scene, _check_profile, _text,
                       bed_file, bed_preset, engine_key, engine_kind, engine_ranks,
                       grid_values, load_profile, pair_allowed, parse_setting, point_cost,
                       points, rate_at, setting_name, size, source_dir)
-from .bed import BED_ENGINES, make_edmd_bed, make_point_bed
+from .bed import make_edmd_bed, make_point_bed
 make_bed = make_point_bed     # the name before the split (sandswim.sweep.make_bed)
 from .measure import (VOID_DEFAULTS, _dump_files, dump_frames, measure_void, read_dump_complete,
                       stroke_drift, stroke_void, swimmer_track)

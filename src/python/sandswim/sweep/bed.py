@@ -6,10 +6,7 @@ import pathlib
 import sys
 import time
 
-from .profile import SweepError, _case_scene
-
-
-BED_ENGINES = ("lammps", "edmd")
+from .profile import BED_ENGINES, SweepError, _case_scene
 
 
 def make_point_bed(profile, case, dplus, seed, out, preset=None):
@@ -21,7 +18,7 @@ def make_point_bed(profile, case, dplus, seed, out, preset=None):
     """
     from .. import beds
     c = profile["cases"][case]
-    if preset is None and profile.get("bed_engine", "lammps") == "edmd":
+    if preset is None and profile.get("bed_engine", BED_ENGINES[0]) == "edmd":
         return make_edmd_bed(profile, case, dplus, seed, out)
     lid = _case_scene(profile, case).lid
     out = pathlib.Path(out)

@@ -18,6 +18,8 @@ PROFILES = HERE / "profiles"
 SNAKEFILE = HERE / "Snakefile"
 CLUSTERS = {"slurm": HERE / "slurm"}
 ENGINES = ("edmd", "lammps")
+# who settles a profile's beds (bed_engine): the bed tool (with bed_preset), or EDMD
+BED_ENGINES = ("lammps", "edmd")
 NAME = "run"                     # the scene's name in each run folder
 RESULT = "result.csv"
 
@@ -145,6 +147,9 @@ def _check_profile(p, name):
         if not 0 < c["swimmer_depth"] < 1:
             bad(f"cases.{case}.swimmer_depth", c["swimmer_depth"],
                 "is the swimmer's depth as a fraction of the bed's, in (0, 1)")
+    if p.get("bed_engine", BED_ENGINES[0]) not in BED_ENGINES:
+        bad("bed_engine", p.get("bed_engine"), "is lammps (the bed tool settles the beds with "
+            "bed_preset) or edmd (hard-disk beds settled by EDMD, under a lid)")
     for key in p.get("engines_default", []):
         if key not in p["engines"]:
             bad("engines_default", key, f"is not an engine of the profile: "
@@ -340,17 +345,14 @@ def size(profile, case=None, engines=None):
         >>> 1 < total < 4          # measured: 1.73 core-hours, some sessions lost
         True
     """
-    costs = profile.get("cpu_per_time", {})
     out = {}
     for p in points(profile, case, engines):
-        engine = engine_key(profile, p.engine)
-        c = costs.get(engine, {}).get(_text(p.dplus))
-        if c is None:
-            raise SweepError(f"profile '{profile['name']}': cpu_per_time.{engine}.{_text(p.dplus)} "
-                             "is missing: measure it (docs/sweep.md) before sizing the profile")
-        t = profile["strokes"] * p.dplus / p.frequency
-        out[(p.case, p.engine)] = (out.get((p.case, p.engine), 0.0)
-                                   + rate_at(c, p.frequency) * t / 3600.0)
+        seconds = point_cost(profile, p)
+        if seconds is None:
+            raise SweepError(f"profile '{profile['name']}': cpu_per_time."
+                             f"{engine_key(profile, p.engine)}.{_text(p.dplus)} is missing: "
+                             "measure it (docs/sweep.md) before sizing the profile")
+        out[(p.case, p.engine)] = out.get((p.case, p.engine), 0.0) + seconds / 3600.0
     return out, sum(out.values())
 
 

@@ -36,9 +36,10 @@ def snakemake_command(profile, out, case=None, engines=None, cores=None, cluster
 def cheapest_first(profile, case=None, engines=None, out="."):
     """The points without a result, cheapest first by the profile's cost model
     (those without a rate last), the seeds of one cost side by side."""
-    todo = [p for p in points(profile, case, engines) if not (pathlib.Path(out) / p.result).exists()]
-    return sorted(todo, key=lambda p: (point_cost(profile, p) is None,
-                                       point_cost(profile, p) or 0.0, p.seed))
+    todo = [p for p in points(profile, case, engines)
+            if not (pathlib.Path(out) / p.result).exists()]
+    cost = {p: point_cost(profile, p) for p in todo}
+    return sorted(todo, key=lambda p: (cost[p] is None, cost[p] or 0.0, p.seed))
 
 
 def sweep(profile="quick", case=None, engines=None, out=None, cores=None, cluster=None,
