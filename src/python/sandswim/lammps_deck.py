@@ -39,7 +39,6 @@ Example:
 """
 
 import os
-import pathlib  # noqa: F401 (the examples)
 
 __all__ = ["command", "deck", "one_command", "header", "contact_law", "elastic_pair",
            "neighbor", "integrator", "gravity", "floor", "lid", "guard", "value"]
@@ -58,6 +57,7 @@ def value(x):
     """LAMMPS text of a value: text as given, a number as its round trip.
 
     Example:
+        >>> import pathlib
         >>> value("${kn_wall}"), value(0.5), value(10000.0), value(pathlib.Path("a/b.data"))
         ('${kn_wall}', '0.5', '10000.0', 'a/b.data')
     """

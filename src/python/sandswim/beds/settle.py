@@ -12,7 +12,10 @@ import numpy as np
 from .. import _model
 from .. import lammps_deck as L
 from .. import presets as _presets
-from .files import BedInputError, DMAX, DMIN, GRAIN_TYPE, GRAVITY, LID_LINE_DENSITY, MAX_GRAINS, PACKING_GUESS, SAND_DENSITY, SETTLED_KE, SPACING, SWIMMER_DENSITY, SWIMMER_TYPE, _PAPER, _commit, _number, _work_folder, _write_info, check_out, info_path, overlaps, surface_height, write_data
+from .files import (BedInputError, DMAX, DMIN, GRAIN_TYPE, GRAVITY, LID_LINE_DENSITY, MAX_GRAINS,
+                    PACKING_GUESS, SAND_DENSITY, SETTLED_KE, SPACING, SWIMMER_DENSITY, SWIMMER_TYPE,
+                    _PAPER, _commit, _number, _work_folder, _write_info, check_out, info_path,
+                    overlaps, surface_height, write_data)
 
 
 @dataclasses.dataclass

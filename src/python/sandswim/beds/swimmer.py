@@ -2,6 +2,7 @@
 relaxed in LAMMPS, or cut into a hard-disk bed made by EDMD.
 """
 
+import math
 import os
 
 import numpy as np
@@ -9,7 +10,9 @@ import numpy as np
 from .. import _model
 from .. import lammps_deck as L
 from .. import presets as _presets
-from .files import BedInputError, GRAIN_TYPE, HARD_DISKS, SWIMMER_DENSITY, SWIMMER_TYPE, _atom_list, _number, _work_folder, check_out, load_bed, overlaps, surface_height, write_data
+from .files import (BedInputError, GRAIN_TYPE, HARD_DISKS, SWIMMER_DENSITY, SWIMMER_TYPE,
+                    _atom_list, _number, _work_folder, check_out, load_bed, surface_height,
+                    write_data)
 from .settle import _finish, _lammps, _scene, _settle, _state
 
 
@@ -119,8 +122,9 @@ def insert_swimmer(bed, out, dplus, depth, x=None, relax_time=20.0, max_time=400
     ``sandswim.crosscheck.settled``) holds no overlaps and has no contact
     preset to relax with: the swimmer is cut in, every grain closer than
     ``gap`` to either disk removed and nothing else moved, so the bed stays
-    a valid hard-disk state (checked: no overlap anywhere) with the lid at
-    its height, at rest.
+    a valid hard-disk state (checked: the disks overlap nothing; the grains'
+    overlaps are measured into OUT.lmp as for every bed) with the lid at its
+    height, at rest.
 
     Every argument is checked first (:class:`BedInputError`): a bed that
     already holds a swimmer is refused unless ``replace_swimmer`` (its disks
@@ -139,8 +143,18 @@ def _cut_swimmer(plan, work):
     """Write a hard-disk bed with the swimmer cut in (insert_swimmer's EDMD-bed part)."""
     info, atoms, lid = plan["info"], plan["atoms"], plan["lid"]
     r = 0.5 * atoms["diameter"]
-    worst = max(v for v in overlaps(atoms["x"][:, :2], r, plan["width"],
-                                    info["bed_lid_height"] if lid else None) if v is not None)
+    # the grains were a hard-disk state and only lost grains: what can overlap
+    # now are the two disks (with a grain, each other, the floor or the lid)
+    x, width = atoms["x"][:, :2], plan["width"]
+    worst = -math.inf
+    for i in np.flatnonzero(atoms["type"] == SWIMMER_TYPE):
+        others = np.arange(len(r)) != i
+        dx = x[others, 0] - x[i, 0]
+        dx -= width * np.round(dx / width)
+        worst = max(worst, float(np.max(r[others] + r[i] - np.hypot(dx, x[others, 1] - x[i, 1]))),
+                    r[i] - x[i, 1])
+        if lid:
+            worst = max(worst, x[i, 1] + r[i] - info["bed_lid_height"])
     if worst > 0.0:
         raise RuntimeError(f"the hard-disk bed {plan['out'].name} with the swimmer cut in overlaps "
                        f"by {worst:.3g}: not a hard-disk state")

@@ -220,7 +220,8 @@ def _blocks_dem(bed, spec, speed, preset, log="none"):
         lmp.commands_string(L.deck(
             "unfix lid", L.lid("grains", values["kn_wall"], LID_DENSITY, height=h, velocity=v),
             "unfix move", "reset_timestep 0",
-            L.command("fix", "move disk move linear", float(speed), "0.0 0.0")))    # (fix move after reset_timestep: it counts its time from its creation step)
+            L.command("fix", "move disk move linear", float(speed), "0.0 0.0")))
+        # (fix move after reset_timestep: it counts its time from its creation step)
         # (a full setup: the fixes and the timestep changed)
         lmp.command(f"run {int(round(spec.transient / speed / dt))} post no")
         yield "transient", None

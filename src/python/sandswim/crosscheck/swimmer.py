@@ -243,7 +243,7 @@ def insert_swimmer(bed_file, out_file, dplus, depth_fraction=0.5):
     from .. import beds
     if not beds.info_path(bed_file).exists():       # a rung 3 bed made before its info
         settled.write_info(bed_file)
-    lid = settled.read_bed(bed_file)["lid_height"]
+    lid = beds.read_info(beds.info_path(bed_file))["bed_lid_height"]
     return beds.insert_swimmer(bed_file, out_file, dplus=dplus, depth=depth_fraction * lid,
                                gap=GAP)
 
