@@ -17,108 +17,10 @@ import numpy as np
 
 from ..crosscheck import read_csv
 
-RNG_SEED = 12345        # the bootstrap's seed: the page is reproducible
-BOOT = 2000
-
-
-def curves(rows):
-    """{(engine, dplus): {F: row}}."""
-    out = {}
-    for r in rows:
-        out.setdefault((r["engine"], float(r["dplus"])), {})[float(r["F"])] = r
-    return out
-
-
-def _arrays(curve, key):
-    fs = np.array(sorted(curve))
-    return fs, np.array([curve[f][key] for f in fs]), np.array([curve[f][key + "_sem"]
-                                                                for f in fs])
-
-
-def loglog_slope(f, y, e):
-    """Weighted least-squares slope of log y against log f, and its standard error.
-
-    Example (an exact power law with 1 % SEMs: no scatter, so the error is the
-    SEMs', 0.01 / sqrt(sum (log f - mean)^2) = 0.0102):
-        >>> s, err = loglog_slope(np.array([1., 2., 4.]), np.array([3., 6., 12.]),
-        ...                       np.array([.03, .06, .12]))
-        >>> round(s, 9), round(err, 4)
-        (1.0, 0.0102)
-    """
-    ok = (y > 0) & np.isfinite(e)
-    x, ly = np.log(f[ok]), np.log(y[ok])
-    w = 1.0 / np.maximum((e[ok] / y[ok]) ** 2, 1e-30)
-    xm, ym = np.average(x, weights=w), np.average(ly, weights=w)
-    sxx = np.sum(w * (x - xm) ** 2)
-    slope = np.sum(w * (x - xm) * (ly - ym)) / sxx
-    resid = ly - ym - slope * (x - xm)
-    dof = max(len(x) - 2, 1)
-    # the error from the SEMs, scaled up by the fit's own scatter when it is larger
-    chi2 = float(np.sum(w * resid ** 2) / dof)
-    return float(slope), float(math.sqrt(max(chi2, 1.0) / sxx))
-
-
-def boot_argmax(f, y, e, sign=1.0, n=BOOT):
-    """The F of the largest (sign=-1: smallest) y, and how often each F wins
-    when every point is redrawn within its SEM (a normal bootstrap)."""
-    rng = np.random.default_rng(RNG_SEED)
-    draws = y[None, :] + rng.standard_normal((n, len(y))) * np.nan_to_num(e)[None, :]
-    wins = np.bincount(np.argmax(sign * draws, axis=1), minlength=len(y)) / n
-    return float(f[int(np.argmax(sign * y))]), wins
-
-
-def _fmt(x, e=None, digits=3):
-    if e is None or not np.isfinite(e):
-        return f"{x:.{digits}g}"
-    return f"{x:.{digits}g} ± {e:.2g}"
-
-
-def linear_fit(x, y):
-    """Least-squares line y = a + b x: (a, b, the standard error of b).
-
-    Example:
-        >>> a, b, e = linear_fit(np.array([0., 1., 2.]), np.array([1., 3., 5.]))
-        >>> round(a, 12), round(b, 12), e < 1e-12
-        (1.0, 2.0, True)
-    """
-    xm, ym = np.mean(x), np.mean(y)
-    sxx = float(np.sum((x - xm) ** 2))
-    b = float(np.sum((x - xm) * (y - ym)) / sxx)
-    a = float(ym - b * xm)
-    resid = y - a - b * x
-    return a, b, float(math.sqrt(np.sum(resid ** 2) / max(len(x) - 2, 1) / sxx))
-
-
-# the inflating disk of each phase (the paper: anterior in B, posterior in D)
-INFLATING = (("P_A", 2, "anterior, B"), ("P_P", 4, "posterior, D"))
-
-
-def trace_claims(traces, ratio=2.0):
-    """The inflating disk's power over its phase, from figure 4's trace files.
-
-    Against a constant pressure p the disk's power is p dA/dt = p (pi/2) D dD/dt,
-    and D grows linearly in time (``src/model/stroke.h``), so the power grows
-    linearly from D- to D+: its end-to-start ratio is D+/D- (``ratio``, the
-    paper's 2).  The line is fitted to the windows of the phase; the verdict
-    asks for a slope above twice its standard error.
-    """
-    out = []
-    for setting, path in sorted(traces.items()):
-        rows = read_csv(path)
-        t0 = rows[0]["t0"]
-        period = (rows[-1]["t1"] - t0) / 4.0
-        for key, phase, name in INFLATING:
-            sel = [r for r in rows if int(r["phase"]) == phase]
-            tau = np.array([0.5 * (r["t0"] + r["t1"]) - t0 for r in sel]) / period - (phase - 1)
-            a, b, e = linear_fit(tau, np.array([r[key] for r in sel]))
-            end, start = a + b, a
-            out.append((f"The inflating disk's power grows linearly in time ({name})",
-                        f"slope {_fmt(b, e)} per phase; fitted end/start {_fmt(end / start)} "
-                        f"(constant pressure: {ratio:g})" if start > 0 else
-                        f"slope {_fmt(b, e)} per phase; fitted start {_fmt(start)} <= 0",
-                        "agrees" if b > 2 * e else "differs",
-                        f"figure 4's trace {pathlib.Path(path).stem}"))
-    return out
+# the fits (and the trace's claims) live in their own homes; their names stay here
+from .fits import (BOOT, RNG_SEED, _arrays, _fmt, boot_argmax, curves, linear_fit,  # noqa: F401
+                   loglog_slope)
+from .trace import INFLATING, trace_claims  # noqa: F401
 
 
 def free_surface_claims(tables):
@@ -306,8 +208,12 @@ def inputs(profile, folder):
 def measure(profile, folder):
     """(rows, partial cases) of the claims on a results folder; a profile's
     ``claims`` list keeps only the claims it was made for (the sizes profile:
-    the two size claims)."""
+    the two size claims); a profile that compares with others
+    (``compare_with``: paper_subset) is measured by :mod:`.scale`."""
     tables, traces, partial = inputs(profile, folder)
+    if "compare_with" in profile:       # the paper's scale: sizes across profiles
+        from .scale import scale_claims
+        return scale_claims(profile, folder, tables, traces), partial
     rows = claims(tables, traces=traces)
     if "claims" in profile:
         rows = [r for r in rows if r[0] in profile["claims"]]

@@ -123,6 +123,10 @@ def _check_profile(p, name):
             for v in fs:
                 if v not in p["frequencies"]:
                     bad(key, v, f"is not in the profile's frequencies {p['frequencies']}")
+    for v in p.get("compare_with", []):
+        if not (isinstance(v, str) and (PROFILES / f"{v}.json").exists()):
+            bad("compare_with", v, "names a profile whose results folder sits beside this "
+                f"one's: one of {', '.join(sorted(q.stem for q in PROFILES.glob('*.json')))}")
     if "trace" in p:
         tr = p["trace"]
         if tr.get("case") not in p["cases"]:

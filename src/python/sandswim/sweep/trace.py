@@ -334,3 +334,37 @@ def run_trace(profile, engine_setting, out="."):
                f"stroke {int(tr.get('warm', 1)) + 1} (after {tr.get('warm', 1)} warm-up), "
                f"{tr.get('samples', 20)} windows a phase; P = window work / length"])
     return target
+
+
+# the inflating disk of each phase (the paper: anterior in B, posterior in D)
+INFLATING = (("P_A", 2, "anterior, B"), ("P_P", 4, "posterior, D"))
+
+
+def trace_claims(traces, ratio=2.0):
+    """The inflating disk's power over its phase, from figure 4's trace files.
+
+    Against a constant pressure p the disk's power is p dA/dt = p (pi/2) D dD/dt,
+    and D grows linearly in time (``src/model/stroke.h``), so the power grows
+    linearly from D- to D+: its end-to-start ratio is D+/D- (``ratio``, the
+    paper's 2).  The line is fitted to the windows of the phase; the verdict
+    asks for a slope above twice its standard error.
+    """
+    from ..crosscheck import read_csv
+    from .fits import _fmt, linear_fit
+    out = []
+    for setting, path in sorted(traces.items()):
+        rows = read_csv(path)
+        t0 = rows[0]["t0"]
+        period = (rows[-1]["t1"] - t0) / 4.0
+        for key, phase, name in INFLATING:
+            sel = [r for r in rows if int(r["phase"]) == phase]
+            tau = np.array([0.5 * (r["t0"] + r["t1"]) - t0 for r in sel]) / period - (phase - 1)
+            a, b, e = linear_fit(tau, np.array([r[key] for r in sel]))
+            end, start = a + b, a
+            out.append((f"The inflating disk's power grows linearly in time ({name})",
+                        f"slope {_fmt(b, e)} per phase; fitted end/start {_fmt(end / start)} "
+                        f"(constant pressure: {ratio:g})" if start > 0 else
+                        f"slope {_fmt(b, e)} per phase; fitted start {_fmt(start)} <= 0",
+                        "agrees" if b > 2 * e else "differs",
+                        f"figure 4's trace {pathlib.Path(path).stem}"))
+    return out

@@ -1,0 +1,396 @@
+"""The paper's scale (issue 22): the swimmer's size from D+ = 4 to the paper's 20.
+
+A profile with ``compare_with`` (``paper_subset``) is measured here instead of
+curve by curve: its table holds every size on one bed recipe (EDMD-made
+hard-disk beds 8 D+ wide and 4.1 D+ deep), the small swimmers at low F and
+D+ = 10 and 20 over the whole frequency grid; the profiles it names (their
+results folders beside its own: ``results/sweep/quick``) give the small
+swimmers' whole curves.  The rows, each a stated computation with its
+error bar, in the order of ``docs/results.md`` ("The paper's scale"):
+
+* the slip at low F, Delta x / Delta L0 against D+ (Delta L0 = L0+ - L0-, the
+  no-slip step of ``src/model/stroke.h``), and the exponent of the slip;
+* W / S against D+ (does it settle from D+ = 10 to 20), and the exponents of
+  Delta x and W over every size at each F that all sizes ran;
+* where the maxima and minima of V, W and E sit at each size;
+* the t_c bias of W, W(t_c = 3e-5) / W(t_c = 1e-3), at D+ = 10 against D+ = 4;
+* the paper's readings of its Fig. 3 (the anchoring disk, the inflating
+  disk's power, the work the deflating disk gets back), from the traces and
+  the per-phase works;
+* the bed recipe: the small swimmers on this profile's beds against the
+  quick sweep's own beds at the same F.
+
+A row whose runs have not finished says "not tested" with the runs missing
+and their cost by the profile's cost model.
+"""
+
+import math
+import pathlib
+
+import numpy as np
+
+from .. import _model
+from ..crosscheck import read_csv
+from . import fits as _claims
+from .trace import trace_claims
+from .profile import point_cost, points
+
+# the paper's t_c and the converged one (docs/accuracy_cost.md, rung 5)
+PAPER_TC = "edmd_tc0.001"
+CONVERGED_TC = "edmd_tc3e-05"
+LOW_F = (0.125, 0.25)       # the low frequencies every size runs (the no-slip range)
+TC_F = (0.125, 0.5)         # where the converged t_c runs
+# a curve over at least this many F is measured for its maxima and minima
+CURVE_POINTS = 5
+# "anchored": the large disk moves less than this fraction of Delta L0 during
+# its anchoring phase (our reading of the paper's word; the paper gives no
+# number: its Fig. 3 shows the large disk's velocity near zero in A and C)
+ANCHOR_FRACTION = 0.25
+
+
+def noslip_step(dplus):
+    """Delta L0 = L0+ - L0-: the distance a swimmer that does not slip moves a
+    stroke (the paper's proportions, ``StrokeParams::derive``).
+
+    Example (L0- = 2.5 D-, L0+ = 2 L0-, D- = D+/2: Delta L0 = 1.25 D+):
+        >>> noslip_step(20.0)
+        25.0
+    """
+    p = _model.StrokeParams.derive(float(dplus), 1.0)
+    return p.lplus - p.lminus
+
+
+def _area(dplus):
+    return math.pi * dplus * dplus / 4.0
+
+
+def _ratio(a, ae, b, be):
+    """a / b and its first-order error."""
+    r = a / b
+    return r, abs(r) * math.hypot(ae / a if a else 0.0, be / b if b else 0.0)
+
+
+def _sizes(curves, engine, f):
+    """{D+: row} of the table's rows at engine setting and F."""
+    return {d: c[f] for (e, d), c in curves.items() if e == engine and f in c}
+
+
+def _list(values, fmt):
+    return ", ".join(f"{fmt(v)} ({d:g})" for d, v in values)
+
+
+def _src(engine, ds, fs, where="bulk"):
+    return (f"{where}, {engine}, D+ = {', '.join(f'{d:g}' for d in ds)}, "
+            f"F = {', '.join(f'{f:g}' for f in fs)}")
+
+
+class Missing:
+    """The runs of a profile that have no result yet, and what they cost."""
+
+    def __init__(self, profile, folder):
+        folder = pathlib.Path(folder)
+        self.points = [p for p in points(profile) if not (folder / p.result).exists()]
+        self.profile = profile
+
+    def at(self, engine=None, dplus=None, frequency=None):
+        return [p for p in self.points
+                if (engine is None or p.engine == engine)
+                and (dplus is None or p.dplus == dplus)
+                and (frequency is None or p.frequency == frequency)]
+
+    def text(self, pts):
+        """'not tested: ...' for the missing points ``pts``."""
+        hours = sum(point_cost(self.profile, p) for p in pts) / 3600.0
+        names = ", ".join(sorted({f"D+ = {p.dplus:g}, F = {p.frequency:g}, {p.engine}"
+                                  for p in pts}))
+        return (f"not tested: {len(pts)} run(s) not finished ({names}); about "
+                f"{hours:.2g} core-hours to finish by the profile's cost model")
+
+
+def slip_rows(curves, missing, fs=LOW_F, engine=PAPER_TC):
+    """Delta x / Delta L0 against D+ at each low F, and the slip's exponent."""
+    out = []
+    claim = "At low F the swimmer moves its no-slip step ΔL0 a stroke (does the slip close with size?)"
+    for f in fs:
+        rows = _sizes(curves, engine, f)
+        ds = sorted(rows)
+        gone = missing.at(engine, frequency=f)
+        if len(ds) < 3:
+            out.append((claim, f"{len(ds)} size(s) at F = {f:g}",
+                        missing.text(gone) if gone else "not tested: fewer than 3 sizes", _src(engine, ds, [f])))
+            continue
+        r = np.array([rows[d]["dx"] / noslip_step(d) for d in ds])
+        re = np.array([rows[d]["dx_sem"] / noslip_step(d) for d in ds])
+        slip, slip_e = 1.0 - r, re
+        a, ae = _claims.loglog_slope(np.array(ds), slip, slip_e)
+        text = (f"Δx/ΔL0 = {_list(zip(ds, zip(r, re)), lambda v: _claims._fmt(*v, digits=2))}; "
+                f"the slip 1 - Δx/ΔL0 ~ D+^{_claims._fmt(a, ae, 2)}")
+        if slip[-1] <= 2 * slip_e[-1]:
+            verdict = f"agrees: closed at D+ = {ds[-1]:g}"
+        elif a < -2 * ae:
+            verdict = (f"partly: the slip shrinks with size but is {100 * slip[-1]:.0f} ± "
+                       f"{100 * slip_e[-1]:.0f} % at D+ = {ds[-1]:g}")
+        else:
+            verdict = f"differs: the slip does not shrink ({100 * slip[-1]:.0f} % at D+ = {ds[-1]:g})"
+        if gone:
+            verdict += f" ({missing.text(gone)})"
+        out.append((claim, text, verdict, _src(engine, ds, [f])))
+    return out
+
+
+def exponent_rows(curves, missing, fs=LOW_F, engine=PAPER_TC):
+    """W/S against D+ (does it settle from D+ = 10 to 20) and the exponents of
+    dx and W over every size, at each low F (the sizes claims' rule: within 2
+    standard errors or 10 % of the paper's estimate)."""
+    out = []
+    for f in fs:
+        rows = _sizes(curves, engine, f)
+        ds = sorted(rows)
+        gone = missing.at(engine, frequency=f)
+        if len(ds) < 3:
+            for claim in ("W ∝ S at the paper's scale (W/S settles with size)",
+                          "dx ∝ D+ over every size", "W ∝ S over every size"):
+                out.append((claim, f"{len(ds)} size(s) at F = {f:g}",
+                            missing.text(gone) if gone else "not tested: fewer than 3 sizes",
+                            _src(engine, ds, [f])))
+            continue
+        ws = [(d, (rows[d]["W"] / _area(d), rows[d]["W_sem"] / _area(d))) for d in ds]
+        big = [d for d in ds if d >= 10]
+        if len(big) >= 2:
+            (w1, e1), (w2, e2) = ws[ds.index(big[-2])][1], ws[ds.index(big[-1])][1]
+            rel, rel_e = (w2 - w1) / w1, math.hypot(e2, e1 * w2 / w1) / w1
+            change = f"; from D+ = {big[-2]:g} to {big[-1]:g}: {100 * rel:+.1f} ± {100 * rel_e:.1f} %"
+            verdict = ("agrees: settled" if abs(rel) <= max(2 * rel_e, 0.05) else
+                       f"differs: W/S still {'falls' if rel < 0 else 'rises'}")
+        else:
+            change, verdict = "", missing.text(gone) if gone else "not tested: one size ≥ 10"
+        out.append(("W ∝ S at the paper's scale (W/S settles with size)",
+                    f"W/S = {_list(ws, lambda v: _claims._fmt(*v))}" + change, verdict,
+                    _src(engine, ds, [f])))
+        for key, name, want in (("dx", "dx ∝ D+ over every size", 1.0),
+                                ("W", "W ∝ S over every size", 2.0)):
+            y = np.array([rows[d][key] for d in ds])
+            e = np.array([rows[d][key + "_sem"] for d in ds])
+            a, ae = _claims.loglog_slope(np.array(ds, float), y, e)
+            verdict = "agrees" if abs(a - want) <= max(2 * ae, 0.1 * want) else "differs"
+            if gone:
+                verdict += f" ({missing.text(gone)})"
+            out.append((name, f"{key} ~ D+^{_claims._fmt(a, ae)} (the paper's estimate: {want:g})",
+                        verdict, _src(engine, ds, [f])))
+    return out
+
+
+def _extremum(c, key, sign=1.0, below=None):
+    """(F, bootstrap share of that F, at the grid's edge) of a curve's max
+    (sign -1: min), over F < ``below`` if given."""
+    fs, y, e = _claims._arrays(c, key)
+    if below is not None:
+        keep = fs < below
+        fs, y, e = fs[keep], y[keep], e[keep]
+    if len(fs) == 0:
+        return None
+    f, wins = _claims.boot_argmax(fs, y, e, sign=sign)
+    k = int(np.argmax(sign * y))
+    return f, float(wins[k]), k in (0, len(fs) - 1)
+
+
+def extrema_rows(curves_by_source, engine=PAPER_TC):
+    """Where V's and W's maxima, E's maximum below V's and W's minimum below
+    its peak sit at each size with a whole curve: the same grid F at every
+    size, or where they move."""
+    sized = sorted((d, c, src) for src, curves in curves_by_source
+                   for (e, d), c in curves.items() if e == engine and len(c) >= CURVE_POINTS)
+    if not sized:
+        return []
+    ds = [d for d, _, _ in sized]
+    source = "; ".join(f"D+ = {d:g}: {src}" for d, _, src in sized)
+    out = []
+    for claim, key, sign, below_of in (
+            ("The V maximum sits at the same F at every size", "V", 1.0, None),
+            ("The work's peak sits at the same F at every size (near the V maximum)", "W", 1.0, None),
+            ("E's maximum sits below the V maximum at every size", "E", 1.0, "V"),
+            ("W's minimum (below the work's peak) sits at the same F at every size", "W", -1.0, "W")):
+        found = []
+        for d, c, _ in sized:
+            below = _extremum(c, below_of)[0] if below_of else None
+            x = _extremum(c, key, sign, below)
+            found.append((d, x, below))
+        text = "; ".join(f"D+ = {d:g}: " + ("none below the grid's first F" if x is None else
+                         f"F = {x[0]:g} ({x[1]:.0%})" + (" at the grid's edge" if x[2] else ""))
+                         for d, x, _ in found)
+        locs = [x for _, x, _ in found if x is not None]
+        edge = [d for d, x, _ in found if x is None or x[2]]
+        if below_of == "V" and key == "E":
+            ok = all(x is not None for _, x, _ in found)
+            verdict = "agrees" if ok else "differs: at some size E peaks at or above the V maximum"
+        elif len({x[0] for x in locs}) == 1:
+            verdict = "agrees" if not edge else (
+                f"partly: at D+ = {', '.join(f'{d:g}' for d in edge)} at the grid's edge")
+        else:
+            spread = max(x[0] for x in locs) / min(x[0] for x in locs)
+            verdict = (f"moves: over a factor {spread:g} in F" +
+                       (f" (at the grid's edge at D+ = {', '.join(f'{d:g}' for d in edge)})"
+                        if edge else ""))
+        out.append((claim, text + " (bootstrap share)", verdict, f"bulk, {engine}; {source}"))
+    return out
+
+
+def tc_bias_rows(curves, small_curves, missing, fs=TC_F, small=4.0, large=10.0):
+    """W(t_c = 3e-5) / W(t_c = 1e-3) at D+ = ``large`` (this profile) against
+    D+ = ``small`` (the quick sweep's), at each F both ran."""
+    out = []
+    claim = f"The t_c bias of W carries from D+ = {small:g} to D+ = {large:g}"
+    for f in fs:
+        pts = {}
+        for d, cs in ((small, small_curves), (large, curves)):
+            a = cs.get((CONVERGED_TC, d), {}).get(f)
+            b = cs.get((PAPER_TC, d), {}).get(f)
+            if a and b:
+                pts[d] = _ratio(a["W"], a["W_sem"], b["W"], b["W_sem"])
+        gone = missing.at(frequency=f, dplus=large)
+        src = f"bulk, {CONVERGED_TC} against {PAPER_TC}, F = {f:g}"
+        if len(pts) < 2:
+            out.append((claim, "W(3e-5)/W(1e-3): " + (_list(sorted(pts.items()), lambda v: _claims._fmt(*v))
+                                                      or "none"),
+                        missing.text(gone) if gone else "not tested: a size lacks a t_c", src))
+            continue
+        (rs, rse), (rl, rle) = pts[small], pts[large]
+        diff, diff_e = rl - rs, math.hypot(rle, rse)
+        verdict = ("agrees: the same within the error bars" if abs(diff) <= 2 * diff_e else
+                   f"differs: the bias is {'smaller' if diff < 0 else 'larger'} at D+ = {large:g}")
+        out.append((claim, f"W(3e-5)/W(1e-3) = {_claims._fmt(rs, rse)} at D+ = {small:g}, "
+                    f"{_claims._fmt(rl, rle)} at D+ = {large:g}", verdict, src))
+    return out
+
+
+# the anchoring disk of each phase: (phase, the large disk's velocity, the moving disk's)
+ANCHORS = ((1, "vP_x", "vA_x", "posterior, A"), (3, "vA_x", "vP_x", "anterior, C"))
+
+
+def _trace_setting(path):
+    return pathlib.Path(path).stem
+
+
+def anchor_rows(traces):
+    """The large disk is anchored in A and C: its displacement over the phase,
+    from the trace's window velocities, as a fraction of Delta L0."""
+    out = []
+    for label, (dplus, path) in sorted(traces.items()):
+        rows = read_csv(path)
+        step = noslip_step(dplus)
+        parts, ok = [], True
+        for phase, anchor, mover, name in ANCHORS:
+            sel = [r for r in rows if int(r["phase"]) == phase]
+            dt = np.array([r["t1"] - r["t0"] for r in sel])
+            moved = float(np.sum(dt * np.array([r[anchor] for r in sel])))
+            other = float(np.sum(dt * np.array([r[mover] for r in sel])))
+            parts.append(f"{name}: the large disk moves {moved / step:+.2f} ΔL0, the small "
+                         f"{other / step:+.2f} ΔL0")
+            ok &= abs(moved) < ANCHOR_FRACTION * step
+        out.append(("The large disk is anchored in A and C (the paper's Fig. 3)", "; ".join(parts),
+                    "agrees" if ok else "differs",
+                    f"trace {label} (anchored: under {ANCHOR_FRACTION:g} ΔL0 in the phase)"))
+    return out
+
+
+# the disk that deflates in each phase, and the phase it inflated in before
+DEFLATING = (("WP_B", "WP_D", "posterior: deflates in B, inflated in D"),
+             ("WA_D", "WA_B", "anterior: deflates in D, inflated in B"))
+
+
+def work_back_rows(curves, fs=(0.125,), engine=PAPER_TC):
+    """The deflating disk does not get its work back: the work it takes back
+    from the bed while deflating (minus its phase's work) over the work it
+    spent inflating, per size, at the paper's Fig. 3 F."""
+    out = []
+    for f in fs:
+        rows = _sizes(curves, engine, f)
+        if not rows:
+            continue
+        for back, spent, name in DEFLATING:
+            vals = [(d, _ratio(-r[back], r[back + "_sem"], r[spent], r[spent + "_sem"]))
+                    for d, r in sorted(rows.items())]
+            ok = all(v + 2 * e < 1.0 for _, (v, e) in vals)
+            out.append(("The deflating disk does not get its work back (the paper's Fig. 3)",
+                        f"{name}: work taken back / work spent = "
+                        f"{_list(vals, lambda v: _claims._fmt(*v, digits=2))}",
+                        "agrees" if ok else "differs", _src(engine, sorted(rows), [f])))
+    return out
+
+
+def recipe_rows(curves, small_curves, fs=LOW_F, engine=PAPER_TC):
+    """The bed recipe: this profile's EDMD-made beds (4.1 D+ deep) against the
+    quick sweep's DEM-settled beds (4 D+ deep), same swimmer and F: dx and W
+    within 2 standard errors, or how far apart."""
+    out = []
+    for (e, d), c in sorted(curves.items()):
+        other = small_curves.get((e, d))
+        if e != engine or not other:
+            continue
+        parts, ok = [], True
+        for f in fs:
+            if f in c and f in other:
+                for key in ("dx", "W"):
+                    a, b = c[f][key], other[f][key]
+                    err = math.hypot(c[f][key + "_sem"], other[f][key + "_sem"])
+                    parts.append(f"{key} at F = {f:g}: {a / b - 1:+.0%} ({(a - b) / err:+.1f} σ)"
+                                 if err > 0 else f"{key} at F = {f:g}: {a / b - 1:+.0%}")
+                    ok &= abs(a - b) <= 2 * err
+        if parts:
+            out.append(("(our check) The bed's recipe does not change dx or W",
+                        f"EDMD-made against DEM-settled beds: {'; '.join(parts)}",
+                        "agrees" if ok else "differs", f"bulk, {engine}, D+ = {d:g}"))
+    return out
+
+
+def compared(profile, folder):
+    """[(profile name, {case: table path})] of the profiles ``compare_with``
+    names: their results folders beside ``folder``."""
+    out = []
+    for name in profile.get("compare_with", []):
+        tables = pathlib.Path(folder).parent / name / "tables"
+        found = {}
+        for f in sorted(tables.glob("*.csv")):
+            case = f.name.split(".")[0]
+            found.setdefault(case, f)
+        out.append((name, found))
+    return out
+
+
+def scale_claims(profile, folder, tables, traces):
+    """Every row of the paper's-scale section, from this profile's tables and
+    traces and the tables of the profiles it compares with."""
+    from .trace import trace_point
+    curves = _claims.curves(read_csv(tables["bulk"])) if "bulk" in tables else {}
+    small = {}
+    sources = [(f"{profile['name']} (this profile's beds)", curves)]
+    for name, found in compared(profile, folder):
+        if "bulk" in found:
+            c = _claims.curves(read_csv(found["bulk"]))
+            sources.append((f"{name} (its beds)", c))
+            for key, v in c.items():
+                small.setdefault(key, v)
+    missing = Missing(profile, folder)
+    out = slip_rows(curves, missing) + exponent_rows(curves, missing)
+    out += extrema_rows(sources)
+    out += tc_bias_rows(curves, small, missing)
+    # the paper's Fig. 3: this profile's trace (D+ = 20) beside the quick sweep's (D+ = 4)
+    dtraces = {}
+    for label, path in traces.items():
+        dtraces[label] = (trace_point(profile, label).dplus, path)
+    for name, found in compared(profile, folder):
+        for f in sorted((pathlib.Path(folder).parent / name / "traces").glob(f"*{PAPER_TC}_*.csv")):
+            dplus = float(f.stem.split("_D")[1].split("_")[0])
+            dtraces[f"{name}: {f.stem}"] = (dplus, f)
+    out += anchor_rows(dtraces)
+    out += trace_claims({k: p for k, (_, p) in dtraces.items()})
+    if "trace" in profile and not traces:
+        tr = profile["trace"]
+        gone = missing.at(dplus=tr["dplus"], frequency=tr["frequency"])
+        out.append(("The paper's Fig. 3 at its own parameters",
+                    f"D+ = {tr['dplus']:g}, F = {tr['frequency']:g}: no trace yet",
+                    missing.text(gone) if gone else "not tested: the trace is not written",
+                    f"bulk, {PAPER_TC}"))
+    out += work_back_rows(curves)
+    out += recipe_rows(curves, small)
+    return out
