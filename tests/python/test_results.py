@@ -9,7 +9,7 @@
   from their mean.  The tolerance is 2 SEM, the page's error bar at 2 sigma:
   a change to the engines or the analysis that moves a point by more than
   its seed-to-seed scatter fails here.
-* The claims blocks of ``docs/results.md`` (the quick and the sizes profile)
+* The claims blocks of ``docs/results.md`` (the quick, sizes and paper_subset profiles)
   are what ``sandswim sweep claims`` computes from the committed tables and
   traces now: the page cannot drift from its numbers.
 """
@@ -68,7 +68,7 @@ def test_committed_point_reruns_inside_its_error_bar(tmp_path, engine, dplus, fr
             f"{want[key]:.6g} +- {want[key + '_sem']:.3g} (2 SEM {bar:.3g})")
 
 
-@pytest.mark.parametrize("name", ["quick", "sizes"])
+@pytest.mark.parametrize("name", ["quick", "sizes", "paper_subset"])
 def test_results_page_claims_are_the_committed_tables_claims(name):
     from sandswim.sweep import claims
     profile = sweep.load_profile(name)

@@ -180,13 +180,17 @@ def exponent_rows(curves, missing, fs=LOW_F, engine=PAPER_TC):
     return out
 
 
-def _extremum(c, key, sign=1.0, below=None):
+def _extremum(c, key, sign=1.0, below=None, upto=None):
     """(F, bootstrap share of that F, at the grid's edge) of a curve's max
-    (sign -1: min), over F < ``below`` if given."""
+    (sign -1: min), over F < ``below`` and F <= ``upto`` where given; None
+    when no F is left."""
     fs, y, e = _claims._arrays(c, key)
+    keep = np.ones(len(fs), bool)
     if below is not None:
-        keep = fs < below
-        fs, y, e = fs[keep], y[keep], e[keep]
+        keep &= fs < below
+    if upto is not None:
+        keep &= fs <= upto
+    fs, y, e = fs[keep], y[keep], e[keep]
     if len(fs) == 0:
         return None
     f, wins = _claims.boot_argmax(fs, y, e, sign=sign)
@@ -194,35 +198,47 @@ def _extremum(c, key, sign=1.0, below=None):
     return f, float(wins[k]), k in (0, len(fs) - 1)
 
 
+def _past(c, f):
+    """The first F of the curve's grid above ``f`` (``f`` at the grid's end)."""
+    above = [g for g in sorted(c) if g > f]
+    return above[0] if above else f
+
+
 def extrema_rows(curves_by_source, engine=PAPER_TC):
-    """Where V's and W's maxima, E's maximum below V's and W's minimum below
-    its peak sit at each size with a whole curve: the same grid F at every
-    size, or where they move."""
+    """Where the maxima and minima sit at each size with a whole curve, as the
+    paper reads them: V's maximum over the whole grid; the work's peak "near
+    the point at which the peak of the swimming velocity appears, after which
+    the stroke starts slipping", sought up to the first F past V's maximum
+    (a W that rises again far past the V collapse is another regime, its own
+    row); E's maximum below V's; W's minimum below its peak.  The same grid F
+    at every size, or where they move."""
     sized = sorted((d, c, src) for src, curves in curves_by_source
                    for (e, d), c in curves.items() if e == engine and len(c) >= CURVE_POINTS)
     if not sized:
         return []
-    ds = [d for d, _, _ in sized]
     source = "; ".join(f"D+ = {d:g}: {src}" for d, _, src in sized)
+    found = {}
+    for d, c, _ in sized:
+        v = _extremum(c, "V")
+        w = _extremum(c, "W", upto=_past(c, v[0]))
+        found[d] = {"V": v, "W": w, "E": _extremum(c, "E", below=v[0]),
+                    "Wmin": _extremum(c, "W", sign=-1.0, below=w[0])}
     out = []
-    for claim, key, sign, below_of in (
-            ("The V maximum sits at the same F at every size", "V", 1.0, None),
-            ("The work's peak sits at the same F at every size (near the V maximum)", "W", 1.0, None),
-            ("E's maximum sits below the V maximum at every size", "E", 1.0, "V"),
-            ("W's minimum (below the work's peak) sits at the same F at every size", "W", -1.0, "W")):
-        found = []
-        for d, c, _ in sized:
-            below = _extremum(c, below_of)[0] if below_of else None
-            x = _extremum(c, key, sign, below)
-            found.append((d, x, below))
-        text = "; ".join(f"D+ = {d:g}: " + ("none below the grid's first F" if x is None else
+    for claim, key in (("The V maximum sits at the same F at every size", "V"),
+                       ("The work's peak sits near the V maximum, at the same F at every size "
+                        "(sought up to the first F past V's maximum)", "W"),
+                       ("E's maximum sits below the V maximum at every size", "E"),
+                       ("W's minimum (below the work's peak) sits at the same F at every size",
+                        "Wmin")):
+        per = [(d, found[d][key]) for d, _, _ in sized]
+        text = "; ".join(f"D+ = {d:g}: " + ("none below the V maximum" if x is None else
                          f"F = {x[0]:g} ({x[1]:.0%})" + (" at the grid's edge" if x[2] else ""))
-                         for d, x, _ in found)
-        locs = [x for _, x, _ in found if x is not None]
-        edge = [d for d, x, _ in found if x is None or x[2]]
-        if below_of == "V" and key == "E":
-            ok = all(x is not None for _, x, _ in found)
-            verdict = "agrees" if ok else "differs: at some size E peaks at or above the V maximum"
+                         for d, x in per)
+        locs = [x for _, x in per if x is not None]
+        edge = [d for d, x in per if x is None or x[2]]
+        if key == "E":
+            verdict = ("agrees" if len(locs) == len(per) else
+                       "differs: at some size E peaks at or above the V maximum")
         elif len({x[0] for x in locs}) == 1:
             verdict = "agrees" if not edge else (
                 f"partly: at D+ = {', '.join(f'{d:g}' for d in edge)} at the grid's edge")
@@ -232,6 +248,22 @@ def extrema_rows(curves_by_source, engine=PAPER_TC):
                        (f" (at the grid's edge at D+ = {', '.join(f'{d:g}' for d in edge)})"
                         if edge else ""))
         out.append((claim, text + " (bootstrap share)", verdict, f"bulk, {engine}; {source}"))
+    # past the V collapse: where the grid reaches twice past V's maximum
+    for d, c, src in sized:
+        fv = found[d]["V"][0]
+        far = [f for f in sorted(c) if f > _past(c, fv)]
+        if not far:
+            continue
+        f = far[-1]
+        s = _area(d)
+        r, rv = c[f], c[_past(c, fv)]
+        out.append(("(our finding) Far past the V collapse the work rises again",
+                    f"D+ = {d:g}: W/S {_claims._fmt(rv['W'] / s, rv['W_sem'] / s)} at F = "
+                    f"{_past(c, fv):g}, {_claims._fmt(r['W'] / s, r['W_sem'] / s)} at F = {f:g}; "
+                    f"dx {_claims._fmt(r['dx'], r['dx_sem'])} at F = {f:g}",
+                    "a regime the paper does not reach" if r["W"] - rv["W"] > 2 * math.hypot(
+                        r["W_sem"], rv["W_sem"]) else "not seen",
+                    f"bulk, {engine}, D+ = {d:g}: {src}"))
     return out
 
 
@@ -394,3 +426,85 @@ def scale_claims(profile, folder, tables, traces):
     out += work_back_rows(curves)
     out += recipe_rows(curves, small)
     return out
+
+
+def plot(profile, folder, to, formats=("png", "pdf")):
+    """The paper's-scale figure: (a) Delta x / Delta L0 and (b) W/S against D+
+    at the low F, (c) V and (d) W/S against F at every size with a whole
+    curve.  Filled markers: this profile's beds; open: the compared
+    profiles' (the quick sweep's beds).  Returns the files written."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from .claims import inputs
+    from .figures import NO_SLIP
+    tables, _, partial = inputs(profile, folder)
+    own = _claims.curves(read_csv(tables["bulk"]))
+    others = [(n, _claims.curves(read_csv(f["bulk"]))) for n, f in compared(profile, folder)
+              if "bulk" in f]
+    fig, ((ax_s, ax_w), (ax_v, ax_f)) = plt.subplots(2, 2, figsize=(10, 7.5))
+    colors = {0.125: "tab:blue", 0.25: "tab:orange"}
+    for f in LOW_F:
+        for curves, fill, name in [(own, True, profile["name"])] + [(c, False, n) for n, c in others]:
+            rows = _sizes(curves, PAPER_TC, f)
+            ds = np.array(sorted(rows))
+            if not len(ds):
+                continue
+            kw = dict(color=colors[f], marker="o", ls="-" if fill else "none", capsize=3,
+                      mfc=colors[f] if fill else "white")
+            lab = f"F = {f:g}, {'EDMD-made beds' if fill else name + ' sweep beds'}"
+            ax_s.errorbar(ds, [rows[d]["dx"] / noslip_step(d) for d in ds],
+                          [rows[d]["dx_sem"] / noslip_step(d) for d in ds], label=lab, **kw)
+            ax_w.errorbar(ds, [rows[d]["W"] / _area(d) for d in ds],
+                          [rows[d]["W_sem"] / _area(d) for d in ds], label=lab, **kw)
+    ax_s.axhline(1.0, color="0.5", ls="--", lw=0.8)
+    ax_s.text(4.2, 0.98, "no slip", va="top", fontsize=8, color="0.4")
+    for ax, ylabel in ((ax_s, "Δx / ΔL0 (displacement a stroke / no-slip step)"),
+                       (ax_w, "W / S (work a stroke / the disk's largest area)")):
+        ax.set_xscale("log")
+        ax.set_xticks([4, 6, 8, 10, 20])
+        ax.set_xticklabels(["4", "6", "8", "10", "20"])
+        ax.set_xlabel("swimmer size D+ (grain diameters)")
+        ax.set_ylabel(ylabel, fontsize=9)
+        ax.legend(fontsize=7)
+    cmap = plt.get_cmap("viridis")
+    whole = sorted({(d, n) for n, c in [(profile["name"], own)] + others
+                    for (e, d), v in c.items() if e == PAPER_TC and len(v) >= CURVE_POINTS})
+    for i, (d, n) in enumerate(whole):
+        c = (own if n == profile["name"] else dict(others)[n])[(PAPER_TC, d)]
+        fs, v, ve = _claims._arrays(c, "V")
+        _, w, we = _claims._arrays(c, "W")
+        col = cmap(i / max(len(whole) - 1, 1))
+        pos = v > 0                         # a log axis shows V > 0 only
+        lo = np.minimum(ve, 0.999 * v)      # a bar that would cross zero ends just above it
+        ax_v.errorbar(fs[pos], v[pos], [lo[pos], ve[pos]], color=col, marker="o", ms=4,
+                      capsize=2, label=f"D+ = {d:g} ({n})" + ("" if pos.all() else
+                      f"; V < 0 at F = {', '.join(f'{x:g}' for x in fs[~pos])}"))
+        ax_f.errorbar(fs, w / _area(d), we / _area(d), color=col, marker="o", ms=4, capsize=2,
+                      label=f"D+ = {d:g} ({n})")
+    fgrid = np.array([0.01, 20.0])
+    ax_v.plot(fgrid, NO_SLIP * fgrid, color="0.5", ls="--", lw=0.8, label="no slip, V = 1.25 F")
+    for ax, ylabel in ((ax_v, "V = Δx / 4T (grain diameters per time unit)"),
+                       (ax_f, "W / S")):
+        ax.set_xscale("log")
+        ax.set_xlabel("scaled frequency F = D+ / 4T")
+        ax.set_ylabel(ylabel, fontsize=9)
+        ax.legend(fontsize=7)
+    ax_v.set_yscale("log")
+    ax_v.set_xlim(0.01, 20)
+    ax_f.set_xlim(0.01, 20)
+    ax_f.set_yscale("log")
+    for ax, letter in zip((ax_s, ax_w, ax_v, ax_f), "abcd"):
+        ax.set_title(f"({letter})", loc="left", fontsize=10)
+    fig.suptitle("The swimmer's size from D+ = 4 to the paper's 20: bulk, EDMD, t_c = 10⁻³"
+                 + (" (PARTIAL: runs missing)" if partial else ""), fontsize=11)
+    fig.tight_layout()
+    to = pathlib.Path(to)
+    to.mkdir(parents=True, exist_ok=True)
+    written = []
+    for fmt in formats:
+        path = to / f"scale_sizes.{fmt}"
+        fig.savefig(path, dpi=110)
+        written.append(path)
+    plt.close(fig)
+    return written
