@@ -244,8 +244,14 @@ class Point:
 
 def bed_preset(profile, setting):
     """The preset a run folder's bed is settled with, when it is not the profile's
-    ``bed_preset`` (None then): a DEM setting's own preset."""
+    ``bed_preset`` (None then): a DEM setting's own preset.  A profile whose beds
+    EDMD makes (``bed_engine: edmd``) has one bed for every engine: hard disks
+    with no overlap are every preset's bed in the limit kn -> infinity, and a
+    DEM preset settles them by its own overlap under the load, a lid that sinks
+    by O(1/kn) (rung 3 of docs/accuracy_cost.md), at no cost of a bed of its own."""
     engine, values = parse_setting(setting)
+    if profile.get("bed_engine", BED_ENGINES[0]) == "edmd":
+        return None
     if engine == "lammps" and values["preset"] != profile.get("bed_preset", "medium"):
         return values["preset"]
     return None
