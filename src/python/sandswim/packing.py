@@ -217,48 +217,94 @@ def read_field_file(path):
     return frames
 
 
-def plot_frames(measured, path, titles=None, window=None, vrange=(0.5, 1.0), dpi=110):
-    """A PNG of the smoothed field of each measured frame (one above the other):
-    the anterior disk drawn red, the posterior orange, the region's outer edge
-    dashed, the void (phi < threshold) outlined white.
+SWIMMER_CONVENTION = ("the swimmer's disks drawn white (anterior red edge, posterior orange), "
+                      "whether or not the field holds their area")
+
+
+def plot_frames(measured, path, titles=None, window=None, vrange=(0.5, 1.0), dpi=110, ncols=1,
+                title=None, formats=None):
+    """A figure of the smoothed field of each measured frame, in equal panels
+    (``ncols`` a row, filled row by row) with one colour bar.
+
+    One convention for the swimmer in every field plot
+    (:data:`SWIMMER_CONVENTION`): its disks are drawn white over the field,
+    the anterior edged red, the posterior orange, whether the field holds
+    their area (``docs/packing_bulk.png``) or not (the sweep's void ruler);
+    the region's outer edge dashed white, the void (phi < threshold)
+    outlined white.  Axes in grain diameters d.
 
     ``measured``: dicts of :func:`measure_frame` (with ``threshold`` and
     ``radius`` added to draw those); ``window``: (half width, half height) of
-    the view around the swimmer's midpoint (default: the box); ``vrange``:
-    the colour scale's phi range.
+    the view around the swimmer's midpoint, the same for every panel (default:
+    the largest field's half extents); beyond the field the panel is grey;
+    ``vrange``: the colour scale's phi range; ``formats``: also write these
+    (e.g. ``("pdf",)``) beside ``path``.  Returns the paths written.
     """
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from matplotlib.patches import Circle
+    from . import plotstyle
 
-    n = len(measured)
-    fig, axes = plt.subplots(n, 1, figsize=(8, 3.2 * n), squeeze=False)
-    for k, (m, ax) in enumerate(zip(measured, axes[:, 0])):
-        hx, hy = m["x"][1] - m["x"][0], m["y"][1] - m["y"][0]
-        ext = (m["x"][0] - hx / 2, m["x"][-1] + hx / 2, m["y"][0] - hy / 2, m["y"][-1] + hy / 2)
-        im = ax.imshow(m["phi"], origin="lower", extent=ext, cmap="viridis", vmin=vrange[0],
-                       vmax=vrange[1], interpolation="nearest")
-        for (x, y, r), colour in zip(m["swimmer"], ("tab:red", "tab:orange")):
-            ax.add_patch(Circle((x, y), r, fill=False, color=colour, lw=1.5))
-            if "radius" in m:
-                ax.add_patch(Circle((x, y), r + m["radius"], fill=False, color="w", lw=0.8,
-                                    ls="--"))
-        void = m["phi"] < m.get("threshold", -1.0)
-        if void.any():
-            ax.contour(m["x"], m["y"], void.astype(float), levels=[0.5], colors="w",
-                       linewidths=0.6)
-        if window is not None:
+    with plotstyle.style():
+        plt = plotstyle.pyplot()
+        n = len(measured)
+        ncols = max(1, min(ncols, n))
+        nrows = -(-n // ncols)
+        extents = []
+        for m in measured:
+            hx, hy = m["x"][1] - m["x"][0], m["y"][1] - m["y"][0]
+            extents.append((m["x"][0] - hx / 2, m["x"][-1] + hx / 2, m["y"][0] - hy / 2,
+                            m["y"][-1] + hy / 2))
+        if window is None:
+            window = (max(e[1] - e[0] for e in extents) / 2,
+                      max(e[3] - e[2] for e in extents) / 2)
+        panel_w = 3.6 if ncols > 1 else 6.0
+        panel_h = panel_w * window[1] / window[0]
+        fig, axes = plt.subplots(nrows, ncols, figsize=(panel_w * ncols + 0.9,
+                                                        panel_h * nrows + 0.9),
+                                 squeeze=False, sharex=False, sharey=False)
+        im = None
+        for k, ax in enumerate(axes.flat):
+            if k >= n:
+                ax.set_visible(False)
+                continue
+            m, ext = measured[k], extents[k]
+            ax.set_facecolor("0.85")
+            im = ax.imshow(m["phi"], origin="lower", extent=ext, cmap="viridis",
+                           vmin=vrange[0], vmax=vrange[1], interpolation="nearest")
+            void = m["phi"] < m.get("threshold", -1.0)
+            if void.any():
+                ax.contour(m["x"], m["y"], void.astype(float), levels=[0.5], colors="w",
+                           linewidths=0.6)
+            for (x, y, r), colour in zip(m["swimmer"], ("tab:red", "tab:orange")):
+                ax.add_patch(Circle((x, y), r, facecolor="white", edgecolor=colour, lw=1.5,
+                                    zorder=3))
+                if "radius" in m:
+                    ax.add_patch(Circle((x, y), r + m["radius"], fill=False, color="w",
+                                        lw=0.8, ls="--", zorder=3))
             cx = 0.5 * (m["swimmer"][0][0] + m["swimmer"][1][0])
             cy = 0.5 * (m["swimmer"][0][1] + m["swimmer"][1][1])
+            if window[1] >= (ext[3] - ext[2]) / 2:      # the whole depth: keep the floor at 0
+                cy = ext[2] + window[1]
             ax.set_xlim(cx - window[0], cx + window[0])
-            ax.set_ylim(max(ext[2], cy - window[1]), min(ext[3], cy + window[1]))
-        ax.set_aspect("equal")
-        ax.set_title(titles[k] if titles else f"step {m.get('step')}", fontsize=9)
-        fig.colorbar(im, ax=ax, label="φ (smoothed)", shrink=0.8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
+            ax.set_ylim(cy - window[1], cy + window[1])
+            ax.set_aspect("equal")
+            ax.set_title(titles[k] if titles else f"step {m.get('step')}", fontsize=9)
+            row, col = divmod(k, ncols)
+            if row == nrows - 1 or k + ncols >= n:
+                ax.set_xlabel(plotstyle.axis_label("$x$", "length"))
+            if col == 0:
+                ax.set_ylabel(plotstyle.axis_label("$y$", "length"))
+        fig.subplots_adjust(left=0.08, right=0.86, bottom=0.1, top=0.9, wspace=0.15,
+                            hspace=0.3)
+        fig.colorbar(im, ax=list(axes.flat[:n]), label="packing fraction φ (smoothed)",
+                     shrink=0.85, fraction=0.04, pad=0.02)
+        if title:
+            fig.suptitle(title)
+        fig.text(0.47, 0.0, SWIMMER_CONVENTION + ";\ndashed: the region around them; white "
+                 "lines: the void (φ below the threshold)", ha="center", va="top", fontsize=8)
+        path = pathlib.Path(path)
+        fmts = [path.suffix.lstrip(".") or "png"] + [f for f in (formats or ())
+                                                    if f != path.suffix.lstrip(".")]
+        return plotstyle.save(fig, path, fmts, dpi=dpi)
 
 
 def main(argv=None):

@@ -6,9 +6,9 @@
    (``sandswim._model.PAPER["NO_SLIP_VELOCITY_PER_F"]``), one curve per
    engine and D+, error bars (SEM, ``tables/CASE.csv``).
 2. ``efficiency``: E = S dx / W against F.
-3. ``work``: W/S against F (bold), with the posterior disk's per-phase
-   works / S as thin lines: anchoring (A), deflating (B), dragged (C),
-   inflating (D), as in the paper's Fig. 5.
+3. ``work``: W/S against F (left), and in four panels beside it the
+   posterior disk's per-phase works / S: anchoring (A), deflating (B),
+   dragged (C), inflating (D), as in the paper's Fig. 5.
 7. ``void``: V, the void area around the swimmer (``sandswim.packing``,
    the stroke's mean) and the bed's top (the lid's height: the bed's
    dilation) against F, one above the other (issue 12).
@@ -21,6 +21,8 @@
    stroke (cases ``free_surface`` and ``free_surface_deflate``).
 
 Each figure is drawn from the gathered table only: no run is repeated.
+All are drawn in :mod:`sandswim.plotstyle`'s style: reduced units on the
+axes, settings in words, log-axis error bars that never reach zero.
 """
 
 import math
@@ -28,23 +30,24 @@ import pathlib
 
 import numpy as np
 
-from .. import _model
+from .. import _model, plotstyle
 from ..crosscheck import read_csv
 from . import RunsMissing
 
 NO_SLIP = _model.PAPER["NO_SLIP_VELOCITY_PER_F"]
 
-F_LABEL = "scaled frequency F = D+/4T"
+F_LABEL = plotstyle.F_LABEL
 POSTERIOR_PHASES = (("WP_A", "anchoring (A)"), ("WP_B", "deflating (B)"),
                     ("WP_C", "dragged (C)"), ("WP_D", "inflating (D)"))
 
 
 def _curves(rows):
-    """{(engine, dplus): rows sorted by F}."""
+    """{(engine, dplus): rows sorted by F}, EDMD first (plotstyle.setting_order)."""
     out = {}
     for r in rows:
         out.setdefault((r["engine"], r["dplus"]), []).append(r)
-    return {k: sorted(v, key=lambda r: r["F"]) for k, v in sorted(out.items())}
+    keys = sorted(out, key=lambda k: (plotstyle.setting_order(k[0]), k[1]))
+    return {k: sorted(out[k], key=lambda r: r["F"]) for k in keys}
 
 
 def _col(rows, key):
@@ -56,103 +59,127 @@ def _area(dplus):
 
 
 def _label(engine, dplus):
-    return f"{engine.replace('_', ' ')}, D+ = {dplus:g}"
+    """A curve's legend entry in words: 'EDMD, t_c = 10^-3, D+ = 4'."""
+    return f"{plotstyle.setting_label(engine)}, $D^+ = {dplus:g}$"
 
 
+@plotstyle.styled
 def draw(table, to, case, formats=("png", "pdf")):
-    """Draw the three figures of one case's table; returns the files written."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    """Draw the figures of one case's table (velocity, efficiency, work, drift,
+    void); returns the files written."""
+    plt = plotstyle.pyplot()
     from . import require_observables
     rows = read_csv(table)
     require_observables(table, rows, "then `gather` make it anew")
     curves = _curves(rows)
     to = pathlib.Path(to)
-    to.mkdir(parents=True, exist_ok=True)
     written = []
+    where = plotstyle.case_label(case)
 
-    def save(fig, name):
-        for fmt in formats:
-            path = to / f"sweep_{case}_{name}.{fmt}"
-            fig.savefig(path, dpi=100, bbox_inches="tight")
-            written.append(path)
-        plt.close(fig)
+    def save(fig, name, axes):
+        plotstyle.figure_legend(fig, axes, ncol=3 if len(curves) > 4 else 2)
+        written.extend(plotstyle.save(fig, to / f"sweep_{case}_{name}", formats))
 
-    def lines(ax, key, scale=lambda dplus, rs: 1.0, marker="o"):
-        """One curve per engine setting and D+ of ``key`` / scale, with its SEM;
-        the DEM's dashed, each curve's colour the same in every figure."""
+    def lines(ax, key, scale=lambda dplus, rs: 1.0, marker=None, label=True):
+        """One curve per engine setting and D+ of ``key`` / scale with its SEM
+        (honest on a log axis: plotstyle.errorbar); each setting's style the
+        same in every figure (plotstyle.setting_style), D+ = 6 with diamonds;
+        on a log axis the bars that reach zero end at one floor for all."""
+        floor = None
+        if ax.get_yscale() == "log":
+            floor = plotstyle.log_floor(
+                [_col(rs, key) / scale(d, rs) for (_, d), rs in curves.items()],
+                [_col(rs, f"{key}_sem") / scale(d, rs) for (_, d), rs in curves.items()])
         for i, ((engine, dplus), rs) in enumerate(curves.items()):
             sc = scale(dplus, rs)
-            ax.errorbar(_col(rs, "F"), _col(rs, key) / sc, yerr=_col(rs, f"{key}_sem") / sc,
-                        color=f"C{i}", ls="--" if engine.startswith("lammps") else "-",
-                        marker=marker, ms=4, capsize=2, label=_label(engine, dplus))
+            st = plotstyle.setting_style(engine, i)
+            if dplus != min(d for _, d in curves):
+                st.update(color="tab:orange", mfc="tab:orange", marker="D")
+            plotstyle.errorbar(ax, _col(rs, "F"), _col(rs, key) / sc,
+                               _col(rs, f"{key}_sem") / sc, floor, color=st["color"],
+                               ls=st["ls"],
+                               marker=marker or st["marker"], mfc=st["mfc"], ms=4.5,
+                               label=_label(engine, dplus) if label else None)
 
-    def finish(ax, ylabel, title=None, logy=False, zero=False, fontsize=8):
+    def finish(ax, ylabel, title=None, logy=False, zero=False):
         ax.set_xscale("log")
-        if logy:
-            ax.set_yscale("log")
         if zero:
-            ax.axhline(0.0, color="0.6", lw=0.5)
+            ax.axhline(0.0, color="0.6", lw=0.6, zorder=0)
         ax.set_ylabel(ylabel)
         if title:
-            ax.set_title(f"{case}: {title}")
-            ax.legend(fontsize=fontsize)
+            ax.set_title(f"{title} ({where})")
 
-    fig, ax = plt.subplots(figsize=(5.5, 4.2))
-    fs = _col(rows, "F")
-    grid = np.geomspace(fs.min(), fs.max(), 50)
-    ax.plot(grid, NO_SLIP * grid, "k:", lw=1, label=f"no slip, V = {NO_SLIP:g} F")
-    lines(ax, "V")
-    finish(ax, "swimming velocity V = dx/4T", "velocity", logy=True)
+    def velocity_axis(ax):
+        ax.set_yscale("log")
+        fs = _col(rows, "F")
+        grid = np.geomspace(fs.min(), fs.max(), 50)
+        ax.plot(grid, NO_SLIP * grid, "k:", lw=1, label=f"no slip, $V = {NO_SLIP:g}\\,F$")
+        lines(ax, "V")
+
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    velocity_axis(ax)
+    finish(ax, plotstyle.axis_label(r"swimming velocity $V = \Delta x/4T$", "velocity"),
+           "swimming velocity")
     ax.set_xlabel(F_LABEL)
-    save(fig, "velocity")
+    save(fig, "velocity", [ax])
 
-    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
     lines(ax, "E")
-    finish(ax, "efficiency E = S dx / W", "efficiency")
+    finish(ax, plotstyle.axis_label(r"efficiency $E = S\,\Delta x / W$", "efficiency"),
+           "efficiency")
     ax.set_xlabel(F_LABEL)
-    save(fig, "efficiency")
+    save(fig, "efficiency", [ax])
 
-    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    # the work: W/S large on the left, the posterior disk's four phases beside
+    fig = plt.figure(figsize=(9.0, 4.8))
+    grid = fig.add_gridspec(2, 3, width_ratios=(1.5, 1, 1), wspace=0.38, hspace=0.32)
+    ax = fig.add_subplot(grid[:, 0])
     lines(ax, "W", scale=lambda dplus, rs: _area(dplus))
-    for i, ((engine, dplus), rs) in enumerate(curves.items()):
-        for k, (key, name) in enumerate(POSTERIOR_PHASES):
-            ax.plot(_col(rs, "F"), _col(rs, key) / _area(dplus), color=f"C{i}", lw=0.7,
-                    ls=("-", "--", ":", "-.")[k], label=f"posterior {name}" if i == 0 else None)
-    finish(ax, "work per stroke / S", "work W/S (markers) and the posterior disk's phases "
-           "(thin)", zero=True, fontsize=6)
+    finish(ax, plotstyle.axis_label("net work per stroke $W/S$", "energy_per_area"), zero=True)
+    ax.set_title("both disks, the whole stroke")
     ax.set_xlabel(F_LABEL)
-    save(fig, "work")
+    phase_axes = []
+    for k, (key, name) in enumerate(POSTERIOR_PHASES):
+        bx = fig.add_subplot(grid[k // 2, 1 + k % 2], sharex=ax)
+        lines(bx, key, scale=lambda dplus, rs: _area(dplus), label=False)
+        finish(bx, plotstyle.axis_label(f"$W_{{P,{key[-1]}}}/S$", "energy_per_area")
+               if k % 2 == 0 else "", zero=True)
+        bx.set_title(f"posterior disk, {name}", fontsize=9)
+        if k >= 2:
+            bx.set_xlabel(r"$F$ [$\sqrt{g d}$]")
+        phase_axes.append(bx)
+    fig.suptitle(f"Work per stroke and the posterior disk's work in each phase ({where}); "
+                 "S = π(D⁺)²/4", y=0.99)
+    save(fig, "work", [ax])
 
-    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
     lines(ax, "dy", scale=lambda dplus, rs: 4.0 * _col(rs, "period"))
-    finish(ax, "vertical drift dy/4T (up > 0)", "the swimmer's vertical drift", zero=True)
+    finish(ax, plotstyle.axis_label(r"vertical drift $\Delta y/4T$ (up > 0)", "velocity"),
+           "the swimmer's vertical drift", zero=True)
     ax.set_xlabel(F_LABEL)
-    save(fig, "drift")
+    save(fig, "drift", [ax])
 
-    fig, (ax_v, ax_void, ax_top) = plt.subplots(3, 1, figsize=(5.5, 8.0), sharex=True)
-    lines(ax_v, "V")
-    lines(ax_void, "void", scale=lambda dplus, rs: _area(dplus), marker="s")
-    lines(ax_top, "top", scale=lambda dplus, rs: dplus, marker="^")
-    finish(ax_v, "V = dx/4T", "velocity, the void around the swimmer, the bed's top",
-           logy=True)
-    finish(ax_void, "void area / S")
-    finish(ax_top, "bed's top (lid) / D+")
+    fig, (ax_v, ax_void, ax_top) = plt.subplots(3, 1, figsize=(6.0, 8.0), sharex=True)
+    velocity_axis(ax_v)
+    lines(ax_void, "void", scale=lambda dplus, rs: _area(dplus), label=False)
+    lines(ax_top, "top", scale=lambda dplus, rs: dplus, label=False)
+    finish(ax_v, plotstyle.axis_label(r"$V = \Delta x/4T$", "velocity"),
+           "velocity, void and the bed's top")
+    finish(ax_void, r"void around the swimmer / $S$")
+    finish(ax_top, r"bed's top (lid height) / $D^+$")
     ax_top.set_xlabel(F_LABEL)
-    save(fig, "void")
+    save(fig, "void", [ax_v, ax_void, ax_top])
     return written
 
 
+@plotstyle.styled
 def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=("png", "pdf")):
     """Figure 5: the last frame and the trajectory of the swimmer, normal and fast deflation.
 
     ``frequency``: default the case's F closest to the paper's 0.125 (on a log
     scale); ``seed``: default the case's first.  A missing run is an error.
     """
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = plotstyle.pyplot()
     from matplotlib.collections import EllipseCollection
     from . import Point, _dump_files, parse_setting, run_frames, setting_name, swimmer_track
     out, to = pathlib.Path(out), pathlib.Path(to)
@@ -182,29 +209,30 @@ def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=(
         ax.add_collection(EllipseCollection(d, d, np.zeros_like(d), units="xy",
                                             offsets=np.column_stack([frame["x"], frame["y"]]),
                                             transOffset=ax.transData, facecolors=colors,
-                                            edgecolors="0.4", linewidths=0.2))
+                                            edgecolors="0.4", linewidths=0.2,
+                                            rasterized=True))
         track = swimmer_track(run_dir, parse_setting(point.engine)[0], ids, period,
                               int(profile.get("frames", 1)), by_frame)
         ks = sorted(track)
         xs = np.array([track[k][0] for k in ks])
         ys = np.array([track[k][1] for k in ks])
         width = frame["box"][0][1] - frame["box"][0][0]
-        ax.plot(np.mod(xs, width), ys, "k.", ms=2, label="swimmer midpoint, every T")
+        ax.plot(np.mod(xs, width), ys, "k.", ms=3, label="the swimmer's midpoint, every $T$")
         ax.set_xlim(*frame["box"][0])
         ax.set_ylim(0, max(frame["y"] + frame["radius"]) + 1)
         ax.set_aspect("equal")
         deflate = profile["cases"][case].get("set", {}).get("deflate", 1)
-        ax.set_title(f"{case}: F = {f:g}, D+ = {dplus:g}, deflate {deflate:g} T, "
-                     f"{engine}, seed {s}", fontsize=9)
-        ax.legend(fontsize=7, loc="lower right")
-    written = []
-    to.mkdir(parents=True, exist_ok=True)
-    for fmt in formats:
-        path = to / f"sweep_free_surface_snapshot.{fmt}"
-        fig.savefig(path, dpi=90, bbox_inches="tight")
-        written.append(path)
-    plt.close(fig)
-    return written
+        stroke = ("normal stroke" if deflate == 1 else
+                  f"fast deflation (deflating in {deflate:g} $T$)")
+        ax.set_title(f"{plotstyle.case_label('free_surface')}, {stroke}: "
+                     f"{plotstyle.setting_label(point.engine)}, $F = {f:g}$, "
+                     f"$D^+ = {dplus:g}$, seed {s}", fontsize=9)
+        ax.set_xlabel(plotstyle.axis_label("$x$", "length"))
+        ax.set_ylabel(plotstyle.axis_label("$y$", "length"))
+        ax.legend(loc="lower right")
+    fig.suptitle("The last frame (grains tan, the swimmer red) and the swimmer's track")
+    fig.tight_layout()
+    return plotstyle.save(fig, to / "sweep_free_surface_snapshot", formats, dpi=110)
 
 
 def field(profile, out, to, case="bulk", dplus=None, frequencies=None, seed=None,
@@ -238,7 +266,7 @@ def field(profile, out, to, case="bulk", dplus=None, frequencies=None, seed=None
         frequencies = [min(fs, key=lambda v: abs(math.log(v / 0.125))), fs[-1]]
     seed = seed if seed is not None else grid_values(profile, case, engines[0], "seeds")[0]
     frames = int(profile.get("frames", 1))
-    measured, titles = [], []
+    measured, titles, strokes = [], [], set()
     for e in engines:
         for f in frequencies:
             point = Point(case, setting_name(profile, e), float(dplus), float(f), int(seed))
@@ -255,17 +283,17 @@ def field(profile, out, to, case="bulk", dplus=None, frequencies=None, seed=None
                                  f"last stroke (frame {k})")
             m = measure_void(_centred(by_frame[k], ids), ids, dplus, profile.get("void"))
             measured.append(m)
-            titles.append(f"{point.engine}, F = {f:g}, D+ = {dplus:g}, seed {seed}: end of "
-                          f"phase B, stroke {meta['strokes']}; void {m['void_area']:.3g} "
-                          f"= {m['void_area'] / _area(dplus):.2f} S")
+            strokes.add(meta["strokes"])
+            titles.append(f"{plotstyle.setting_label(point.engine)}, $F = {f:g}$: void "
+                          f"{m['void_area'] / _area(dplus):.2f} $S$")
     to.mkdir(parents=True, exist_ok=True)
-    written = []
-    for fmt in formats:
-        path = to / f"sweep_{case}_field.{fmt}"
-        packing.plot_frames(measured, path, titles=titles, window=(3.5 * dplus, 4.0 * dplus),
-                            dpi=80)
-        written.append(path)
-    return written
+    title = (f"Packing fraction around the swimmer at the end of phase B of stroke "
+             f"{'/'.join(sorted(strokes))} ({plotstyle.case_label(case)}, $D^+ = {dplus:g}$, "
+             f"seed {seed})")
+    path = to / f"sweep_{case}_field.{formats[0]}"
+    return packing.plot_frames(measured, path, titles=titles, window=(3.5 * dplus, 4.0 * dplus),
+                               dpi=110, ncols=len(frequencies), title=title,
+                               formats=formats[1:])
 
 
 def _centred(frame, ids):

@@ -29,7 +29,7 @@ import pathlib
 
 import numpy as np
 
-from .. import _model
+from .. import _model, plotstyle
 
 WORK_TOTALS = [f"W{d}_{p}_total" for d in "AP" for p in "ABCD"]
 COLUMNS = ["t0", "t1", "phase", "P_A", "P_P", "vA_x", "vP_x"]
@@ -199,45 +199,63 @@ def from_thermo(path, period, samples, discard=1, start=0.0):
     return out, len(a)
 
 
+def _about(path):
+    """What a trace file's first comment says: dict(case, setting, dplus, F, seed)
+    (empty where it does not say; ``run_trace`` writes it)."""
+    import re
+    with open(path, encoding="utf-8") as fh:
+        first = fh.readline()
+    m = re.search(r"profile [^,]+, ([^,]+), case ([^,]+), D\+ ([^,]+), F ([^,]+), seed (\d+)",
+                  first)
+    if not m:
+        return {}
+    return dict(setting=m.group(1), case=m.group(2), dplus=float(m.group(3)),
+                F=float(m.group(4)), seed=int(m.group(5)))
+
+
+@plotstyle.styled
 def plot(traces, to, formats=("png", "pdf")):
-    """Figure 4 from trace files {label: path}: one row per engine setting, the
-    power (left) and the velocity (right) of both disks over the stroke."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    """Figure 4 from trace files {setting: path} (the setting's folder name,
+    e.g. ``edmd_tc0.001``): one row per engine setting, the power (left) and
+    the velocity along x (right) of both disks over the stroke, in reduced units;
+    the title states the case, D+, F and seed the files name."""
+    plt = plotstyle.pyplot()
     from ..crosscheck import read_csv
-    items = sorted(traces.items())
-    fig, axes = plt.subplots(len(items), 2, figsize=(10, 2.3 * len(items) + 0.6), sharex=True,
+    items = sorted(traces.items(), key=lambda kv: plotstyle.setting_order(kv[0]))
+    fig, axes = plt.subplots(len(items), 2, figsize=(9.0, 2.1 * len(items) + 0.9), sharex=True,
                              sharey="col", squeeze=False)
+    about = {}
     for (label, path), (ax_p, ax_v) in zip(items, axes):
+        about = about or _about(path)
         rows = read_csv(path)
         t0 = rows[0]["t0"]
         period = (rows[-1]["t1"] - t0) / 4.0
         tm = np.array([0.5 * (r["t0"] + r["t1"]) - t0 for r in rows]) / period
         for ax, keys in ((ax_p, ("P_A", "P_P")), (ax_v, ("vA_x", "vP_x"))):
-            for key, color, disk in zip(keys, ("tab:red", "tab:orange"), ("anterior", "posterior")):
+            for key, color, disk in zip(keys, ("tab:red", "tab:orange"),
+                                        ("anterior disk", "posterior disk")):
                 ax.plot(tm, [r[key] for r in rows], color=color, lw=1.1, label=disk)
-            for k in range(1, 4):
-                ax.axvline(k, color="0.7", lw=0.6)
-            ax.axhline(0.0, color="0.7", lw=0.4)
-        ax_p.set_ylabel(f"{label}\npower on the bed", fontsize=8)
-        ax_v.set_ylabel("velocity along x", fontsize=8)
-    for ax in axes[0]:
-        for k, name in enumerate("ABCD"):
-            ax.text(k + 0.5, 1.04, name, transform=ax.get_xaxis_transform(), ha="center")
-    axes[0][0].legend(fontsize=7, loc="upper right")
+            plotstyle.phase_marks(ax, letters=ax in axes[0])
+            ax.axhline(0.0, color="0.7", lw=0.5, zorder=0)
+        try:
+            name = plotstyle.setting_label(label)
+        except ValueError:
+            name = label
+        ax_p.text(0.01, 0.97, name, transform=ax_p.transAxes, ha="left", va="top", fontsize=9,
+                  bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.8", alpha=0.9))
+        ax_p.set_ylabel(plotstyle.axis_label("power $P$", "power"))
+        ax_v.set_ylabel(plotstyle.axis_label("velocity $v_x$", "velocity"))
     for ax in axes[-1]:
-        ax.set_xlabel("time in the stroke / T")
-    fig.tight_layout()
-    to = pathlib.Path(to)
-    to.mkdir(parents=True, exist_ok=True)
-    written = []
-    for fmt in formats:
-        path = to / f"sweep_power_profile.{fmt}"
-        fig.savefig(path, dpi=100, bbox_inches="tight")
-        written.append(path)
-    plt.close(fig)
-    return written
+        ax.set_xlabel("time in the stroke / $T$")
+    head = "Power on the bed and velocity of both disks over one stroke"
+    if about:
+        period = about["dplus"] / (4.0 * about["F"])
+        head += (f"\n{plotstyle.case_label(about['case'])}: $D^+ = {about['dplus']:g}$, "
+                 f"$F = {about['F']:g}$ ($T = {period:g}$), seed {about['seed']}")
+    fig.suptitle(head)
+    fig.tight_layout(rect=(0, 0.02, 1, 1))
+    plotstyle.figure_legend(fig, [axes[0][0]], ncol=2)
+    return plotstyle.save(fig, pathlib.Path(to) / "sweep_power_profile", formats)
 
 
 def trace_files(profile, case=None, engines=None):
