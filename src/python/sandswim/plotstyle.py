@@ -80,15 +80,14 @@ MIN_FONT_SIZE = 7.0     # no text of a figure is smaller (tests/python/test_figu
 
 
 def power_of_ten(x):
-    """A number for a label in mathtext: 10^-3, 3 x 10^-5, or plain (0.125, 4)."""
+    """A number for a label in mathtext: 10^-3, 3 x 10^-5, 1.25 x 10^-2 (three
+    digits at most) below 0.1 or from 10^4 up, else plain (0.125, 4, 1000)."""
     if x == 0 or not math.isfinite(x):
         return f"{x:g}"
     e = math.floor(math.log10(abs(x)) + 1e-9)
-    if -2 <= e <= 3:
+    if -1 <= e <= 3:
         return f"{x:g}"
-    m = x / 10.0 ** e
-    if abs(m - round(m)) < 1e-9:
-        m = int(round(m))
+    m = float(f"{x / 10.0 ** e:.3g}")
     return f"10^{{{e}}}" if m == 1 else f"{m:g}\\times10^{{{e}}}"
 
 

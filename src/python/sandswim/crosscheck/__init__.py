@@ -93,15 +93,14 @@ def read_csv(path):
 
 def save_figure(fig, path, title, axes=()):
     """A rung's figure: each of ``axes`` gets its legend, the figure its title;
-    laid out, written to ``path`` and closed.  Returns ``path``."""
-    import matplotlib.pyplot as plt
+    laid out, written to ``path`` (PNG) and beside it as PDF
+    (:func:`sandswim.plotstyle.save`), closed.  Returns ``path``."""
+    from .. import plotstyle
     for ax in axes:
-        ax.legend(fontsize=8)
+        plotstyle.legend(ax)
     fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return plotstyle.save(fig, path)[0]
 
 
 def _text(x):

@@ -43,7 +43,7 @@ import numpy as np
 
 from . import read_csv, write_csv
 from .runs import run_all
-from .. import _model, presets
+from .. import _model, plotstyle, presets
 from .. import lammps_deck as L
 
 STEPS_PER_CONTACT = (20, 30, 50, 100, 150)
@@ -318,14 +318,26 @@ def sweep(out, preset_names=presets.ORDER, steps=STEPS_PER_CONTACT, calibrations
     return gather(out)
 
 
+CALIBRATION_LABELS = {"none": "η of the contact law (no calibration)",
+                      "verlet": "η calibrated on the Verlet map",
+                      "phase_mean": "η calibrated on the mean over phases"}
+
+
+@plotstyle.styled
 def plot(out, path):
     """Figure: e against the step (mean, min-max over the phases) per calibration,
-    and e against the phase at t_c/20 (LAMMPS points, the exact map as a line)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    rows = [r for r in read_csv(pathlib.Path(out) / "binary.csv") if r["preset"] == "stiff"]
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    and e against the phase at t_c/20 (LAMMPS points, the exact map as a line).
+    The left panel is the stiff preset's; its title says how far the four
+    presets' means differ (from the table).  Writes PNG and PDF; returns ``path``."""
+    plt = plotstyle.pyplot()
+    table = read_csv(pathlib.Path(out) / "binary.csv")
+    rows = [r for r in table if r["preset"] == "stiff"]
+    groups = {}
+    for r in table:
+        groups.setdefault((r["steps_per_contact"], r["calibration"]), []).append(r["mean"])
+    spread = max(max(v) - min(v) for v in groups.values())
+    npresets = len({r["preset"] for r in table})
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
     for k, cal in enumerate(CALIBRATIONS):
         sel = sorted((r for r in rows if r["calibration"] == cal),
                      key=lambda r: r["steps_per_contact"])
@@ -333,32 +345,36 @@ def plot(out, path):
         mean = np.array([r["mean"] for r in sel])
         lo = mean - np.array([r["min"] for r in sel])
         hi = np.array([r["max"] for r in sel]) - mean
-        ax.errorbar(n, mean, yerr=[lo, hi], marker="os^"[k], capsize=3, label=cal)
+        ax.errorbar(n, mean, yerr=[lo, hi], marker="os^"[k], capsize=3,
+                    label=CALIBRATION_LABELS[cal])
     ax.axhline(TARGET, color="k", lw=0.8)
-    ax.axhspan(TARGET - 0.005, TARGET + 0.005, color="0.9", zorder=0)
+    ax.axhspan(TARGET - 0.005, TARGET + 0.005, color="0.9", zorder=0, label="e = 0.7 ± 0.005")
     ax.set_xscale("log")
-    ax.set_xlabel("steps per contact time t_c / dt")
-    ax.set_ylabel("restitution e (mean, min..max)")
-    ax.set_title("stiff preset (all four agree to 1e-11)")
-    ax.legend()
+    ax.set_xlabel(r"steps per contact time, $t_{\rm contact}/\Delta t$")
+    ax.set_xticks(STEPS_PER_CONTACT, [str(n) for n in STEPS_PER_CONTACT])
+    ax.minorticks_off()
+    ax.set_ylabel("restitution e (mean; bars: min to max)")
+    ax.set_title(f"stiff preset (the {npresets} presets' means agree to "
+                 f"${plotstyle.power_of_ten(float(f'{spread:.0e}'))}$)")
+    plotstyle.legend(ax, loc="upper right")
     for cal, style, color in (("none", "o", "C0"), ("verlet", "s", "C1")):
         run = read_csv(pathlib.Path(out) / "runs" / run_name("stiff", 20, cal))
         light = [r for r in run if (r["d1"], r["d2"]) == (0.85, 0.85)]
         bx.plot([r["phase"] for r in light], [r["e"] for r in light], style, color=color,
-                label=f"LAMMPS, {cal}")
+                label=f"LAMMPS, {CALIBRATION_LABELS[cal]}")
         eta = _model.tsuji_polynomial(float(_comments(
             pathlib.Path(out) / "runs" / run_name("stiff", 20, cal))["tsuji_input"]))
         ph = np.linspace(0.001, 0.999, 400)
         bx.plot(ph, [discrete_restitution(eta, h_omega(20), p) for p in ph], "-", color=color,
                 lw=0.8)
     bx.plot(ph, [discrete_restitution(0.0, h_omega(20), p) - (1.0 - TARGET) for p in ph], "k:",
-            lw=0.8, label="elastic spring, e - 0.3")
+            lw=0.8, label="an elastic spring's e − 0.3")
+    bx.plot([], [], "-", color="0.4", lw=0.8, label="lines: the exact Verlet map")
     bx.axhline(TARGET, color="k", lw=0.8)
-    bx.set_xlabel("phase of the contact's start against the step")
-    bx.set_ylabel("e")
-    bx.set_title("(0.85, 0.85) at t_c/20: lines = exact Verlet map")
-    bx.legend(fontsize=8)
+    bx.set_xlabel("phase of the contact's start within the step")
+    bx.set_ylabel("restitution e")
+    bx.set_title(r"grains of 0.85 d and 0.85 d at $\Delta t = t_{\rm contact}/20$")
+    plotstyle.legend(bx, loc="center left", bbox_to_anchor=(0.0, 0.62))
+    fig.suptitle("Rung 1: the DEM restitution of head-on binary collisions (target e = 0.7)")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return plotstyle.save(fig, path)[0]

@@ -34,7 +34,7 @@ import numpy as np
 
 from . import read_csv, write_csv
 from .runs import run_all
-from .. import _model, presets
+from .. import _model, plotstyle, presets
 from .. import lammps_deck as L
 from ..stats import mean_sem as _mean_sem
 
@@ -373,35 +373,35 @@ def sweep(out, dem_presets=DEM_PRESETS, seeds=SEEDS, progress=True):
     return gather(out, dem_presets, seeds)
 
 
+@plotstyle.styled
 def plot(out, path):
-    """Figure: T(t)/T0 of both engines against Haff's law, and the ratio to Haff."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    """Figure: T(t)/T0 of both engines against Haff's law, and the ratio to Haff.
+    Writes PNG and PDF; returns ``path``."""
+    plt = plotstyle.pyplot()
     rows = read_csv(pathlib.Path(out) / "cooling.csv")
     col = {k: np.array([r[k] for r in rows]) for k in rows[0]}
     t, t0 = col["t"][1:], haff_t0()
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
-    series = [("T_edmd_mean", "EDMD", "k-"), ("E_dem_medium_mean", "DEM medium", "C0--"),
-              ("E_dem_mean", "DEM stiff", "C1--"), ("E_dem_hard_mean", "DEM hard", "C2--")]
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
+    series = [("T_edmd_mean", "EDMD (no TC)", "k-"),
+              ("E_dem_medium_mean", plotstyle.setting_label("dem_medium"), "C0--"),
+              ("E_dem_mean", plotstyle.setting_label("dem_stiff"), "C1--"),
+              ("E_dem_hard_mean", plotstyle.setting_label("dem_hard"), "C2--")]
     for key, label, style in series:
         if key in col:
             ax.loglog(t / t0, col[key][1:] / T0, style, label=label)
             bx.semilogx(t / t0, col[key][1:] / col["T_haff"][1:], style, label=label)
-    ax.loglog(t / t0, col["T_haff"][1:] / T0, "k:", label="Haff, kinetic-theory t0")
-    ax.set_xlabel("t / t0 (kinetic theory)")
-    ax.set_ylabel("T / T0")
-    ax.legend()
+    ax.loglog(t / t0, col["T_haff"][1:] / T0, "k:", label="Haff's law, kinetic-theory $t_0$")
+    ax.set_xlabel("time $t/t_0$ ($t_0$: Haff's time, kinetic theory)")
+    ax.set_ylabel("granular temperature $T/T_0$")
+    plotstyle.legend(ax, loc="lower left")
     bx.fill_between(t / t0, (col["T_edmd_mean"] - col["T_edmd_sem"])[1:] / col["T_haff"][1:],
                     (col["T_edmd_mean"] + col["T_edmd_sem"])[1:] / col["T_haff"][1:],
-                    color="0.8")
+                    color="0.8", label="EDMD ± SEM over the seeds")
     bx.axhline(1.0, color="k", lw=0.8)
-    bx.set_xlabel("t / t0 (kinetic theory)")
-    bx.set_ylabel("T / T_Haff (DEM: E = (KE + spring)/N)")
-    bx.legend(fontsize=8)
-    fig.suptitle(f"homogeneous cooling, N = {NX * NY}, phi = {PHI}, e = {E_GRAIN}, no TC; "
-                 f"mean of {len(SEEDS)} seeds (band: EDMD +- SEM)")
+    bx.set_xlabel("time $t/t_0$ ($t_0$: Haff's time, kinetic theory)")
+    bx.set_ylabel(r"$T/T_{\rm Haff}$ (DEM: $T$ from kinetic + spring energy)")
+    plotstyle.legend(bx, loc="upper left")
+    fig.suptitle(f"Rung 2: homogeneous cooling, N = {NX * NY}, φ = {PHI}, e = {E_GRAIN}, "
+                 f"no TC; mean of {len(SEEDS)} seeds")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return plotstyle.save(fig, path)[0]

@@ -30,6 +30,7 @@ import pathlib
 import numpy as np
 
 from . import read_csv, write_csv
+from .. import plotstyle
 from .swimmer import setting_info
 
 PAPER_TC = "edmd_tc0.001"
@@ -141,16 +142,9 @@ def write_table(out, reference=None):
     return out / "cost_map.csv", best, info
 
 
-def _mpl():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
-PRESET_COLOURS = {"soft": "tab:green", "medium": "tab:blue", "stiff": "tab:orange",
-                  "hard": "tab:red"}
+PRESET_COLOURS = plotstyle.PRESET_COLOURS
 DT_MARKERS = {1: "o", 2: "s", 4: "^"}
+OBSERVABLE_SYMBOLS = {"dx": r"\Delta x", "W": "W"}
 
 
 NEW_COSTS = "cost_granular_disk.csv"     # the DEM settings re-measured with the decks' kernel
@@ -166,11 +160,26 @@ def new_costs(out):
     return {(r["setting"], r["frequency"]): r for r in read_csv(path)}
 
 
-def plot_map(out, path, reference=None):
+def _tc_colour(tc, tcs):
+    """EDMD's t_c as a grey, darker for smaller t_c (the converged end)."""
+    order = sorted(tcs)
+    return str(round(0.05 + 0.65 * order.index(tc) / max(1, len(order) - 1), 3))
+
+
+TIMESCALE_LABEL = ("time scale [$\\sqrt{d/g}$]\n"
+                   "EDMD: $t_c$ · DEM: contact time")
+COST_LABEL = plotstyle.axis_label("cost", "cpu_per_time")
+FLOOR_LABEL = f"floor ${plotstyle.power_of_ten(FLOOR)}$ (smaller errors are drawn on it)"
+
+
+@plotstyle.styled
+def plot_map(out, path, reference=None, formats=plotstyle.FORMATS):
     """Figure 1: |relative error| against CPU per time unit (see the module's text);
     where ``cost_granular_disk.csv`` has a setting's new cost, a star at it and a
-    line from the old cost (the same error)."""
-    plt = _mpl()
+    line from the old cost (the same error).  One row of panels per F (dx and
+    W), then rung 3's settled bed; one legend below.  Writes ``path`` (PNG)
+    and its PDF; returns ``path``."""
+    plt = plotstyle.pyplot()
     out = pathlib.Path(out)
     moved = new_costs(out)
     rows = _rows(out)
@@ -178,142 +187,155 @@ def plot_map(out, path, reference=None):
     freqs = sorted({e["frequency"] for e in errs})
     refs = {f: reference_setting(rows, f, reference) for f in freqs}
     settled_csv = out / "settled.csv"
-    ncol = len(freqs) + (1 if settled_csv.exists() else 0)
-    fig, axes = plt.subplots(2, ncol, figsize=(3.6 * ncol, 6.6), squeeze=False)
+    nrow = len(freqs) + (1 if settled_csv.exists() else 0)
+    fig, axes = plt.subplots(nrow, 2, figsize=(8.0, 2.75 * nrow + 0.6), squeeze=False)
     refcost = {r["frequency"]: r["cpu_per_time"] for r in rows
                if r["setting"] == refs.get(r["frequency"])}
     edmd_rows = [r for r in rows if r["engine"] == "edmd" and r["setting"].startswith("edmd_tc")]
-    for j, f in enumerate(freqs):
+    tcs = sorted({r["tc"] for r in edmd_rows})
+    for i, f in enumerate(freqs):
         ref = refs[f]
-        for i, o in enumerate(OBSERVABLES):
+        for j, o in enumerate(OBSERVABLES):
             ax = axes[i][j]
+            ax.set_xscale("log")
+            ax.set_yscale("log")
             for e in errs:
                 if e["frequency"] != f or e["observable"] != o:
                     continue
                 y = max(abs(e["rel_err"]), FLOOR)
                 sig = 0.0 if math.isnan(e["rel_err_sigma"]) else e["rel_err_sigma"]
-                ax.errorbar(e["cpu_per_time"], y, yerr=[[min(sig, 0.999 * y)], [sig]],
-                            fmt=DT_MARKERS.get(int(e["dt_factor"]), "o"),
-                            color=PRESET_COLOURS.get(e["preset"], "k"), ms=6, capsize=2,
-                            label=f"{e['preset']}" + (f" {int(e['dt_factor'])}dt"
-                                                       if int(e["dt_factor"]) != 1 else ""))
+                k = int(e["dt_factor"])
+                colour = PRESET_COLOURS.get(e["preset"], "k")
+                plotstyle.log_errorbar(ax, [e["cpu_per_time"]], [y], [sig], FLOOR,
+                                       fmt=DT_MARKERS.get(k, "o"), color=colour, ms=6,
+                                       label=plotstyle.setting_label(e["setting"]))
                 now = moved.get((e["setting"], f))
                 if now is not None:
-                    colour = PRESET_COLOURS.get(e["preset"], "k")
                     ax.plot([e["cpu_per_time"], now["cpu_per_time"]], [y, y], color=colour,
                             lw=0.8, ls=":")
                     ax.plot(now["cpu_per_time"], y, "*", color=colour, ms=10,
-                            label="granular/disk (new cost)")
-                    if (f, "ref") not in moved:
-                        moved[(f, "ref")] = now["ref_cpu_per_time"]
-                        ax.axvline(now["ref_cpu_per_time"], color="k", ls="-.", lw=0.8)
+                            label="the same DEM setting at its cost with pair granular/disk")
+                    ax.axvline(now["ref_cpu_per_time"], color="k", ls="-.", lw=0.8,
+                               label=f"the reference's cost, measured beside granular/disk")
             # EDMD's other t_c against the reference: its own accuracy knob
-            for r in edmd_rows:
-                if r["frequency"] != f or r["setting"] == ref:
-                    continue
-                w = next((q for q in rows if q["setting"] == ref and q["frequency"] == f), None)
-                if w is None or not w[o]:
-                    continue
-                ax.plot(r["cpu_per_time"], max(abs((r[o] - w[o]) / w[o]), FLOOR), "kx", ms=7)
-                ax.annotate(f"t_c={r['tc']:g}", (r["cpu_per_time"],
-                                                 max(abs((r[o] - w[o]) / w[o]), FLOOR)),
-                            fontsize=6, xytext=(3, 3), textcoords="offset points")
+            w = next((q for q in rows if q["setting"] == ref and q["frequency"] == f), None)
+            pts = sorted((r["tc"], r["cpu_per_time"], max(abs((r[o] - w[o]) / w[o]), FLOOR))
+                         for r in edmd_rows
+                         if w is not None and w[o] and r["frequency"] == f and r["setting"] != ref)
+            if pts:
+                ax.plot([q[1] for q in pts], [q[2] for q in pts], "-", color="0.75", lw=0.8,
+                        zorder=1)
+            for tc, cost, err in pts:
+                ax.plot(cost, err, "X", color=_tc_colour(tc, tcs), ms=7, mec="none",
+                        label=f"EDMD, $t_c = {plotstyle.power_of_ten(tc)}$", zorder=2)
             if f in refcost:
-                ax.axvline(refcost[f], color="k", ls=":", lw=1)
-                ax.text(refcost[f], 1.2, f"EDMD t_c={setting_info(ref)['tc']:g} ", fontsize=7,
-                        ha="right", va="top")
-            ax.axhline(0.05, color="gray", ls="--", lw=0.8)
-            ax.set_xscale("log")
-            ax.set_yscale("log")
-            ax.set_ylim(FLOOR * 0.8, 1.5)
+                ax.axvline(refcost[f], color="k", ls=":", lw=1,
+                           label="the reference's cost (EDMD at the smallest $t_c$ run)")
+            ax.axhline(TOLERANCE, color="gray", ls="--", lw=0.8, label="5 %")
+            ax.axhline(FLOOR, color="0.6", lw=0.6, label=FLOOR_LABEL)
+            ax.set_ylim(FLOOR * 0.7, 1.5)
             ax.set_xlim(4e-3, 6.0)
-            ax.set_title(f"{o}, F = {f:g}", fontsize=9)
-            if j == 0:
-                ax.set_ylabel(f"|{o}(DEM) / {o}(EDMD) - 1|")
-            if i == 1:
-                ax.set_xlabel("CPU s per simulated time unit")
+            sym = OBSERVABLE_SYMBOLS[o]
+            ax.set_title(f"${sym}$, $F = {f:g}$ (reference: EDMD, "
+                         f"$t_c = {plotstyle.power_of_ten(setting_info(ref)['tc'])}$)",
+                         fontsize=9)
+            ax.set_ylabel(f"$|{sym}_{{DEM}}/{sym}_{{EDMD}} - 1|$")
+            if i == nrow - 1:
+                ax.set_xlabel(COST_LABEL)
     if settled_csv.exists():
         st = read_csv(settled_csv)
         e0 = next(r for r in st if r["engine"] == "edmd")
-        for i, (key, label) in enumerate((("lid_height", "lid height"), ("phi_bulk", "phi_bulk"))):
-            ax = axes[i][-1]
+        for j, (key, label, sym) in enumerate((("lid_height", "lid height", "h"),
+                                               ("phi_bulk", "bulk packing fraction", r"\phi"))):
+            ax = axes[-1][j]
             for r in st:
                 if r["engine"] == "edmd":
                     continue
                 ax.plot(r["cpu_per_time"], abs(r[key] / e0[key] - 1), "o",
-                        color=PRESET_COLOURS.get(r["preset"], "k"), label=r["preset"])
+                        color=PRESET_COLOURS.get(r["preset"], "k"),
+                        label=plotstyle.setting_label(r["engine"]))
             ax.axvline(e0["cpu_per_time"], color="k", ls=":", lw=1)
-            ax.text(e0["cpu_per_time"], 1.2, "EDMD t_c=1e-3 ", fontsize=7, ha="right",
-                    va="top")
             ax.set_ylim(1e-4, 1.5)
-            ax.axhline(0.05, color="gray", ls="--", lw=0.8)
+            ax.axhline(TOLERANCE, color="gray", ls="--", lw=0.8)
             ax.set_xscale("log")
             ax.set_yscale("log")
-            ax.set_title(f"rung 3: {label} (settled bed)", fontsize=9)
-            if i == 1:
-                ax.set_xlabel("CPU s per simulated time unit")
-    seen = {}
-    for ax in axes.flat:
-        for h, lab in zip(*ax.get_legend_handles_labels()):
-            seen.setdefault(lab, h)
-    order = [f"{p}{d}" for p in ("soft", "medium", "stiff", "hard") for d in ("", " 2dt", " 4dt")]
-    order.append("granular/disk (new cost)")
-    seen = {k: seen[k] for k in order if k in seen}
-    fig.legend(list(seen.values()), list(seen.keys()), loc="lower center", ncol=8, fontsize=8)
-    fig.suptitle("accuracy against cost: DEM settings against EDMD at the smallest t_c run "
-                 "(dotted: its cost); dashed: 5 %; x: EDMD at other t_c"
-                 + ("; stars: the DEM with pair granular/disk (dash-dot: EDMD t_c = 1e-5 "
-                    "in the same run)" if moved else ""), fontsize=10)
-    fig.tight_layout(rect=(0, 0.06, 1, 0.95))
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+            ax.set_title(f"rung 3, a settled bed: {label}", fontsize=9)
+            ax.set_ylabel(f"$|{sym}_{{DEM}}/{sym}_{{EDMD}} - 1|$ ($t_c = 10^{{-3}}$)")
+            ax.set_xlabel(COST_LABEL)
+    h, lab = plotstyle.handles(*axes.flat)
+    tc_of = {f"EDMD, $t_c = {plotstyle.power_of_ten(tc)}$": tc for tc in tcs}
+    order = sorted(range(len(lab)), key=lambda k: _legend_rank(lab[k], tc_of))
+    fig.suptitle("Accuracy against cost: rung 5's swimmer, each DEM setting against EDMD "
+                 "(cost: CPU seconds per unit of simulated time)")
+    fig.tight_layout(rect=(0, 0.0, 1, 0.985))
+    fig.legend([h[k] for k in order], [lab[k] for k in order], loc="upper center",
+               bbox_to_anchor=(0.5, 0.0), ncol=2, frameon=False)
+    return plotstyle.save(fig, path, formats)[0]
 
 
-def plot_timescale(out, path):
-    """Figure 2: both engines' answers and costs against their time scale."""
-    plt = _mpl()
+def _legend_rank(label, tc_of):
+    """DEM settings by preset and timestep, then EDMD by falling t_c, then the lines."""
+    for k, p in enumerate(plotstyle.PRESETS):
+        if label.startswith(f"DEM, {p} preset"):
+            return (0, k, label)
+    if label in tc_of:
+        return (1, -tc_of[label], label)
+    return (2, 0, label)
+
+
+@plotstyle.styled
+def plot_timescale(out, path, formats=plotstyle.FORMATS):
+    """Figure 2: both engines' answers and costs against their time scale: EDMD
+    against its t_c, the DEM against its presets' contact time (the lightest
+    pair's), on one axis of time in sqrt(d/g).  Returns ``path``."""
+    plt = plotstyle.pyplot()
+    from matplotlib.lines import Line2D
     rows = _rows(out)
     freqs = sorted({r["frequency"] for r in rows})
-    panels = (("W", "W per stroke"), ("dx", "dx per stroke"),
-              ("WA_A", "anterior's work in phase A"), ("WP_C", "posterior's work in phase C"),
-              ("cpu_per_time", "CPU s per time unit"), ("tc_elastic_fraction",
-                                                        "EDMD: fraction of collisions TC made "
-                                                        "elastic"))
-    fig, axes = plt.subplots(2, 3, figsize=(14, 8))
+    panels = (("W", "net work per stroke", plotstyle.axis_label("$W$", "energy")),
+              ("dx", "displacement per stroke", plotstyle.axis_label(r"$\Delta x$", "length")),
+              ("WA_A", "anterior disk's work in phase A",
+               plotstyle.axis_label("$W_{A,A}$", "energy")),
+              ("WP_C", "posterior disk's work in phase C",
+               plotstyle.axis_label("$W_{P,C}$", "energy")),
+              ("cpu_per_time", "cost", COST_LABEL),
+              ("tc_elastic_fraction", "EDMD: collisions the TC rule made elastic",
+               "fraction of collisions"))
+    fig, axes = plt.subplots(2, 3, figsize=(11.0, 6.8))
     colours = dict(zip(freqs, ("tab:purple", "tab:blue", "tab:orange", "tab:red", "k")))
-    for ax, (key, label) in zip(axes.flat, panels):
+    for ax, (key, title, ylabel) in zip(axes.flat, panels):
+        if key == "cpu_per_time":
+            ax.set_yscale("log")
         for f in freqs:
             for engine, style in (("edmd", "-o"), ("dem", "--s")):
-                sel = [r for r in rows if r["frequency"] == f and r["engine"] == engine and
-                       (engine == "edmd" or int(r["dt_factor"]) == 1)]
-                if engine == "edmd" and key != "tc_elastic_fraction":
-                    pass
                 if engine == "dem" and key == "tc_elastic_fraction":
                     continue
-                sel.sort(key=lambda r: r["timescale"])
+                sel = sorted((r for r in rows if r["frequency"] == f and r["engine"] == engine
+                              and (engine == "edmd" or int(r["dt_factor"]) == 1)),
+                             key=lambda r: r["timescale"])
                 if not sel:
                     continue
                 x = [r["timescale"] for r in sel]
                 y = [r[key] for r in sel]
-                err = ([_err(r, key) for r in sel] if key + "_sem" in sel[0] else None)
-                err = None if err is None else [0.0 if math.isnan(e) else e for e in err]
-                ax.errorbar(x, y, yerr=err, fmt=style, color=colours[f], ms=4, capsize=2,
-                            mfc="none" if engine == "dem" else colours[f],
-                            label=f"{'EDMD t_c' if engine == 'edmd' else 'DEM contact time'}, "
-                            f"F = {f:g}")
+                err = [_err(r, key) for r in sel] if key + "_sem" in sel[0] else [0.0] * len(sel)
+                plotstyle.errorbar(ax, x, y, err, fmt=style, color=colours[f], ms=4,
+                                   mfc="white" if engine == "dem" else colours[f])
         ax.set_xscale("log")
-        if key in ("cpu_per_time",):
-            ax.set_yscale("log")
-        ax.set_xlabel("EDMD t_c (filled) | DEM contact time (open)", fontsize=8)
-        ax.set_title(label, fontsize=9)
-    axes[0][0].legend(fontsize=7)
-    fig.suptitle("rung 5: both engines against their time scale (t_c -> 0 and kn -> infinity "
-                 "are both to the left)", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+        ax.set_xlabel(TIMESCALE_LABEL)
+        ax.set_ylabel(ylabel)
+        ax.set_title(title)
+    by_f = [Line2D([], [], color=colours[f], marker="o", ls="-", label=f"$F = {f:g}$")
+            for f in freqs]
+    by_engine = [Line2D([], [], color="0.3", marker="o", ls="-",
+                        label="EDMD against its $t_c$ (filled, solid)"),
+                 Line2D([], [], color="0.3", marker="s", mfc="white", ls="--",
+                        label="DEM against its preset's contact time (open, dashed)")]
+    fig.suptitle("Rung 5, the swimmer: both engines against their time scale "
+                 "($t_c \\to 0$ and $k_n \\to \\infty$, the hard-disk limit, are both to the left)")
+    fig.tight_layout(rect=(0, 0, 1, 0.97))
+    fig.legend(handles=by_f + by_engine, loc="upper center", bbox_to_anchor=(0.5, 0.0),
+               ncol=len(by_f) + 2, frameon=False)
+    return plotstyle.save(fig, path, formats)[0]
 
 
 def plot_all(out, folder="docs"):

@@ -54,10 +54,10 @@ import time
 
 import numpy as np
 
-from . import read_csv, save_figure, write_csv
+from . import read_csv, write_csv
 from . import settled
 from .runs import run_all
-from .. import presets
+from .. import plotstyle, presets
 from .. import lammps_deck as L
 
 GRAVITY = settled.GRAVITY
@@ -416,29 +416,40 @@ def sweep(out, engine_list=None, spec=DEFAULT, progress=True):
     return gather(out, engine_list, spec)
 
 
+@plotstyle.styled
 def plot(out, path):
-    """Figure: the drag against the speed, both engines, with the fits."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    """Figure: the drag against the speed, both engines, and their cost.
+    Writes PNG and PDF; returns ``path``."""
+    plt = plotstyle.pyplot()
     table = read_csv(pathlib.Path(out) / "drag.csv")
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.5, 4.2))
     styles = {"edmd_tc0.001": "k-o", "edmd_tc0.01": "k--s", "dem_medium": "C0-^",
               "dem_stiff": "C1-v"}
     for engine in dict.fromkeys(r["engine"] for r in table):
         rs = [r for r in table if r["engine"] == engine]
         v = [r["speed"] for r in rs]
-        label = f"{_setting(engine)[0]} {_setting(engine)[1]}"
+        label = plotstyle.setting_label(engine)
+        if engine.startswith("dem_"):
+            values = presets.read_preset(presets.preset_path(engine.split("_", 1)[1]))
+            dt = plotstyle.power_of_ten(float(f"{values['dt_preset']:.2g}"))
+            label += (f" ($k_n = {plotstyle.power_of_ten(values['kn_grain'])}$, "
+                      f"$\\Delta t = {dt}$)")
         ax.errorbar(v, [r["drag"] for r in rs], yerr=[r["drag_sem"] for r in rs],
                     fmt=styles.get(engine, "-o"), ms=4, capsize=3, label=label)
         bx.loglog(v, [r["cpu_per_distance"] for r in rs], styles.get(engine, "-o"), ms=4,
                   label=label)
     ax.set_xscale("log")
-    ax.set_xlabel("speed V (grain diameters per time unit)")
-    ax.set_ylabel("drag -<F_x> (mean +- SEM over blocks)")
+    ax.set_xlabel(plotstyle.axis_label("pulling speed $V$", "velocity"))
+    ax.set_ylabel(plotstyle.axis_label(r"drag $-\langle F_x \rangle$", "force"))
     ax.axvline(1.0, color="grey", lw=0.5)
-    ax.text(1.05, ax.get_ylim()[0], " sqrt(g d)", color="grey", fontsize=8, va="bottom")
-    bx.set_xlabel("speed V")
-    bx.set_ylabel("CPU s per unit distance")
-    return save_figure(fig, path, "rung 4: drag on a disk (d = 4) pulled through the bed under "
-                       "the lid", (ax, bx))
+    ax.text(1.0, 0.02, r"$\sqrt{g d}$ ", color="grey", fontsize=8, ha="right",
+            transform=ax.get_xaxis_transform())
+    ax.set_title("drag (mean ± SEM over blocks)")
+    bx.set_xlabel(plotstyle.axis_label("pulling speed $V$", "velocity"))
+    bx.set_ylabel(plotstyle.axis_label("cost", "cpu_per_length"))
+    bx.set_title("cost per unit distance pulled")
+    fig.suptitle("Rung 4: the drag on a disk (diameter 4 d) pulled through the bed under the "
+                 "lid")
+    fig.tight_layout()
+    plotstyle.figure_legend(fig, [ax], ncol=2)
+    return plotstyle.save(fig, path)[0]

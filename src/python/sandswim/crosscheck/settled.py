@@ -57,6 +57,7 @@ import time
 import numpy as np
 
 from . import read_csv, save_figure, write_csv
+from .. import plotstyle
 from .. import _model, presets
 from .. import lammps_deck as L
 from ..stats import mean_sem  # noqa: F401 (settled.mean_sem)
@@ -493,30 +494,35 @@ def sweep(out, dem_presets=DEM_PRESETS, spec=DEFAULT, progress=True):
     return gather(out, dem_presets, spec)
 
 
+@plotstyle.styled
 def plot(out, path):
-    """Figure: phi(y) of every run, and the DEM's lid drop against kn."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    """Figure: phi(y) of every run, and the DEM's lid drop against kn.
+    Writes PNG and PDF; returns ``path``."""
+    plt = plotstyle.pyplot()
     out = pathlib.Path(out)
     prof = read_csv(out / "settled_profile.csv")
     table = read_csv(out / "settled.csv")
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
     y = np.array([r["y"] for r in prof])
     for row in table:
         key = f"phi_{row['engine']}"
         style = "k-o" if row["engine"] == "edmd" else "--o"
+        name = ("EDMD, $t_c = 10^{-3}$" if row["engine"] == "edmd"
+                else plotstyle.setting_label(row["engine"]))
         ax.plot([r[key] for r in prof], y, style, ms=3,
-                label=f"{row['engine']} (lid {row['lid_height']:.3f})")
-    ax.set_xlabel("phi (disk area cut by the bin / bin area)")
-    ax.set_ylabel("y (bin centre, grain diameters)")
-    ax.legend(fontsize=8)
+                color=plotstyle.PRESET_COLOURS.get(row["preset"], "k"),
+                label=f"{name} (lid at {row['lid_height']:.3f})")
+    ax.set_xlabel("packing fraction φ (disk area in the bin / bin area)")
+    ax.set_ylabel(plotstyle.axis_label("height $y$ (bin centre)", "length"))
+    plotstyle.legend(ax)
     dem = [r for r in table if r["engine"] != "edmd"]
     kn = np.array([r["kn"] for r in dem])
-    bx.errorbar(kn, [r["lid_drop"] for r in dem], yerr=[r["lid_drop_sem"] for r in dem],
-                fmt="o", label="DEM: EDMD lid height - DEM lid height")
-    bx.loglog(kn, [r["layers_pd_over_kn"] for r in dem], "k:", label="layers x p d / kn")
-    bx.set_xlabel("kn")
-    bx.set_ylabel("lid drop")
-    return save_figure(fig, path, "rung 3: a settled bed under the lid, one EDMD-made bed, "
+    bx.set_xscale("log")
+    bx.set_yscale("log")
+    plotstyle.errorbar(bx, kn, [r["lid_drop"] for r in dem], [r["lid_drop_sem"] for r in dem],
+                       fmt="o", label="DEM: the lid's drop below EDMD's")
+    bx.plot(kn, [r["layers_pd_over_kn"] for r in dem], "k:", label="layers × p d / k_n")
+    bx.set_xlabel(plotstyle.axis_label("grain stiffness $k_n$", r"$\rho g d$"))
+    bx.set_ylabel(plotstyle.axis_label("lid drop", "length"))
+    return save_figure(fig, path, "Rung 3: a settled bed under the lid, one EDMD-made bed, "
                        "both engines", (bx,))
