@@ -506,7 +506,7 @@ def plot(out, path):
     y = np.array([r["y"] for r in prof])
     for row in table:
         key = f"phi_{row['engine']}"
-        style = "k-o" if row["engine"] == "edmd" else "--o"
+        style = "-o" if row["engine"] == "edmd" else "--o"
         name = ("EDMD, $t_c = 10^{-3}$" if row["engine"] == "edmd"
                 else plotstyle.setting_label(row["engine"]))
         ax.plot([r[key] for r in prof], y, style, ms=3,
