@@ -271,7 +271,7 @@ def plot_frames(measured, path, titles=None, window=None, vrange=(0.5, 1.0), dpi
             im = ax.imshow(m["phi"], origin="lower", extent=ext, cmap="viridis",
                            vmin=vrange[0], vmax=vrange[1], interpolation="nearest")
             void = m["phi"] < m.get("threshold", -1.0)
-            if void.any():
+            if void.any() and not void.all():
                 ax.contour(m["x"], m["y"], void.astype(float), levels=[0.5], colors="w",
                            linewidths=0.6)
             for (x, y, r), colour in zip(m["swimmer"], ("tab:red", "tab:orange")):
