@@ -267,6 +267,7 @@ def pyplot():
 
 
 FORMATS = ("png", "pdf")
+_METADATA = {"pdf": {"CreationDate": None}, "svg": {"Date": None}}   # the same file each time
 SUFFIXES = tuple(f".{f}" for f in ("png", "pdf", "svg"))
 
 
@@ -280,7 +281,8 @@ def save(fig, path, formats=FORMATS, dpi=150):
     for fmt in formats:
         target = stem.parent / f"{stem.name}.{fmt}"
         target.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(target, dpi=dpi, bbox_inches="tight", pad_inches=0.05)
+        fig.savefig(target, dpi=dpi, bbox_inches="tight", pad_inches=0.05,
+                    metadata=_METADATA.get(fmt))
         written.append(target)
     pyplot().close(fig)
     return written
