@@ -235,8 +235,9 @@ def plot_frames(measured, path, titles=None, window=None, vrange=(0.5, 1.0), dpi
 
     ``measured``: dicts of :func:`measure_frame` (with ``threshold`` and
     ``radius`` added to draw those); ``window``: (half width, half height) of
-    the view around the swimmer's midpoint, the same for every panel (default:
-    the largest field's half extents); beyond the field the panel is grey;
+    the view around the swimmer's midpoint, the same for every panel, at most
+    (and by default) the largest field's half extents; beyond a field its panel
+    is grey;
     ``vrange``: the colour scale's phi range; ``formats``: also write these
     (e.g. ``("pdf",)``) beside ``path``.  Returns the paths written.
     """
@@ -253,9 +254,10 @@ def plot_frames(measured, path, titles=None, window=None, vrange=(0.5, 1.0), dpi
             hx, hy = m["x"][1] - m["x"][0], m["y"][1] - m["y"][0]
             extents.append((m["x"][0] - hx / 2, m["x"][-1] + hx / 2, m["y"][0] - hy / 2,
                             m["y"][-1] + hy / 2))
-        if window is None:
-            window = (max(e[1] - e[0] for e in extents) / 2,
-                      max(e[3] - e[2] for e in extents) / 2)
+        # one window for every panel, no larger than the largest field
+        largest = (max(e[1] - e[0] for e in extents) / 2, max(e[3] - e[2] for e in extents) / 2)
+        window = largest if window is None else (min(window[0], largest[0]),
+                                                 min(window[1], largest[1]))
         panel_w = 3.6 if ncols > 1 else 6.0
         panel_h = panel_w * window[1] / window[0]
         fig, axes = plt.subplots(nrows, ncols, figsize=(panel_w * ncols + 0.9,

@@ -224,7 +224,7 @@ def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=(
         deflate = profile["cases"][case].get("set", {}).get("deflate", 1)
         stroke = ("normal stroke" if deflate == 1 else
                   f"fast deflation (deflating in {deflate:g} $T$)")
-        ax.set_title(f"{plotstyle.case_label('free_surface')}, {stroke}: "
+        ax.set_title(f"{plotstyle.case_label('free_surface')}, {stroke}\n"
                      f"{plotstyle.setting_label(point.engine)}, $F = {f:g}$, "
                      f"$D^+ = {dplus:g}$, seed {s}", fontsize=9)
         ax.set_xlabel(plotstyle.axis_label("$x$", "length"))
