@@ -48,7 +48,8 @@ def main(argv=None):
     parser.add_argument("--gather", action="store_true",
                         help="swimmer: only gather the tables from the finished runs")
     parser.add_argument("--figure", default=None,
-                        help="also draw the rung's figure to this PNG (matplotlib, Agg)")
+                        help="also draw the rung's figure to this PNG, and its PDF beside it "
+                        "(matplotlib, Agg; sandswim.plotstyle)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
     if args.rung == "swimmer-run":
