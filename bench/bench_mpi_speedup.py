@@ -15,9 +15,10 @@ deck in two variants on the same bed file (``bench_beds.py w240_d80_D20``:
 the medium preset):
 
   swimmer  the bulk scene's physics, line for line the lines of the scene
-           deck (examples/bulk/in.bulk: pair granular with the preset, the
-           small pair cutoff of the disk type, neigh every 1 check yes, fix
-           swimmer at F = 0.125, nve/sphere, gravity, floor, fix wall/lid),
+           deck (examples/bulk/in.bulk, through sandswim.lammps_deck: pair
+           granular/disk with the preset, the small pair cutoff of the disk
+           type, neigh every 1 check yes, fix swimmer at F = 0.125, fix
+           nve/disk with gravity, the floor fix wall/disk, fix wall/lid),
            without output (no dump, no per-stroke print, thermo only at the
            ends of the runs);
   bare     the same deck with the swimmer's two atoms deleted after

@@ -30,6 +30,7 @@ import pathlib
 import numpy as np
 
 from .. import _model
+from .. import plotstyle as _ps
 from ..crosscheck import read_csv
 from . import fits as _claims
 from .trace import trace_claims
@@ -428,21 +429,20 @@ def scale_claims(profile, folder, tables, traces):
     return out
 
 
-def plot(profile, folder, to, formats=("png", "pdf")):
+@_ps.styled
+def plot(profile, folder, to, formats=_ps.FORMATS):
     """The paper's-scale figure: (a) Delta x / Delta L0 and (b) W/S against D+
     at the low F, (c) V and (d) W/S against F at every size with a whole
     curve.  Filled markers: this profile's beds; open: the compared
     profiles' (the quick sweep's beds).  Returns the files written."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = _ps.pyplot()
     from .claims import inputs
     from .figures import NO_SLIP
     tables, _, partial = inputs(profile, folder)
     own = _claims.curves(read_csv(tables["bulk"]))
     others = [(n, _claims.curves(read_csv(f["bulk"]))) for n, f in compared(profile, folder)
               if "bulk" in f]
-    fig, ((ax_s, ax_w), (ax_v, ax_f)) = plt.subplots(2, 2, figsize=(10, 7.5))
+    fig, ((ax_s, ax_w), (ax_v, ax_f)) = plt.subplots(2, 2, figsize=(10, 8))
     colors = {0.125: "tab:blue", 0.25: "tab:orange"}
     for f in LOW_F:
         for curves, fill, name in [(own, True, profile["name"])] + [(c, False, n) for n, c in others]:
@@ -452,21 +452,24 @@ def plot(profile, folder, to, formats=("png", "pdf")):
                 continue
             kw = dict(color=colors[f], marker="o", ls="-" if fill else "none", capsize=3,
                       mfc=colors[f] if fill else "white")
-            lab = f"F = {f:g}, {'EDMD-made beds' if fill else name + ' sweep beds'}"
+            lab = f"F = {f:g}, {'EDMD-made beds, 4.1 D+ deep' if fill else name + ' sweep: DEM-settled beds, 4 D+ deep'}"
             ax_s.errorbar(ds, [rows[d]["dx"] / noslip_step(d) for d in ds],
                           [rows[d]["dx_sem"] / noslip_step(d) for d in ds], label=lab, **kw)
             ax_w.errorbar(ds, [rows[d]["W"] / _area(d) for d in ds],
                           [rows[d]["W_sem"] / _area(d) for d in ds], label=lab, **kw)
     ax_s.axhline(1.0, color="0.5", ls="--", lw=0.8)
-    ax_s.text(4.2, 0.98, "no slip", va="top", fontsize=8, color="0.4")
-    for ax, ylabel in ((ax_s, "Δx / ΔL0 (displacement a stroke / no-slip step)"),
-                       (ax_w, "W / S (work a stroke / the disk's largest area)")):
+    ax_s.text(4.2, 0.98, "no slip", va="top", color="0.4")
+    for ax, ylabel in ((ax_s, _ps.axis_label(r"$\Delta x/\Delta L_0$ (a stroke's displacement "
+                                            "/ the no-slip step)")),
+                       (ax_w, _ps.axis_label("$W/S$ (work a stroke / largest disk area)",
+                                             "energy_per_area"))):
         ax.set_xscale("log")
         ax.set_xticks([4, 6, 8, 10, 20])
         ax.set_xticklabels(["4", "6", "8", "10", "20"])
-        ax.set_xlabel("swimmer size D+ (grain diameters)")
-        ax.set_ylabel(ylabel, fontsize=9)
-        ax.legend(fontsize=7)
+        ax.minorticks_off()
+        ax.set_xlabel(_ps.axis_label("swimmer size $D^+$", "length"))
+        ax.set_ylabel(ylabel)
+    _ps.legend(ax_s, fontsize=7, loc="lower right")
     cmap = plt.get_cmap("viridis")
     whole = sorted({(d, n) for n, c in [(profile["name"], own)] + others
                     for (e, d), v in c.items() if e == PAPER_TC and len(v) >= CURVE_POINTS})
@@ -474,37 +477,27 @@ def plot(profile, folder, to, formats=("png", "pdf")):
         c = (own if n == profile["name"] else dict(others)[n])[(PAPER_TC, d)]
         fs, v, ve = _claims._arrays(c, "V")
         _, w, we = _claims._arrays(c, "W")
-        col = cmap(i / max(len(whole) - 1, 1))
-        pos = v > 0                         # a log axis shows V > 0 only
-        lo = np.minimum(ve, 0.999 * v)      # a bar that would cross zero ends just above it
-        ax_v.errorbar(fs[pos], v[pos], [lo[pos], ve[pos]], color=col, marker="o", ms=4,
-                      capsize=2, label=f"D+ = {d:g} ({n})" + ("" if pos.all() else
-                      f"; V < 0 at F = {', '.join(f'{x:g}' for x in fs[~pos])}"))
-        ax_f.errorbar(fs, w / _area(d), we / _area(d), color=col, marker="o", ms=4, capsize=2,
-                      label=f"D+ = {d:g} ({n})")
+        col = cmap(0.9 * i / max(len(whole) - 1, 1))
+        neg = [f"{x:g}" for x, y in zip(fs, v) if y <= 0]
+        label = f"D+ = {d:g} ({n})" + (f"; V < 0 at F = {', '.join(neg)}" if neg else "")
+        _ps.log_errorbar(ax_v, fs, v, ve, color=col, marker="o", ms=4, capsize=2, label=label)
+        _ps.log_errorbar(ax_f, fs, w / _area(d), we / _area(d), color=col, marker="o", ms=4,
+                         capsize=2, label=f"D+ = {d:g} ({n})")
     fgrid = np.array([0.01, 20.0])
-    ax_v.plot(fgrid, NO_SLIP * fgrid, color="0.5", ls="--", lw=0.8, label="no slip, V = 1.25 F")
-    for ax, ylabel in ((ax_v, "V = Δx / 4T (grain diameters per time unit)"),
-                       (ax_f, "W / S")):
+    ax_v.plot(fgrid, NO_SLIP * fgrid, color="0.5", ls="--", lw=0.8,
+              label=f"no slip, V = {NO_SLIP:g} F")
+    for ax, ylabel in ((ax_v, _ps.axis_label(r"swimming velocity $V = \Delta x/4T$", "velocity")),
+                       (ax_f, _ps.axis_label("$W/S$", "energy_per_area"))):
         ax.set_xscale("log")
-        ax.set_xlabel("scaled frequency F = D+ / 4T")
-        ax.set_ylabel(ylabel, fontsize=9)
-        ax.legend(fontsize=7)
-    ax_v.set_yscale("log")
-    ax_v.set_xlim(0.01, 20)
-    ax_f.set_xlim(0.01, 20)
-    ax_f.set_yscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(_ps.F_LABEL)
+        ax.set_ylabel(ylabel)
+        ax.set_xlim(0.01, 20)
+    _ps.legend(ax_v, fontsize=7)
     for ax, letter in zip((ax_s, ax_w, ax_v, ax_f), "abcd"):
-        ax.set_title(f"({letter})", loc="left", fontsize=10)
-    fig.suptitle("The swimmer's size from D+ = 4 to the paper's 20: bulk, EDMD, t_c = 10⁻³"
-                 + (" (PARTIAL: runs missing)" if partial else ""), fontsize=11)
+        ax.set_title(f"({letter})", loc="left")
+    fig.suptitle("The swimmer's size from D+ = 4 to the paper's 20: bulk, under the heavy lid; "
+                 "EDMD, $t_c = 10^{-3}$; SEM over 2 seeds"
+                 + ("\n(PARTIAL: runs missing)" if partial else ""))
     fig.tight_layout()
-    to = pathlib.Path(to)
-    to.mkdir(parents=True, exist_ok=True)
-    written = []
-    for fmt in formats:
-        path = to / f"scale_sizes.{fmt}"
-        fig.savefig(path, dpi=110)
-        written.append(path)
-    plt.close(fig)
-    return written
+    return _ps.save(fig, pathlib.Path(to) / "scale_sizes", formats)
