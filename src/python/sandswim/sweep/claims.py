@@ -184,18 +184,10 @@ def claims(tables, low_f=0.1, traces=None):
 def inputs(profile, folder):
     """The tables ({case: path}, a complete table before a partial one) and the
     traces ({setting: path}) of a sweep's results folder."""
-    from . import SweepError, setting_name, trace
+    from . import setting_name, trace
+    from .tables import case_tables
     folder = pathlib.Path(folder)
-    tables, partial = {}, []
-    for case in profile["cases"]:
-        for name in (f"{case}.csv", f"{case}.partial.csv"):
-            if (folder / "tables" / name).exists():
-                tables[case] = folder / "tables" / name
-                if name.endswith(".partial.csv"):
-                    partial.append(case)
-                break
-    if not tables:
-        raise SweepError(f"no table under {folder / 'tables'}: run the sweep first")
+    tables, partial = case_tables(profile, folder)
     traces = {}
     if "trace" in profile:
         for key in profile["engines"]:

@@ -436,9 +436,9 @@ def plot(profile, folder, to, formats=_ps.FORMATS):
     curve.  Filled markers: this profile's beds; open: the compared
     profiles' (the quick sweep's beds).  Returns the files written."""
     plt = _ps.pyplot()
-    from .claims import inputs
     from .figures import NO_SLIP
-    tables, _, partial = inputs(profile, folder)
+    from .tables import case_tables
+    tables, partial = case_tables(profile, folder)
     own = _claims.curves(read_csv(tables["bulk"]))
     others = [(n, _claims.curves(read_csv(f["bulk"]))) for n, f in compared(profile, folder)
               if "bulk" in f]

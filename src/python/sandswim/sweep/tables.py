@@ -83,3 +83,20 @@ def gather(profile, out=".", case=None, engines=None, allow_missing=False):
                 stale.unlink()
         paths[c] = target
     return paths
+
+
+def case_tables(profile, folder):
+    """({case: table path}, [cases whose table is partial]) of a results folder:
+    a complete table before a partial one; an error if there is none."""
+    folder = pathlib.Path(folder)
+    tables, partial = {}, []
+    for case in profile["cases"]:
+        for name in (f"{case}.csv", f"{case}.partial.csv"):
+            if (folder / "tables" / name).exists():
+                tables[case] = folder / "tables" / name
+                if name.endswith(".partial.csv"):
+                    partial.append(case)
+                break
+    if not tables:
+        raise SweepError(f"no table under {folder / 'tables'}: run the sweep first")
+    return tables, partial
