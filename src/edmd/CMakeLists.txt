@@ -5,6 +5,7 @@ option(SANDSWIM_EDMD_NATIVE "Compile the EDMD kernels for this CPU (-march=nativ
 
 function(sandswim_edmd_library name)
   add_library(${name} STATIC engine.cpp setup.cpp checkpoint.cpp swimmer.cpp watchdog.cpp driven.cpp
+              intervals.cpp
               scene.cpp data_file.cpp builders.cpp)
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC sandswim_model)

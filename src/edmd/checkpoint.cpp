@@ -9,6 +9,7 @@
 #include "core.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -364,15 +365,29 @@ namespace edmd {
     const uint64_t sum = checksum(payload.data(), payload.size());
     const std::string tmp = path + ".tmp";
     {
+      errno = 0;
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw IOError("cannot write checkpoint '" + path + "'");
+      if (!out)
+        throw IOError("cannot write checkpoint '" + path + "'" +
+                      (errno ? std::string(": ") + std::strerror(errno) : std::string()));
       out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
       out.write(reinterpret_cast<const char *>(&sum), sizeof sum);
       out.close();
-      if (!out) throw IOError("writing checkpoint '" + path + "' failed");
+      if (!out) {
+        // a full disk: the partial file goes, the last whole checkpoint stays
+        const int err = errno;
+        std::remove(tmp.c_str());
+        throw IOError("writing checkpoint '" + path + "' failed" +
+                      (err ? std::string(": ") + std::strerror(err) : std::string()) +
+                      " (the last complete checkpoint, if any, is kept; the partial '" + tmp +
+                      "' is removed)");
+      }
     }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
-      throw IOError("cannot move checkpoint into place at '" + path + "'");
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+      const int err = errno;
+      std::remove(tmp.c_str());
+      throw IOError("cannot move checkpoint into place at '" + path + "': " + std::strerror(err));
+    }
   }
 
   Engine Engine::load_checkpoint(const std::string &path)

@@ -14,6 +14,8 @@
 #include <map>
 #include <sstream>
 
+#include <sys/stat.h>
+
 namespace sandswim {
 namespace edmd {
 
@@ -58,11 +60,20 @@ namespace edmd {
 
   DataFile DataFile::read(const std::string &path)
   {
-    std::ifstream in(path);
+    struct stat st;
+    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+      throw InputError("data file '" + path + "' is a folder, not a file");
+    std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError("cannot open data file '" + path + "'");
     std::stringstream buf;
     buf << in.rdbuf();
-    return parse(buf.str(), path);
+    const std::string text = buf.str();
+    if (text.empty()) throw InputError("data file '" + path + "' is empty");
+    const auto nul = text.find('\0');
+    if (nul != std::string::npos)
+      throw InputError("data file '" + path + "' is not a text file (a NUL byte at offset " +
+                       std::to_string(nul) + ")");
+    return parse(text, path);
   }
 
   /* ----------------------------------------------------------------------

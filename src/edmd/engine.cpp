@@ -7,6 +7,7 @@
 #include "edmd.h"
 
 #include "core.h"
+#include "intervals.h"
 #include "messages.h"
 #include "near_pairs.h"
 
@@ -228,6 +229,7 @@ namespace edmd {
   void Engine::run_until(double t)
   {
     if (!(t >= s_->now)) return;
+    check_run_intervals(*s_, t, false);
     dispatch_run(*s_, t);
   }
 
@@ -238,7 +240,11 @@ namespace edmd {
     if (!(duration >= 0.0))
       throw InputError("run: duration " + num(duration) + " must not be negative");
     const double tend = s.now + duration;
+    // every interval against this run (output_bounds.h): refused before anything is written
+    check_run_intervals(s, tend);
     if (sc.thermo_every > 0.0 && s.next_thermo == 1 && s.now == 0.0) thermo_line(true);
+    double last = s.now;
+    int stalled = 0;
     while (true) {
       double tnext = tend;
       const double td = sc.dump_every > 0.0 ? s.next_dump * sc.dump_every : NEVER;
@@ -247,6 +253,10 @@ namespace edmd {
       const double ts = sc.momentum_every > 0.0 ? s.next_sink * sc.momentum_every : NEVER;
       tnext = std::min(std::min(tnext, td), std::min(tt, tk));
       tnext = std::min(tnext, ts);
+      // an interval below the resolution of the time: the clock would stand still
+      if (tnext <= last && tnext < tend && ++stalled > 2) output_clock_stalled(s, tnext);
+      if (tnext > last) stalled = 0;
+      last = tnext;
       dispatch_run(s, tnext);
       if (ts <= tnext) {
         remove_grain_momentum_x(s);    // driven.cpp

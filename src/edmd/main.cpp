@@ -10,6 +10,7 @@
 ------------------------------------------------------------------------- */
 
 #include "edmd.h"
+#include "text.h"
 
 #include <chrono>
 #include <cinttypes>
@@ -29,11 +30,39 @@ void usage(std::FILE *fp)
                "usage: sandswim-edmd SCENE [--set key=value ...] [--resume CHECKPOINT]\n"
                "                     [--run-time T] [--quiet]\n"
                "  SCENE        key-value scene file (docs/edmd.md)\n"
-               "  --set k=v    override one scene key (repeatable); ignored with --resume\n"
-               "  --resume F   continue from checkpoint F, which holds the scene (a scene\n"
-               "               file is then optional and --set is ignored; --run-time applies)\n"
+               "  --set k=v    override one scene key (repeatable)\n"
+               "  --resume F   continue from checkpoint F, which holds the scene: a scene\n"
+               "               file and --set are optional and must agree with it, but for\n"
+               "               run_time (a longer run extends the resumed one)\n"
                "  --run-time T absolute time to run to, finite (default: the scene's run_time)\n"
                "  --quiet      no summary line\n");
+}
+
+/* ----------------------------------------------------------------------
+   --resume with a scene file or --set: they must describe the checkpoint's
+   own scene (it holds the scene it was written by), all but run_time, the
+   one key a resume may change (to extend the run); returns that run_time
+------------------------------------------------------------------------- */
+
+double resumed_scene_run_time(const Engine &e, const std::string &resume,
+                              const std::string &scene_path,
+                              const std::vector<std::pair<std::string, std::string>> &sets)
+{
+  const Scene &held = e.scene();
+  Scene given = scene_path.empty() ? Scene::from_text(held.to_text(), resume + " (scene)")
+                                   : Scene::from_file(scene_path);
+  if (scene_path.empty()) given.base_dir = held.base_dir;
+  for (const auto &kv : sets) given.set(kv.first, kv.second);
+  given.apply_bed_info();
+  const std::string what = scene_path.empty() ? std::string("--set") : scene_path +
+          (sets.empty() ? std::string() : std::string(" with --set"));
+  const std::string diff = given.differences(held, "checkpoint", {"run_time"});
+  if (!diff.empty())
+    throw InputError("--resume " + resume + ": " + what +
+                     " differs from the scene the checkpoint was written by: " + diff +
+                     "; resume with that run's scene (or none: the checkpoint holds it), and "
+                     "change only run_time");
+  return given.run_time;
 }
 
 }    // namespace
@@ -95,19 +124,33 @@ int main(int argc, char **argv)
 
   try {
     const auto wall0 = std::chrono::steady_clock::now();
+    double scene_run_time = -1.0;    // with --resume: the scene file's or --set's run_time
     Engine engine = [&]() {
-      if (!resume.empty()) return Engine::load_checkpoint(resume);
+      if (!resume.empty()) {
+        Engine e = Engine::load_checkpoint(resume);
+        if (!scene_path.empty() || !sets.empty())
+          scene_run_time = resumed_scene_run_time(e, resume, scene_path, sets);
+        return e;
+      }
       Scene sc = Scene::from_file(scene_path);
       for (const auto &kv : sets) sc.set(kv.first, kv.second);
       if (sc.data_file.empty()) throw InputError(scene_path + ": no data file: set 'data FILE'");
       return Engine(sc, DataFile::read(sc.resolve(sc.data_file)));
     }();
-    if (!resume.empty() && !sets.empty())
-      std::fprintf(stderr,
-                   "note: --set is ignored with --resume (the checkpoint holds the scene)\n");
     if (!engine.log().empty()) std::fputs(engine.log().c_str(), stderr);
     const uint64_t ev0 = engine.counters().events;
-    const double tend = run_time >= 0.0 ? run_time : engine.scene().run_time;
+    const double tend = run_time >= 0.0       ? run_time
+        : scene_run_time >= 0.0 ? scene_run_time
+                                : engine.scene().run_time;
+    if (!resume.empty() && tend < engine.time())
+      throw InputError("--resume " + resume + ": the checkpoint is at t = " +
+                       sandswim::number_text(engine.time()) + ", past the run's end t = " +
+                       sandswim::number_text(tend) +
+                       (run_time >= 0.0 ? " (--run-time)" : " (run_time)") +
+                       ": nothing to run; give a later --run-time");
+    if (!resume.empty() && tend == engine.time() && !quiet)
+      std::fprintf(stderr, "note: the checkpoint is at t = %s, the run's end: nothing to run\n",
+                   sandswim::number_text(tend).c_str());
     if (tend > engine.time()) engine.run(tend - engine.time());
     engine.finish();
     const double wall =

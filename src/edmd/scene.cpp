@@ -524,6 +524,24 @@ namespace edmd {
 
   /* ---------------------------------------------------------------------- */
 
+  std::string Scene::differences(const Scene &other, const std::string &other_name,
+                                 const std::vector<std::string> &ignore) const
+  {
+    std::string out;
+    for (const SceneKey &k : KEYS) {
+      if (std::find(ignore.begin(), ignore.end(), k.name) != ignore.end()) continue;
+      const std::string mine = k.of_driven && driven < 0 ? std::string() : k.text(*this);
+      const std::string theirs = k.of_driven && other.driven < 0 ? std::string() : k.text(other);
+      if (mine == theirs) continue;
+      if (!out.empty()) out += "; ";
+      out += std::string(k.name) + " " + (mine.empty() ? "(not set)" : mine) + " (" + other_name +
+          ": " + (theirs.empty() ? "not set" : theirs) + ")";
+    }
+    return out;
+  }
+
+  /* ---------------------------------------------------------------------- */
+
   std::string Scene::resolve(const std::string &path) const
   {
     if (path.empty() || path[0] == '/' || base_dir.empty()) return path;

@@ -142,6 +142,10 @@ namespace edmd {
     std::string problem() const;
     // "key value" lines that reproduce this scene (checkpoints store it)
     std::string to_text() const;
+    // the keys whose to_text() value differs from other's, but those in
+    // ignore: "key V (OTHER_NAME: W)" joined by "; ", empty when none
+    std::string differences(const Scene &other, const std::string &other_name,
+                            const std::vector<std::string> &ignore = {}) const;
     std::string resolve(const std::string &path) const;
 
     static Scene from_text(const std::string &text, const std::string &name = "scene");

@@ -406,6 +406,11 @@ namespace edmd {
           if (y >= s.Ly) y -= s.Ly;
           if (y < 0.0) y += s.Ly;
           if (y >= s.Ly) y = 0.0;
+        } else if (y > s.Ly + 1e-9 * s.Ly) {
+          // the box holds the atoms in both engines (LAMMPS' read_data too)
+          throw InputError("atom " + std::to_string(s.id[i]) + " at y = " + num(data.y[i]) +
+                           " is above the data file's box (ylo yhi " + num(data.ylo) + " " +
+                           num(data.yhi) + "): raise yhi in the data file");
         }
         d.x = x;
         d.y = y;
@@ -435,6 +440,10 @@ namespace edmd {
         if (s.lid_y <= s.ywall)
           throw InputError("lid_height " + num(s.lid_y + s.ylo) + " must be above the floor at " +
                            num(s.ywall + s.ylo));
+        if (sc.lid_height_set && s.lid_y > s.Ly + 1e-9 * s.Ly)
+          throw InputError("lid_height " + num(s.lid_y + s.ylo) +
+                           " is above the data file's box (ylo yhi " + num(s.ylo) + " " +
+                           num(s.ylo + s.Ly) + "): the lid must start inside the box");
       }
     }
 
@@ -614,6 +623,18 @@ namespace edmd {
     void choose_shells(State &s, const Scene &sc, double dmean)
     {
       SwimmerState &w = s.sw;
+      // a shell is a distance a disk travels between two events of its
+      // neighbour list: a vanishing one makes a run that never advances
+      const std::pair<const char *, double> shells[] = {{"shell", sc.shell},
+                                                        {"swimmer_shell", sc.swimmer_shell},
+                                                        {"lid_shell", sc.lid_shell},
+                                                        {"driven_shell", sc.driven_shell}};
+      for (const auto &ks : shells)
+        if (ks.second > 0.0 && ks.second < 1.0e-6 * dmean)
+          throw InputError(std::string(ks.first) + " " + num(ks.second) +
+                           " is below 1e-6 of the mean grain diameter " + num(dmean) +
+                           ": each disk crosses its shell at every event, so the run would "
+                           "not advance (0 = automatic)");
       s.shell = sc.shell > 0.0 ? sc.shell : 0.3 * dmean;
       const double reach = 2.0 * s.rmax + 2.0 * s.shell;
       if (!(reach < s.hLx))
@@ -680,6 +701,12 @@ namespace edmd {
         // the lighter disk: the anterior at D- (area rule: either disk at D-)
         const double mmin =
             swimmer_disk_mass(sc.swimmer_mass, w.density, w.params, 0, w.params.dminus, 2);
+        // the bond must follow the stroke (model: stroke.h, both engines)
+        const BondFollow follow = bond_follow(w.K, 0.5 * mmin, w.params.period);
+        if (follow.refused()) throw InputError("swimmer: " + follow.text(w.K, 0.5 * mmin));
+        if (follow.lagging()) s.log += "warning: swimmer: " + follow.text(w.K, 0.5 * mmin) + "\n";
+        const std::string odd = w.params.warning();
+        if (!odd.empty()) s.log += "warning: swimmer: " + odd + "\n";
         const double omega = std::sqrt(2.0 * w.K / mmin);
         w.h = sc.bond_dt > 0.0 ? sc.bond_dt : 2.0 * M_PI / omega / 64.0;
         if (omega * w.h >= 2.0)

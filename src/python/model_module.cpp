@@ -8,6 +8,7 @@
 #include "bed_info.h"
 #include "contact.h"
 #include "ledger.h"
+#include "output_bounds.h"
 #include "outputs.h"
 #include "paper.h"
 #include "presets.h"
@@ -602,6 +603,38 @@ Example:
   m.attr("BED_INFO_ATOM_IDS") = py::tuple(atom_ids);    // of those, the atom IDs
 }
 
+/* ----------------------------------------------------------------------
+   the bounds on what a run may write or count (output_bounds.h)
+------------------------------------------------------------------------- */
+
+OutputKind output_kind(const std::string &name)
+{
+  for (OutputKind k : {OutputKind::RECORDS, OutputKind::FILES, OutputKind::EVENTS})
+    if (name == output_kind_name(k)) return k;
+  throw py::value_error("output kind '" + name + "' is records, files or events");
+}
+
+void export_OutputBounds(py::module &m)
+{
+  py::dict bounds;
+  for (OutputKind k : {OutputKind::RECORDS, OutputKind::FILES, OutputKind::EVENTS})
+    bounds[output_kind_name(k)] = output_bound(k);
+  m.attr("OUTPUT_BOUNDS") = bounds;    // kind -> the most outputs of that kind a run may make
+  m.def("output_count", &output_count, py::arg("interval"), py::arg("span"),
+        "How many outputs an interval makes over a span (one at each whole multiple).");
+  m.def(
+      "output_interval_problem",
+      [](const std::string &key, const std::string &value, double interval, double span,
+         const std::string &kind, const std::string &what, const std::string &span_text,
+         double scale) {
+        return output_interval_problem(key, value, interval, span, output_kind(kind), what,
+                                       span_text, scale);
+      },
+      py::arg("key"), py::arg("value"), py::arg("interval"), py::arg("span"), py::arg("kind"),
+      py::arg("what"), py::arg("span_text"), py::arg("scale") = 1.0,
+      "'' if the interval's count over the span is within its kind's bound, else the message.");
+}
+
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -634,4 +667,5 @@ Example:
   export_StrokeFile(m);
   export_Ledger(m);
   export_BedInfo(m);
+  export_OutputBounds(m);
 }

@@ -437,7 +437,7 @@ TEST(EdmdModelRules, FullDiskIsAnErrorNamingTheFile)
 
 /* ----------------------------------------------------------------------
    the CLI: --run-time inf and nan refused like the scene key; --help does
-   not promise that --set applies with --resume; a write error exits 1
+   say that --set and a scene file must agree with --resume's checkpoint; a write error exits 1
 ------------------------------------------------------------------------- */
 
 TEST(EdmdModelRules, CliRefusesNonFiniteRunTime)
@@ -465,7 +465,7 @@ TEST(EdmdModelRules, CliRefusesNonFiniteRunTime)
   }
   EXPECT_EQ(run("--help", out), 0);
   EXPECT_EQ(out.find("--set and --run-time still apply"), std::string::npos) << out;
-  EXPECT_NE(out.find("ignored with --resume"), std::string::npos) << out;
+  EXPECT_NE(out.find("must agree with it"), std::string::npos) << out;
   // a full disk: exit 1 with the file's name
   const std::string dir = tmp_path("cli");
   std::system(("mkdir -p '" + dir + "'").c_str());
