@@ -344,6 +344,11 @@ namespace field {
   std::string PackingField::check_measure(double threshold, double radius, int nshell, int nprofile)
   {
     if (!std::isfinite(threshold)) return "threshold " + num(threshold) + " must be finite";
+    // a packing fraction: at or below 0 no cell is ever void, above 1 every cell is
+    if (!(threshold > 0.0 && threshold <= 1.0))
+      return "threshold " + num(threshold) +
+          " must be in (0, 1] (a packing fraction: the void is phi below it; at or below 0 no "
+          "cell is void, above 1 every cell is)";
     if (!(radius > 0.0) || !std::isfinite(radius))
       return "radius " + num(radius) +
           " must be > 0 and finite (the distance from the disks' surface)";

@@ -14,6 +14,10 @@
                     smallest pair of IDs)
      speeds         the fastest atom (MPI_MAX, ties to the smallest ID) and
                     the smallest radius of the group (MPI_MIN)
+     walls          every fix wall/disk and wall/lid: the deepest overlap of
+                    an atom of the group with a wall or the lid, relative to
+                    its radius (MPI_MAX, ties to the smallest ID); at 1 the
+                    centre is at the wall and the atom is lost through it
    Every reduction breaks ties by atom ID, never by rank, so 1, 2 or 4
    ranks give the same atoms and values.
 ------------------------------------------------------------------------- */
@@ -23,12 +27,14 @@
 #include "contact.h"
 #include "contact_law.h"
 #include "contact_time.h"
+#include "fix_wall_lid.h"
 #include "style_args.h"
 
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
 #include "force.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair.h"
@@ -67,7 +73,7 @@ constexpr double BIG = std::numeric_limits<double>::max();
 FixCheckTimestepGran::FixCheckTimestepGran(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), min_steps(sandswim::MIN_STEPS_PER_CONTACT), overlap_bound(DEFAULT_OVERLAP),
     travel_bound(DEFAULT_TRAVEL), action_error(0), user_law(0), user_kn(0.0), user_eta(0.0),
-    pair_law_available(0), said_pair(0), said_no_list(0)
+    pair_law_available(0), said_pair(0), said_no_list(0), said_wall_gran(0)
 {
   if (narg < 4)
     error->all(FLERR,
@@ -95,10 +101,25 @@ FixCheckTimestepGran::FixCheckTimestepGran(LAMMPS *lmp, int narg, char **arg) :
       overlap_bound = args.number(key, val);
       if (!(overlap_bound > 0.0))
         error->all(FLERR, "Fix check/timestep/gran: overlap {} must be positive", val);
+      // a bound of a whole radius fires only once a centre is at its
+      // neighbour's surface or through a wall: legal (it lifts the check) but
+      // surely a mistake otherwise
+      if (overlap_bound >= 1.0 && comm->me == 0)
+        error->warning(FLERR,
+                       "Fix check/timestep/gran: overlap {} is relative to the smaller radius: "
+                       "at 1 a centre reaches the other disk's surface and an atom is through "
+                       "a wall, so this bound lifts the overlap check (the default is {})",
+                       val, DEFAULT_OVERLAP);
     } else if (key == "travel") {
       travel_bound = args.number(key, val);
       if (!(travel_bound > 0.0))
         error->all(FLERR, "Fix check/timestep/gran: travel {} must be positive", val);
+      if (travel_bound >= 1.0 && comm->me == 0)
+        error->warning(FLERR,
+                       "Fix check/timestep/gran: travel {} is relative to the smallest radius: "
+                       "a step of a whole radius jumps into a neighbour before any force acts, "
+                       "so this bound lifts the travel check (the default is {})",
+                       val, DEFAULT_TRAVEL);
     } else if (key == "action") {
       if (strcmp(val, "warn") == 0)
         action_error = 0;
@@ -205,6 +226,7 @@ void FixCheckTimestepGran::check()
   check_contact_times();
   check_overlaps();
   check_speeds();
+  check_walls();
 }
 
 /* ----------------------------------------------------------------------
@@ -454,6 +476,105 @@ void FixCheckTimestepGran::check_speeds()
                      "force acts): reduce the timestep to at most {}",
                      who_all, speed, speed * dt, travel, rmin_all, travel_bound,
                      travel_bound * rmin_all / speed));
+}
+
+/* ----------------------------------------------------------------------
+   (d) the deepest overlap of an atom of the group with a wall (fix
+   wall/disk: its planes y = lo, hi) or the lid (fix wall/lid: its height),
+   relative to the atom's radius: a wall too soft for its load, or a
+   timestep too large for it, lets atoms through (at 1 the centre is at the
+   wall).  Stock fix wall/gran gives no geometry to read: not checked (said
+   once in the log; fix wall/disk is the same wall for frictionless disks)
+------------------------------------------------------------------------- */
+
+void FixCheckTimestepGran::check_walls()
+{
+  const double *const *x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+
+  // the local deepest over every wall: ratio, then the smallest ID; its wall
+  double best = 0.0, best_delta = 0.0, best_r = 0.0;
+  tagint best_tag = MAXTAGINT;
+  int best_fix = -1;
+  auto offer = [&](int i, double delta, int ifix) {
+    if (!(delta > 0.0)) return;
+    const double ratio = delta / radius[i];
+    if (ratio > best || (ratio == best && tag[i] < best_tag)) {
+      best = ratio;
+      best_delta = delta;
+      best_r = radius[i];
+      best_tag = tag[i];
+      best_fix = ifix;
+    }
+  };
+  for (int ifix = 0; ifix < modify->nfix; ifix++) {
+    Fix *f = modify->fix[ifix];
+    int dim = 0;
+    if (strcmp(f->style, "wall/lid") == 0) {
+      auto lid = dynamic_cast<FixWallLid *>(f);
+      const auto *height = static_cast<const double *>(f->extract("height", dim));
+      if (!lid || !height) continue;
+      const int axis = lid->vertical_axis();
+      for (int i = 0; i < nlocal; i++)
+        if ((mask[i] & groupbit) && (mask[i] & f->groupbit) && radius[i] > 0.0)
+          offer(i, radius[i] - (*height - x[i][axis]), ifix);
+    } else if (strcmp(f->style, "wall/disk") == 0) {
+      const auto *lo = static_cast<const double *>(f->extract("lo", dim));
+      const auto *hi = static_cast<const double *>(f->extract("hi", dim));
+      for (int i = 0; i < nlocal; i++) {
+        if (!(mask[i] & groupbit) || !(mask[i] & f->groupbit) || !(radius[i] > 0.0)) continue;
+        if (lo) offer(i, radius[i] - (x[i][1] - *lo), ifix);
+        if (hi) offer(i, radius[i] - (*hi - x[i][1]), ifix);
+      }
+    } else if (utils::strmatch(f->style, "^wall/gran") && !said_wall_gran) {
+      said_wall_gran = 1;
+      if (comm->me == 0)
+        utils::logmesg(lmp,
+                       "fix check/timestep/gran {}: the contacts of fix {} (style {}) are not "
+                       "checked (its geometry is not readable); fix wall/disk is the same wall "
+                       "for frictionless disks and is checked\n",
+                       id, f->id, f->style);
+    }
+  }
+  double best_all;
+  MPI_Allreduce(&best, &best_all, 1, MPI_DOUBLE, MPI_MAX, world);
+  tagint who = best == best_all ? best_tag : MAXTAGINT, who_all;
+  MPI_Allreduce(&who, &who_all, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  const bool mine = best == best_all && best_tag == who_all;
+  double info[3] = {mine ? best_delta : -1.0, mine ? best_r : -1.0,
+                    mine ? static_cast<double>(best_fix) : -1.0};
+  double info_all[3];
+  MPI_Allreduce(info, info_all, 3, MPI_DOUBLE, MPI_MAX, world);
+  if (!(best_all > 0.0)) {
+    values[WALL_OVERLAP_RATIO] = values[WALL_OVERLAP_ATOM] = 0.0;
+    return;
+  }
+  values[WALL_OVERLAP_RATIO] = best_all;
+  values[WALL_OVERLAP_ATOM] = static_cast<double>(who_all);
+  if (!(best_all > overlap_bound)) return;
+
+  Fix *wall = modify->fix[static_cast<int>(info_all[2])];
+  int dim = 0;
+  const auto *kn = static_cast<const double *>(wall->extract("kn", dim));
+  std::string advice =
+      "use a stiffer wall (a larger kn) with a timestep reduced as the square root of kn";
+  if (kn) {
+    const double kn_new = *kn * best_all / overlap_bound;
+    advice = fmt::format("use a stiffer wall, kn of at least {} instead of {} (a loaded "
+                         "contact's overlap falls as 1/kn), with a timestep of at most {} (this "
+                         "one times sqrt(kn/kn_new))",
+                         kn_new, *kn, update->dt * std::sqrt(*kn / kn_new));
+  }
+  const bool lid = strcmp(wall->style, "wall/lid") == 0;
+  report(WALLS, best_all, best_all >= std::min(1.0, HARD_FACTOR * overlap_bound),
+         fmt::format("atom {} overlaps {} of fix {} ({}) by {}, {} of its radius {}, more than "
+                     "{}: the wall contact is too soft for its load or impact (at 1 the atom "
+                     "is through it), or the timestep too large for it: {}",
+                     who_all, lid ? "the lid" : "the wall", wall->id, wall->style, info_all[0],
+                     best_all, info_all[1], overlap_bound, advice));
 }
 
 /* ----------------------------------------------------------------------

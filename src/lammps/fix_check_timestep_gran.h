@@ -43,11 +43,13 @@ class FixCheckTimestepGran : public Fix {
     SPEED,         // largest |v| in the group
     SPEED_ATOM,    // its atom ID (0: none)
     CHECK_STEP,    // the step of the last check
+    WALL_OVERLAP_RATIO,    // largest overlap / radius of an atom with a wall or lid (0: none)
+    WALL_OVERLAP_ATOM,     // its atom ID (0: none)
     NOUTPUTS
   };
 
   // one criterion's bound and the worst value it has warned about this run
-  enum Criterion { STEPS, OVERLAPS, TRAVEL, NCRITERIA };
+  enum Criterion { STEPS, OVERLAPS, TRAVEL, WALLS, NCRITERIA };
 
  private:
   double min_steps, overlap_bound, travel_bound;
@@ -60,11 +62,13 @@ class FixCheckTimestepGran : public Fix {
   double warned[NCRITERIA];    // the value of the last warning (0: none this run)
   int said_pair;               // the pair style's laws were reported (once per fix)
   int said_no_list;            // "no neighbor list" was said (once per fix)
+  int said_wall_gran;          // "stock wall/gran is not checked" was said (once per fix)
 
   void check();
   void check_contact_times();
   void check_overlaps();
   void check_speeds();
+  void check_walls();
   bool pair_law(int itype, int jtype, double meff, double &kn, double &eta) const;
   void report(Criterion which, double value, bool hard, const std::string &text);
 };

@@ -209,6 +209,8 @@ void FixSwimmer::init()
   }
 
   add_exclusion();
+  const std::string odd = params().warning();
+  if (!odd.empty() && comm->me == 0) error->warning(FLERR, "Fix swimmer: " + odd);
   check_timestep();
   if (comm->me == 0 && !displacement_bounded())
     error->warning(FLERR,
@@ -311,6 +313,11 @@ void FixSwimmer::check_timestep()
                "Fix swimmer: period {} is shorter than {} timesteps of {}: each phase of the "
                "stroke needs several steps",
                p.period, MIN_STEPS_PER_PHASE, update->dt);
+  // the bond must follow the stroke (model: stroke.h, both engines)
+  const sandswim::BondFollow follow = sandswim::bond_follow(bond_k, mu, p.period);
+  if (follow.refused()) error->all(FLERR, "Fix swimmer: " + follow.text(bond_k, mu));
+  if (follow.lagging() && comm->me == 0)
+    error->warning(FLERR, "Fix swimmer: " + follow.text(bond_k, mu));
   const double omega = sqrt(bond_k / mu);
   const double limit = 2.0 / omega;
   const double dt = update->dt;
@@ -340,11 +347,20 @@ void FixSwimmer::check_contact_timestep()
   const double mdisk =
       sandswim::swimmer_disk_mass(mass_rule, density, p, 0, p.dminus, domain->dimension);
   const double meff = sandswim::effective_mass(mdisk, grain_mass_min);
-  sandswim::report_contact_timestep(
-      lmp, sandswim::contact_timestep(kn, eta, meff, update->dt), "Fix swimmer",
-      "swimmer-grain contact",
+  const std::string masses =
       fmt::format("of the lightest disk, mass {}, and the lightest grain, mass {}", mdisk,
-                  grain_mass_min));
+                  grain_mass_min);
+  const sandswim::ContactTimestep c = sandswim::contact_timestep(kn, eta, meff, update->dt);
+  // a contact that outlasts a phase of the stroke pushes nothing: the grains
+  // sink into the disks (kn far too soft for the stroke)
+  if (!(c.contact_time <= p.period))
+    error->all(FLERR,
+               "Fix swimmer: the swimmer-grain contact time {} (kn = {}, meff = {} {}) is longer "
+               "than a phase T = {}: the disks cannot push the grains within a phase; use kn "
+               "of at least {} (the preset's kn_swimmer)",
+               c.contact_time, kn, meff, masses, p.period,
+               kn * (c.contact_time / p.period) * (c.contact_time / p.period));
+  sandswim::report_contact_timestep(lmp, c, "Fix swimmer", "swimmer-grain contact", masses);
 }
 
 /* ----------------------------------------------------------------------

@@ -111,11 +111,22 @@ void FixSwimmer::restart(char *buf)
   // new timestep is picked up at setup
   const StrokeParams &p = params();
   const double now[6] = {p.dplus, p.dminus, p.lminus, p.lplus, p.period, p.deflate};
+  // a restart continues its run's stroke: the clock counts strokes of the
+  // restart file's shape and period, so another stroke cannot resume it
   const char *names[6] = {"dplus", "dminus", "lminus", "lplus", "period", "deflate"};
+  std::string differ;
   for (int m = 0; m < 6; m++)
-    if (restart_params[m] != now[m] && comm->me == 0)
-      error->warning(FLERR, "Fix swimmer: {} {} differs from the restart file's {}", names[m],
-                     now[m], restart_params[m]);
+    if (restart_params[m] != now[m])
+      differ += fmt::format("{}{} {} (the restart file's: {})", differ.empty() ? "" : ", ",
+                            names[m], now[m], restart_params[m]);
+  if (!differ.empty())
+    error->all(FLERR,
+               "Fix swimmer {}: the restart file was written by another swimmer: {}; its "
+               "frequency F = D+/4T was {}, this fix's is {}.  A resume continues the killed "
+               "run's stroke: give it that run's values (the deck's -var knobs, e.g. -var "
+               "frequency {}), or start a new run from the bed",
+               id, differ, restart_params[0] / (4.0 * restart_params[4]),
+               p.dplus / (4.0 * p.period), restart_params[0] / (4.0 * restart_params[4]));
   find_local();
   restored = 1;
   // the per-atom half-step velocities of this step, for the next setup

@@ -82,6 +82,7 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
   area = mass = 0.0;
   height = velocity = 0.0;
   height_set = 0;
+  warned_far = 0;
   pressure = 0.0;
   pressure_var = -1;
   gravity_source = GRAVITY_AUTO;
@@ -185,6 +186,13 @@ FixWallLid::FixWallLid(LAMMPS *lmp, int narg, char **arg) :
   if (height_set && (height < domain->boxlo[axis]))
     error->all(FLERR, "Fix wall/lid: height {} is below the box bottom {}", height,
                domain->boxlo[axis]);
+  // a fixed top boundary ('f') loses atoms that reach it: the lid belongs inside
+  if (height_set && domain->boundary[axis][1] == 1 && height > domain->boxhi[axis])
+    error->all(FLERR,
+               "Fix wall/lid: height {} is above the box top {} of a fixed boundary ('f' "
+               "along {}): atoms would leave the box before they reach the lid; use a "
+               "height inside the box, or a shrink-wrapped top (boundary ... fm ...)",
+               height, domain->boxhi[axis], axis == 1 ? "y" : "z");
 
   eta = sandswim::hooke_eta_for_restitution(restitution);
 }
@@ -271,7 +279,59 @@ void FixWallLid::init()
     if (!gvec)
       error->all(FLERR, "Fix wall/lid: fix {} gives no gravity vector", modify->fix[ifix]->id);
   }
+  check_other_lids();
   check_timestep();
+}
+
+/* ----------------------------------------------------------------------
+   one lid per atom: another fix wall/lid on atoms of this group would put
+   two lids on them (each pushing, each loaded by its own weight)
+------------------------------------------------------------------------- */
+
+void FixWallLid::check_other_lids()
+{
+  for (int i = 0; i < modify->nfix; i++) {
+    Fix *other = modify->fix[i];
+    if (other == this || strcmp(other->style, style) != 0) continue;
+    bigint both = 0;
+    for (int k = 0; k < atom->nlocal; k++)
+      if ((atom->mask[k] & groupbit) && (atom->mask[k] & other->groupbit)) both++;
+    bigint both_all = 0;
+    MPI_Allreduce(&both, &both_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    if (both_all > 0)
+      error->all(FLERR,
+                 "Fix wall/lid: fix {} (group {}) and fix {} (group {}) are two lids on the "
+                 "same {} atoms: one fix wall/lid per atom",
+                 other->id, group->names[other->igroup], id, group->names[igroup], both_all);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   mode dynamic: the gravity the lid falls under must point down the
+   vertical axis (an upward one lifts the lid off the bed, a sideways one
+   gives it no weight); a horizontal part warns (the lid moves only
+   vertically: it feels only the vertical part).  At setup, once every
+   fix's init has set its vector
+------------------------------------------------------------------------- */
+
+void FixWallLid::check_gravity_direction()
+{
+  if (mode != DYNAMIC || !gvec) return;
+  const char *names = "xyz";
+  const std::string vec = fmt::format("({}, {}, {})", gvec[0], gvec[1], gvec[2]);
+  if (!(gvec[axis] < 0.0))
+    error->all(FLERR,
+               "Fix wall/lid: the gravity {} points {} along {}: the lid needs gravity "
+               "pointing down (-{}) to rest on the bed; fix gravity ... vector 0 -1 0",
+               vec, gvec[axis] > 0.0 ? "up" : "sideways, with no part", names[axis], names[axis]);
+  double horizontal = 0.0;
+  for (int k = 0; k < 3; k++)
+    if (k != axis) horizontal += gvec[k] * gvec[k];
+  if (horizontal > 1.0e-12 * gvec[axis] * gvec[axis] && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix wall/lid: the gravity {} has a horizontal part: the lid moves along "
+                   "{} only and feels {} of it; the grains feel all of it",
+                   vec, names[axis], gvec[axis]);
 }
 
 /* ----------------------------------------------------------------------
@@ -297,6 +357,7 @@ void FixWallLid::check_timestep()
 
 void FixWallLid::setup(int vflag)
 {
+  check_gravity_direction();
   start_height();
   check_atoms_below();
   post_force(vflag);
@@ -471,6 +532,15 @@ void FixWallLid::check_atoms_below()
                "Fix wall/lid: the lid at height {} is below the grains: an atom centre "
                "is at {} {}",
                height, axis == 1 ? "y" : "z", top_all);
+  // legal, but surely a mistake: a lid that starts a box height above the bed
+  const double gap = height - top_all;
+  if (gap > domain->prd[axis] && !warned_far && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix wall/lid: the lid at height {} starts {} above the highest atom centre "
+                   "({} {}), more than the box height {}: it falls freely before it loads "
+                   "the bed (a height typed for another bed?)",
+                   height, gap, axis == 1 ? "y" : "z", top_all, domain->prd[axis]);
+  warned_far = 1;
 }
 
 /* ----------------------------------------------------------------------

@@ -73,6 +73,7 @@ class FixWallLid : public Fix {
   double height;      // lid position along the vertical axis
   double velocity;    // its vertical velocity
   int height_set;     // 1 once height is known (keyword, restart or first setup)
+  int warned_far;     // the lid far above the bed was warned about (once per fix)
 
   double pressure;       // applied pressure (mode pressure)
   char *pressure_str;    // v_name of an equal-style variable, or nullptr
@@ -97,6 +98,8 @@ class FixWallLid : public Fix {
   double external_potential() const;
   void lid_contacts(int accumulate);
   void check_atoms_below();
+  void check_gravity_direction();
+  void check_other_lids();
   void check_timestep();
   template <class V> void visit_restart(V &&);
 };

@@ -84,12 +84,57 @@ struct StrokeParams {
     return {};
   }
 
+  // legal but surely a mistake: empty, else the reason (both engines warn)
+  std::string warning() const
+  {
+    if (lplus == lminus)
+      return "lplus " + number_text(lplus) + " equals lminus: the bond never changes its length, "
+             "so the stroke is the disks' breathing alone (the Pushme-Pullyou stroke needs "
+             "both: the paper's L0+ = 2 L0-)";
+    return {};
+  }
+
   double stroke_time() const { return 4.0 * period; }
   // scaled swimming frequency F = D+ / 4T
   double frequency() const { return dplus / (4.0 * period); }
   // maximum disk area S = pi (D+)^2 / 4
   double max_area() const { return M_PI * dplus * dplus / 4.0; }
 };
+
+/* ----------------------------------------------------------------------
+   the bond follows the stroke: the spring K between the disks (reduced mass
+   mu) relaxes to its natural length L0(t) in its half period pi/omega,
+   omega = sqrt(K/mu).  Past a phase T the disks cannot follow the stroke
+   at all (K far too soft, or the disks far too heavy: swimmer_density):
+   refused; past T / BOND_FOLLOW_WARN they lag it: a warning.  Used by fix
+   swimmer and the EDMD engine.
+------------------------------------------------------------------------- */
+
+static constexpr double BOND_FOLLOW_WARN = 10.0;
+
+struct BondFollow {
+  double half_period = 0.0;    // pi / omega
+  double period = 0.0;         // the stroke's phase T
+  bool refused() const { return !(half_period <= period); }
+  bool lagging() const { return half_period > period / BOND_FOLLOW_WARN; }
+  // "the bond's half period P (pi/omega, omega = sqrt(K/mu), K = .., mu = ..) exceeds ..."
+  std::string text(double K, double mu) const
+  {
+    return "the bond's half period " + number_text(half_period) +
+        " (pi/omega, omega = sqrt(K/mu), K = " + number_text(K) + ", mu = " + number_text(mu) +
+        ") is " + (refused() ? "longer than a phase T = " + number_text(period) +
+                       ": the disks cannot follow the stroke (bond_k too soft, or the disks "
+                       "too heavy: swimmer_density)"
+                             : "more than T/" + number_text(BOND_FOLLOW_WARN) + " = " +
+                       number_text(period / BOND_FOLLOW_WARN) +
+                       ": the disks lag the stroke");
+  }
+};
+
+inline BondFollow bond_follow(double K, double mu, double period)
+{
+  return {M_PI / std::sqrt(K / mu), period};
+}
 
 /* ----------------------------------------------------------------------
    the swimmer's shape and its exact rates at one instant

@@ -27,8 +27,18 @@ def main(argv=None):
                    help="print the command only (writes nothing)")
     p.add_argument("scene")
     p.add_argument("args", nargs=argparse.REMAINDER,
-                   help="passed to the engine (e.g. -var strokes 1, --run-time 6)")
+                   help="passed to the engine (e.g. -var strokes 1, --run-time 6); this "
+                        "command's own --np, --engine and --dry-run are taken wherever they "
+                        "stand, and everything after -- goes to the engine as it is")
     a = ap.parse_args(argv)
+    if a.cmd == "run":
+        try:
+            a.args = _own_options(a, a.args)
+            if a.np < 1:
+                raise SceneError(f"--np {a.np} must be at least 1 (MPI ranks)")
+        except SceneError as e:
+            print(f"ERROR: {e}", file=sys.stderr)
+            return 2
     try:
         scene = Scene.from_file(a.scene)
         if a.cmd == "deck":
@@ -36,11 +46,12 @@ def main(argv=None):
         elif a.cmd == "edmd":
             sys.stdout.write(scene.edmd_scene())
         elif a.cmd == "check":
-            scene.lammps_deck()
-            scene.edmd_scene()
-            print(f"{a.scene}: ok")
+            from .check import check_scene
+            check_scene(scene)
+            print(f"{a.scene}: ok (both engines' inputs, the data file, the bed info and the "
+                  "output folders)")
         else:
-            args = a.args[1:] if a.args[:1] == ["--"] else a.args
+            args = a.args
             if a.dry_run:
                 argv, cwd = scene.command(a.engine, a.np, args, write=False)
                 print(f"cd {shlex.quote(str(cwd))} && {shlex.join(argv)}")
@@ -52,3 +63,39 @@ def main(argv=None):
     return 0
 
 
+
+
+OWN = {"--np": "np", "--engine": "engine"}
+
+
+def _own_options(a, args):
+    """The engine's arguments of ``run``, with this command's own options taken out of
+    them: argparse hands everything after the scene file to the engine, so the README's
+    ``run --engine lammps bulk.scene --np 2`` would pass ``--np 2`` to LAMMPS.  Neither
+    engine has an option of these names; after ``--`` every word is the engine's."""
+    out = []
+    words = list(args)
+    while words:
+        w = words.pop(0)
+        if w == "--":
+            return out + words
+        name, eq, value = w.partition("=")
+        if name in OWN:
+            if not eq:
+                if not words:
+                    raise SceneError(f"{name} needs a value")
+                value = words.pop(0)
+            if name == "--np":
+                try:
+                    value = int(value)
+                except ValueError:
+                    raise SceneError(f"--np needs a whole number of MPI ranks, got "
+                                     f"'{value}'") from None
+            elif value not in ("lammps", "edmd"):
+                raise SceneError(f"--engine is lammps or edmd, got '{value}'")
+            setattr(a, OWN[name], value)
+        elif w == "--dry-run":
+            a.dry_run = True
+        else:
+            out.append(w)
+    return out

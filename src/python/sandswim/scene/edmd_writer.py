@@ -8,6 +8,7 @@ A scene without a swimmer runs for its ``duration`` and dumps ``frames``
 frames over it.  :func:`edmd_scene` is the file's text.
 """
 
+from . import bounds
 from .model import DEM_KEYS, SCENE_KEYS, SceneError, _edmd, _fmt
 
 __all__ = ["edmd_items", "edmd_keys", "edmd_scene"]
@@ -19,6 +20,7 @@ OUTPUT_KEYS = ("strokes", "dump", "thermo", "checkpoint")
 def edmd_items(scene):
     """[(key, (text, comment))] of the scene's EDMD scene, validated."""
     s = scene
+    bounds.check_outputs(s, "edmd")
     items = []
     for key, (text, _, comment) in s._keys.items():
         if key in DEM_KEYS or key in SCENE_KEYS or key in OUTPUT_KEYS:

@@ -35,6 +35,7 @@ Example:
 
 from .. import _model
 from .. import lammps_deck as L
+from . import bounds
 from ..beds import info_path
 from ..paths import relative_to, source_dir
 from .model import (DECK_DEFAULT_ONLY, FIX_SWIMMER_OPTIONAL, SceneError, _fmt, _number,
@@ -78,6 +79,19 @@ def deck_checks(scene):
     if not s.has("data"):
         raise SceneError(f"{s.source}: no data file: set 'data FILE'")
     s.duration                      # a scene without a swimmer needs its duration
+    bounds.check_outputs(s, "lammps")
+    if s.swimmer:
+        # the stroke in whole steps must fit LAMMPS' step counts (an int)
+        dt = _number(s.get("timestep", "0")) or preset_values(s).get("dt_preset")
+        if dt:
+            steps = 4.0 * s.period / dt
+            if steps > bounds.LAMMPS_MAX_STEPS:
+                key = "frequency" if s.has("frequency") else "period"
+                raise SceneError(
+                    f"{s.where(key)}: key '{key}' {s.get(key)} gives a stroke 4T of "
+                    f"{_fmt(4.0 * s.period)} time units, {steps:.3g} steps of {_fmt(dt)}: "
+                    f"more than LAMMPS counts in an interval ({bounds.LAMMPS_MAX_STEPS}); "
+                    "use a higher frequency (a shorter period) or a larger timestep")
 
 
 def lammps_deck(scene):
@@ -236,6 +250,7 @@ class Deck:
         lines += [
             "include         ${bed_info}" if self.own_info else "include         ${bed}.lmp",
             "include         ${potentials}/${contacts}.lmp",
+            *self.resume_check(),
             *self.bed_preset_check(),
             "group           grains type 1"]
         if self.swimmer:
@@ -246,6 +261,23 @@ class Deck:
                       "# small cutoff keeps the neighbor bins the bed's",
                       *L.elastic_pair("* 2", cutoff=0.5)]
         return lines + [*L.neighbor(), ""]
+
+    def resume_check(self):
+        """A restart file of another deck or bed is refused by name before anything
+        else reads it (its atom types would fail the pair_coeff lines with LAMMPS'
+        "Numeric index 2 is out of bounds"): it must hold this bed's atoms, the
+        grains and the swimmer's two disks (fix swimmer then checks the stroke it
+        was written with against this deck's)."""
+        if not self.s.output("checkpoint", "lammps"):
+            return []
+        disks = 2 if self.swimmer else 0
+        return [
+            "# a restart file of this deck holds the bed's grains and the swimmer's disks",
+            'if "${resumed} && $(is_defined(variable,bed_ngrains))" then &',
+            f'  """if "$(count(all)) != $(v_bed_ngrains+{disks})" then "print \'ERROR: -var '
+            f'resume ${{resume}} holds $(count(all)) atoms, the bed ${{bed}} of this deck '
+            f'$(v_bed_ngrains+{disks}) (its grains and the swimmer): it is a restart file of '
+            'another deck or bed; resume from a restart file of this deck and bed\'" "quit 1" """']
 
     def bed_preset_check(self):
         """A warning in the log when the bed was settled with another preset than
@@ -278,6 +310,7 @@ class Deck:
                 "variable        frame_steps equal ceil(${duration}/${dt}/${frames})",
                 'if "${steps} == 0" then "variable nrun equal ${frame_steps}*${frames}" &',
                 '  else "variable nrun equal ${steps}"',
+                *bounds.deck_lines(self, "timing"),
                 ""]
         lines = [
             "# ---- stroke timing: a whole number of steps per stroke ---------------------",
@@ -302,6 +335,7 @@ class Deck:
                          '${strokes}*${stroke_steps}" &')
         return lines + ['  else "variable nrun equal ${steps}"',
                         "variable        frame_steps equal v_phase_steps/${frames}",
+                        *bounds.deck_lines(self, "timing"),
                         ""]
 
     def fixes(self):
@@ -378,6 +412,7 @@ class Deck:
             lines.append("variable        thermo_every index ${phase_steps}")
         else:
             lines.append("variable        thermo_every index ${frame_steps}")
+        lines += bounds.deck_lines(self, "output")
         lines.append("thermo          ${thermo_every}")
         dump = s.output("dump", "lammps")
         restart = s.output("checkpoint", "lammps")
@@ -405,6 +440,7 @@ class Deck:
             lines += ["# a restart file every restart_every strokes, named after its step (none is",
                       "# overwritten); -var resume FILE continues from one",
                       "variable        restart_steps equal round(${restart_every}*${stroke_steps})",
+                      *bounds.restart_lines(),
                       f'if "${{restart_steps}} > 0" then "restart ${{restart_steps}} {restart}"']
         return lines
 

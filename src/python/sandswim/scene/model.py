@@ -105,9 +105,15 @@ class SceneModel:
         """Read a scene file; errors name the file and line."""
         path = pathlib.Path(path)
         try:
-            text = path.read_text()
+            text = path.read_bytes().decode("utf-8")
         except OSError as e:
             raise SceneError(f"cannot open scene file '{path}': {e.strerror}") from None
+        except UnicodeDecodeError as e:
+            raise SceneError(f"scene file '{path}' is not a text file (byte "
+                             f"{e.object[e.start]:#04x} at offset {e.start})") from None
+        if "\0" in text:
+            raise SceneError(f"scene file '{path}' is not a text file (a NUL byte at offset "
+                             f"{text.index(chr(0))})")
         return cls.from_text(text, name=path.stem, base=path.parent, source=str(path))
 
     @classmethod
@@ -278,7 +284,16 @@ class SceneModel:
             return _number(self.get(key))
         var = FROM_BED_INFO[key]
         v = self.bed_info.get(var)
-        return None if v is None else float(v)
+        if v is None:
+            return None
+        try:
+            v = float(v)
+        except (TypeError, ValueError):
+            v = math.nan
+        if not math.isfinite(v):
+            raise SceneError(f"{self.where('bed_info')}: bed_info {self.bed_info_file}: variable "
+                             f"{var} needs a finite number, got '{self.bed_info.get(var)}'")
+        return v
 
     @property
     def dplus(self):
