@@ -290,9 +290,11 @@ void FixWallLid::init()
 
 void FixWallLid::check_other_lids()
 {
-  for (int i = 0; i < modify->nfix; i++) {
+  // each pair once, by the later fix: the earlier is named first
+  const int me = modify->find_fix(id);
+  for (int i = 0; i < me; i++) {
     Fix *other = modify->fix[i];
-    if (other == this || strcmp(other->style, style) != 0) continue;
+    if (strcmp(other->style, style) != 0) continue;
     bigint both = 0;
     for (int k = 0; k < atom->nlocal; k++)
       if ((atom->mask[k] & groupbit) && (atom->mask[k] & other->groupbit)) both++;

@@ -1,0 +1,106 @@
+"""``python -m sandswim.scene check`` (issue 19, classes 5 and 6): a message, never a
+traceback, and the engines' own validation through the engines' parsers, so that
+check and run cannot disagree.  Each case is the command line on a copy of the
+bulk example with one thing broken.
+"""
+
+import os
+import shutil
+import subprocess
+
+import pytest
+
+from conftest import SOURCE, env_with_python
+
+
+@pytest.fixture
+def bulk(tmp_path):
+    for name in ("bulk.scene", "data.bulk", "data.bulk.lmp"):
+        shutil.copy(SOURCE / "examples" / "bulk" / name, tmp_path / name)
+    return tmp_path
+
+
+def check(folder, scene="bulk.scene"):
+    return subprocess.run(["/usr/bin/python3", "-m", "sandswim.scene", "check", scene],
+                          cwd=folder, capture_output=True, text=True, env=env_with_python(),
+                          timeout=60)
+
+
+def edit(folder, old, new, scene="bulk.scene"):
+    p = folder / scene
+    text = p.read_text()
+    assert old in text
+    p.write_text(text.replace(old, new))
+
+
+def test_the_example_is_ok(bulk):
+    proc = check(bulk)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith("bulk.scene: ok")
+
+
+def broken_data(folder, how):
+    path = folder / "bad.data"
+    if how == "missing":
+        pass
+    elif how == "folder":
+        path.mkdir()
+    elif how == "empty":
+        path.write_text("")
+    elif how == "truncated":
+        path.write_bytes((folder / "data.bulk").read_bytes()[:2000])
+    elif how == "binary":
+        path.write_bytes(bytes(range(256)) * 8)
+    shutil.copy(folder / "data.bulk.lmp", folder / "bad.data.lmp")
+    edit(folder, "data data.bulk\nbed_info data.bulk.lmp", "data bad.data\nbed_info bad.data.lmp")
+
+
+@pytest.mark.parametrize("how, message", [
+    ("missing", "cannot open data file"),
+    ("folder", "data file 'bad.data' is a folder, not a file"),
+    ("empty", "data file 'bad.data' is empty"),
+    ("truncated", "bad.data:18: the header says 1110 atoms but the Atoms section has"),
+    ("binary", "data file 'bad.data' is not a text file (a NUL byte at offset 0)"),
+])
+def test_a_data_file_the_engines_refuse_is_refused(bulk, how, message):
+    broken_data(bulk, how)
+    proc = check(bulk)
+    assert proc.returncode == 1, proc.stdout
+    assert proc.stderr.startswith("ERROR: bulk.scene:10: data bad.data: "), proc.stderr
+    assert message in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_a_binary_scene_file_is_a_message(bulk):
+    (bulk / "bin.scene").write_bytes(bytes(range(256)))
+    proc = check(bulk, "bin.scene")
+    assert proc.returncode == 1
+    assert proc.stderr.startswith("ERROR: scene file 'bin.scene' is not a text file")
+
+
+@pytest.mark.parametrize("line, message", [
+    ("garbage line here\n", "expected 'variable NAME equal VALUE' or 'variable NAME string "
+                            "VALUE', got 'garbage line here'"),
+])
+def test_a_bad_bed_info_line_is_refused(bulk, line, message):
+    with open(bulk / "data.bulk.lmp", "a") as fh:
+        fh.write(line)
+    proc = check(bulk)
+    assert proc.returncode == 1 and message in proc.stderr, proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_a_non_finite_bed_value_is_refused(bulk):
+    p = bulk / "data.bulk.lmp"
+    p.write_text(p.read_text().replace("swimmer_dplus equal 6.0", "swimmer_dplus equal nan"))
+    proc = check(bulk)
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr, proc.stderr
+    assert "variable swimmer_dplus needs a number, got 'nan'" in proc.stderr
+
+
+def test_a_missing_output_folder_is_refused(bulk):
+    edit(bulk, "dump dump.bulk.lammpstrj", "dump nowhere/dump.bulk.lammpstrj")
+    proc = check(bulk)
+    assert proc.returncode == 1
+    assert ("the lammps dump file nowhere/dump.bulk.lammpstrj: its folder "
+            f"{os.path.join('.', 'nowhere')}") in proc.stderr or "its folder nowhere" in \
+        proc.stderr, proc.stderr
