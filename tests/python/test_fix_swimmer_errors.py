@@ -166,5 +166,9 @@ def test_a_period_of_a_few_timesteps_is_an_error(tmp_path):
         assert proc.returncode != 0
         assert re.search(rf"Fix swimmer: period {shown} is shorter than 4 timesteps of 0\.0001: "
                          r"each phase of the stroke needs several steps", line), line
+    # exactly 4 steps a phase passes the step rule; at this dt no bond of this mass can
+    # follow so short a stroke, which the bond rule (stroke.h, bond_follow) says instead
     proc, line = run_bad(tmp_path, "dplus 4 period 4e-4")
-    assert proc.returncode == 0 and not line, line
+    assert "shorter than" not in line, line
+    assert re.search(r"Fix swimmer: the bond's half period \S+ .* is longer than a phase "
+                     r"T = 0\.0004: the disks cannot follow the stroke", line), line

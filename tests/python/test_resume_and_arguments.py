@@ -160,3 +160,18 @@ def test_the_deck_refuses_a_restart_of_another_bed(tmp_path):
     assert ("ERROR: -var resume restart.other holds 1112 atoms, the bed data.bulk of this deck "
             "1110 (its grains and the swimmer): it is a restart file of another deck or bed"
             ) in error_line(proc), error_line(proc)
+
+
+@cli
+def test_a_checkpoint_that_does_not_fit_leaves_no_partial_file(tmp_path):
+    # a file-size limit (as a full disk) makes the checkpoint's write fail: the error
+    # names it and the partial restart file is removed, not left as ck.bin.tmp
+    scene = write_scene(tmp_path, dump_every=0, dump="")
+    text = "".join(ln + "\n" for ln in scene.read_text().splitlines() if not ln.startswith("dump"))
+    scene.write_text(text)
+    proc = subprocess.run(["bash", "-c", f"trap '' XFSZ; ulimit -f 20; exec {EDMD_CLI} "
+                           f"{scene.name}"], cwd=tmp_path, capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 1, proc.stderr
+    assert "ERROR: writing checkpoint './ck.bin' failed: File too large" in proc.stderr
+    assert not (tmp_path / "ck.bin.tmp").exists()

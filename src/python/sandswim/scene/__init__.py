@@ -8,6 +8,11 @@ and run with either engine::
     python -m sandswim.scene edmd bulk.scene > bulk.edmd     # the EDMD scene
     python -m sandswim.scene run --engine lammps bulk.scene --np 2
     python -m sandswim.scene run --engine edmd bulk.scene
+    python -m sandswim.scene check bulk.scene                # what the engines would refuse
+
+``run`` takes its own ``--np``, ``--engine`` and ``--dry-run`` before or after
+the scene file; every other word after it (and everything after ``--``) goes
+to the engine.
 
 What a scene holds (``docs/edmd.md`` lists the EDMD keys; every EDMD key is
 a scene key and is checked by the EDMD engine's own parser,
@@ -60,6 +65,11 @@ The package's layers, each importing only those before it:
 * :mod:`~sandswim.scene.lammps_writer` (the deck, built from the one deck
   writer :mod:`sandswim.lammps_deck`) and :mod:`~sandswim.scene.edmd_writer`
   (the EDMD scene);
+* :mod:`~sandswim.scene.bounds`: the scene's intervals against the model's
+  bounds (``src/model/output_bounds.h``), and the deck's own checks of its
+  ``-var`` knobs;
+* :mod:`~sandswim.scene.check`: ``check``, what the engines check before
+  they run, through their parsers (data file, bed info, output folders);
 * :mod:`~sandswim.scene.runner`: :class:`Scene`, the model with its writers
   and the commands that run it;
 * :mod:`~sandswim.scene.cli`: ``python -m sandswim.scene``.

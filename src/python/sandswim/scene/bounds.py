@@ -12,8 +12,8 @@ Example:
     >>> from sandswim.scene import Scene
     >>> s = Scene(data="bed.data", swimmer=True, frequency=0.125, run_strokes=3,
     ...           restart_every=0.0001, bed_info_values={"swimmer_dplus": 6.0})
-    >>> output_problems(s)[0]  # doctest: +ELLIPSIS
-    "Scene(): restart_every 0.0001 would write 30000 restart files over 3 strokes, ..."
+    >>> print(output_problems(s)[0])  # doctest: +ELLIPSIS
+    Scene(): restart_every 0.0001 would write 30000 restart files over 3 strokes, ...
 """
 
 from .. import _model
