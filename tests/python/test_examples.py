@@ -353,7 +353,8 @@ def test_edmd_scene_resumes_from_its_checkpoint(tmp_path):
             shutil.copy(src / f, tmp_path / d / f)
     cli(tmp_path / "whole", "bulk.edmd", *fast, "--run-time", "6")
     cli(tmp_path / "cut", "bulk.edmd", *fast, "--run-time", "4.5")
-    cli(tmp_path / "cut", "bulk.edmd", "--resume", "restart.bulk.edmd", "--run-time", "6")
+    # a scene file given with --resume must be the checkpoint's (its --set included)
+    cli(tmp_path / "cut", "bulk.edmd", *fast, "--resume", "restart.bulk.edmd", "--run-time", "6")
     resumed = (tmp_path / "cut" / "strokes.edmd").read_text().splitlines()
     assert "# restart after stroke 0" in resumed
     assert [ln for ln in resumed if ln != "# restart after stroke 0"] == \
