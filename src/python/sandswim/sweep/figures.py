@@ -283,14 +283,9 @@ def _centred(frame, ids):
 
 
 def read_csv_meta(path):
-    meta = {}
-    try:
-        with open(path) as fh:
-            for line in fh:
-                if not line.startswith("#"):
-                    break
-                key, _, value = line[1:].strip().partition(" ")
-                meta[key] = value
-    except OSError:
-        pass
-    return meta
+    """A finished run's result metadata ({} when the run has no result); a result
+    that :func:`~sandswim.sweep.results.read_result` refuses is an error."""
+    from .results import read_result
+    if not pathlib.Path(path).exists():
+        return {}
+    return read_result(path)[0]

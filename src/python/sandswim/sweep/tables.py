@@ -5,7 +5,7 @@ results (``gather``), and results derived again from their run folders
 
 import pathlib
 
-from .results import OBSERVABLES, read_result, require_observables, write_result
+from .results import OBSERVABLES, BadResult, read_result, write_result
 from .profile import SweepError, points
 from ..stats import seed_mean_sem
 
@@ -14,13 +14,19 @@ def refresh(profile, out=".", case=None, engines=None):
     """Derive every finished run's result file again from its run folder (the
     stroke file and the dumps), running no engine: after the analysis changed
     (the void's ruler, the drift).  The strokes kept are the result's own, so a
-    refreshed result holds the same stroke rows.  Returns the files rewritten."""
+    refreshed result holds the same stroke rows.  Returns the files rewritten.
+    A result that :func:`read_result` refuses is an error (its strokes are not
+    known): ``sandswim sweep`` sets it aside and runs it again."""
     out = pathlib.Path(out)
     done = []
     for p in points(profile, case, engines):
         f = out / p.result
         if f.exists():
-            meta, _ = read_result(f)
+            try:
+                meta, _ = read_result(f, p)
+            except BadResult as e:
+                raise SweepError(f"refused {e}; `sandswim sweep` sets it aside and runs it "
+                                 "again") from None
             done.append(write_result(profile, p, out / p.dir, int(meta["strokes"])))
     return done
 
@@ -30,21 +36,38 @@ def gather(profile, out=".", case=None, engines=None, allow_missing=False):
 
     The first ``discard`` strokes of each run are dropped (the transient).
     Missing runs are an error unless ``allow_missing`` (then the table says
-    which are missing and is named ``CASE.partial.csv``).
+    which are missing and is named ``CASE.partial.csv``).  Every result is
+    read by :func:`read_result`: one it refuses (cut, damaged, not finite,
+    another run's) or one of another number of strokes than the profile's
+    is an error that names it, or with ``allow_missing`` a missing run that
+    the partial table names with the reason.
     """
     from ..crosscheck import write_csv
     out = pathlib.Path(out)
     discard = int(profile.get("discard", 0))
     paths = {}
     for c in ([case] if case else list(profile["cases"])):
-        groups, missing = {}, []
+        groups, missing, refused = {}, [], []
         for p in points(profile, c, engines):
             f = out / p.result
             if not f.exists():
                 missing.append(p.result)
                 continue
-            meta, rows = read_result(f)
-            require_observables(f, rows, "derives it again from its run folder")
+            try:
+                meta, rows = read_result(f, p, name=p.result)
+                why = None
+            except BadResult as e:
+                why = (f"refused {e}; `sandswim sweep` sets a damaged result aside and "
+                       "runs it again")
+            if why is None and int(meta["strokes"]) != int(profile["strokes"]):
+                why = (f"{p.result} holds {meta['strokes']} strokes, the profile asks for "
+                       f"{profile['strokes']}: `sandswim sweep` runs it to the profile's strokes")
+            if why is not None:
+                if not allow_missing:
+                    raise SweepError(why)
+                missing.append(p.result)
+                refused.append(why)
+                continue
             key = (p.engine, p.dplus, p.frequency)
             groups.setdefault(key, []).append((p.seed, meta, rows[discard:]))
         if missing and not allow_missing:
@@ -75,6 +98,8 @@ def gather(profile, out=".", case=None, engines=None, allow_missing=False):
                     "> 0 (sessions killed before they recorded theirs)"]
         if missing:
             comments.append(f"PARTIAL: {len(missing)} runs missing: " + " ".join(missing))
+        for why in refused:
+            comments.append(f"counted missing: {why}")
         target = out / "tables" / name
         write_csv(target, header, table, comments)
         if not missing:
