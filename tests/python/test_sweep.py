@@ -84,7 +84,7 @@ def test_profiles_load_and_plan():
 
 @pytest.mark.parametrize("key, value, message", [
     ("strokes", 0, "strokes 0 must exceed discard"),
-    ("frequencies", [0.1, -1], "frequencies -1 must hold positive finite numbers"),
+    ("frequencies", [0.1, -1], "frequencies -1 must be a finite number > 0"),
     ("engines", {"edmd": {"tc": 0.001}, "gromacs": {}}, "engines 'gromacs' is not an engine"),
     ("engines", {"lammps": {"preset": "jelly"}}, "engines.lammps.preset 'jelly' is not a preset"),
     ("engines", {"lammps": {"preset": "medium", "frequencies": [0.3]}},

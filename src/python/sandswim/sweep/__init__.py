@@ -18,8 +18,11 @@ Layout under the output folder (``results/sweep/PROFILE`` by default)::
         result.csv                                the run's result (the target)
     tables/CASE.csv                               mean +- SEM per engine, D+, F
 
-A result file appears only whole: it is written under a temporary name and
-renamed once the engine has finished every stroke.  A killed run leaves its
+A result file appears only whole: it is written under a temporary name,
+sealed with its row count and checksum as its last line, read back, and
+renamed once the engine has finished every stroke; every reader goes
+through :func:`~sandswim.sweep.results.read_result`, which refuses a cut,
+damaged or non-finite one by name.  A killed run leaves its
 restart files and a partial stroke file, never a ``result.csv``; the next
 sweep resumes it from its last restart (LAMMPS) or checkpoint (EDMD).  A
 run extended to more strokes (a larger ``strokes``) starts from its last
@@ -28,6 +31,7 @@ file's resume rule, ``src/model/stroke_file.h``).
 
 The package, one module per concept, each importing only those above it:
 
+* :mod:`~sandswim.sweep.schema`: the profile's keys, types and ranges;
 * :mod:`~sandswim.sweep.profile`: the profile, its grid and run folders, the
   cost model;
 * :mod:`~sandswim.sweep.bed`: the beds (bed tool, or EDMD-made hard disks);
@@ -36,6 +40,8 @@ The package, one module per concept, each importing only those above it:
 * :mod:`~sandswim.sweep.run`: one run, resumed from its restarts;
 * :mod:`~sandswim.sweep.tables`: the tables over the results;
 * :mod:`~sandswim.sweep.workflow`: Snakemake's command line;
+* :mod:`~sandswim.sweep.preflight`: the checks before a sweep (results folder,
+  refused results set aside, the cost confirmed);
 * :mod:`~sandswim.sweep.figures`, :mod:`~sandswim.sweep.claims`,
   :mod:`~sandswim.sweep.trace`: the paper's figures and claims.
 
@@ -46,21 +52,23 @@ Entry points: ``python3 -m sandswim sweep --profile quick --case bulk``
 (``python3 -m sandswim.sweep`` is the same), or :func:`sweep` from Python.
 """
 
-from .profile import (BED_ENGINES, CLUSTERS, ENGINES, GRID_KEYS, HERE, NAME, PROFILES, RESULT,
-                      SNAKEFILE,
+from .profile import (BED_ENGINES, CLUSTERS, COST_LIMIT_CORE_HOURS, ENGINES, GRID_KEYS, HERE, NAME,
+                      PROFILES, RESULT, SNAKEFILE,
                       Point, RunsMissing, SweepError, _case_scene, _check_profile, _text,
                       bed_file, bed_preset, engine_key, engine_kind, engine_ranks,
-                      grid_values, load_profile, pair_allowed, parse_setting, point_cost,
-                      points, rate_at, setting_name, size, source_dir)
+                      estimate_cost, grid_values, load_profile, pair_allowed, parse_setting,
+                      point_cost, points, rate_at, setting_name, size, source_dir)
 from .bed import make_edmd_bed, make_point_bed
 make_bed = make_point_bed     # the name before the split (sandswim.sweep.make_bed)
 from .measure import (VOID_DEFAULTS, _dump_files, dump_frames, measure_void, read_dump_complete,
                       stroke_drift, stroke_void, swimmer_track)
-from .results import (OBSERVABLES, _completed, _stroke_file, cpu_seconds, read_result,
-                      require_observables, run_frames, write_result)
+from .results import (OBSERVABLES, BadResult, _completed, _stroke_file, cpu_seconds, read_result,
+                      refused_results, require_observables, run_frames, seal, set_aside,
+                      write_result)
 from .run import _edmd_end_time, _latest_restart, _watch, run_point, run_scene
 from .tables import gather, refresh
 from .workflow import cheapest_first, default_out, snakemake_command, sweep
+from .preflight import before_sweep, confirm_cost, size_warning
 
 __all__ = ["load_profile", "Point", "points", "bed_file", "make_point_bed", "run_point",
            "gather", "refresh", "sweep", "snakemake_command", "SweepError"]

@@ -11,7 +11,7 @@ import argparse
 import sys
 
 from . import (SweepError, Point, bed_file, gather, load_profile, make_point_bed, run_point, sweep,
-               parse_setting)
+               parse_setting, before_sweep, size_warning)
 
 
 def _run_parser(p):
@@ -36,6 +36,9 @@ def main(argv=None):
     p.add_argument("--cluster", default=None,
                    help="a Snakemake cluster profile: slurm, or a profile folder")
     p.add_argument("--dry-run", action="store_true", help="print the plan, run nothing")
+    p.add_argument("--yes", action="store_true",
+                   help="run a sweep above the cost limit without asking (sweep size says its "
+                        "cost)")
     p.add_argument("--cheapest-first", action="store_true",
                    help="ask Snakemake for the runs one by one, cheapest first (the profile's "
                         "cost model), so a sweep stopped early leaves the most results")
@@ -80,6 +83,7 @@ def main(argv=None):
         profile = load_profile(a.profile)
         if a.cmd == "run":
             extra = a.snakemake_args[1:] if a.snakemake_args[:1] == ["--"] else a.snakemake_args
+            before_sweep(profile, a.case, a.engines, a.out, a.dry_run, a.yes)
             return sweep(profile, a.case, a.engines, a.out, a.cores, a.cluster, a.dry_run, extra,
                          in_cost_order=a.cheapest_first)
         out = a.out or "."
@@ -90,6 +94,8 @@ def main(argv=None):
                 print(f"{case:22s} {engine:16s} {hours:10.2f} core-hours")
             print(f"{'total':39s} {total:10.2f} core-hours "
                   f"({profile.get('cpu_per_time_source', '')})")
+            if size_warning(total):
+                print(size_warning(total), file=sys.stderr)
             return 0
         if a.cmd == "claims":
             from . import claims, default_out
@@ -170,6 +176,9 @@ def main(argv=None):
     except SweepError as e:
         print(f"sandswim sweep: {e}", file=sys.stderr)
         return 2
+    except OSError as e:          # a results folder that cannot be written, a full disk
+        print(f"sandswim sweep {a.cmd}: {e.strerror}: {e.filename}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -22,6 +22,10 @@ ENGINES = ("edmd", "lammps")
 BED_ENGINES = ("lammps", "edmd")
 NAME = "run"                     # the scene's name in each run folder
 RESULT = "result.csv"
+# a sweep estimated above this many core-hours (its runs still to do, by the profile's
+# cpu_per_time) runs only when confirmed (`sweep --yes`, or at the prompt); `sweep size`
+# warns above it.  The quick profile is 2.3, paper_subset 12, paper 1,237 (its default engines).
+COST_LIMIT_CORE_HOURS = 100.0
 
 
 class SweepError(ValueError):
@@ -62,6 +66,10 @@ def load_profile(profile):
                          f"the profiles here: {known}") from None
     except json.JSONDecodeError as e:
         raise SweepError(f"profile '{profile}': {path} is not JSON: {e}") from None
+    if not isinstance(data, dict):
+        kind = {list: "an array", str: "a string", type(None): "null"}.get(type(data), "a number")
+        raise SweepError(f"profile '{profile}': {path} holds {kind}, not a JSON object "
+                         "{key: value} at its top level (see profiles/quick.json)")
     data.setdefault("name", path.stem)
     data["path"] = str(path)
     _check_profile(data, profile)
@@ -69,24 +77,17 @@ def load_profile(profile):
 
 
 def _check_profile(p, name):
+    """The profile against its schema (:mod:`~sandswim.sweep.schema`: every key's type
+    and range), then the checks across keys: the grid's lists inside the
+    profile's, the engines' folders, the cases' scenes and their ``set`` keys
+    (through the scene's own parser), a grid with at least one run."""
+    from . import schema
+
     def bad(key, value, what):
         raise SweepError(f"profile '{name}': {key} {value!r} {what}")
-    for key in ("cases", "dplus", "frequencies", "strokes", "seeds", "engines"):
-        if key not in p:
-            bad(key, None, "is missing")
-    for key in ("dplus", "frequencies"):
-        for v in p[key]:
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                bad(key, v, "must hold positive finite numbers")
-    for key in ("strokes", "discard"):
-        v = p.get(key, 0)
-        if not (isinstance(v, int) and v >= 0):
-            bad(key, v, "must be a whole number >= 0")
+    schema.check(p, bad)
     if p["strokes"] <= p.get("discard", 0):
         bad("strokes", p["strokes"], f"must exceed discard ({p.get('discard', 0)})")
-    for v in p["seeds"]:
-        if not (isinstance(v, int) and v >= 0):
-            bad("seeds", v, "must hold whole numbers >= 0")
     names = {}
     for key, setting in p["engines"].items():
         try:
@@ -94,15 +95,6 @@ def _check_profile(p, name):
         except SweepError:
             bad("engines", key, f"is not an engine: {' or '.join(ENGINES)}, or one of them "
                 "with a _NAME (edmd_converged, lammps_hard)")
-        if engine == "edmd" and not (float(setting.get("tc", -1)) >= 0):
-            bad(f"engines.{key}.tc", setting.get("tc"), "must be >= 0")
-        if engine == "lammps":
-            from .. import presets
-            if setting.get("preset") not in presets.ORDER:
-                bad(f"engines.{key}.preset", setting.get("preset"),
-                    f"is not a preset: one of {', '.join(presets.ORDER)}")
-            if not (isinstance(setting.get("ranks", 1), int) and setting.get("ranks", 1) >= 1):
-                bad(f"engines.{key}.ranks", setting.get("ranks"), "must be a whole number >= 1")
         folder = setting_name(p, key)
         if folder in names:
             bad(f"engines.{key}", setting, f"runs the same setting ({folder}) as engines."
@@ -129,8 +121,6 @@ def _check_profile(p, name):
             bad("trace.case", tr.get("case"), "is not a case of the profile")
         if tr.get("dplus") not in p["dplus"]:
             bad("trace.dplus", tr.get("dplus"), f"is not in the profile's dplus {p['dplus']}")
-        if not (isinstance(tr.get("frequency"), (int, float)) and tr["frequency"] > 0):
-            bad("trace.frequency", tr.get("frequency"), "must be a positive number")
         if tr.get("from", "separate") not in ("separate", "run"):
             bad("trace.from", tr.get("from"), "is 'run' (the trace from the point's own EDMD "
                 "run) or 'separate' (a run of its own, the default)")
@@ -141,12 +131,7 @@ def _check_profile(p, name):
                     f"{', '.join(p['engines'])}")
         if "bed" in c and c["bed"] not in p["cases"]:
             bad(f"cases.{case}.bed", c["bed"], "is not a case of the profile")
-        for key in ("scene", "width_per_dplus", "depth_per_dplus", "swimmer_depth"):
-            if key not in c:
-                bad(f"cases.{case}.{key}", None, "is missing")
-        if not 0 < c["swimmer_depth"] < 1:
-            bad(f"cases.{case}.swimmer_depth", c["swimmer_depth"],
-                "is the swimmer's depth as a fraction of the bed's, in (0, 1)")
+        _check_case_scene(p, case, bad)
     if p.get("bed_engine", BED_ENGINES[0]) not in BED_ENGINES:
         bad("bed_engine", p.get("bed_engine"), "is lammps (the bed tool settles the beds with "
             "bed_preset) or edmd (hard-disk beds settled by EDMD, under a lid)")
@@ -154,6 +139,40 @@ def _check_profile(p, name):
         if key not in p["engines"]:
             bad("engines_default", key, f"is not an engine of the profile: "
                 f"{', '.join(p['engines'])}")
+    if not points(p):
+        bad("the grid", None, "plans no run: the cases' and engines' lists (dplus, frequencies, "
+            "seeds, frequencies_by_dplus, cases.NAME.engines, engines_default) leave nothing")
+
+
+# scene keys each run sets itself from the profile and the run's point (run.run_scene):
+# a case's ``set`` may not change them (the run would not be the point it is filed as)
+RUN_KEYS = ("data", "bed_info", "period", "frequency", "run_strokes", "image", "frames",
+            "strokes", "dump", "restart_every", "checkpoint", "tc", "preset", "thermo",
+            "thermo_every", "dplus")
+
+
+def _check_case_scene(p, case, bad):
+    """A case's scene file exists and is a scene, and its ``set`` keys are scene keys
+    with values the scene's parser takes (:class:`sandswim.scene.Scene`)."""
+    from ..scene import SceneError
+    c = p["cases"][case]
+    path = _scene_path(c["scene"])
+    if not path.is_file():
+        bad(f"cases.{case}.scene", c["scene"], f"is not a scene file ({path}: "
+            f"{'a folder' if path.is_dir() else 'no such file'})")
+    try:
+        scene = _case_scene(p, case)
+    except (SceneError, ValueError, UnicodeDecodeError) as e:
+        bad(f"cases.{case}.scene", c["scene"], f"is not a scene the sweep can run: {e}")
+    for key, value in c.get("set", {}).items():
+        if key in RUN_KEYS:
+            bad(f"cases.{case}.set.{key}", value, "is set by each run from the profile's "
+                "grid and engines; change the profile's own key instead")
+        try:
+            scene.set(key, value)
+        except SceneError as e:
+            bad(f"cases.{case}.set.{key}", value, f"is refused by the scene: "
+                f"{str(e).partition(': ')[2] or e}")
 
 
 def engine_kind(key):
@@ -325,12 +344,15 @@ def grid_values(profile, case, engine, key):
     return values
 
 
+def _scene_path(scene):
+    """A case's scene file: absolute, or relative to the source tree."""
+    path = pathlib.Path(scene)
+    return path if path.is_absolute() else source_dir() / path
+
+
 def _case_scene(profile, case):
     from ..scene import Scene
-    path = pathlib.Path(profile["cases"][case]["scene"])
-    if not path.is_absolute():
-        path = source_dir() / path
-    return Scene.from_file(path)
+    return Scene.from_file(_scene_path(profile["cases"][case]["scene"]))
 
 
 def size(profile, case=None, engines=None):
@@ -364,6 +386,45 @@ def point_cost(profile, point):
     if c is None:
         return None
     return rate_at(c, point.frequency) * profile["strokes"] * point.dplus / point.frequency
+
+
+def estimate_cost(profile, case=None, engines=None, out=None):
+    """(core-hours, runs guessed, runs) of the runs still to do (those with no
+    result under ``out``; all of them without ``out``), by :func:`point_cost`.
+
+    A run whose engine key and D+ have no ``cpu_per_time`` rate is guessed
+    (:func:`guess_cost`) rather than left out, so that a profile without rates
+    cannot hide its cost.
+    """
+    hours, guessed, todo = 0.0, 0, 0
+    for p in points(profile, case, engines):
+        if out is not None and (pathlib.Path(out) / p.result).exists():
+            continue
+        todo += 1
+        seconds = point_cost(profile, p)
+        if seconds is None:
+            seconds, guessed = guess_cost(profile, p), guessed + 1
+        hours += seconds / 3600.0
+    return hours, guessed, todo
+
+
+def guess_cost(profile, point):
+    """A rough CPU seconds of a point without a rate: the rate of the nearest D+
+    measured for its engine key (else any key of its engine in the profile,
+    else the quick profile's), times (D+/D+_rate)^2 (the grains of a bed of
+    fixed width and depth per D+)."""
+    key = engine_key(profile, point.engine)
+    kind = engine_kind(key)
+    tables = profile.get("cpu_per_time", {})
+    candidates = [tables.get(key, {})] + [t for k, t in tables.items() if engine_kind(k) == kind]
+    quick = json.loads((PROFILES / "quick.json").read_text()).get("cpu_per_time", {})
+    candidates += [t for k, t in quick.items() if engine_kind(k) == kind]
+    for table in candidates:
+        if table:
+            d = min(table, key=lambda t: abs(math.log(float(t) / point.dplus)))
+            rate = rate_at(table[d], point.frequency) * (point.dplus / float(d)) ** 2
+            return rate * profile["strokes"] * point.dplus / point.frequency
+    return 0.0
 
 
 def rate_at(rate, frequency):
