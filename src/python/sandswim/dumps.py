@@ -121,8 +121,11 @@ def _frames(path, lines):
                         frame[name] = block[:, k]
                     i += 1 + n
                     break
+                elif i == len(lines) - 1:
+                    raise DumpError(f"{where}: line {i + 1}: the dump ends inside an ITEM: "
+                                    f"line {lines[i][:40]!r} (truncated)")
                 else:
-                    raise DumpError(f"{where}: unknown dump item '{item}'")
+                    raise DumpError(f"{where}: line {i + 1}: unknown dump item '{item}'")
             else:
                 raise DumpError(f"{where}: line {first + 1}: the dump ends inside a frame "
                                 "with no ITEM: ATOMS block (truncated)")

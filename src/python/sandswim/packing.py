@@ -27,6 +27,7 @@ posterior), as compute packing/grid does with a group.
 """
 
 import pathlib
+import sys
 
 import numpy as np
 
@@ -170,8 +171,12 @@ def measure_dump(path, nx, ny, sigma, threshold, radius, nshell=1, nprofile=64, 
     ``frames``: a slice or list of frame indices (default all).
     """
     from .dumps import read_dump
+    all_frames = read_dump(path)           # a damaged dump: DumpError, naming file and line
     flags = box_flags(path)
-    all_frames = read_dump(path)
+    if frames is not None and not isinstance(frames, slice):
+        for k in frames:
+            if not -len(all_frames) <= k < len(all_frames):
+                raise ValueError(f"{path}: has {len(all_frames)} frames, no frame {k}")
     if frames is not None:
         all_frames = (all_frames[frames] if isinstance(frames, slice)
                       else [all_frames[k] for k in frames])
@@ -265,6 +270,7 @@ def main(argv=None):
     """``python -m sandswim.packing measure|plot DUMP ...`` (see --help)."""
     import argparse
     import csv
+    import math
     import os
     ap = argparse.ArgumentParser(prog="python -m sandswim.packing",
                                  description="the packing field of a dump (either engine)")
@@ -283,25 +289,49 @@ def main(argv=None):
     ap.add_argument("--window", type=float, nargs=2, default=None)
     ap.add_argument("--out", required=True, help="CSV (measure) or PNG (plot)")
     a = ap.parse_args(argv)
+    prog = f"python -m sandswim.packing {a.what}"
+    for name, value, ok, what in (
+            ("--nx", a.nx, a.nx >= 1, "at least 1"), ("--ny", a.ny, a.ny >= 1, "at least 1"),
+            ("--sigma", a.sigma, a.sigma > 0 and math.isfinite(a.sigma), "a positive number"),
+            ("--threshold", a.threshold, 0 < a.threshold < 1, "a packing fraction in (0, 1)"),
+            ("--radius", a.radius, a.radius > 0 and math.isfinite(a.radius), "a positive number"),
+            ("--shells", a.shells, a.shells >= 1, "at least 1"),
+            ("--profile", a.profile, a.profile >= 2, "at least 2")):
+        if not ok:
+            print(f"{prog}: {name} {value} must be {what}", file=sys.stderr)
+            return 2
     frames = a.frames if a.frames else (None if a.what == "measure" else [-1])
-    ms = measure_dump(a.dump, a.nx, a.ny, a.sigma, a.threshold, a.radius, a.shells, a.profile,
-                      ybounds=a.ybounds, frames=frames)
-    if a.what == "plot":
-        for m in ms:
-            m.update(threshold=a.threshold, radius=a.radius)
-        plot_frames(ms, a.out, window=a.window)
-        return
-    names = vector_names(a.shells, a.profile)
-    tmp = f"{a.out}.tmp.{os.getpid()}"
-    with open(tmp, "w", newline="") as fh:
-        fh.write(f"# sandswim.packing measure {a.dump}: nx {a.nx} ny {a.ny} sigma {a.sigma!r} "
-                 f"threshold {a.threshold!r} radius {a.radius!r}\n")
-        w = csv.writer(fh, lineterminator="\n")
-        w.writerow(["step", "time", *names])
-        for m in ms:
-            w.writerow([m["step"], m["time"], *[repr(float(v)) for v in m["vector"]]])
-    os.replace(tmp, a.out)
+    try:
+        ms = measure_dump(a.dump, a.nx, a.ny, a.sigma, a.threshold, a.radius, a.shells,
+                          a.profile, ybounds=a.ybounds, frames=frames)
+    except (ValueError, RuntimeError) as e:     # DumpError: the file and the line
+        print(f"{prog}: {e}", file=sys.stderr)
+        return 2
+    try:
+        if a.what == "plot":
+            for m in ms:
+                m.update(threshold=a.threshold, radius=a.radius)
+            plot_frames(ms, a.out, window=a.window)
+            return 0
+        names = vector_names(a.shells, a.profile)
+        tmp = f"{a.out}.tmp.{os.getpid()}"
+        try:
+            with open(tmp, "w", newline="") as fh:
+                fh.write(f"# sandswim.packing measure {a.dump}: nx {a.nx} ny {a.ny} sigma "
+                         f"{a.sigma!r} threshold {a.threshold!r} radius {a.radius!r}\n")
+                w = csv.writer(fh, lineterminator="\n")
+                w.writerow(["step", "time", *names])
+                for m in ms:
+                    w.writerow([m["step"], m["time"], *[repr(float(v)) for v in m["vector"]]])
+            os.replace(tmp, a.out)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+    except OSError as e:
+        print(f"{prog}: --out {a.out}: cannot write it ({e.strerror})", file=sys.stderr)
+        return 1
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
