@@ -19,7 +19,8 @@ from .swimmer import _carve_plan, _relax_swimmer
 
 
 # the command line's spelling of each argument the checks name
-OPTIONS = {"width": "--width", "depth": "--depth", "lid_density": "--lid-density",
+OPTIONS = {"width": "--width", "depth": "--depth", "depth_fraction": "--depth-fraction",
+           "lid_density": "--lid-density",
            "seed": "--seed", "preset": "--preset", "out": "--out", "bed": "--bed",
            "dplus": "--dplus", "x": "--x", "relax_time": "--relax",
            "replace_swimmer": "--replace-swimmer", "overwrite_bed": "--overwrite-bed"}
@@ -32,6 +33,16 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{PROG}: {message} (see {self.prog} --help)\n")
 
 
+class _Help(argparse.HelpFormatter):
+    """Each option's help with its default, where it has one."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.default not in (None, False, argparse.SUPPRESS) and "default" not in text:
+            text += " (default: %(default)s)"
+        return text
+
+
 def _parser():
     parser = _Parser(prog="python -m sandswim.beds",
                      description="Prepare settled 2D beds (LAMMPS data files).",
@@ -39,19 +50,43 @@ def _parser():
                             "written), 1 a failure while making the bed (LAMMPS' ERROR line "
                             "is printed; nothing written).")
     sub = parser.add_subparsers(dest="action", required=True)
-    b = sub.add_parser("bed", help="settle a new bed")
-    b.add_argument("--width", type=float, default=BedSpec.width)
-    b.add_argument("--depth", type=float, default=BedSpec.depth)
+    b = sub.add_parser("bed", help="settle a new bed",
+                       description="Settle a seeded polydisperse bed of frictionless disks "
+                                   "(diameters 1 +- 0.15) under g = 1, under the heavy lid or "
+                                   "with a free surface; writes OUT and its info file OUT.lmp.",
+                       formatter_class=_Help)
+    b.add_argument("--width", type=float, default=BedSpec.width,
+                   help="the periodic box's length along x (grain diameters)")
+    b.add_argument("--depth", type=float, default=BedSpec.depth,
+                   help="the depth the bed's grain count is chosen for (a packing guess of "
+                        "0.80): the lattice's depth before settling; the settled bed is "
+                        "shallower (--depth 25 settles to about 23), and its real depth is "
+                        "printed and written to OUT.lmp as bed_surface")
     b.add_argument("--free", action="store_true", help="free surface (no lid)")
-    b.add_argument("--preset", default=BedSpec.preset, choices=_presets.ORDER)
-    b.add_argument("--seed", type=int, default=BedSpec.seed)
-    b.add_argument("--lid-density", type=float, default=LID_LINE_DENSITY)
-    b.add_argument("--out", required=True)
-    s = sub.add_parser("swimmer", help="carve a swimmer into a bed and relax around it")
-    s.add_argument("--bed", required=True)
-    s.add_argument("--dplus", type=float, required=True)
-    s.add_argument("--depth", type=float, required=True,
-                   help="depth of the swimmer's axis below the surface (lid or free surface)")
+    b.add_argument("--preset", default=BedSpec.preset, choices=_presets.ORDER,
+                   help="the grains' contact preset (potentials/PRESET.lmp) the bed settles "
+                        "with")
+    b.add_argument("--seed", type=int, default=BedSpec.seed,
+                   help="the seed of the diameters and the initial lattice (>= 0; the same "
+                        "seed gives the same file)")
+    b.add_argument("--lid-density", type=float, default=LID_LINE_DENSITY,
+                   help="the lid's mass per unit length (the paper's heavy lid: 100)")
+    b.add_argument("--out", required=True, help="the bed's data file (and OUT.lmp)")
+    s = sub.add_parser("swimmer", help="carve a swimmer into a bed and relax around it",
+                       description="Carve the paper's swimmer (D- = D+/2, L0- = 2.5 D-) into a "
+                                   "settled bed, remove the grains it overlaps, and relax the "
+                                   "bed around it (a hard-disk bed: cut in, nothing moved).",
+                       formatter_class=_Help)
+    s.add_argument("--bed", required=True, help="the settled bed (its BED.lmp beside it)")
+    s.add_argument("--dplus", type=float, required=True, help="the swimmer's D+")
+    where = s.add_mutually_exclusive_group(required=True)
+    where.add_argument("--depth", type=float, default=None,
+                       help="depth of the swimmer's axis below the surface (lid or free "
+                            "surface), in grain diameters")
+    where.add_argument("--depth-fraction", type=float, default=None,
+                       help="the same as a fraction of the bed's depth (bed_surface in "
+                            "BED.lmp): 0.5 puts the axis half way down, as the sweep's "
+                            "swimmer_depth 0.5")
     s.add_argument("--x", type=float, default=None, help="bond midpoint x (default: mid-box)")
     s.add_argument("--relax", type=float, default=20.0, help="minimum relaxation time")
     s.add_argument("--replace-swimmer", action="store_true",
@@ -59,7 +94,7 @@ def _parser():
                         "swimmer is refused)")
     s.add_argument("--overwrite-bed", action="store_true",
                    help="allow --out to be --bed itself (without it, that is refused)")
-    s.add_argument("--out", required=True)
+    s.add_argument("--out", required=True, help="the bed with the swimmer (and OUT.lmp)")
     return parser
 
 
@@ -73,7 +108,7 @@ def _plan(args):
         return out, "settling the bed", lambda work: _settle_bed(spec, out, n, box, atoms, work)
     plan = _carve_plan(args.bed, args.out, args.dplus, args.depth, args.x, args.relax,
                        max_time=400.0, damp=0.5, replace_swimmer=args.replace_swimmer,
-                       overwrite_bed=args.overwrite_bed)
+                       overwrite_bed=args.overwrite_bed, depth_fraction=args.depth_fraction)
     return plan["out"], "relaxing the bed around the swimmer", \
         lambda work: _relax_swimmer(plan, work)
 

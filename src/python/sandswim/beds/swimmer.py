@@ -17,7 +17,7 @@ from .settle import _finish, _lammps, _scene, _settle, _state
 
 
 def _carve_plan(bed, out, dplus, depth, x, relax_time, max_time, damp, replace_swimmer,
-                overwrite_bed, gap=0.0):
+                overwrite_bed, gap=0.0, depth_fraction=None):
     """Check every argument of insert_swimmer and carve the swimmer in (no LAMMPS)."""
     dplus = _number("dplus", dplus)
     shape = _model.StrokeParams.paper(dplus, 1.0)    # D- and L0- from D+ (stroke.h)
@@ -26,7 +26,18 @@ def _carve_plan(bed, out, dplus, depth, x, relax_time, max_time, damp, replace_s
         raise BedInputError([], "{dplus}" + why[len("dplus"):])
     if why:    # a shape derived from D+ (D- = D+/2, L0- = 2.5 D-, L0+ = 2 L0-)
         raise BedInputError([("dplus", dplus)], f"gives a stroke the model refuses: {why}")
-    depth = _number("depth", depth)
+    if (depth is None) == (depth_fraction is None):
+        raise BedInputError([], "give the swimmer's depth as one of {depth} (below the "
+                            "surface) or {depth_fraction} (of the bed's depth)" +
+                            (", not both" if depth is not None else ""))
+    if depth_fraction is not None:
+        depth_fraction = _number("depth_fraction", depth_fraction)
+        if not 0.0 < depth_fraction < 1.0:
+            raise BedInputError([("depth_fraction", depth_fraction)], "is the swimmer's "
+                                "depth as a fraction of the bed's depth below its surface, "
+                                "in (0, 1)")
+    else:
+        depth = _number("depth", depth)
     if x is not None:
         x = _number("x", x)
     relax_time = _number("relax_time", relax_time, nonnegative=True)
@@ -62,13 +73,18 @@ def _carve_plan(bed, out, dplus, depth, x, relax_time, max_time, damp, replace_s
         raise BedInputError([("dplus", dplus)], f"does not fit across the bed's width "
                             f"{width:g}: the swimmer spans L0- + (D- + D+)/2 = {span:g}")
     surface = info["bed_surface"]
+    named = [("depth", depth)]
+    if depth_fraction is not None:      # the sweep's swimmer_depth: a fraction of the surface
+        depth = depth_fraction * surface
+        named = [("depth_fraction", depth_fraction)]
     y = surface - depth
     if y - 0.5 * dplus < 0.0 or y + 0.5 * dplus > surface:
         if dplus > surface:
             raise BedInputError([("dplus", dplus)], f"is larger than the bed is deep (surface "
                                 f"{surface:.6g}): no {{depth}} fits the swimmer")
-        raise BedInputError([("depth", depth)], f"puts the swimmer of {{dplus}} {dplus:g} "
-                            f"outside the bed: the depth of its axis must be between "
+        raise BedInputError(named, f"puts the swimmer of {{dplus}} {dplus:g} "
+                            f"outside the bed (its axis {depth:.6g} below the surface): "
+                            f"the depth of its axis must be between "
                             f"{0.5 * dplus:g} and {surface - 0.5 * dplus:.6g} (surface "
                             f"{surface:.6g})")
     xa = np.array([x + 0.5 * lminus, y, 0.0])
@@ -101,13 +117,17 @@ def _carve_plan(bed, out, dplus, depth, x, relax_time, max_time, damp, replace_s
             "damp": damp, "removed": int((~keep).sum()), "gap": gap, "x": x, "y": y}
 
 
-def insert_swimmer(bed, out, dplus, depth, x=None, relax_time=20.0, max_time=400.0, damp=0.5,
-                   replace_swimmer=False, overwrite_bed=False, workdir=None, gap=0.0):
+def insert_swimmer(bed, out, dplus, depth=None, x=None, relax_time=20.0, max_time=400.0,
+                   damp=0.5, replace_swimmer=False, overwrite_bed=False, workdir=None, gap=0.0,
+                   depth_fraction=None):
     """Carve a swimmer into a settled bed and relax the bed around it.
 
     The swimmer takes the paper's initial shape (L0-, D-, D+) = (2.5 D-, D+/2,
     D+) along +x: the posterior disk (D+) behind, the anterior disk (D-) ahead,
-    their bond midpoint at (x, surface - depth).  Grains overlapping either disk
+    their bond midpoint at (x, surface - depth); ``depth_fraction`` instead of
+    ``depth`` puts it at that fraction of the bed's depth (``bed_surface``, the
+    surface's height above the floor) below the surface, as the sweep's
+    ``swimmer_depth`` does.  Grains overlapping either disk
     are removed.  The bed then settles around the disks, first with the disks
     held in place (not integrated; they touch the bed through the pair style
     with the elastic Hooke law and stiffness kn_swimmer), with a drag ``damp``
@@ -132,7 +152,8 @@ def insert_swimmer(bed, out, dplus, depth, x=None, relax_time=20.0, max_time=400
     Either way OUT is written first and OUT.lmp last, its completion mark.
     """
     plan = _carve_plan(bed, out, dplus, depth, x, relax_time, max_time, damp, replace_swimmer,
-                       overwrite_bed, gap=_number("gap", gap, nonnegative=True))
+                       overwrite_bed, gap=_number("gap", gap, nonnegative=True),
+                       depth_fraction=depth_fraction)
     with _work_folder(plan["out"], workdir) as work:
         if plan["info"]["bed_preset"] == HARD_DISKS:
             return _cut_swimmer(plan, work)

@@ -29,9 +29,7 @@ def make_point_bed(profile, case, dplus, seed, out, preset=None):
                         preset=preset or profile.get("bed_preset", "medium"), seed=int(seed))
     if not plain.exists() or not pathlib.Path(beds.info_path(plain)).exists():
         beds.make_bed(spec, plain)
-    info = beds.read_info(beds.info_path(plain))
-    surface = info["bed_surface"]
-    return beds.insert_swimmer(plain, out, dplus=dplus, depth=c["swimmer_depth"] * surface)
+    return beds.insert_swimmer(plain, out, dplus=dplus, depth_fraction=c["swimmer_depth"])
 
 
 def make_edmd_bed(profile, case, dplus, seed, out, progress=None):
