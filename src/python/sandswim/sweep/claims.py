@@ -67,6 +67,27 @@ def boot_argmax(f, y, e, sign=1.0, n=BOOT):
     return float(f[int(np.argmax(sign * y))]), wins
 
 
+# the verdict of a claim whose error bars are not all known: a point of one seed
+# with one kept stroke has no SEM (stats.mean_sem), and a test against 2 SEM, or a
+# bootstrap within the SEMs, would then give a verdict from nothing
+NO_SEM = "not enough seeds (no error bar)"
+
+
+def _sem_known(*sems):
+    """True when every SEM a claim rests on is a finite number.
+
+    Example:
+        >>> _sem_known(np.array([0.1, 0.2]), 0.3), _sem_known(np.array([0.1, np.nan]))
+        (True, False)
+    """
+    return all(bool(np.all(np.isfinite(np.asarray(e, float)))) for e in sems)
+
+
+def _boot(wins, known):
+    """The bootstrap's share in a claim's text, or that it has no error bar to redraw in."""
+    return f"bootstrap {wins:.0%}" if known else "no error bar"
+
+
 def _fmt(x, e=None, digits=3):
     if e is None or not np.isfinite(e):
         return f"{x:.{digits}g}"
@@ -137,6 +158,7 @@ def free_surface_claims(tables):
         text = "; ".join(f"F = {f:g}: {_fmt(d, e)}" for f, d, e in diffs)
         out.append(("Fast deflation steers the swimmer downward (free surface)",
                     f"dy per stroke, fast minus normal deflation: {text}",
+                    NO_SEM if not _sem_known([e for _, _, e in diffs]) else
                     "agrees" if down == len(diffs) else
                     (f"partly: {down} of {len(diffs)} F" if down else "differs"),
                     f"free surface, {engine}, D+ = {dplus:g}"))
@@ -156,11 +178,17 @@ def claims(tables, low_f=0.1, traces=None):
     for (engine, dplus), c in sorted(bulk.items()):
         src = f"bulk, {engine}, D+ = {dplus:g}"
         f, v, ve = _arrays(c, "V")
+        if len(f) < 3:      # a maximum, a minimum or a slope needs three F at least
+            out.append(("V, E and W against F (their maxima, minima and slopes)",
+                        f"only {len(f)} F ({', '.join(f'{x:g}' for x in f)})", "not tested",
+                        src))
+            continue
         _, dx, dxe = _arrays(c, "dx")
         low = f <= low_f
         if low.sum() >= 3:
             s, se = loglog_slope(f[low], v[low], ve[low])
-            verdict = "agrees" if abs(s - 1.0) <= 2 * se else "differs"
+            verdict = ("agrees" if abs(s - 1.0) <= 2 * se else "differs") if _sem_known(
+                ve[low]) else NO_SEM
             out.append(("V is linear in F at low F (slope of log V on log F is 1)",
                         f"slope {_fmt(s, se)} for F <= {low_f:g}", verdict, src))
             cv = float(np.std(dx[low], ddof=1) / np.mean(dx[low]))
@@ -175,11 +203,12 @@ def claims(tables, low_f=0.1, traces=None):
         interior = 0 < k < len(f) - 1
         drop = (v[k] - v[-1]) / v[k]
         drop_e = math.hypot(ve[k], ve[-1]) / v[k]
+        v_known = _sem_known(ve)
         out.append(("V has a maximum, then falls",
-                    f"max at F = {fmax:g} (bootstrap {wins[k]:.0%}); V falls {_fmt(100 * drop, 100 * drop_e, 2)} % "
-                    f"by F = {f[-1]:g}",
-                    "agrees" if interior and drop > 2 * drop_e else
-                    ("not reached: V still rises at the largest F" if not interior else "differs"),
+                    f"max at F = {fmax:g} ({_boot(wins[k], v_known)}); V falls "
+                    f"{_fmt(100 * drop, 100 * drop_e, 2)} % by F = {f[-1]:g}",
+                    ("not reached: V still rises at the largest F" if not interior else
+                     NO_SEM if not v_known else "agrees" if drop > 2 * drop_e else "differs"),
                     src))
         _, vd, vde = _arrays(c, "void")
         if interior and np.all(np.isfinite(vd)):
@@ -189,7 +218,8 @@ def claims(tables, low_f=0.1, traces=None):
                         f"void area / S {_fmt(vd[k] / (math.pi * dplus ** 2 / 4), vde[k] / (math.pi * dplus ** 2 / 4))} "
                         f"at the V maximum (F = {fmax:g}), {_fmt(vd[-1] / (math.pi * dplus ** 2 / 4), vde[-1] / (math.pi * dplus ** 2 / 4))} "
                         f"at F = {f[-1]:g}",
-                        "agrees" if grow > 2 * grow_e else "differs", src))
+                        ("agrees" if grow > 2 * grow_e else "differs") if _sem_known(
+                            grow_e) else NO_SEM, src))
         _, eff, effe = _arrays(c, "E")
         fe, ewins = boot_argmax(f, eff, effe)
         ke = int(np.argmax(eff))
@@ -199,10 +229,11 @@ def claims(tables, low_f=0.1, traces=None):
             kl = int(np.argmax(eff[below]))
             local = (f"; below the V maximum E peaks at F = {f[below][kl]:g} "
                      f"({_fmt(eff[below][kl], effe[below][kl])} against {_fmt(eff[ke], effe[ke])})")
+        e_known = _sem_known(effe, ve)
         out.append(("E has its maximum at a lower F than V, in the no-slip regime",
-                    f"E max at F = {fe:g} (bootstrap {ewins[ke]:.0%}), V max at F = {fmax:g}"
+                    f"E max at F = {fe:g} ({_boot(ewins[ke], e_known)}), V max at F = {fmax:g}"
                     + local,
-                    "agrees" if fe < fmax else "differs", src))
+                    ("agrees" if fe < fmax else "differs") if e_known else NO_SEM, src))
         _, w, we = _arrays(c, "W")
         s_area = math.pi * dplus * dplus / 4.0
         # the paper's minimum is on the slow side of the work's peak
@@ -214,12 +245,16 @@ def claims(tables, low_f=0.1, traces=None):
         untested = f"not tested: the grid starts at F = {f[0]:g}"
         out.append(("W has a finite quasi-static limit",
                     f"W/S at the lowest F = {f[0]:g}: {_fmt(w[0] / s_area, we[0] / s_area)}",
-                    ("agrees" if w[0] > 3 * we[0] else "differs") if slow else untested, src))
+                    (("agrees" if w[0] > 3 * we[0] else "differs") if _sem_known(we[0]) else
+                     NO_SEM) if slow else untested, src))
+        w_known = _sem_known(we[below_peak])
         out.append(("W has a minimum at a low, non-zero F (below the work's peak)",
                     f"min W/S {_fmt(w[kmin] / s_area, we[kmin] / s_area)} at F = {fmin:g} "
-                    f"(bootstrap {mwins[kmin]:.0%}); W/S at F = {f[0]:g}: {_fmt(w[0] / s_area)}",
-                    ("agrees" if 0 < kmin and w[0] - w[kmin] > 2 * math.hypot(
-                        we[0], we[kmin]) else "differs") if slow else untested, src))
+                    f"({_boot(mwins[kmin], w_known)}); W/S at F = {f[0]:g}: "
+                    f"{_fmt(w[0] / s_area)}",
+                    (("agrees" if 0 < kmin and w[0] - w[kmin] > 2 * math.hypot(
+                        we[0], we[kmin]) else "differs") if w_known else NO_SEM)
+                    if slow else untested, src))
         kw = int(np.argmax(w))
         out.append(("W has a peak near the velocity maximum",
                     f"W max at F = {f[kw]:g}, V max at F = {fmax:g}",
@@ -238,7 +273,8 @@ def claims(tables, low_f=0.1, traces=None):
                         f"(W_drag/S {_fmt(y[low][0] / s_area, e[low][0] / s_area)} at F = "
                         f"{f[low][0]:g}, {_fmt(y[low][-1] / s_area, e[low][-1] / s_area)} at "
                         f"F = {f[low][-1]:g})",
-                        "agrees" if abs(s) <= max(2 * se, 0.05) else "differs", src))
+                        ("agrees" if abs(s) <= max(2 * se, 0.05) else "differs") if _sem_known(
+                            e[low]) else NO_SEM, src))
         for key, name in (("WP_A", "anchoring (posterior, A)"), ("WP_B", "deflating (posterior, B)")):
             _, y, ye = _arrays(c, key)
             near = (f >= 0.5 * low_f) & (f <= 2 * low_f)
@@ -272,8 +308,8 @@ def claims(tables, low_f=0.1, traces=None):
             out.append((name, f"{key} ~ D+^{_fmt(a, ae)} (the paper's estimate: {want:g}; "
                         f"{key} at D+ = {ds[0]:g}: {_fmt(m[0], e[0])}, at {ds[-1]:g}: "
                         f"{_fmt(m[-1], e[-1])})",
-                        "agrees" if abs(a - want) <= max(2 * ae, 0.1 * want) else "differs",
-                        src))
+                        ("agrees" if abs(a - want) <= max(2 * ae, 0.1 * want) else "differs")
+                        if _sem_known(e) else NO_SEM, src))
     out += free_surface_claims(tables)
     out += trace_claims(traces or {})
     return out
