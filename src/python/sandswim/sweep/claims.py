@@ -46,6 +46,8 @@ def loglog_slope(f, y, e):
         (1.0, 0.0102)
     """
     ok = (y > 0) & np.isfinite(e)
+    if ok.sum() < 2:
+        return math.nan, math.nan       # no line through fewer than two measured points
     x, ly = np.log(f[ok]), np.log(y[ok])
     w = 1.0 / np.maximum((e[ok] / y[ok]) ** 2, 1e-30)
     xm, ym = np.average(x, weights=w), np.average(ly, weights=w)

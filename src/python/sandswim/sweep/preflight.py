@@ -35,16 +35,30 @@ def check_out(out):
 def set_aside_refused(profile, out, case=None, engines=None, dry_run=False, say=None):
     """Set aside every result of the grid that :func:`read_result` refuses
     (renamed ``result.csv.refused``, nothing deleted), so that the sweep runs
-    it again; each is said on stderr with the reason.  In a dry run they are
-    only said.  Returns [(point, reason)]."""
+    it again; each is said on stderr with the reason.  The table of its case
+    is set aside with it (``tables/CASE.csv.stale``): a table made from a
+    refused result must not outlive it, and Snakemake would not remake a table
+    that exists.  In a dry run they are only said.  Returns [(point, reason)]."""
     say = say or (lambda text: print(f"sandswim sweep: {text}", file=sys.stderr, flush=True))
+    out = pathlib.Path(out)
     found = refused_results(profile, out, case, engines)
     for point, e in found:
         if dry_run:
             say(f"refused {e}; a sweep would set it aside and run it again")
         else:
-            target = set_aside(pathlib.Path(out) / point.result)
+            target = set_aside(out / point.result)
             say(f"refused {e}; set aside as {target.name}, its run is done again")
+    for c in sorted({p.case for p, _ in found}):
+        for name in (f"{c}.csv", f"{c}.partial.csv"):
+            table = out / "tables" / name
+            if table.exists():
+                if dry_run:
+                    say(f"tables/{name} was made from a refused result: a sweep would set it "
+                        "aside and gather it again")
+                else:
+                    os.replace(table, table.with_name(name + ".stale"))
+                    say(f"tables/{name} was made from a refused result: set aside as "
+                        f"{name}.stale, gathered again")
     return [(p, e.why) for p, e in found]
 
 
