@@ -127,8 +127,9 @@ def test_snakemake_runs_skips_and_extends(tmp_path):
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     point = sweep.points(sweep.load_profile(prof))[0]
     result = out / point.result
-    meta, rows = sweep.read_result(result)
+    meta, rows = sweep.read_result(result, point)
     assert [r["stroke"] for r in rows] == [1.0, 2.0]
+    assert result.read_text().splitlines()[-1].startswith("# complete: 2 rows, sha256 ")
     assert meta["engine"] == "edmd" and float(meta["cpu_seconds"]) > 0
     # the void area (sandswim.packing on the dumps) is a finite area, below the
     # region it is counted in (an annulus of D+/2 around each disk: 2 x 3 pi (D+/2)^2)
@@ -138,7 +139,8 @@ def test_snakemake_runs_skips_and_extends(tmp_path):
     from sandswim import beds
     surface = beds.read_info(beds.info_path(out / "beds/bulk_D6_seed1.data"))["bed_surface"]
     assert all(abs(r["top"] - surface) < 0.1 * surface for r in rows)
-    table = sweep.read_result(out / "tables/bulk.csv")[1]
+    from sandswim.crosscheck import read_csv
+    table = read_csv(out / "tables/bulk.csv")          # a table (read_result reads results)
     assert len(table) == 1 and table[0]["strokes"] == 2.0
     # the gathered mean is the mean of the result rows (strokes 1..2, discard 0)
     assert table[0]["W"] == pytest.approx(sum(r["W"] for r in rows) / 2, rel=1e-12)

@@ -133,6 +133,10 @@ def test_a_written_result_is_sealed_and_its_seal_checked(tmp_path):
     f.write_text(f.read_text().replace("# cpu_lost_sessions 0", "# cpu_lost_sessions 1"))
     with pytest.raises(sweep.BadResult, match="does not match its seal"):
         sweep.read_result(f)
+    f.unlink()
+    f.mkdir()
+    with pytest.raises(sweep.BadResult, match="is not a regular file"):
+        sweep.read_result(f)
 
 
 def test_gather_refuses_a_cut_result_and_the_sweep_sets_it_aside(tmp_path):
@@ -214,7 +218,20 @@ BAD = [
      "engines.edmd.preset 'hard' is not a key of an EDMD engine"),
     ("void threshold 2", _set("void", {"threshold": 2}),
      "void.threshold 2 must be a finite number > 0 and < 1"),
+    ("a D+ too small for a bed", _set("dplus", [4, 6, 1e-9]),
+     "cases.bulk.width_per_dplus and depth_per_dplus [8.0, 4.0] at D+ = 1e-09 make a bed "
+     "8e-09 x 4e-09 the bed tool refuses: width 8e-09 holds fewer than 2 grains across"),
+    ("a bed shallower than the swimmer", _case("depth_per_dplus", 0.5),
+     "cases.bulk.depth_per_dplus 0.5 must exceed 1"),
 ]
+
+
+def test_a_key_given_twice_is_refused(tmp_path):
+    path = tmp_path / "twice.json"
+    path.write_text(json.dumps(json.loads((sweep.PROFILES / "quick.json").read_text()))
+                    .replace('"strokes": 5', '"strokes": 5, "strokes": 500'))
+    with pytest.raises(sweep.SweepError, match="key 'strokes' is given twice \\(5, then 500\\)"):
+        sweep.load_profile(path)
 
 
 @pytest.mark.parametrize("name, change, message", BAD, ids=[b[0] for b in BAD])

@@ -138,10 +138,11 @@ def grain_count(width, depth):
     return int(round(PACKING_GUESS * width * depth / mean_grain_area()))
 
 
-def _lattice(spec):
-    """The seeded initial lattice of a bed: (n, box, atoms); checks the spec."""
+def check_size(spec):
+    """Refuse a BedSpec that cannot make a bed, its size included (at least 2
+    grains across, 1 to MAX_GRAINS grains); returns (grains, lattice columns).
+    The sweep checks each case's beds with it when it loads a profile."""
     check_spec(spec)
-    rng = np.random.default_rng(spec.seed)
     n = grain_count(spec.width, spec.depth)
     ncol = int(spec.width // SPACING)
     if ncol < 2:
@@ -154,6 +155,13 @@ def _lattice(spec):
         raise BedInputError([("depth", spec.depth)], f"holds no grain at {{width}} "
                             f"{spec.width:g} (one grain per {mean_grain_area() / PACKING_GUESS:.3g} "
                             "of area)")
+    return n, ncol
+
+
+def _lattice(spec):
+    """The seeded initial lattice of a bed: (n, box, atoms); checks the spec."""
+    n, ncol = check_size(spec)
+    rng = np.random.default_rng(spec.seed)
     nrow = int(math.ceil(n / ncol))
     dx = spec.width / ncol
     ix, iy = np.meshgrid(np.arange(ncol), np.arange(nrow))

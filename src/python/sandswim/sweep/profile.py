@@ -58,13 +58,21 @@ def load_profile(profile):
     path = pathlib.Path(profile)
     if not path.suffix:
         path = PROFILES / f"{profile}.json"
+    def no_twice(pairs):       # JSON keeps the last of a key given twice, in silence
+        seen = {}
+        for key, value in pairs:
+            if key in seen:
+                raise SweepError(f"profile '{profile}': {path}: key {key!r} is given twice "
+                                 f"({seen[key]!r}, then {value!r})")
+            seen[key] = value
+        return seen
     try:
-        data = json.loads(path.read_text())
+        data = json.loads(path.read_text(), object_pairs_hook=no_twice)
     except OSError as e:
         known = ", ".join(sorted(p.stem for p in PROFILES.glob("*.json")))
         raise SweepError(f"profile '{profile}': cannot read {path} ({e.strerror}); "
                          f"the profiles here: {known}") from None
-    except json.JSONDecodeError as e:
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
         raise SweepError(f"profile '{profile}': {path} is not JSON: {e}") from None
     if not isinstance(data, dict):
         kind = {list: "an array", str: "a string", type(None): "null"}.get(type(data), "a number")
@@ -132,6 +140,7 @@ def _check_profile(p, name):
         if "bed" in c and c["bed"] not in p["cases"]:
             bad(f"cases.{case}.bed", c["bed"], "is not a case of the profile")
         _check_case_scene(p, case, bad)
+        _check_case_beds(p, case, bad)
     if p.get("bed_engine", BED_ENGINES[0]) not in BED_ENGINES:
         bad("bed_engine", p.get("bed_engine"), "is lammps (the bed tool settles the beds with "
             "bed_preset) or edmd (hard-disk beds settled by EDMD, under a lid)")
@@ -149,6 +158,27 @@ def _check_profile(p, name):
 RUN_KEYS = ("data", "bed_info", "period", "frequency", "run_strokes", "image", "frames",
             "strokes", "dump", "restart_every", "checkpoint", "tc", "preset", "thermo",
             "thermo_every", "dplus")
+
+
+def _check_case_beds(p, case, bad):
+    """Each D+ of the case makes a bed the bed tool can make (its own check:
+    ``beds.settle.check_size``): at least two grains across, at most its grain
+    limit; and the swimmer fits in it (D+ below the bed's depth)."""
+    from ..beds import BedInputError, BedSpec
+    from ..beds.settle import check_size
+    c = p["cases"][case]
+    for d in p["cases"][case].get("dplus", p["dplus"]):
+        width, depth = c["width_per_dplus"] * d, c["depth_per_dplus"] * d
+        try:
+            check_size(BedSpec(width=width, depth=depth, preset=p.get("bed_preset", "medium")))
+        except BedInputError as e:
+            bad(f"cases.{case}.width_per_dplus and depth_per_dplus",
+                [c["width_per_dplus"], c["depth_per_dplus"]],
+                f"at D+ = {_text(d)} make a bed {_text(width)} x {_text(depth)} the bed tool "
+                f"refuses: {e}")
+        if not c["depth_per_dplus"] > 1.0:
+            bad(f"cases.{case}.depth_per_dplus", c["depth_per_dplus"], "must exceed 1: the "
+                "swimmer (D+ across) must fit in the bed's depth")
 
 
 def _check_case_scene(p, case, bad):

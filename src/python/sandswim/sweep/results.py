@@ -182,6 +182,8 @@ def read_result(path, point=None, name=None):
 
     def bad(why):
         raise BadResult(name, why)
+    if path.exists() and not path.is_file():
+        bad("is not a regular file")          # a folder, a device: nothing to read
     try:
         data = path.read_bytes()
     except OSError as e:
