@@ -36,6 +36,8 @@ def loglog_slope(f, y, e):
         (1.0, 0.0102)
     """
     ok = (y > 0) & np.isfinite(e)
+    if ok.sum() < 2:
+        return math.nan, math.nan       # no line through fewer than two measured points
     x, ly = np.log(f[ok]), np.log(y[ok])
     w = 1.0 / np.maximum((e[ok] / y[ok]) ** 2, 1e-30)
     xm, ym = np.average(x, weights=w), np.average(ly, weights=w)
@@ -55,6 +57,27 @@ def boot_argmax(f, y, e, sign=1.0, n=BOOT):
     draws = y[None, :] + rng.standard_normal((n, len(y))) * np.nan_to_num(e)[None, :]
     wins = np.bincount(np.argmax(sign * draws, axis=1), minlength=len(y)) / n
     return float(f[int(np.argmax(sign * y))]), wins
+
+
+# the verdict of a claim whose error bars are not all known: a point of one seed
+# with one kept stroke has no SEM (stats.mean_sem), and a test against 2 SEM, or a
+# bootstrap within the SEMs, would then give a verdict from nothing
+NO_SEM = "not enough seeds (no error bar)"
+
+
+def _sem_known(*sems):
+    """True when every SEM a claim rests on is a finite number.
+
+    Example:
+        >>> _sem_known(np.array([0.1, 0.2]), 0.3), _sem_known(np.array([0.1, np.nan]))
+        (True, False)
+    """
+    return all(bool(np.all(np.isfinite(np.asarray(e, float)))) for e in sems)
+
+
+def _boot(wins, known):
+    """The bootstrap's share in a claim's text, or that it has no error bar to redraw in."""
+    return f"bootstrap {wins:.0%}" if known else "no error bar"
 
 
 def _fmt(x, e=None, digits=3):
