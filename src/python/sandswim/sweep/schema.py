@@ -247,6 +247,7 @@ PROFILE = Dict(dict(GRID, **{
     "void": Dict({"cell": POSITIVE, "sigma": POSITIVE, "threshold": Num(gt=0, lt=1),
                   "radius_per_dplus": POSITIVE}, what="void"),
     "claims": List(Str()),
+    "compare_with": List(Str()),    # profiles whose results sit beside: _check_profile
 }), required=("cases", "dplus", "frequencies", "strokes", "seeds", "engines"))
 
 
