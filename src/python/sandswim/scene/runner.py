@@ -9,6 +9,7 @@ layers: model <- writers <- runner <- command line.
 
 import subprocess
 
+from ..launch import engine_env
 from ..paths import build_dir
 from . import edmd_writer, lammps_writer  # the writer modules (no name from the package)
 from .model import SceneError, SceneModel
@@ -73,6 +74,10 @@ class Scene(SceneModel):
         return argv, self.base
 
     def run(self, engine, np=1, args=(), **kw):
-        """Run the scene in an engine (in the scene's folder); subprocess.run's result."""
+        """Run the scene in an engine (in the scene's folder); subprocess.run's result.
+
+        The engine starts in :func:`sandswim.launch.engine_env`: one thread a
+        rank, and under root what Open MPI needs to start."""
         argv, cwd = self.command(engine, np, args)
+        kw["env"] = engine_env(kw.get("env"))
         return subprocess.run(argv, cwd=cwd, **kw)

@@ -7,10 +7,12 @@ their setting (EDMD: TC's ``tc``; LAMMPS: the contact ``preset`` and MPI
 ``ranks``).  The sweep is a Snakemake workflow (``Snakefile`` here, Debian's
 ``snakemake`` 7.x): one rule per run with its result file as the target,
 one rule per bed, one gather rule per case.  Snakemake schedules the jobs on
-the local cores, or on a SLURM cluster with ``--cluster slurm``
-(``slurm/config.yaml``); nothing here schedules anything.
+the local cores, or on a SLURM cluster with ``--cluster slurm`` (Snakemake's
+own SLURM executor, each job's resources from the cost model:
+:mod:`~sandswim.sweep.cluster`); nothing here schedules anything.
 
-Layout under the output folder (``results/sweep/PROFILE`` by default)::
+Layout under the output folder (``results/sweep/PROFILE`` in the current
+folder by default)::
 
     beds/CASE_D{dplus}_seed{seed}.data (+ .lmp)   the bed tool's bed with a swimmer
     runs/CASE/ENGINE/D{dplus}/F{F}/seed{seed}/    one run: scene, engine files,
@@ -35,7 +37,11 @@ The package, one module per concept, each importing only those above it:
 * :mod:`~sandswim.sweep.results`: a run's result file, written and read;
 * :mod:`~sandswim.sweep.run`: one run, resumed from its restarts;
 * :mod:`~sandswim.sweep.tables`: the tables over the results;
-* :mod:`~sandswim.sweep.workflow`: Snakemake's command line;
+* :mod:`~sandswim.sweep.cluster`: what a SLURM job asks for (the cost model's
+  runtime with a margin, chains of jobs, memory, tasks on few nodes);
+* :mod:`~sandswim.sweep.lock`: a running sweep told from a dead one's lock;
+* :mod:`~sandswim.sweep.workflow`: Snakemake's command line, and what it
+  leaves undone (stale locks and tables, cancelling, the report of failed runs);
 * :mod:`~sandswim.sweep.figures`, :mod:`~sandswim.sweep.claims`,
   :mod:`~sandswim.sweep.trace`: the paper's figures and claims.
 
@@ -46,7 +52,7 @@ Entry points: ``python3 -m sandswim sweep --profile quick --case bulk``
 (``python3 -m sandswim.sweep`` is the same), or :func:`sweep` from Python.
 """
 
-from .profile import (BED_ENGINES, CLUSTERS, ENGINES, GRID_KEYS, HERE, NAME, PROFILES, RESULT,
+from .profile import (BED_ENGINES, ENGINES, GRID_KEYS, HERE, NAME, PROFILES, RESULT,
                       SNAKEFILE,
                       Point, RunsMissing, SweepError, _case_scene, _check_profile, _text,
                       bed_file, bed_preset, engine_key, engine_kind, engine_ranks,
@@ -60,7 +66,7 @@ from .results import (OBSERVABLES, _completed, _stroke_file, cpu_seconds, read_r
                       require_observables, run_frames, write_result)
 from .run import _edmd_end_time, _latest_restart, _watch, run_point, run_scene
 from .tables import gather, refresh
-from .workflow import cheapest_first, default_out, snakemake_command, sweep
+from .workflow import CLUSTERS, cheapest_first, default_out, snakemake_command, stale_tables, sweep
 
 __all__ = ["load_profile", "Point", "points", "bed_file", "make_point_bed", "run_point",
            "gather", "refresh", "sweep", "snakemake_command", "SweepError"]

@@ -1,11 +1,19 @@
 """``python3 -m sandswim.sweep`` (also ``python3 -m sandswim sweep``): the paper's sweeps.
 
     python3 -m sandswim sweep --profile quick --case bulk            # Snakemake, local cores
-    python3 -m sandswim sweep --profile paper --cluster slurm        # the SLURM profile
+    python3 -m sandswim sweep --profile paper --cluster slurm \
+        --partition compute --account myproj --max-runtime 1-00:00:00 # Snakemake's SLURM executor
     python3 -m sandswim sweep --profile quick --dry-run              # the plan only
+    python3 -m sandswim sweep size --profile paper                   # its cost in core-hours
     python3 -m sandswim sweep figures --profile quick                # the figures from the tables
-    python3 -m sandswim.sweep point|bed|gather ...                   # one job (the Snakefile's)
+    python3 -m sandswim.sweep point|bed|gather|trace ...             # one job (the Snakefile's)
+
+Every verb reads and writes results/sweep/PROFILE in the current folder
+unless --out names another.  `run` is the default verb; docs/sweep.md has
+the whole story (resuming a killed sweep, the cluster, the files).
 """
+
+VERBS = ("run", "point", "bed", "gather", "refresh", "figures", "trace", "claims", "size")
 
 import argparse
 import sys
@@ -17,15 +25,17 @@ from . import (SweepError, Point, bed_file, gather, load_profile, make_point_bed
 def _run_parser(p):
     p.add_argument("--profile", default="quick", help="quick, paper or a JSON file")
     p.add_argument("--case", default=None, help="one case (default: every case of the profile)")
-    p.add_argument("--engines", nargs="+", default=None,
-                   help="edmd and/or lammps (default: the profile's engines_default)")
-    p.add_argument("--out", default=None, help="results folder (default results/sweep/PROFILE)")
+    p.add_argument("--engines", nargs="+", default=None, metavar="KEY",
+                   help="engine keys of the profile (edmd, edmd_converged, lammps, "
+                        "lammps_hard, ...; default: the profile's engines_default)")
+    p.add_argument("--out", default=None,
+                   help="results folder (default: results/sweep/PROFILE in the current folder)")
 
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] not in ("run", "point", "bed", "gather", "refresh", "figures", "trace",
-                                   "claims", "size"):
+    whole_help = argv in (["-h"], ["--help"])
+    if not argv or argv[0] not in VERBS and not whole_help:
         argv = ["run", *argv]
     ap = argparse.ArgumentParser(prog="python3 -m sandswim sweep", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -33,8 +43,22 @@ def main(argv=None):
     p = sub.add_parser("run", help="run the sweep with Snakemake (the default)")
     _run_parser(p)
     p.add_argument("--cores", type=int, default=None, help="local cores (default: all)")
-    p.add_argument("--cluster", default=None,
-                   help="a Snakemake cluster profile: slurm, or a profile folder")
+    p.add_argument("--cluster", default=None, choices=["slurm"],
+                   help="submit the jobs to SLURM through Snakemake's SLURM executor")
+    p.add_argument("--partition", default=None,
+                   help="SLURM partition (default: the cluster's default partition)")
+    p.add_argument("--account", default=None, help="SLURM account (default: none given)")
+    p.add_argument("--max-runtime", default=None, metavar="TIME",
+                   help="the longest job, in SLURM's format (720, 12:00:00, 2-00:00:00; "
+                        "default: the partition's limit): a longer run is a chain of jobs, "
+                        "each resuming the last")
+    p.add_argument("--node-cores", type=int, default=None,
+                   help="CPUs per node (default: the partition's, from sinfo): a LAMMPS run "
+                        "asks for its ranks on as few nodes as hold them")
+    p.add_argument("--threads-per-rank", type=int, default=None,
+                   help="OpenMP threads each rank runs (default 1)")
+    p.add_argument("--jobs", type=int, default=None,
+                   help="SLURM jobs queued at once (default 200)")
     p.add_argument("--dry-run", action="store_true", help="print the plan, run nothing")
     p.add_argument("--cheapest-first", action="store_true",
                    help="ask Snakemake for the runs one by one, cheapest first (the profile's "
@@ -48,6 +72,9 @@ def main(argv=None):
     p.add_argument("--frequency", type=float, required=True)
     p.add_argument("--seed", type=int, required=True)
     p.add_argument("--ranks", type=int, default=None)
+    p.add_argument("--upto", type=int, default=None,
+                   help="one job of a chain: run the engine until the run holds this many "
+                        "strokes (no result yet unless it is the profile's strokes)")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p = sub.add_parser("bed", help="one bed with a swimmer (a Snakemake job)")
     _run_parser(p)
@@ -74,15 +101,34 @@ def main(argv=None):
                         "'<!-- claims: PROFILE -->' and '<!-- /claims -->' lines")
     p = sub.add_parser("figures", help="the figures from the tables (PNG and PDF)")
     _run_parser(p)
-    p.add_argument("--to", default="docs/figures", help="folder for the figures")
+    p.add_argument("--to", default=None,
+                   help="folder for the figures (default: OUT/figures)")
+    if whole_help:
+        print(ap.format_help())
+        for verb, sp in sub.choices.items():
+            print(f"\n=== sweep {verb} ===\n{sp.format_help()}")
+        return 0
     a = ap.parse_args(argv)
     try:
         profile = load_profile(a.profile)
         if a.cmd == "run":
+            from .cluster import parse_minutes
             extra = a.snakemake_args[1:] if a.snakemake_args[:1] == ["--"] else a.snakemake_args
+            for opt in ("node_cores", "threads_per_rank", "jobs"):
+                if getattr(a, opt) is not None and getattr(a, opt) < 1:
+                    raise SweepError(f"--{opt.replace('_', '-')} {getattr(a, opt)} must be "
+                                     "a whole number >= 1")
+            slurm = dict(partition=a.partition, account=a.account, node_cores=a.node_cores,
+                         threads_per_rank=a.threads_per_rank, jobs=a.jobs,
+                         max_runtime=parse_minutes(a.max_runtime) if a.max_runtime else None)
+            if not a.cluster and any(slurm[k] for k in ("partition", "account", "max_runtime",
+                                                        "node_cores", "jobs")):
+                raise SweepError("--partition, --account, --max-runtime, --node-cores and "
+                                 "--jobs are for a cluster: add --cluster slurm")
             return sweep(profile, a.case, a.engines, a.out, a.cores, a.cluster, a.dry_run, extra,
-                         in_cost_order=a.cheapest_first)
-        out = a.out or "."
+                         in_cost_order=a.cheapest_first, slurm=slurm)
+        from . import default_out
+        out = a.out or str(default_out(profile))
         if a.cmd == "size":
             from . import size
             parts, total = size(profile, a.case, a.engines)
@@ -95,8 +141,10 @@ def main(argv=None):
             from . import claims, default_out
             import pathlib
             folder = pathlib.Path(a.out) if a.out else default_out(profile)
-            text = claims.markdown(*claims.measure(profile, folder),
-                                   f"python3 -m sandswim sweep claims --profile {a.profile}")
+            command = f"python3 -m sandswim sweep claims --profile {a.profile}"
+            if a.out:
+                command += f" --out {a.out}"
+            text = claims.markdown(*claims.measure(profile, folder), command)
             if a.page:
                 claims.write_page(a.page, profile["name"], text)
                 print(a.page)
@@ -117,6 +165,7 @@ def main(argv=None):
             from . import default_out, figures
             import pathlib
             folder = pathlib.Path(a.out) if a.out else default_out(profile)
+            to = a.to or str(folder / "figures")
             for case in ([a.case] if a.case else list(profile["cases"])):
                 table = folder / "tables" / f"{case}.csv"
                 if not table.exists():
@@ -124,7 +173,7 @@ def main(argv=None):
                     if not partial.exists():
                         raise SweepError(f"no table {table}: run the sweep (or gather) first")
                     table = partial
-                for path in figures.draw(table, a.to, case):
+                for path in figures.draw(table, to, case):
                     print(path)
             # figures 5 and 8 draw frames of the runs' dumps, which stay out of
             # git: from a folder without its runs they are skipped, and said so
@@ -135,7 +184,7 @@ def main(argv=None):
                 drawn.append(("8 (the packing field)", figures.field))
             for name, draw in drawn:
                 try:
-                    for path in draw(profile, folder, a.to):
+                    for path in draw(profile, folder, to):
                         print(path)
                 except figures.RunsMissing as e:
                     print(f"sandswim sweep figures: figure {name} skipped: {e}",
@@ -148,13 +197,13 @@ def main(argv=None):
                     if not f.exists():
                         raise SweepError(f"figure 4 needs the trace {f}: run the sweep first")
                     files[setting_name(profile, e)] = f
-                for path in trace.plot(files, a.to):
+                for path in trace.plot(files, to):
                     print(path)
             return 0
         if a.cmd == "point":
             parse_setting(a.engine_setting)
             point = Point(a.case, a.engine_setting, a.dplus, a.frequency, a.seed)
-            print(run_point(profile, point, out, a.ranks, progress=not a.quiet))
+            print(run_point(profile, point, out, a.ranks, progress=not a.quiet, upto=a.upto))
         elif a.cmd == "bed":
             from .. import presets
             if a.preset is not None and a.preset not in presets.ORDER:

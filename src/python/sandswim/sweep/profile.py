@@ -16,7 +16,6 @@ from ..paths import source_dir
 HERE = pathlib.Path(__file__).resolve().parent
 PROFILES = HERE / "profiles"
 SNAKEFILE = HERE / "Snakefile"
-CLUSTERS = {"slurm": HERE / "slurm"}
 ENGINES = ("edmd", "lammps")
 # who settles a profile's beds (bed_engine): the bed tool (with bed_preset), or EDMD
 BED_ENGINES = ("lammps", "edmd")

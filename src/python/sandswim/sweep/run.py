@@ -10,6 +10,7 @@ import subprocess
 import sys
 import time
 
+from ..launch import engine_env
 from .profile import NAME, SweepError, _case_scene, engine_ranks, parse_setting
 from .results import _completed, _stroke_file, write_result
 
@@ -75,16 +76,26 @@ def _edmd_end_time(scene):
     raise SweepError("the EDMD scene has no run_time")
 
 
-def run_point(profile, point, out=".", ranks=None, progress=True, launcher="mpirun"):
+def run_point(profile, point, out=".", ranks=None, progress=True, launcher="mpirun", upto=None):
     """Run one point (resuming it where it stopped) and write its result file.
 
     Returns the result's path.  Raises :class:`SweepError` when the engine
     fails (its log is named) or stops short of the strokes asked for.
+
+    ``upto``: one link of a chain of jobs (a run longer than a cluster's
+    time limit): run the engine until the run holds ``upto`` strokes, leave
+    the marker ``strokes{upto}.done`` (and remove the links' markers before
+    it) and return its path; the result is written by the link that reaches
+    the profile's strokes.
     """
     out = pathlib.Path(out)
     run_dir = out / point.dir
     run_dir.mkdir(parents=True, exist_ok=True)
-    strokes = int(profile["strokes"])
+    _drop_stale_table(out, point)
+    total = int(profile["strokes"])
+    strokes = total if upto is None else min(int(upto), total)
+    if strokes < 1:
+        raise SweepError(f"--upto {upto!r} must be at least 1 stroke")
     engine, setting = parse_setting(point.engine)
     cwd = pathlib.Path.cwd()
     os.chdir(out)                       # bed paths are relative to the output folder
@@ -95,6 +106,8 @@ def run_point(profile, point, out=".", ranks=None, progress=True, launcher="mpir
         os.chdir(cwd)
     scene.base = run_dir
     strokes_path = _stroke_file(run_dir, engine)
+    if strokes < total and strokes_path.exists() and _completed(strokes_path) >= strokes:
+        return _link_done(run_dir, strokes)          # a link already done by an earlier job
     if ranks is None:
         ranks = engine_ranks(profile, point.engine)
     args, session = [], time.strftime("%Y%m%d-%H%M%S")
@@ -113,10 +126,14 @@ def run_point(profile, point, out=".", ranks=None, progress=True, launcher="mpir
     if engine == "lammps" and ranks > 1:
         argv = [launcher, "-np", str(ranks), *argv]
     log = run_dir / f"engine.{session}.log"
+    if os.environ.get("SLURM_JOB_ID"):      # the sweep's report names a run's SLURM jobs
+        with open(run_dir / "slurm_jobs.txt", "a") as fh:
+            fh.write(f"{session} {os.environ['SLURM_JOB_ID']} upto {strokes}\n")
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.monotonic()
     with open(log, "w") as fh:
-        proc = subprocess.Popen(argv, cwd=cwd, stdout=fh, stderr=subprocess.STDOUT)
+        proc = subprocess.Popen(argv, cwd=cwd, stdout=fh, stderr=subprocess.STDOUT,
+                                env=engine_env())
         _watch(proc, strokes_path, strokes, f"{point.dir}", progress)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -129,7 +146,30 @@ def run_point(profile, point, out=".", ranks=None, progress=True, launcher="mpir
     if done < strokes:
         raise SweepError(f"{point.dir}: {engine} finished with {done} of {strokes} strokes; "
                          f"see {log}")
+    if strokes < total:
+        return _link_done(run_dir, strokes)
     return write_result(profile, point, run_dir, strokes)
+
+
+def _link_done(run_dir, strokes):
+    """Leave the marker of a chain's link; a chain keeps only its latest marker."""
+    marker = run_dir / f"strokes{strokes}.done"
+    marker.write_text(f"the run holds {strokes} strokes\n")
+    for f in run_dir.glob("strokes*.done"):
+        if f != marker:
+            f.unlink()
+    return marker
+
+
+def _drop_stale_table(out, point):
+    """A table never outlives the results it was made from: a run that starts
+    (its result gone or not yet there) removes its case's table, so the sweep
+    gathers it again once the run is done (issue 19)."""
+    table = pathlib.Path(out) / "tables" / f"{point.case}.csv"
+    if table.exists():
+        table.unlink()
+        print(f"sandswim sweep: {table} removed: its run {point.dir} is running again",
+              file=sys.stderr, flush=True)
 
 
 def _watch(proc, strokes_path, total, label, progress):

@@ -1,31 +1,76 @@
 """The sweep on Snakemake: the command line of a sweep and the call that runs it.
+
+Locally Snakemake runs the jobs on the local cores; with ``cluster="slurm"``
+it submits them through its own SLURM executor (``snakemake --slurm``), each
+job asking for what :mod:`~sandswim.sweep.cluster` derives from the cost
+model.  Around Snakemake this module does only what Snakemake does not:
+
+* a lock left by a sweep that died is told from a running sweep
+  (:mod:`~sandswim.sweep.lock`), and removed with a word;
+* a table whose results are gone is removed before Snakemake plans, so it is
+  gathered again (Snakemake does not rerun a job whose output exists because
+  one of its inputs was deleted);
+* an interrupted sweep (Ctrl-C, SIGTERM) lets Snakemake cancel its SLURM jobs,
+  then cancels those it missed (every job carries the sweep's tag);
+* at the end, the runs that did not finish are named, with their SLURM job's
+  state and logs and how far they got;
+* a dry run leaves nothing behind.
 """
 
 import os
 import pathlib
+import shutil
+import signal
 import subprocess
 import sys
 
-from .profile import CLUSTERS, HERE, SNAKEFILE, load_profile, point_cost, points, source_dir
+from . import cluster as CL
+from . import lock
+from .profile import HERE, SNAKEFILE, SweepError, load_profile, point_cost, points
+from .results import _completed, _stroke_file
+
+CLUSTERS = ("slurm",)
+JOBS = 200                      # SLURM jobs queued at once
+STATUS_CHECKS_PER_SECOND = 1    # sacct calls a second (Snakemake asks per job)
 
 
 def default_out(profile):
-    return source_dir() / "results" / "sweep" / profile["name"]
+    """Every verb's default output folder: ``results/sweep/PROFILE`` in the current
+    folder (``--out`` names another)."""
+    return pathlib.Path("results") / "sweep" / profile["name"]
 
 
 def snakemake_command(profile, out, case=None, engines=None, cores=None, cluster=None,
-                      dry_run=False, extra=()):
-    """The snakemake command line of a sweep (argv list)."""
-    config = [f"profile={profile['path']}", f"python={sys.executable}"]
+                      dry_run=False, extra=(), slurm=None):
+    """The snakemake command line of a sweep (argv list).
+
+    ``slurm``: a dict of the SLURM options (``partition``, ``account``,
+    ``max_runtime`` in minutes, ``node_cores``, ``threads_per_rank``, ``jobs``).
+    """
+    slurm = dict(slurm or {})
+    config = [f"profile={os.path.abspath(profile['path'])}", f"python={sys.executable}",
+              f"tag={CL.tag(out)}"]
     if case:
         config.append(f"case={case}")
     if engines:
         config.append(f"engines={','.join(engines)}")
+    for key in ("max_runtime", "node_cores", "threads_per_rank"):
+        if slurm.get(key):
+            config.append(f"{key}={slurm[key]}")
     argv = ["snakemake", "--snakefile", str(SNAKEFILE), "--directory", str(out),
             "--config", *config, "--rerun-incomplete"]
     if cluster:
-        path = CLUSTERS.get(cluster, pathlib.Path(cluster))
-        argv += ["--profile", str(path)]
+        if cluster not in CLUSTERS:
+            raise SweepError(f"--cluster {cluster!r} is not a cluster this sweep knows: "
+                             f"{', '.join(CLUSTERS)} (another Snakemake profile: pass "
+                             "'-- --profile PATH' after the options)")
+        argv += ["--slurm", "--jobs", str(slurm.get("jobs") or JOBS), "--keep-going",
+                 "--latency-wait", "60",
+                 "--max-status-checks-per-second", str(STATUS_CHECKS_PER_SECOND)]
+        defaults = [f"slurm_{key}={slurm[key]}" for key in ("partition", "account")
+                    if slurm.get(key)]
+        if defaults:
+            argv += ["--default-resources", *defaults]
     else:
         argv += ["--cores", str(cores or os.cpu_count() or 1)]
     if dry_run:
@@ -42,8 +87,79 @@ def cheapest_first(profile, case=None, engines=None, out="."):
     return sorted(todo, key=lambda p: (cost[p] is None, cost[p] or 0.0, p.seed))
 
 
+def stale_tables(profile, out, case=None, engines=None):
+    """{table: [missing results]} for the tables whose runs lack a result."""
+    stale = {}
+    for c in sorted({p.case for p in points(profile, case, engines)}):
+        table = pathlib.Path(out) / "tables" / f"{c}.csv"
+        if table.exists():
+            missing = [p.result for p in points(profile, c, engines)
+                       if not (pathlib.Path(out) / p.result).exists()]
+            if missing:
+                stale[table] = missing
+    return stale
+
+
+def unfinished(profile, out, case=None, engines=None):
+    """Lines naming each run without a result that has started: its progress, its
+    last SLURM job's state and its logs."""
+    out = pathlib.Path(out)
+    lines = []
+    for p in points(profile, case, engines):
+        run_dir = out / p.dir
+        if (out / p.result).exists() or not run_dir.exists():
+            continue
+        engine = p.engine.partition("_")[0]
+        done = _completed(_stroke_file(run_dir, engine)) \
+            if _stroke_file(run_dir, engine).exists() else 0
+        logs = sorted(run_dir.glob("engine.*.log"))
+        text = f"  {p.dir}: {done} of {profile['strokes']} strokes"
+        jobs = run_dir / "slurm_jobs.txt"
+        if jobs.exists():
+            last = jobs.read_text().split()
+            job_id = last[-3] if len(last) >= 3 else None
+            state = CL.job_state(job_id) if job_id else None
+            if state:
+                text += (f"; SLURM job {job_id} {state['state']} (ran {state['elapsed']} of "
+                         f"{state['limit']})")
+            for log in sorted((out / ".snakemake" / "slurm_logs").glob(f"*/{job_id}.log")):
+                text += f"; its SLURM log {log}"
+        if logs:
+            text += f"; the engine's log {logs[-1]}"
+        lines.append(text)
+    return lines
+
+
+def _run(argv, env, out, tag, say):
+    """Run Snakemake; on Ctrl-C or SIGTERM let it cancel its jobs, then cancel the
+    sweep's jobs it left (by tag).  Returns its exit status."""
+    proc = subprocess.Popen(argv, env=env)
+    lock.write_record(out, proc.pid, tag)
+    old = signal.signal(signal.SIGTERM, lambda *_: proc.send_signal(signal.SIGINT))
+    interrupted = False
+    try:
+        while True:
+            try:
+                rc = proc.wait()
+                break
+            except KeyboardInterrupt:         # Snakemake has the SIGINT too: it cancels
+                interrupted = True
+                say("sandswim sweep: interrupted: Snakemake cancels the jobs it submitted "
+                    "(Ctrl-C again only repeats the request)")
+    finally:
+        signal.signal(signal.SIGTERM, old)
+        lock.clear_record(out)
+    if interrupted or rc < 0:
+        left = CL.own_jobs(tag)
+        if left:
+            say(f"sandswim sweep: cancelling the sweep's {len(left)} SLURM jobs still queued "
+                f"or running: {' '.join(sorted(left))}")
+            CL.cancel(sorted(left))
+    return rc
+
+
 def sweep(profile="quick", case=None, engines=None, out=None, cores=None, cluster=None,
-          dry_run=False, extra=(), in_cost_order=False):
+          dry_run=False, extra=(), in_cost_order=False, slurm=None):
     """Run a sweep with Snakemake; returns snakemake's exit status.
 
     ``in_cost_order``: ask Snakemake for the runs one by one, cheapest first
@@ -51,31 +167,86 @@ def sweep(profile="quick", case=None, engines=None, out=None, cores=None, cluste
     sweep stopped after a while leaves the most results; a failed run is
     reported and the next one goes on.
 
-    Example (the plan only; runs nothing):
+    ``cluster="slurm"``: submit the jobs to SLURM (``slurm``: the options of
+    :func:`snakemake_command`; without ``max_runtime`` the partition's time
+    limit caps a job, without ``node_cores`` its CPUs per node set the nodes).
+
+    Example (the plan only; runs nothing, creates nothing):
         ``sandswim.sweep.sweep("quick", case="bulk", dry_run=True)``
     """
+    def say(text):
+        print(text, file=sys.stderr, flush=True)
+
     profile = load_profile(profile) if isinstance(profile, (str, os.PathLike)) else profile
     points(profile, case, engines)                      # check case and engines first
+    if in_cost_order and cluster:
+        raise SweepError("--cheapest-first orders the runs on local cores; on a cluster "
+                         "every job is queued at once (leave out one of the two)")
     out = pathlib.Path(out) if out else default_out(profile)
-    out.mkdir(parents=True, exist_ok=True)
+    slurm = dict(slurm or {})
+    if cluster == "slurm":
+        cores_per_node, limit = CL.partition_info(slurm.get("partition"))
+        if not slurm.get("node_cores"):
+            slurm["node_cores"] = cores_per_node
+        if not slurm.get("max_runtime"):
+            slurm["max_runtime"] = limit
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(
         [str(HERE.parents[1])] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
-    failed = []
-    if in_cost_order and not dry_run:
-        for p in cheapest_first(profile, case, engines, out):
-            cost = point_cost(profile, p)
-            print(f"sandswim sweep: {p.result} (about {cost:.0f} CPU s)" if cost is not None
-                  else f"sandswim sweep: {p.result}", flush=True)
-            argv = snakemake_command(profile, out, case, engines, cores, cluster, False,
-                                     [*extra, p.result])
-            if subprocess.run(argv, env=env).returncode != 0:
-                failed.append(p.result)
-                print(f"sandswim sweep: {p.result} failed (its log is in its run folder); "
-                      "going on with the next", file=sys.stderr, flush=True)
-    argv = snakemake_command(profile, out, case, engines, cores, cluster, dry_run, extra)
-    rc = subprocess.run(argv, env=env).returncode
-    if failed:
-        print(f"sandswim sweep: {len(failed)} runs failed: {' '.join(failed)}", file=sys.stderr)
+    env.setdefault("USER", CL._user())       # Snakemake's SLURM executor reads $USER
+    if slurm.get("threads_per_rank"):
+        env["SANDSWIM_THREADS_PER_RANK"] = str(slurm["threads_per_rank"])
+    tag = CL.tag(out)
+
+    made = [p for p in (*reversed(out.absolute().parents), out.absolute(),
+                        out.absolute() / ".snakemake") if not p.exists()]
+    out.mkdir(parents=True, exist_ok=True)
+    forced = []
+    try:
+        stale = lock.check(out, say)
+        if stale is not None and not dry_run:
+            left = CL.own_jobs(stale.get("tag") or tag)
+            if left:
+                say(f"sandswim sweep: the dead sweep's {len(left)} SLURM jobs still queued or "
+                    f"running are cancelled ({' '.join(sorted(left))}); their runs resume "
+                    "from their last restart")
+                CL.cancel(sorted(left))
+            subprocess.run(snakemake_command(profile, out, case, engines, cores, cluster,
+                                             False, ["--unlock"], slurm),
+                           env=env, capture_output=True)
+        for table, missing in stale_tables(profile, out, case, engines).items():
+            say(f"sandswim sweep: {table} is older than its results: {len(missing)} of its "
+                f"runs have no result ({missing[0]}{', ...' if len(missing) > 1 else ''}); "
+                + ("the sweep would gather it again" if dry_run else
+                   "removed, the sweep gathers it again"))
+            if dry_run:
+                forced.append(str(table.relative_to(out)))
+            else:
+                table.unlink()
+        dry = ["--forcerun", *forced] if forced else []
+        failed = []
+        if in_cost_order and not dry_run:
+            for p in cheapest_first(profile, case, engines, out):
+                cost = point_cost(profile, p)
+                print(f"sandswim sweep: {p.result} (about {cost:.0f} CPU s)"
+                      if cost is not None else f"sandswim sweep: {p.result}", flush=True)
+                argv = snakemake_command(profile, out, case, engines, cores, cluster, False,
+                                         [*extra, p.result], slurm)
+                if _run(argv, env, out, tag, say) != 0:
+                    failed.append(p.result)
+                    say(f"sandswim sweep: {p.result} failed (its log is in its run folder); "
+                        "going on with the next")
+        argv = snakemake_command(profile, out, case, engines, cores, cluster, dry_run,
+                                 [*extra, *dry], slurm)
+        rc = _run(argv, env, out, tag, say) if not dry_run else \
+            subprocess.run(argv, env=env).returncode
+    finally:
+        if dry_run and made:
+            shutil.rmtree(made[0], ignore_errors=True)
+    if not dry_run and (rc != 0 or failed):
+        lines = unfinished(profile, out, case, engines)
+        if lines:
+            say(f"sandswim sweep: {len(lines)} runs did not finish (sweep again to resume "
+                "each from its last restart):\n" + "\n".join(lines))
         return rc or 1
     return rc
