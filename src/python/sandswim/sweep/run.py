@@ -137,8 +137,14 @@ def run_point(profile, point, out=".", ranks=None, progress=True, launcher="mpir
         _watch(proc, strokes_path, strokes, f"{point.dir}", progress)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    wall = time.monotonic() - start
+    if os.environ.get("SLURM_JOB_ID") and engine == "lammps" and ranks > 1:
+        # under SLURM, mpirun has SLURM start the ranks: they are not this process's
+        # children and their CPU time is not in RUSAGE_CHILDREN; count the
+        # core-seconds the run held (its wall time times its ranks)
+        cpu = max(cpu, wall * ranks)
     with open(run_dir / "cpu_seconds.txt", "a") as fh:
-        fh.write(f"{session} {cpu!r} {time.monotonic() - start!r} rc {proc.returncode}\n")
+        fh.write(f"{session} {cpu!r} {wall!r} rc {proc.returncode}\n")
     if proc.returncode != 0:
         raise SweepError(f"{point.dir}: {engine} stopped with exit {proc.returncode}; "
                          f"see {log}")

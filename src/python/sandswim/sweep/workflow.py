@@ -246,7 +246,8 @@ def sweep(profile="quick", case=None, engines=None, out=None, cores=None, cluste
     if not dry_run and (rc != 0 or failed):
         lines = unfinished(profile, out, case, engines)
         if lines:
-            say(f"sandswim sweep: {len(lines)} runs did not finish (sweep again to resume "
-                "each from its last restart):\n" + "\n".join(lines))
+            say(f"sandswim sweep: {len(lines)} run{'s' if len(lines) > 1 else ''} did not "
+                "finish (sweep again to resume each from its last restart):\n"
+                + "\n".join(lines))
         return rc or 1
     return rc
