@@ -68,8 +68,18 @@ if(TARGET sandswim_edmd_scalar)
 endif()
 
 # one ctest entry runs the whole pytest suite against this build
+# (but the SLURM test, an entry of its own: `ctest -L slurm`)
 add_test(NAME pytest
          COMMAND ${SANDSWIM_PYTHON} -m pytest -q -ra ${CMAKE_CURRENT_SOURCE_DIR}/python
+                 --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep_slurm.py
          WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(pytest PROPERTIES LABELS python TIMEOUT 3000
+  ENVIRONMENT "PYTHONPATH=${SANDSWIM_PYTHON_DIR};SANDSWIM_BUILD=${CMAKE_BINARY_DIR};SANDSWIM_SOURCE=${PROJECT_SOURCE_DIR}")
+# the sweep on a real one-node SLURM that the test starts and stops (munge,
+# slurmctld, slurmd in a temporary folder; tools/install-deps.sh installs them);
+# about 5 minutes on two busy cores
+add_test(NAME pytest_slurm
+         COMMAND ${SANDSWIM_PYTHON} -m pytest -q -ra ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep_slurm.py
+         WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(pytest_slurm PROPERTIES LABELS "python;slurm" TIMEOUT 1200
   ENVIRONMENT "PYTHONPATH=${SANDSWIM_PYTHON_DIR};SANDSWIM_BUILD=${CMAKE_BINARY_DIR};SANDSWIM_SOURCE=${PROJECT_SOURCE_DIR}")

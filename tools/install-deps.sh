@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Install every Debian 12 package sandswim needs to build, test and run.
 # Usage: sudo tools/install-deps.sh        (root on CI and on the dev machines)
+# munge, slurmctld, slurmd and slurm-client are for the sweep's SLURM test
+# (tests/python/test_sweep_slurm.py), which starts its own one-node cluster
+# in a temporary folder; the packages' own services need /etc/slurm/slurm.conf
+# and stay off without it.
 set -euo pipefail
 
 PACKAGES=(
@@ -10,6 +14,7 @@ PACKAGES=(
   libfftw3-dev
   python3 python3-dev python3-numpy python3-matplotlib python3-pytest python3-tqdm
   snakemake
+  munge slurmctld slurmd slurm-client
   libgtest-dev googletest pybind11-dev
 )
 
