@@ -30,12 +30,13 @@ RECORD = pathlib.Path(".snakemake") / "sandswim-sweep.json"
 
 
 def _start_time(pid):
-    """A process's start (clock ticks since boot), to tell it from a reused id."""
+    """A live process's start (clock ticks since boot), to tell it from a reused id;
+    None for a process that is gone or a zombie (killed, not yet reaped)."""
     try:
-        text = pathlib.Path(f"/proc/{pid}/stat").read_text()
+        fields = pathlib.Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()
     except OSError:
         return None
-    return int(text.rpartition(")")[2].split()[19])
+    return None if fields[0] in ("Z", "X") else int(fields[19])
 
 
 def alive(pid, start):
@@ -63,6 +64,8 @@ def processes_in(folder, exclude=()):
     found = []
     for entry in pathlib.Path("/proc").iterdir():
         if not entry.name.isdigit() or int(entry.name) in exclude:
+            continue
+        if _start_time(int(entry.name)) is None:
             continue
         try:
             cwd = os.readlink(entry / "cwd")
