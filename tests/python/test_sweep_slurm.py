@@ -11,7 +11,7 @@ executor) and stops the daemons at the end.  Its claims:
    ``cpu_seconds`` (the runs resume from their restarts: the stroke file's
    resume rule, ``src/model/stroke_file.h``, and the engines' deterministic
    restarts).  The LAMMPS jobs ask for 2 tasks of one CPU, the cap's time
-   and a name that says which run they are.
+   and a name that says which run they are; each rank runs one thread.
 2. A job that runs past its time limit (``--set-resources run:runtime=1``,
    one minute, for a run of about 100 CPU seconds) is reported as TIMEOUT
    with the run's folder and its logs, the sweep goes on with the other run,
@@ -124,9 +124,15 @@ def test_slurm_sweep_equals_the_local_run(cluster, tmp_path):
     job = scontrol_job(cluster, first)
     assert "NumTasks=2" in job and "CPUs/Task=1" in job and "TimeLimit=00:10:00" in job, job
     assert "JobName=sandswim.bulk.lammps_medium.D6.F2.s1.to1" in job, job
-    # a second sweep submits nothing
+    # each rank runs one thread (Snakemake sets OMP_NUM_THREADS to a job's threads)
+    logs = sorted((remote / lammps.dir).glob("log.*.lammps"))
+    assert logs and all("2 MPI tasks x 1 OpenMP threads" in f.read_text() for f in logs)
+    # a second sweep submits nothing; nor does a local one (the chain's marker stays
+    # the run's input, so Snakemake sees no change)
     proc, text = run_sweep(["--profile", str(prof), "--out", str(remote), "--cluster", "slurm"],
                            env)
+    assert proc.returncode == 0 and "Nothing to be done" in text, text[-3000:]
+    proc, text = run_sweep(["--profile", str(prof), "--out", str(remote), "--dry-run"], env)
     assert proc.returncode == 0 and "Nothing to be done" in text, text[-3000:]
 
 
