@@ -11,8 +11,10 @@ Claims, each a case that went wrong before:
    sweep removes the table and gathers it again (not "Nothing to be done"),
    a dry run plans that and changes nothing, and a run that starts removes
    its case's table.
-3. A dry run creates nothing; ``--profile tiny.json`` in the current folder
-   works inside Snakemake; ``sweep --help`` shows every verb.
+3. A bed being made shows its progress (its log's latest line).
+4. A dry run creates nothing; ``--profile tiny.json`` in the current folder
+   works inside Snakemake; ``sweep --help`` shows every verb; the claims'
+   "Regenerate" line names its ``--out``.
 
 The runs are EDMD runs of the committed bulk bed (D+ = 6) at F = 2 (a stroke
 is about a second of CPU).
@@ -161,9 +163,32 @@ def test_dry_run_relative_profile_and_help(tmp_path):
     for option in ("--cluster", "--partition", "--account", "--max-runtime", "--upto",
                    "--page", "--allow-missing"):
         assert option in text, option
+    # the claims' "Regenerate" line names the folder it read
+    folder = SOURCE / "results/sweep/quick"
+    proc, text = cli(["claims", "--profile", "quick", "--out", str(folder)])
+    assert proc.returncode == 0, text[-3000:]
+    assert f"Regenerate: `python3 -m sandswim sweep claims --profile quick --out {folder}`" \
+        in text
     # the cluster's options without a cluster, a bad time: refused with the option named
     proc, text = cli(["--profile", prof.name, "--partition", "x", "--dry-run"], cwd=tmp_path)
     assert proc.returncode == 2 and "add --cluster slurm" in text
     proc, text = cli(["--profile", prof.name, "--cluster", "slurm", "--max-runtime", "1h",
                       "--dry-run"], cwd=tmp_path)
     assert proc.returncode == 2 and "--max-runtime '1h' is not a SLURM time" in text
+
+
+def test_a_bed_being_made_shows_its_progress(tmp_path):
+    import threading
+    beds = tmp_path / "beds"
+    beds.mkdir()
+    (beds / "bulk_D6_seed1.log").write_text("bulk_D6_seed1.data: settling: t 5, CPU 1.0 s\n")
+    (beds / "bulk_D4_seed1.log").write_text("done\n")
+    (beds / "bulk_D4_seed1.data").write_text("")          # made: not shown
+    said, stop = [], threading.Event()
+    watcher = threading.Thread(target=sweep.workflow.bed_progress,
+                               args=(tmp_path, stop, said.append, 0.05))
+    watcher.start()
+    time.sleep(0.3)
+    stop.set()
+    watcher.join()
+    assert said == ["sandswim sweep: bed bulk_D6_seed1.data: settling: t 5, CPU 1.0 s"]

@@ -16,6 +16,8 @@ executor) and stops the daemons at the end.  Its claims:
    one minute, for a run of about 100 CPU seconds) is reported as TIMEOUT
    with the run's folder and its logs, the sweep goes on with the other run,
    and the next sweep resumes it from its last restart: every stroke once.
+   Before that, Ctrl-C on a sweep cancels its SLURM jobs (none is left queued
+   or running).
 
 If SLURM cannot start here, the test says why; it fails (not skips) where
 SLURM is installed or in CI (``CI`` or ``SANDSWIM_REQUIRE_SLURM`` set:
@@ -26,8 +28,10 @@ busy cores.
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -146,6 +150,30 @@ def test_slurm_timeout_is_reported_and_resumed(cluster, tmp_path):
     env = cluster.env(env_with_python())
     profile = sweep.load_profile(prof)
     fast, slow = sorted(sweep.points(profile), key=lambda p: -p.frequency)
+    # Ctrl-C (SIGINT to the sweep's process group, as a terminal sends it)
+    # cancels the sweep's SLURM jobs
+    child = subprocess.Popen([sys.executable, "-m", "sandswim", "sweep", "--profile", str(prof),
+                              "--out", str(out), "--cluster", "slurm"], env=env,
+                             start_new_session=True, stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True)
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline and not any(
+                state == "RUNNING" and name.startswith("sandswim.bulk")
+                for _, state, name in cluster.jobs()):
+            time.sleep(0.5)
+        assert cluster.jobs(), "no job ran"
+        os.killpg(child.pid, signal.SIGINT)
+        text = child.communicate(timeout=180)[0]
+    finally:
+        if child.poll() is None:
+            os.killpg(child.pid, signal.SIGKILL)
+    assert child.returncode != 0 and "interrupted" in text, text[-3000:]
+    deadline = time.time() + 30
+    while cluster.jobs() and time.time() < deadline:
+        time.sleep(0.5)
+    assert cluster.jobs() == [], cluster.jobs()
+    # a job past its time limit
     proc, text = run_sweep(["--profile", str(prof), "--out", str(out), "--cluster", "slurm",
                             "--", "--set-resources", "run:runtime=1"], env)
     assert proc.returncode != 0, text[-5000:]

@@ -141,9 +141,8 @@ def main(argv=None):
             from . import claims, default_out
             import pathlib
             folder = pathlib.Path(a.out) if a.out else default_out(profile)
-            command = f"python3 -m sandswim sweep claims --profile {a.profile}"
-            if a.out:
-                command += f" --out {a.out}"
+            # the line names the folder it read, so it regenerates the same table
+            command = f"python3 -m sandswim sweep claims --profile {a.profile} --out {folder}"
             text = claims.markdown(*claims.measure(profile, folder), command)
             if a.page:
                 claims.write_page(a.page, profile["name"], text)

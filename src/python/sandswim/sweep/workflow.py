@@ -14,6 +14,8 @@ model.  Around Snakemake this module does only what Snakemake does not:
   then cancels those it missed (every job carries the sweep's tag);
 * at the end, the runs that did not finish are named, with their SLURM job's
   state and logs and how far they got;
+* a bed being made shows its progress: its log's latest line, every half
+  minute (the bed rule writes its output to ``beds/NAME.log``);
 * a dry run leaves nothing behind.
 """
 
@@ -23,6 +25,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import threading
 
 from . import cluster as CL
 from . import lock
@@ -130,11 +133,35 @@ def unfinished(profile, out, case=None, engines=None):
     return lines
 
 
+BED_PROGRESS_SECONDS = 30
+
+
+def bed_progress(out, stop, say, every=BED_PROGRESS_SECONDS):
+    """Until ``stop`` is set: every ``every`` seconds, the latest line of each bed
+    log whose bed is not made yet, when it changed."""
+    shown = {}
+    while not stop.wait(every):
+        for log in sorted((pathlib.Path(out) / "beds").glob("*.log")):
+            if log.with_suffix(".data").exists():
+                continue
+            try:
+                lines = [ln for ln in log.read_text(errors="replace").splitlines() if ln.strip()]
+            except OSError:
+                continue
+            if lines and shown.get(log) != lines[-1]:
+                shown[log] = lines[-1]
+                name = log.with_suffix(".data").name
+                line = lines[-1].removeprefix(f"{name}: ")
+                say(f"sandswim sweep: bed {name}: {line[:200]}")
+
+
 def _run(argv, env, out, tag, say):
     """Run Snakemake; on Ctrl-C or SIGTERM let it cancel its jobs, then cancel the
     sweep's jobs it left (by tag).  Returns its exit status."""
     proc = subprocess.Popen(argv, env=env)
     lock.write_record(out, proc.pid, tag)
+    stop = threading.Event()
+    threading.Thread(target=bed_progress, args=(out, stop, say), daemon=True).start()
     old = signal.signal(signal.SIGTERM, lambda *_: proc.send_signal(signal.SIGINT))
     interrupted = False
     try:
@@ -147,6 +174,7 @@ def _run(argv, env, out, tag, say):
                 say("sandswim sweep: interrupted: Snakemake cancels the jobs it submitted "
                     "(Ctrl-C again only repeats the request)")
     finally:
+        stop.set()
         signal.signal(signal.SIGTERM, old)
         lock.clear_record(out)
     if interrupted or rc < 0:
