@@ -231,7 +231,13 @@ def sweep(profile="quick", case=None, engines=None, out=None, cores=None, cluste
     out.mkdir(parents=True, exist_ok=True)
     forced = []
     try:
-        stale = lock.check(out, say)
+        try:
+            stale = lock.check(out, say)
+        except SweepError as e:             # a dry run only reads: it may look at a busy folder
+            if not dry_run:
+                raise
+            say(f"sandswim sweep: (dry run) {e}")
+            stale = None
         if stale is not None and not dry_run:
             left = CL.own_jobs(stale.get("tag") or tag)
             if left:
