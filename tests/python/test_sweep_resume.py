@@ -86,6 +86,9 @@ def test_a_killed_sweep_resumes_and_a_running_one_is_not_disturbed(tmp_path):
     try:
         wait_for(lambda: strokes.exists() and sweep._completed(strokes) >= 1
                  and (out / point.dir / "restart.edmd").exists(), "the first stroke")
+        # freeze the sweep, its Snakemake, the run and the engine where they are: the run
+        # must not finish while the test looks (a loaded machine's CLI calls take seconds)
+        os.killpg(first.pid, signal.SIGSTOP)
         # a second sweep in the same folder is refused while the first runs
         proc, text = cli(["--profile", str(prof), "--out", str(out), "--cores", "1"])
         assert proc.returncode == 2 and "that is still running (pid" in text, text[-2000:]

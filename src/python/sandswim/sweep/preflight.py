@@ -16,10 +16,17 @@ from .profile import COST_LIMIT_CORE_HOURS, SweepError, estimate_cost
 from .results import refused_results, set_aside
 
 
-def check_out(out):
+def check_out(out, create=True):
     """The output folder exists (made if need be) and can be written, or a
-    :class:`SweepError` naming it."""
+    :class:`SweepError` naming it.  ``create`` False (a dry run, which creates
+    nothing): a missing folder is checked by its nearest existing parent."""
     out = pathlib.Path(out)
+    if not create and not out.exists():
+        parent = next((p for p in out.absolute().parents if p.exists()), None)
+        if parent is None or not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+            raise SweepError(f"--out {out}: cannot make the results folder (its parent "
+                             f"{parent} cannot be written)")
+        return out
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
@@ -100,8 +107,8 @@ def before_sweep(profile, case=None, engines=None, out=None, dry_run=False, yes=
     """The run verb's checks, in order: the results folder, the results in it,
     the cost.  Returns the output folder."""
     from .workflow import default_out
-    out = check_out(pathlib.Path(out) if out else default_out(profile))   # Snakemake writes
-    set_aside_refused(profile, out, case, engines, dry_run)              # there even in a dry run
+    out = check_out(pathlib.Path(out) if out else default_out(profile), create=not dry_run)
+    set_aside_refused(profile, out, case, engines, dry_run)
     confirm_cost(profile, case, engines, out, yes, dry_run)
     return out
 
