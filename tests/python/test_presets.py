@@ -76,3 +76,45 @@ def test_binary_collision_restitution(name):
     by_pair = [e[[i for i, c in enumerate(cases) if (c[0], c[1]) == p]] for p in PAIRS]
     means = [float(np.mean(x)) for x in by_pair]
     assert max(means) - min(means) < 0.002, means
+
+
+def test_presets_past_hard_are_named_by_their_stiffness():
+    """issue 21: kn1e7 and kn1e8 continue the series with only kn changed: the name is
+    the stiffness, the Tsuji input and the steps per contact are hard's, so along
+    soft ... kn1e8 the contact time falls as kn^-1/2 and nothing else moves."""
+    hard = presets.read_preset(presets.preset_path("hard"))
+    for name in ("kn1e7", "kn1e8"):
+        assert name in presets.ORDER
+        v = presets.read_preset(presets.preset_path(name))
+        assert v["preset"] == name and v["kn_grain"] == float(name[2:])
+        assert v["tsuji_grain"] == hard["tsuji_grain"]
+        assert v["tc_grain"] == pytest.approx(
+            hard["tc_grain"] * math.sqrt(hard["kn_grain"] / v["kn_grain"]), rel=1e-12)
+        # dt_preset is t_c/150 rounded down to two digits: 150 to 153 steps per contact
+        assert 150.0 <= v["tc_grain"] / v["dt_preset"] < 154.0
+
+
+@pytest.mark.parametrize("name", presets.ORDER)
+def test_preset_file_loads_in_lammps(name):
+    """The include file is what LAMMPS reads (not only what read_preset parses): LAMMPS
+    includes it, takes its pair_coeff line with the decks' pair style and its timestep,
+    and its variables are the file's numbers exactly."""
+    from sandswim import lammps_deck as L
+    values = presets.read_preset(presets.preset_path(name))
+    lmp = sandswim.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    try:
+        lmp.commands_string(L.deck(
+            L.header(boundary="p p p", comm_vel=True),
+            L.command("region", "box block 0 4 0 4 -0.5 0.5"), "create_box 1 box",
+            "create_atoms 1 single 1.0 2.0 0 units box",
+            "create_atoms 1 single 2.05 2.0 0 units box",
+            "set type 1 diameter 1.0 density/disc 1.0",
+            L.command("include", presets.preset_path(name)),
+            L.contact_law("${kn_grain}", "${tsuji_grain}"), L.neighbor(skin=0.3),
+            L.integrator(), "timestep ${dt_preset}", "run 10"))
+        for key in ("kn_grain", "tsuji_grain", "kn_swimmer", "kn_wall", "tc_grain",
+                    "dt_preset"):
+            assert lmp.extract_variable(key) == values[key], key
+        assert lmp.extract_global("dt") == values["dt_preset"]
+    finally:
+        lmp.close()

@@ -148,7 +148,8 @@ def write_scene(tmp_path, text):
     ("gravity 1\nbogus 3\n", "x.scene:2: unknown key 'bogus'"),
     ("gravity 1\n\ntc -1\n", "x.scene:3: key 'tc' must not be negative, got -1"),
     ("restitution_grain 1.5\n", "x.scene:1: key 'restitution_grain'"),
-    ("preset rubber\n", "x.scene:1: key 'preset' is soft, medium, stiff or hard, got 'rubber'"),
+    ("preset rubber\n", "x.scene:1: key 'preset' is one of soft, medium, stiff, hard, kn1e7, "
+                          "kn1e8, got 'rubber'"),
     ("timestep -1e-4\n", "x.scene:1: key 'timestep' must be 0 (the preset's) or positive, "
                          "got '-1e-4'"),
     ("frames 0\n", "x.scene:1: key 'frames' must be at least 1, got '0'"),

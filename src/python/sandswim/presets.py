@@ -1,4 +1,4 @@
-"""Contact presets: stock ``pair_style granular`` parameters for the bed, soft to hard.
+"""Contact presets: stock ``pair_style granular`` parameters for the bed, soft to kn1e8.
 
 Each preset is a LAMMPS include file ``potentials/<name>.lmp`` that defines the
 variables the decks use::
@@ -43,9 +43,13 @@ from . import _model
 from .paths import potentials_dir, source_dir  # noqa: F401 (presets.source_dir: kept)
 
 # name -> grain-grain normal stiffness kn (force per overlap, LJ units with
-# grain diameter 1, area density 1, g = 1): three decades
-STIFFNESS = {"soft": 1.0e3, "medium": 1.0e4, "stiff": 1.0e5, "hard": 1.0e6}
-ORDER = ("soft", "medium", "stiff", "hard")
+# grain diameter 1, area density 1, g = 1): five decades.  Past hard a preset
+# is named by its stiffness (issue 21: is the DEM's kn -> infinity EDMD's
+# t_c -> 0?); kn1e7 and kn1e8 keep the same law and the same steps per
+# contact, so along the series only kn changes.
+STIFFNESS = {"soft": 1.0e3, "medium": 1.0e4, "stiff": 1.0e5, "hard": 1.0e6,
+             "kn1e7": 1.0e7, "kn1e8": 1.0e8}
+ORDER = ("soft", "medium", "stiff", "hard", "kn1e7", "kn1e8")
 # timestep = contact time of the lightest pair / STEPS_PER_CONTACT.  At 30
 # steps per contact the measured restitution spreads over [0.695, 0.713]
 # with the contact's phase against the step grid (the dashpot acts on a

@@ -26,7 +26,7 @@ a scene key and is checked by the EDMD engine's own parser,
   ``lid_restitution``) or, with ``lid off``, a free surface;
 * ``gravity``, the restitutions and ``tc`` (the TC model is the EDMD's; the
   DEM's grain restitution is its preset's, 0.7);
-* DEM-only keys: ``preset`` soft|medium|stiff|hard (default medium: the
+* DEM-only keys: ``preset`` soft|medium|stiff|hard|kn1e7|kn1e8 (default medium: the
   ``potentials/`` include file), ``timestep`` (0, the default: the preset's
   dt_preset; either way rounded down so that a stroke is a whole number of
   steps), ``kn`` (swimmer-grain stiffness; default the preset's),
@@ -79,7 +79,7 @@ Example:
     >>> Scene(preset="rubber")
     Traceback (most recent call last):
       ...
-    sandswim.scene.SceneError: Scene(): key 'preset' is soft, medium, stiff or hard, got 'rubber'
+    sandswim.scene.SceneError: Scene(): key 'preset' is one of soft, medium, stiff, hard, kn1e7, kn1e8, got 'rubber'
 """
 
 from .model import (ALIASES, DEM_KEYS, FIX_SWIMMER_OPTIONAL, FROM_BED_INFO, PRESETS,

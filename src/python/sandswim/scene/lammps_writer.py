@@ -37,8 +37,8 @@ from .. import _model
 from .. import lammps_deck as L
 from ..beds import info_path
 from ..paths import relative_to, source_dir
-from .model import (DECK_DEFAULT_ONLY, FIX_SWIMMER_OPTIONAL, SceneError, _fmt, _number,
-                    _switch)
+from .model import (DECK_DEFAULT_ONLY, FIX_SWIMMER_OPTIONAL, PRESETS, SceneError, _fmt,
+                    _number, _switch)
 
 __all__ = ["Deck", "deck_checks", "lammps_deck"]
 
@@ -186,7 +186,7 @@ class Deck:
             lines.append(knob("bed_info", s.bed_info_file,
                               "its numbers (the bed tool's FILE.lmp)"))
         lines.append(knob("contacts", s.get("preset", "medium"),
-                          "contact preset: soft, medium, stiff, hard (potentials/)"))
+                          f"contact preset: {'|'.join(PRESETS)} (potentials/)"))
         lines.append(knob("pair", s.get("pair", L.PAIR_STYLE),
                           "granular/disk (the plugin's kernel); granular: stock, the reference"))
         if self.swimmer:

@@ -16,10 +16,9 @@ import pathlib
 
 from .. import _model
 from ..paths import relative_to, source_dir
+from ..presets import ORDER as PRESETS
 
 __all__ = ["SceneModel", "SceneError", "PRESETS", "FROM_BED_INFO", "FIX_SWIMMER_OPTIONAL"]
-
-PRESETS = ("soft", "medium", "stiff", "hard")
 
 # keys only this module knows (the EDMD engine never sees them)
 DEM_KEYS = ("preset", "timestep", "kn", "image", "paper_bed", "pair")
@@ -167,7 +166,7 @@ class SceneModel:
                              f"{DERIVED_EDMD[key]}; remove it")
         if key == "preset":
             if text not in PRESETS:
-                bad("is soft, medium, stiff or hard")
+                bad("is one of " + ", ".join(PRESETS))
         elif key in ("timestep",):
             try:
                 v = _number(text)
