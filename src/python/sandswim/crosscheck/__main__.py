@@ -1,6 +1,7 @@
 """``python -m sandswim.crosscheck RUNG --out results/crosscheck``.
 
-RUNG: binary, cooling, settled, drag, swimmer (and swimmer-run, one of its runs), costmap.
+RUNG: binary, cooling, settled, drag, swimmer (and swimmer-run, one of its runs), costmap,
+limits (issue 21: both engines' limits at one F).
 """
 
 import argparse
@@ -13,16 +14,18 @@ def main(argv=None):
     parser = argparse.ArgumentParser(
         prog="python -m sandswim.crosscheck",
         description="The DEM/EDMD cross-check ladder, rungs 1 (binary), 2 (cooling), 3 "
-        "(settled: a settled bed under the lid), 4 (drag) and 5 (swimmer), and the cost map (costmap). "
+        "(settled: a settled bed under the lid), 4 (drag) and 5 (swimmer), the cost map (costmap) "
+        "and the two limits (limits). "
         "Each run writes one file under OUT/runs (skipped when it exists, renamed into "
         "place when whole); the rung's table OUT/binary.csv, OUT/cooling.csv or "
         "OUT/settled.csv (and OUT/settled_profile.csv) is gathered from them.")
     parser.add_argument("rung", choices=["binary", "cooling", "settled", "drag", "swimmer",
-                                         "costmap", "swimmer-run"],
+                                         "costmap", "swimmer-run", "limits"],
                         help="drag: rung 4 (a disk pulled through the bed); swimmer: rung 5 "
                         "(the swimmer, DEM against EDMD); costmap: the accuracy-cost figures "
                         "from OUT/swimmer.csv and OUT/cost.csv; swimmer-run: one run of rung 5 "
-                        "(what the swimmer sweep starts)")
+                        "(what the swimmer sweep starts); limits: DEM kn -> infinity against EDMD t_c -> 0 "
+                        "at --frequency, from OUT/swimmer.csv and the run files of --runs")
     parser.add_argument("--out", default="results/crosscheck", help="results folder")
     parser.add_argument("--presets", nargs="+", default=None, choices=presets.ORDER,
                         help="binary: presets (default all); cooling: DEM presets "
@@ -41,7 +44,10 @@ def main(argv=None):
                         help="swimmer: runs at once, each its own process (default 2)")
     parser.add_argument("--setting",
                         help="swimmer-run: dem_PRESET[_dtK], edmd_tcX, edmd_tau_PRESET")
-    parser.add_argument("--frequency", type=float, help="swimmer-run: F")
+    parser.add_argument("--frequency", type=float, help="swimmer-run, limits: F")
+    parser.add_argument("--runs", nargs="+", default=(),
+                        help="limits: folders of rung-5 run files to collect into "
+                        "OUT/runs/limits (settings not in OUT/swimmer.csv)")
     parser.add_argument("--seed", type=int, help="swimmer-run: the bed's seed")
     parser.add_argument("--strokes", type=int, help="swimmer-run: strokes")
     parser.add_argument("--free", action="store_true", help="swimmer-run: the free surface")
@@ -54,6 +60,12 @@ def main(argv=None):
     if args.rung == "swimmer-run":
         from . import swimmer
         return swimmer.child_main(args)
+    if args.rung == "limits":
+        from . import limits
+        if args.frequency is None:
+            parser.error("limits needs --frequency")
+        print(limits.main(args.out, args.frequency, args.runs, args.figure))
+        return 0
     if args.rung == "swimmer":
         from . import swimmer
         profile = swimmer.PROFILES[args.profile]

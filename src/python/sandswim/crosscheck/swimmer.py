@@ -153,6 +153,7 @@ class Profile:
 
 
 DEM_ALL = ("dem_soft", "dem_medium", "dem_stiff", "dem_hard")
+DEM_STIFFER = ("dem_kn1e7", "dem_kn1e8")            # issue 21: past hard
 DEM_DT = ("dem_medium_dt2", "dem_medium_dt4", "dem_stiff_dt2", "dem_stiff_dt4")
 EDMD_TC = ("edmd_tc0.0001", "edmd_tc0.001", "edmd_tc0.01")
 EDMD_TC_FINE = ("edmd_tc0.01", "edmd_tc0.003", "edmd_tc0.001", "edmd_tc0.0003", "edmd_tc0.0001")
@@ -187,6 +188,10 @@ PROFILES = {
             (("edmd_tc0.0001", "dem_soft"), (0.05,), SEEDS, 6),
             # 8. F = 0.125: the timestep points (F = 0.5 showed dt does not matter)
             (DEM_DT, (0.125,), SEEDS, 6),
+            # 9. issue 21: stiffer than hard (kn = 1e7, 1e8 at t_c/150), F = 0.5 first, then
+            # 0.125 and 2: does the DEM's W reach EDMD's converged W as kn -> infinity?
+            (DEM_STIFFER, (0.5,), SEEDS, 6),
+            (DEM_STIFFER, (0.125, 2.0), SEEDS, 6),
         ),
     ),
     # the tests' (tests/python/test_crosscheck_swimmer.py): a 12 x 6 bed, D+ = 2, F = 2

@@ -1,0 +1,109 @@
+"""Issue 21's table of the two limits (sandswim.crosscheck.limits): DEM kn -> infinity
+against EDMD t_c -> 0 at one F.
+
+Each test states its claim.  No engine runs: the committed rung-5 table
+(results/crosscheck/swimmer.csv) and run files written here by hand, whose means
+are known, are the input (well under a second).
+"""
+
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+sandswim = pytest.importorskip("sandswim")
+from sandswim.crosscheck import limits, read_csv, swimmer, write_csv  # noqa: E402
+from sandswim.paths import source_dir  # noqa: E402
+
+COMMITTED = source_dir() / "results" / "crosscheck" / "swimmer.csv"
+
+
+def fake_run(folder, setting, seed, w, columns=32, frequency=0.5):
+    """A rung-5 run file of 6 strokes whose used strokes (2 to 6) have W = w + k and
+    WA_A = 1, WP_C = 2 (so W_drag = 3), dx = 0.5."""
+    info = swimmer.setting_info(setting)
+    rows = []
+    for k in range(6):
+        r = {c: 0.0 for c in swimmer.ROW_COLUMNS}
+        r.update(stroke=k + 1, W=(1e6 if k == 0 else w + k), WA_A=1.0, WP_C=2.0, dx=0.5,
+                 cpu=1.0, lid_height=10.9, events=math.nan, collisions=math.nan,
+                 tc_elastic=math.nan)
+        rows.append([r[c] for c in swimmer.ROW_COLUMNS])
+    meta = dict(setting=setting, engine=info["engine"], preset=info["preset"],
+                dt_factor=info["dt_factor"], frequency=frequency, seed=seed, lid="on",
+                dplus=4.0, columns=columns, layers=14, sim_time=48.0, dt=info["dt"])
+    path = pathlib.Path(folder) / (swimmer.run_name(setting, frequency, seed) + ".csv")
+    write_csv(path, swimmer.ROW_COLUMNS, rows,
+              [f"{k} {v!r}" if isinstance(v, float) else f"{k} {v}" for k, v in meta.items()])
+    return path
+
+
+@pytest.fixture()
+def out(tmp_path):
+    o = tmp_path / "out"
+    o.mkdir()
+    (o / "swimmer.csv").write_text(COMMITTED.read_text())
+    src = tmp_path / "elsewhere"
+    src.mkdir()
+    fake_run(src, "dem_kn1e7", 1, 9000.0)
+    fake_run(src, "dem_kn1e7", 2, 9100.0)
+    fake_run(src, "dem_hard_dt2", 1, 1.0)              # a timestep point: not a limit
+    fake_run(src, "dem_kn1e8", 1, 1.0, columns=12)     # another scene
+    fake_run(src, "dem_hard", 1, 1.0)                  # in swimmer.csv already
+    return o, src
+
+
+def test_collect_takes_only_new_limit_points_of_the_scene(out):
+    o, src = out
+    copied = limits.collect(o, [src], 0.5)
+    assert [p.name for p in copied] == ["dem_kn1e7_F0.5_s1.csv", "dem_kn1e7_F0.5_s2.csv"]
+    assert limits.collect(o, [src], 0.5) == []          # an existing copy is kept
+
+
+def test_table_rows_by_hand(out):
+    """The new setting's numbers are the hand means (strokes 2 to 6: w + 3 per seed), the
+    committed settings' are swimmer.csv's, W_drag = WA_A + WP_C with the error bars in
+    quadrature, and each relative error is against the smallest EDMD t_c."""
+    o, src = out
+    limits.collect(o, [src], 0.5)
+    path, rows = limits.table(o, 0.5)
+    by = {r["setting"]: r for r in rows}
+    new = by["dem_kn1e7"]
+    assert new["W"] == pytest.approx(0.5 * (9003.0 + 9103.0))
+    assert new["W_drag"] == pytest.approx(3.0) and new["source"] == "runs/limits"
+    committed = {r["setting"]: r for r in read_csv(COMMITTED)
+                 if r["frequency"] == 0.5 and r["lid"] == "on"}
+    hard = by["dem_hard"]
+    assert hard["W"] == committed["dem_hard"]["W"]
+    assert hard["W_drag"] == pytest.approx(committed["dem_hard"]["WA_A"] +
+                                           committed["dem_hard"]["WP_C"])
+    assert hard["W_drag_err"] == pytest.approx(math.hypot(committed["dem_hard"]["WA_A_err"],
+                                                          committed["dem_hard"]["WP_C_err"]))
+    assert "dem_hard_dt2" not in by and "dem_medium_dt2" not in by
+    ref = by["edmd_tc1e-05"]
+    assert hard["reference"] == "edmd_tc1e-05" and ref["W_rel"] == 0.0
+    assert hard["W_rel"] == pytest.approx(hard["W"] / ref["W"] - 1.0)
+    assert math.isnan(ref["W_rel_err"]) and hard["W_rel_err"] > 0.0
+    # DEM first, stiffest last; the written table has every row
+    dem = [r["timescale"] for r in rows if r["engine"] == "dem"]
+    assert dem == sorted(dem, reverse=True)
+    assert len(read_csv(path)) == len(rows)
+
+
+def test_the_default_profile_ends_with_the_stiffer_presets():
+    """A rerun of rung 5's sweep runs kn1e7 and kn1e8: F = 0.5 first, then 0.125 and 2."""
+    grid = swimmer.PROFILES["default"].grid
+    assert grid[-2][:2] == (("dem_kn1e7", "dem_kn1e8"), (0.5,))
+    assert grid[-1][:2] == (("dem_kn1e7", "dem_kn1e8"), (0.125, 2.0))
+    assert tuple(grid[-2][2]) == swimmer.SEEDS and grid[-2][3] == 6
+
+
+def test_figure(out, tmp_path):
+    pytest.importorskip("matplotlib")
+    o, src = out
+    limits.collect(o, [src], 0.5)
+    _, rows = limits.table(o, 0.5)
+    path = limits.plot(rows, tmp_path / "f.png", 0.5)
+    assert path.stat().st_size > 10000
+    assert np.isfinite([r["W_drag"] for r in rows]).all()
