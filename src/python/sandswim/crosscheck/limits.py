@@ -54,7 +54,8 @@ COLUMNS = (("setting", "engine", "preset", "kn", "dt", "timescale", "frequency",
            + tuple(c for o in OBSERVABLES for c in (o, o + "_err"))
            + ("reference",)
            + tuple(c for o in OBSERVABLES for c in (o + "_rel", o + "_rel_err"))
-           + ("lid_height", "cpu_per_time", "tc_elastic_fraction"))
+           + ("W_edmd_at_tau", "W_edmd_at_tau_err", "W_vs_edmd_at_tau",
+              "W_vs_edmd_at_tau_err", "lid_height", "cpu_per_time", "tc_elastic_fraction"))
 
 
 def runs_folder(out):
@@ -121,8 +122,29 @@ def _relative(v, sv, w, sw):
     return (v - w) / w, math.hypot(sv / w, v * sw / w ** 2)
 
 
+def edmd_at(table_rows, timescale, o="W"):
+    """EDMD's observable o at t_c = ``timescale``, interpolated linearly in log t_c between
+    the two EDMD points around it (the error bar interpolated the same way); NaNs outside
+    EDMD's range.  The pairing law's comparison for a DEM preset with no EDMD run at its
+    contact time.
+
+    Example:
+        >>> pts = [dict(engine="edmd", timescale=1e-4, W=2.0, W_err=0.2),
+        ...        dict(engine="edmd", timescale=1e-2, W=1.0, W_err=0.1)]
+        >>> edmd_at(pts, 1e-3)
+        (1.5, 0.15000000000000002)
+    """
+    pts = sorted((r["timescale"], r[o], r[o + "_err"]) for r in table_rows
+                 if r["engine"] == "edmd")
+    for (t0, v0, e0), (t1, v1, e1) in zip(pts, pts[1:]):
+        if t0 <= timescale <= t1:
+            f = math.log(timescale / t0) / math.log(t1 / t0) if t1 > t0 else 0.0
+            return v0 + f * (v1 - v0), e0 + f * (e1 - e0)
+    return math.nan, math.nan
+
+
 def _with_drag(row):
-    row = dict(row)
+    row = dict(row, strokes_used=int(row["strokes_used"]))
     row["W_drag"] = row["WA_A"] + row["WP_C"]
     row["W_drag_err"] = math.hypot(row["WA_A_err"], row["WP_C_err"])
     return row
@@ -145,6 +167,11 @@ def rows(out, frequency):
         for o in OBSERVABLES:
             r[o + "_rel"], r[o + "_rel_err"] = ((0.0, math.nan) if r is ref else _relative(
                 r[o], r[o + "_err"], ref[o], ref[o + "_err"]))
+    for r in table:
+        w, e = edmd_at(table, r["timescale"]) if r["engine"] == "dem" else (math.nan, math.nan)
+        r["W_edmd_at_tau"], r["W_edmd_at_tau_err"] = w, e
+        r["W_vs_edmd_at_tau"], r["W_vs_edmd_at_tau_err"] = (
+            _relative(r["W"], r["W_err"], w, e) if math.isfinite(w) else (math.nan, math.nan))
     table.sort(key=lambda r: (r["engine"] != "dem", -r["timescale"]))
     return table
 
@@ -163,6 +190,9 @@ def table(out, frequency):
         "W_drag = WA_A + WP_C (anterior in phase A + posterior in phase C), its _err the two "
         "in quadrature; _rel = (X - reference)/reference, reference the smallest EDMD t_c at "
         "this F, _rel_err both error bars in quadrature",
+        "W_edmd_at_tau (DEM rows): EDMD's W at t_c = the preset's contact time, interpolated "
+        "linearly in log t_c between the EDMD points around it (the pairing law); "
+        "W_vs_edmd_at_tau = W/W_edmd_at_tau - 1",
         "cpu_per_time: process CPU s per simulated time unit as each run measured it (the "
         "default sweep's swimmer.csv rows ran stock pair granular; runs since the frictionless "
         "kernel the decks' granular/disk and lean fixes, 3-3.6x cheaper: "
@@ -222,9 +252,14 @@ def markdown(rs):
         if math.isnan(r[o + "_rel_err"]):
             return "ref"
         return f"{100 * r[o + '_rel']:+.1f} ± {100 * r[o + '_rel_err']:.1f} %"
+    def paired(r):
+        if not math.isfinite(r["W_vs_edmd_at_tau"]):
+            return "–"
+        return (f"{100 * r['W_vs_edmd_at_tau']:+.1f} ± "
+                f"{100 * r['W_vs_edmd_at_tau_err']:.1f} %")
     lines = ["| setting | kn | time scale | W | W vs ref | W_drag | W_drag vs ref | WA_A | WP_C "
-             "| dx | dx vs ref | CPU s / time unit |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| dx | dx vs ref | W vs EDMD at t_c = τ | CPU s / time unit |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rs:
         name = (f"DEM {r['preset']}" if r["engine"] == "dem" else
                 f"EDMD t_c = {r['timescale']:.3g}")
@@ -232,7 +267,7 @@ def markdown(rs):
         lines.append(f"| {name} | {kn} | {r['timescale']:.3g} | {pm(r, 'W')} | {pct(r, 'W')} "
                      f"| {pm(r, 'W_drag')} | {pct(r, 'W_drag')} | {pm(r, 'WA_A')} "
                      f"| {pm(r, 'WP_C')} | {pm(r, 'dx', 3)} | {pct(r, 'dx')} "
-                     f"| {r['cpu_per_time']:.3g} |")
+                     f"| {paired(r)} | {r['cpu_per_time']:.3g} |")
     return "\n".join(lines)
 
 
