@@ -24,8 +24,9 @@ def main(argv=None):
                         help="drag: rung 4 (a disk pulled through the bed); swimmer: rung 5 "
                         "(the swimmer, DEM against EDMD); costmap: the accuracy-cost figures "
                         "from OUT/swimmer.csv and OUT/cost.csv; swimmer-run: one run of rung 5 "
-                        "(what the swimmer sweep starts); limits: DEM kn -> infinity against EDMD t_c -> 0 "
-                        "at --frequency, from OUT/swimmer.csv and the run files of --runs")
+                        "(what the swimmer sweep starts); limits: DEM kn -> infinity against "
+                        "EDMD t_c -> 0 at --frequency, from OUT/swimmer.csv and the run files "
+                        "of --runs")
     parser.add_argument("--out", default="results/crosscheck", help="results folder")
     parser.add_argument("--presets", nargs="+", default=None, choices=presets.ORDER,
                         help="binary: presets (default all); cooling: DEM presets "
@@ -54,7 +55,8 @@ def main(argv=None):
     parser.add_argument("--gather", action="store_true",
                         help="swimmer: only gather the tables from the finished runs")
     parser.add_argument("--figure", default=None,
-                        help="also draw the rung's figure to this PNG (matplotlib, Agg)")
+                        help="also draw the rung's figure to this PNG (matplotlib, Agg; limits: a "
+                        "folder, or a PNG)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
     if args.rung == "swimmer-run":

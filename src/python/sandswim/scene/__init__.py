@@ -76,10 +76,10 @@ Example:
     12.0
     >>> s.edmd_keys()["run_time"]
     '144'
-    >>> Scene(preset="rubber")
+    >>> Scene(preset="rubber")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
       ...
-    sandswim.scene.SceneError: Scene(): key 'preset' is one of soft, medium, stiff, hard, kn1e7, kn1e8, got 'rubber'
+    sandswim.scene.SceneError: Scene(): key 'preset' is one of soft, medium, ..., got 'rubber'
 """
 
 from .model import (ALIASES, DEM_KEYS, FIX_SWIMMER_OPTIONAL, FROM_BED_INFO, PRESETS,
