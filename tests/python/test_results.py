@@ -68,7 +68,7 @@ def test_committed_point_reruns_inside_its_error_bar(tmp_path, engine, dplus, fr
             f"{want[key]:.6g} +- {want[key + '_sem']:.3g} (2 SEM {bar:.3g})")
 
 
-@pytest.mark.parametrize("name", ["quick", "sizes", "paper_subset"])
+@pytest.mark.parametrize("name", ["quick", "sizes", "paper_subset", "deep_surface"])
 def test_results_page_claims_are_the_committed_tables_claims(name):
     from sandswim.sweep import claims
     profile = sweep.load_profile(name)

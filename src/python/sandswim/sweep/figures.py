@@ -173,11 +173,14 @@ def draw(table, to, case, formats=("png", "pdf")):
 
 
 @plotstyle.styled
-def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=("png", "pdf")):
+def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=("png", "pdf"),
+             name="sweep_free_surface_snapshot"):
     """Figure 5: the last frame and the trajectory of the swimmer, normal and fast deflation.
 
     ``frequency``: default the case's F closest to the paper's 0.125 (on a log
     scale); ``seed``: default the case's first.  A missing run is an error.
+    Beds deeper than wide (``deep_surface``) stand side by side, wide ones one
+    above the other.  ``name``: the file's name, without its suffix.
     """
     plt = plotstyle.pyplot()
     from matplotlib.collections import EllipseCollection
@@ -185,7 +188,13 @@ def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=(
     out, to = pathlib.Path(out), pathlib.Path(to)
     cases = [c for c in ("free_surface", "free_surface_deflate") if c in profile["cases"]]
     engine = engine or profile.get("engines_default", ["edmd"])[0]
-    fig, axes = plt.subplots(len(cases), 1, figsize=(8, 3.2 * len(cases)), squeeze=False)
+    tall = all(profile["cases"][c]["depth_per_dplus"] > profile["cases"][c]["width_per_dplus"]
+               for c in cases)
+    if tall:
+        fig, axes = plt.subplots(1, len(cases), figsize=(4.0 * len(cases), 7.2), squeeze=False)
+        axes = axes.T
+    else:
+        fig, axes = plt.subplots(len(cases), 1, figsize=(8, 3.2 * len(cases)), squeeze=False)
     for ax, case in zip(axes[:, 0], cases):
         from . import SweepError, grid_values
         dplus = grid_values(profile, case, engine, "dplus")[0]
@@ -229,10 +238,13 @@ def snapshot(profile, out, to, frequency=None, seed=None, engine=None, formats=(
                      f"$D^+ = {dplus:g}$, seed {s}", fontsize=9)
         ax.set_xlabel(plotstyle.axis_label("$x$", "length"))
         ax.set_ylabel(plotstyle.axis_label("$y$", "length"))
-        ax.legend(loc="lower right")
+        if tall:
+            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), fontsize=7)
+        else:
+            ax.legend(loc="lower right")
     fig.suptitle("The last frame (grains tan, the swimmer red) and the swimmer's track")
     fig.tight_layout()
-    return plotstyle.save(fig, to / "sweep_free_surface_snapshot", formats, dpi=110)
+    return plotstyle.save(fig, to / name, formats, dpi=110)
 
 
 def field(profile, out, to, case="bulk", dplus=None, frequencies=None, seed=None,
