@@ -85,3 +85,15 @@ def lmp_run(tmp_path):
     def _run(script, **kw):
         return run_lammps(script, tmp_path, **kw)
     return _run
+
+
+def place_bed(out, seed=1):
+    """The committed example bed stands in for a sweep's bed rule's output
+    (``beds/bulk_D6_seed{seed}.data`` and its ``.lmp``: D+ = 6)."""
+    import shutil
+    beds = pathlib.Path(out) / "beds"
+    beds.mkdir(parents=True, exist_ok=True)
+    for ext in ("", ".lmp"):
+        shutil.copy(SOURCE / "examples/bulk" / f"data.bulk{ext}",
+                    beds / f"bulk_D6_seed{seed}.data{ext}")
+

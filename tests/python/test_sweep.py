@@ -21,7 +21,7 @@ import time
 
 import pytest
 
-from conftest import BUILD, SOURCE, env_with_python
+from conftest import BUILD, SOURCE, env_with_python, place_bed
 
 sweep = pytest.importorskip("sandswim.sweep")
 pytest.importorskip("sandswim._edmd")
@@ -42,14 +42,6 @@ def profile_file(tmp_path, strokes=2, frequencies=(2.0,), seeds=(1,), engines=No
     path.write_text(json.dumps(p))
     return path
 
-
-def place_bed(out, seed=1):
-    """The committed example bed stands in for the bed rule's output (D+ = 6)."""
-    beds = out / "beds"
-    beds.mkdir(parents=True, exist_ok=True)
-    for ext in ("", ".lmp"):
-        shutil.copy(SOURCE / "examples/bulk" / f"data.bulk{ext}",
-                    beds / f"bulk_D6_seed{seed}.data{ext}")
 
 
 def run_cli(args, **kw):

@@ -30,7 +30,7 @@ import time
 
 import pytest
 
-from conftest import SOURCE, env_with_python
+from conftest import SOURCE, env_with_python, place_bed
 
 sweep = pytest.importorskip("sandswim.sweep")
 pytest.importorskip("sandswim._edmd")
@@ -49,12 +49,6 @@ def profile_file(folder, strokes):
     path.write_text(json.dumps(p))
     return path
 
-
-def place_bed(out):
-    (out / "beds").mkdir(parents=True, exist_ok=True)
-    for ext in ("", ".lmp"):
-        shutil.copy(SOURCE / "examples/bulk" / f"data.bulk{ext}",
-                    out / "beds" / f"bulk_D6_seed1.data{ext}")
 
 
 def cli(args, cwd=None, timeout=600):

@@ -35,7 +35,7 @@ import time
 
 import pytest
 
-from conftest import SOURCE, env_with_python
+from conftest import env_with_python, place_bed
 from slurm_cluster import OneNodeSlurm, SlurmUnavailable, missing_programs
 
 sweep = pytest.importorskip("sandswim.sweep")
@@ -72,13 +72,6 @@ def tiny_profile(tmp_path, name, strokes, frequencies, engines, cpu_per_time):
     path.write_text(json.dumps(p))
     return path
 
-
-def place_bed(out):
-    """The committed example bed stands in for the bed rule's output (D+ = 6)."""
-    (out / "beds").mkdir(parents=True, exist_ok=True)
-    for ext in ("", ".lmp"):
-        shutil.copy(SOURCE / "examples/bulk" / f"data.bulk{ext}",
-                    out / "beds" / f"bulk_D6_seed1.data{ext}")
 
 
 def run_sweep(args, env, timeout=900):
