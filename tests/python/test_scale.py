@@ -128,3 +128,13 @@ def test_the_committed_figure_draws(tmp_path):
     files = scale.plot(profile, SOURCE / "results" / "sweep" / "paper_subset", tmp_path)
     assert sorted(f.suffix for f in files) == [".pdf", ".png"]
     assert all(f.stat().st_size > 10_000 for f in files)
+
+
+def test_the_dem_against_edmd_at_the_papers_scale():
+    def both(w_dem):
+        return curves([row(20.0, 2.0, 18.0, 100.0, cpu_seconds=200.0, seeds=2.0),
+                       row(20.0, 2.0, 18.0, w_dem, engine="lammps_hard", cpu_seconds=2000.0,
+                           seeds=1.0)])
+    same = scale.dem_rows(both(101.0), none_missing())
+    assert same[0][2] == "agrees within 2 error bars" and "20x" in same[0][1], same
+    assert scale.dem_rows(both(120.0), none_missing())[0][2] == "differs"

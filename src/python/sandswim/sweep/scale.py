@@ -376,6 +376,43 @@ def recipe_rows(curves, small_curves, fs=LOW_F, engine=PAPER_TC):
     return out
 
 
+def dem_rows(curves, missing, engine="lammps_hard", reference=PAPER_TC):
+    """The DEM at the paper's scale: each (D+, F) the DEM ran against EDMD at
+    the paper's t_c on the same beds: dx and W (the difference over its
+    first-order error) and the CPU of the runs (issue 22, item 4; the small
+    scene's numbers are docs/accuracy_cost.md's rung 5)."""
+    out = []
+    for (e, d), c in sorted(curves.items()):
+        if e != engine:
+            continue
+        ref = curves.get((reference, d), {})
+        for f in sorted(c):
+            r, q = c[f], ref.get(f)
+            src = f"bulk, {engine} against {reference}, D+ = {d:g}, F = {f:g}"
+            if q is None:
+                out.append(("(our check) The DEM's hard preset at the paper's scale", "no EDMD point",
+                            "not tested", src))
+                continue
+            parts, known = [], True
+            for key in ("dx", "W"):
+                rel, rel_e = _ratio(r[key], r[key + "_sem"], q[key], q[key + "_sem"])
+                parts.append(f"{key} {100 * (rel - 1):+.1f} ± {100 * rel_e:.1f} %")
+                known &= _claims._sem_known(rel_e)
+            cost = r["cpu_seconds"] / r["seeds"] / (q["cpu_seconds"] / q["seeds"])
+            ok = all(abs(float(t.split()[1])) <= 2 * float(t.split()[3]) for t in parts)
+            out.append(("(our check) The DEM's hard preset at the paper's scale",
+                        f"against EDMD at t_c = 1e-3: {'; '.join(parts)}; CPU a run "
+                        f"{r['cpu_seconds'] / r['seeds']:.0f} s ({int(r['seeds'])} seed, "
+                        f"{engine}) against {q['cpu_seconds'] / q['seeds']:.0f} s: {cost:.0f}x",
+                        (_claims.NO_SEM if not known else
+                         "agrees within 2 error bars" if ok else "differs"), src))
+    for p in missing.at(engine=engine):
+        out.append(("(our check) The DEM's hard preset at the paper's scale",
+                    f"D+ = {p.dplus:g}, F = {p.frequency:g}", missing.text([p]),
+                    f"bulk, {engine}"))
+    return out
+
+
 def compared(profile, folder):
     """[(profile name, {case: table path})] of the profiles ``compare_with``
     names: their results folders beside ``folder``."""
@@ -426,6 +463,7 @@ def scale_claims(profile, folder, tables, traces):
                     f"bulk, {PAPER_TC}"))
     out += work_back_rows(curves)
     out += recipe_rows(curves, small)
+    out += dem_rows(curves, missing)
     return out
 
 
