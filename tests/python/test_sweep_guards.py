@@ -340,6 +340,51 @@ def test_claims_without_error_bars_say_not_enough_seeds(tmp_path):
     write_csv(path, header, rows)
     got = claims.claims({"bulk": path})
     tested = [r for r in got if r[2] not in ("not tested",) and "displacement" not in r[0]
-              and "peak near" not in r[0] and "static limit near" not in r[0]]
+              and "static limit near" not in r[0]]
     assert tested and all(r[2] == claims.NO_SEM for r in tested), [r[:3] for r in tested]
     assert not any("bootstrap" in r[1] for r in got)
+
+
+# ---- found by the adversarial check after the merges ---------------------------------
+
+def test_a_profile_whose_runs_break_the_output_bounds_is_refused_before_it_runs(tmp_path):
+    """frames a phase x 4 x strokes above the model's bound of records a run: the
+    dry run and the sweep refuse, naming the run and the scene's key (each run
+    died of a traceback before); a long run's restarts come every few strokes,
+    within the bound of files (src/model/output_bounds.h)."""
+    prof = small_profile(tmp_path, strokes=5000, frames=100)
+    proc = run_cli(["--profile", str(prof), "--out", str(tmp_path / "o"), "--dry-run"])
+    assert proc.returncode == 2 and "would not start (strokes 5000, frames 100)" in proc.stderr \
+        and "dump frames" in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+    from sandswim.sweep.run import run_scene
+    profile = sweep.load_profile(small_profile(tmp_path, strokes=5000))
+    scene = run_scene(profile, sweep.points(profile)[0], tmp_path / "r", 5000)
+    assert float(scene.get("restart_every")) == 5
+
+
+def test_figures_and_claims_refuse_a_table_that_outlived_its_results(tmp_path):
+    out = tmp_path / "out"
+    place_results(out)
+    prof = small_profile(tmp_path)
+    assert run_cli(["gather", "--profile", str(prof), "--out", str(out)]).returncode == 0
+    assert run_cli(["claims", "--profile", str(prof), "--out", str(out)]).returncode == 0
+    (out / POINTS[1].result).unlink()
+    for verb in ("claims", "figures"):
+        proc = run_cli([verb, "--profile", str(prof), "--out", str(out)])
+        assert proc.returncode == 2 and "the table outlived its results" in proc.stderr \
+            and POINTS[1].result in proc.stderr, (verb, proc.stderr)
+
+
+def test_a_lock_record_that_is_not_an_object_counts_as_none(tmp_path):
+    record = tmp_path / sweep.lock.RECORD
+    record.parent.mkdir(parents=True)
+    record.write_text("[1, 2]")
+    assert sweep.lock.read_record(tmp_path) is None
+
+
+@pytest.mark.parametrize("cores", ["0", "-3"])
+def test_cores_must_be_at_least_one(tmp_path, cores):
+    proc = run_cli(["--profile", str(small_profile(tmp_path)), "--out", str(tmp_path / "o"),
+                    "--cores", cores, "--dry-run"])
+    assert proc.returncode == 2 and f"--cores {cores} must be a whole number >= 1" in \
+        proc.stderr, proc.stderr

@@ -50,6 +50,9 @@ def damaged(text):
         "a word for a number": (text.replace("\n5 1 0.5", "\n5 1 half", 1).encode(),
                                 "not a number in the dump"),
         "empty": (b"", "no ITEM: BOX BOUNDS"),
+        # a negative count stepped the reader back over the same lines: a hang
+        "a negative atom count": (text.replace("ATOMS\n30", "ATOMS\n-1", 1).encode(),
+                                  "ITEM: NUMBER OF ATOMS is -1, not a count"),
     }
 
 

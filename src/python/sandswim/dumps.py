@@ -99,6 +99,9 @@ def _frames(path, lines):
                 elif item == "NUMBER OF ATOMS":
                     need(1, "ITEM: NUMBER OF ATOMS")
                     n = int(lines[i + 1])
+                    if n < 0:           # the reader would step back over the same lines
+                        raise DumpError(f"{where}: line {i + 2}: ITEM: NUMBER OF ATOMS is "
+                                        f"{n}, not a count (>= 0)")
                     i += 2
                 elif item.startswith("BOX BOUNDS"):
                     need(3, "ITEM: BOX BOUNDS")

@@ -117,7 +117,7 @@ def main(argv=None):
         if a.cmd == "run":
             from .cluster import parse_minutes
             extra = a.snakemake_args[1:] if a.snakemake_args[:1] == ["--"] else a.snakemake_args
-            for opt in ("node_cores", "threads_per_rank", "jobs"):
+            for opt in ("cores", "node_cores", "threads_per_rank", "jobs"):
                 if getattr(a, opt) is not None and getattr(a, opt) < 1:
                     raise SweepError(f"--{opt.replace('_', '-')} {getattr(a, opt)} must be "
                                      "a whole number >= 1")
@@ -171,13 +171,13 @@ def main(argv=None):
             import pathlib
             folder = pathlib.Path(a.out) if a.out else default_out(profile)
             to = a.to or str(folder / "figures")
+            from .tables import case_tables
+            found, _ = case_tables(profile, folder)      # a stale table is refused there
             for case in ([a.case] if a.case else list(profile["cases"])):
-                table = folder / "tables" / f"{case}.csv"
-                if not table.exists():
-                    partial = folder / "tables" / f"{case}.partial.csv"
-                    if not partial.exists():
-                        raise SweepError(f"no table {table}: run the sweep (or gather) first")
-                    table = partial
+                table = found.get(case)
+                if table is None:
+                    raise SweepError(f"no table {folder / 'tables' / (case + '.csv')}: run the "
+                                     "sweep (or gather) first")
                 for path in figures.draw(table, to, case):
                     print(path)
             # figures 5 and 8 draw frames of the runs' dumps, which stay out of
@@ -223,6 +223,12 @@ def main(argv=None):
                 print(path)
     except SweepError as e:
         print(f"sandswim sweep: {e}", file=sys.stderr)
+        return 2
+    except ValueError as e:       # a scene the run's settings make invalid (SceneError)
+        from ..scene import SceneError
+        if not isinstance(e, SceneError):
+            raise
+        print(f"sandswim sweep {a.cmd}: {e}", file=sys.stderr)
         return 2
     except OSError as e:          # a results folder that cannot be written, a full disk
         print(f"sandswim sweep {a.cmd}: {e.strerror}: {e.filename}", file=sys.stderr)

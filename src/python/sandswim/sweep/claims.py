@@ -139,7 +139,8 @@ def claims(tables, low_f=0.1, traces=None):
         kw = int(np.argmax(w))
         out.append(("W has a peak near the velocity maximum",
                     f"W max at F = {f[kw]:g}, V max at F = {fmax:g}",
-                    "agrees" if abs(math.log(f[kw] / fmax)) <= math.log(2.5) else "differs", src))
+                    ("agrees" if abs(math.log(f[kw] / fmax)) <= math.log(2.5) else "differs")
+                    if _sem_known(we, ve) else NO_SEM, src))
         # the dragged disk (anterior in A, posterior in C) moves ~ the same distance
         # each stroke in the no-slip regime at a speed ~ F: a drag independent of
         # velocity gives a dragging work independent of F (log-log slope 0)

@@ -84,9 +84,10 @@ def locks(out):
 
 def read_record(out):
     try:
-        return json.loads((pathlib.Path(out) / RECORD).read_text())
+        record = json.loads((pathlib.Path(out) / RECORD).read_text())
     except (OSError, ValueError):
         return None
+    return record if isinstance(record, dict) else None     # not a record: as if none
 
 
 def write_record(out, snakemake_pid, tag):

@@ -12,7 +12,7 @@ import os
 import pathlib
 import sys
 
-from .profile import COST_LIMIT_CORE_HOURS, SweepError, estimate_cost
+from .profile import COST_LIMIT_CORE_HOURS, SweepError, estimate_cost, points
 from .results import refused_results, set_aside
 
 
@@ -103,11 +103,40 @@ def confirm_cost(profile, case=None, engines=None, out=".", yes=False, dry_run=F
     return hours
 
 
+def check_outputs(profile, case=None, engines=None, out="."):
+    """Every run's scene within the model's output bounds (``scene.bounds``,
+    ``src/model/output_bounds.h``), before anything runs: a profile whose
+    ``strokes`` or ``frames`` would make one run write more checkpoints or
+    frames than the bound is refused here, naming the profile's key, instead
+    of each run dying later.  One scene per engine setting, D+ and F (the
+    seeds share their outputs)."""
+    from ..scene import SceneError
+    from ..scene.bounds import output_problems
+    from .profile import parse_setting
+    from .run import run_scene
+    seen = set()
+    for p in points(profile, case, engines):
+        key = (p.case, p.engine, p.dplus, p.frequency)
+        if key in seen:
+            continue
+        seen.add(key)
+        try:
+            scene = run_scene(profile, p, pathlib.Path(out) / p.dir, int(profile["strokes"]))
+            problems = output_problems(scene, parse_setting(p.engine)[0])
+        except SceneError as e:
+            problems = [str(e)]
+        if problems:
+            raise SweepError(f"profile '{profile['name']}': the run {p.dir} would not start "
+                             f"(strokes {profile['strokes']}, frames {profile.get('frames', 1)}): "
+                             f"{problems[0]}")
+
+
 def before_sweep(profile, case=None, engines=None, out=None, dry_run=False, yes=False):
     """The run verb's checks, in order: the results folder, the results in it,
     the cost.  Returns the output folder."""
     from .workflow import default_out
     out = check_out(pathlib.Path(out) if out else default_out(profile), create=not dry_run)
+    check_outputs(profile, case, engines, out)
     set_aside_refused(profile, out, case, engines, dry_run)
     confirm_cost(profile, case, engines, out, yes, dry_run)
     return out

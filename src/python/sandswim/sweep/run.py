@@ -33,7 +33,10 @@ def run_scene(profile, point, run_dir, strokes):
     scene.set("frames", profile.get("frames", 1))
     scene.set("strokes", "strokes.txt")
     scene.set("dump", "dump.run.lammpstrj")
-    scene.set("restart_every", 1)
+    # a restart every stroke, or every few strokes where a long run would make more
+    # restart files than the model's bound (src/model/output_bounds.h)
+    from ..scene.bounds import BOUNDS
+    scene.set("restart_every", max(1, -(-int(strokes) // int(BOUNDS["files"]))))
     scene.set("checkpoint", "restart")
     for key, value in profile["cases"][point.case].get("set", {}).items():
         scene.set(key, value)

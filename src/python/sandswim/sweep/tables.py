@@ -124,4 +124,29 @@ def case_tables(profile, folder):
                 break
     if not tables:
         raise SweepError(f"no table under {folder / 'tables'}: run the sweep first")
+    for case, table in tables.items():
+        _check_fresh(profile, folder, case, table)
     return tables, partial
+
+
+def _check_fresh(profile, folder, case, table):
+    """A table must not outlive the results it was gathered from: where the
+    folder holds the case's runs (a committed folder of tables alone does
+    not), every result the table counted must still be there.  A complete
+    table counted every run; a partial one every run its PARTIAL line does
+    not name."""
+    if not (folder / "runs" / case).is_dir():
+        return
+    said = set()
+    for line in table.read_text().splitlines():
+        if not line.startswith("#"):
+            break
+        if line.startswith("# PARTIAL:"):
+            said = set(line.split(":", 2)[2].split())
+    gone = [p.result for p in points(profile, case)
+            if p.result not in said and not (folder / p.result).exists()]
+    if gone:
+        raise SweepError(f"{table}: the table outlived its results: {len(gone)} run(s) it "
+                         f"was gathered from have no result now, e.g. {gone[0]} (removed or "
+                         "set aside since); gather it again (`sandswim sweep gather "
+                         "--allow-missing`) or run the sweep")
