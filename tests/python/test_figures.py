@@ -194,9 +194,12 @@ def test_rung_figures(drawn, tmp_path, rung):
     (checks, written), = drawn
     check_figure(checks, written)
     if rung == "binary":
-        # the title counts what it names: four presets, three calibrations in the legend
+        # the title counts what it names: the presets of the table (rung 1's rows),
+        # three calibrations in the legend
+        from sandswim.crosscheck import read_csv
+        n = len({r["preset"] for r in read_csv(CROSSCHECK / "binary.csv")})
         title = next(t for t, _ in checks["texts"] if t.startswith("stiff preset"))
-        assert "the 4 presets' means agree" in title
+        assert f"the {n} presets' means agree" in title, (n, title)
 
 
 def test_field_plots_have_equal_panels_and_one_swimmer_convention(drawn, tmp_path):

@@ -81,7 +81,10 @@ def run_sweep(args, env, timeout=900):
 
 
 def without_cpu_seconds(path):
-    return [ln for ln in path.read_text().splitlines() if not ln.startswith("# cpu_")]
+    """A result's lines but its CPU (the one thing a cluster changes) and the seal,
+    whose digest covers the CPU line (``results.seal``)."""
+    return [ln for ln in path.read_text().splitlines()
+            if not ln.startswith(("# cpu_", "# complete:"))]
 
 
 def scontrol_job(cluster, job_id):

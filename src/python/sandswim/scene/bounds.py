@@ -53,9 +53,12 @@ def output_problems(scene, engine=None):
             out.append(f"{s.where('restart_every')}: {why}")
     frames = 4 * s.frames * strokes if s.swimmer else s.frames
     if s.output("dump", "lammps"):
+        most = int(BOUNDS['records'] // (frames / s.frames))
         p = _count_problem(s, "frames", frames, "records",
                            f"dump frames over {span}" if s.swimmer else "dump frames",
-                           f"use frames of at most {int(BOUNDS['records'] // (frames / s.frames))}")
+                           f"use frames of at most {most}" if most >= 1 else
+                           "even frames 1 (a frame a phase) is too many: run fewer strokes "
+                           "(run_strokes), or no dump")
         if p:
             out.append(p)
     if engine != "edmd" and _switch(s.get("image", "yes")):

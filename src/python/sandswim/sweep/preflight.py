@@ -136,9 +136,9 @@ def before_sweep(profile, case=None, engines=None, out=None, dry_run=False, yes=
     the cost.  Returns the output folder."""
     from .workflow import default_out
     out = check_out(pathlib.Path(out) if out else default_out(profile), create=not dry_run)
-    check_outputs(profile, case, engines, out)
     set_aside_refused(profile, out, case, engines, dry_run)
     confirm_cost(profile, case, engines, out, yes, dry_run)
+    check_outputs(profile, case, engines, out)
     return out
 
 
