@@ -129,6 +129,10 @@ namespace edmd {
 
     // the scene file and the data file it names
     static Engine from_scene_file(const std::string &path);
+    // every load-time check of Engine(scene, data) (the bed info, the scene's
+    // problem(), setup's checks of the data against the scene), without opening
+    // an output file or running: what `python -m sandswim.scene check` runs
+    static void check(const Scene &scene, const DataFile &data);
     static Engine load_checkpoint(const std::string &path);
 
     // advance to absolute time t processing events only (no output)

@@ -106,6 +106,14 @@ namespace edmd {
     open_outputs(false);
   }
 
+  void Engine::check(const Scene &scene, const DataFile &data)
+  {
+    Engine e;    // the constructor's steps but open_outputs
+    e.s_->scene = scene;
+    e.s_->scene.apply_bed_info();
+    e.setup(data);
+  }
+
   Engine Engine::from_scene_file(const std::string &path)
   {
     Scene sc = Scene::from_file(path);

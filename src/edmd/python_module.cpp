@@ -386,6 +386,17 @@ void export_Scene(py::module &m)
         return scene_from_dict(d).to_text();
       },
       "The full scene (defaults filled in) that a dict of keys describes, as scene-file text.");
+  m.def(
+      "check_scene",
+      [](const py::dict &d, const std::string &base_dir) {
+        Scene sc = scene_from_dict(d);
+        sc.base_dir = base_dir;
+        if (sc.data_file.empty()) throw InputError("no data file: set 'data FILE'");
+        Engine::check(sc, DataFile::read(sc.resolve(sc.data_file)));
+      },
+      py::arg("scene"), py::arg("base_dir"),
+      "Every check the engine runs loading a scene (a dict of keys, relative paths in "
+      "base_dir) and its data file, up to the run: no output file is opened.");
 }
 
 void export_Engine(py::module &m)

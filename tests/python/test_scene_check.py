@@ -10,7 +10,7 @@ import subprocess
 
 import pytest
 
-from conftest import SOURCE, env_with_python
+from conftest import EDMD_CLI, SOURCE, env_with_python
 
 
 @pytest.fixture
@@ -104,3 +104,39 @@ def test_a_missing_output_folder_is_refused(bulk):
     assert ("the lammps dump file nowhere/dump.bulk.lammpstrj: its folder "
             f"{os.path.join('.', 'nowhere')}") in proc.stderr or "its folder nowhere" in \
         proc.stderr, proc.stderr
+
+
+# issue 19, class 6: values the EDMD engine refuses when it loads the scene
+# (the bed info's ranges, the data against the box, the swimmer's IDs): check
+# builds the EDMD system through sandswim._edmd up to the run, so it says what
+# the engine says; the engine, run on the same scene, refuses with that message
+@pytest.mark.parametrize("file, old, new, message", [
+    ("data.bulk.lmp", "bed_lid_density equal 100.0", "bed_lid_density equal -100",
+     "variable bed_lid_density: key 'lid_density' must be positive, got -100"),
+    ("data.bulk.lmp", "bed_lid_height equal 21.952362228611122", "bed_lid_height equal 1e6",
+     "lid_height 1000000 is above the data file's box"),
+    ("data.bulk.lmp", "swimmer_anterior equal 1109.0", "swimmer_anterior equal 1110",
+     "anterior and posterior must be different atoms, both are 1110"),
+    ("data.bulk.lmp", "swimmer_anterior equal 1109.0", "swimmer_anterior equal 1109.5",
+     "variable swimmer_anterior is an atom ID, got '1109.5'"),
+    ("data.bulk", "\n1 1 1.07174962648 1.39958061374 0.289921251473 0.517615581121 ",
+     "\n1 1 1.07174962648 1.39958061374 0.289921251473 500 ",
+     "atom 1 at y = 500 is above the data file's box"),
+], ids=["lid-density", "lid-height", "anterior-is-posterior", "anterior-not-whole",
+        "atom-above-box"])
+def test_what_the_edmd_engine_refuses_at_load_check_refuses(bulk, file, old, new, message):
+    edit(bulk, old, new, scene=file)
+    proc = check(bulk)
+    assert proc.returncode != 0, proc.stdout
+    assert "Traceback" not in proc.stderr
+    assert "the EDMD engine refuses it at load" in proc.stderr and message in proc.stderr, \
+        proc.stderr
+    # the engine itself, on the scene check read, says the same
+    scene = subprocess.run(["/usr/bin/python3", "-m", "sandswim.scene", "edmd", "bulk.scene"],
+                           cwd=bulk, capture_output=True, text=True, env=env_with_python(),
+                           timeout=60)
+    assert scene.returncode == 0, scene.stderr
+    (bulk / "bulk.edmd").write_text(scene.stdout)
+    run = subprocess.run([str(EDMD_CLI), "bulk.edmd", "--run-time", "0"], cwd=bulk,
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode != 0 and message in run.stderr, run.stderr

@@ -11,7 +11,14 @@ engines read them and looks where they will write:
   binary or folder data file is refused with the engine's message;
 * the bed's info file through the model's one reader (``src/model/bed_info.h``,
   already read to derive the scene's values);
-* the folder of every output file of both engines exists and is a folder.
+* the folder of every output file of both engines exists and is a folder;
+* the EDMD engine's whole load (``sandswim._edmd.check_scene``: the
+  constructor's steps but opening the outputs): the bed info's values and
+  their ranges (lid density, lid height, the swimmer's atom IDs, whole and
+  different), the data against the scene (atoms inside the box, the
+  swimmer's disks), by the engine's own code.  LAMMPS reads the same data
+  and bed info: what EDMD refuses there LAMMPS refuses too, or runs
+  something else than the scene says.
 
 So ``check`` and ``run`` cannot disagree on these: a scene ``check`` passes
 reaches the engine's first step.
@@ -33,6 +40,7 @@ def check_scene(scene):
     s.lammps_deck()
     s.edmd_scene()
     _check_data(s)
+    _check_edmd_load(s)
     for engine in ("lammps", "edmd"):
         for key in OUTPUT_KEYS:
             name = s.output(key, engine)
@@ -45,6 +53,14 @@ def check_scene(scene):
                 raise SceneError(f"{s.where(key)}: the {engine} {key} file {name}: its folder "
                                  f"{folder} {what}")
     return s
+
+
+def _check_edmd_load(s):
+    from .. import _edmd
+    try:
+        _edmd.check_scene(s.edmd_keys(), str(s.base))
+    except _edmd.InputError as e:
+        raise SceneError(f"{s.source}: the EDMD engine refuses it at load: {e}") from None
 
 
 def _check_data(s):

@@ -48,8 +48,8 @@ def main(argv=None):
         elif a.cmd == "check":
             from .check import check_scene
             check_scene(scene)
-            print(f"{a.scene}: ok (both engines' inputs, the data file, the bed info and the "
-                  "output folders)")
+            print(f"{a.scene}: ok (both engines' inputs, the data file, the bed info, the "
+                  "EDMD engine's whole load and the output folders)")
         else:
             args = a.args
             if a.dry_run:
