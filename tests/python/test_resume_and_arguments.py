@@ -162,6 +162,49 @@ def test_the_deck_refuses_a_restart_of_another_bed(tmp_path):
             ) in error_line(proc), error_line(proc)
 
 
+def bulk_deck(tmp_path, *args):
+    return subprocess.run([str(BUILD / "lmp_sandswim"), "-in", "in.bulk", "-log", "none",
+                           "-var", "potentials", str(SOURCE / "potentials"), "-var", "frequency",
+                           "4", "-var", "image", "no", *args], cwd=tmp_path, capture_output=True,
+                          text=True, env=env_with_python(), timeout=300)
+
+
+@pytest.fixture(scope="module")
+def bulk_restart(tmp_path_factory):
+    """The bulk deck, one fast stroke with a restart file every half stroke."""
+    d = tmp_path_factory.mktemp("bulk")
+    for name in ("in.bulk", "data.bulk", "data.bulk.lmp"):
+        shutil.copy(SOURCE / "examples" / "bulk" / name, d / name)
+    proc = bulk_deck(d, "-var", "strokes", "1", "-var", "restart_every", "0.5")
+    assert proc.returncode == 0, error_line(proc)
+    restarts = sorted(d.glob("restart.bulk.*"), key=lambda p: int(p.suffix[1:]))
+    assert len(restarts) == 2
+    return d, restarts[0].name
+
+
+# issue 19, class 7: a resume with other physics than the restart's (preset, timestep,
+# pair style) ran without a word; the restart carries them (fix resume/knobs) and
+# the resume names the knob, the restart's value and this run's
+@pytest.mark.parametrize("knob, value, restarts", [
+    ("contacts", "hard", "medium"), ("timestep", "5e-5", "0"),
+    ("pair", "granular", "granular/disk")])
+def test_the_deck_refuses_a_resume_with_other_physics(bulk_restart, knob, value, restarts):
+    folder, restart = bulk_restart
+    proc = bulk_deck(folder, "-var", "resume", restart, "-var", knob, value)
+    assert proc.returncode == 1, proc.stdout[-2000:]
+    assert (f"ERROR: -var {knob}: the restart file was written with {knob} {restarts}, this "
+            f"run has {knob} {value}: the resumed run would continue with other physics; "
+            f"resume with -var {knob} {restarts}") in error_line(proc), error_line(proc)
+
+
+def test_the_deck_resumes_with_the_same_physics(bulk_restart):
+    folder, restart = bulk_restart
+    # the same value written otherwise is the same knob (0 = 0.0)
+    proc = bulk_deck(folder, "-var", "resume", restart, "-var", "timestep", "0.0")
+    assert proc.returncode == 0, error_line(proc)
+    assert "the restart's knobs agree" in proc.stdout
+
+
 @cli
 def test_a_checkpoint_that_does_not_fit_leaves_no_partial_file(tmp_path):
     # a file-size limit (as a full disk) makes the checkpoint's write fail: the error

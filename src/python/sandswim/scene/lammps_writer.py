@@ -277,7 +277,11 @@ class Deck:
             f'  """if "$(count(all)) != $(v_bed_ngrains+{disks})" then "print \'ERROR: -var '
             f'resume ${{resume}} holds $(count(all)) atoms, the bed ${{bed}} of this deck '
             f'$(v_bed_ngrains+{disks}) (its grains and the swimmer): it is a restart file of '
-            'another deck or bed; resume from a restart file of this deck and bed\'" "quit 1" """']
+            'another deck or bed; resume from a restart file of this deck and bed\'" "quit 1" """',
+            "# the physics knobs go into the restart files: a resume with other ones is",
+            "# refused, naming the knob (fix swimmer checks the stroke)",
+            "fix             knobs all resume/knobs contacts ${contacts} pair ${pair} "
+            "timestep ${timestep}"]
 
     def bed_preset_check(self):
         """A warning in the log when the bed was settled with another preset than
