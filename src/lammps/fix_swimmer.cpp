@@ -124,6 +124,16 @@ FixSwimmer::FixSwimmer(LAMMPS *lmp, int narg, char **arg) :
                  "the disks need a positive diameter",
                  tags[d], group->names[igroup], all[4 * d + 3]);
 
+  // posterior (optional, a check): the group's other atom, never the anterior
+  if (posterior_tag != 0) {
+    if (posterior_tag == anterior_tag)
+      error->all(FLERR, "Fix swimmer: anterior and posterior must be different atoms, both are {}",
+                 posterior_tag);
+    if (posterior_tag != tags[0] && posterior_tag != tags[1])
+      error->all(FLERR, "Fix swimmer: posterior {} is not an atom of group {} (atoms {} and {})",
+                 posterior_tag, group->names[igroup], tags[0], tags[1]);
+    if (anterior_tag == 0) anterior_tag = posterior_tag == tags[0] ? tags[1] : tags[0];
+  }
   // anterior: the keyword, else the disk further along +x (then +y, +z)
   if (anterior_tag != 0) {
     if (anterior_tag != tags[0] && anterior_tag != tags[1])

@@ -90,6 +90,7 @@ class FixSwimmer : public Fix {
   double clock_origin;    // simulation time at stroke-clock zero: time = clock_origin + clock
   tagint tags[NDISK];     // atom IDs of the anterior and posterior disk
   tagint anterior_tag;    // from the anterior keyword, 0 if not given
+  tagint posterior_tag;   // from the posterior keyword, 0 if not given
   char *filename;
   int restored;    // 1 if restart() restored this fix's state
 

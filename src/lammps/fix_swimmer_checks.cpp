@@ -88,6 +88,7 @@ void FixSwimmer::parse_args(int narg, char **arg)
   start_time = 0.0;
   start_set = 0;
   anterior_tag = 0;
+  posterior_tag = 0;
   sandswim::StyleArgs args(lmp, "Fix swimmer");
   int iarg = 3;
   while (iarg < narg) {
@@ -135,6 +136,10 @@ void FixSwimmer::parse_args(int narg, char **arg)
       anterior_tag = utils::tnumeric(FLERR, val, false, lmp);
       if (anterior_tag <= 0)
         error->all(FLERR, "Fix swimmer: anterior {} must be a positive atom ID", anterior_tag);
+    } else if (name == "posterior") {
+      posterior_tag = utils::tnumeric(FLERR, val, false, lmp);
+      if (posterior_tag <= 0)
+        error->all(FLERR, "Fix swimmer: posterior {} must be a positive atom ID", posterior_tag);
     } else if (name == "kn") {
       kn = positive();
     } else if (name == "restitution_swimmer") {

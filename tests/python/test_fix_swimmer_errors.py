@@ -71,6 +71,13 @@ CASES = [
     ("dplus 4 period 1 mass heavy", "sw", "", r"Fix swimmer: mass heavy must be area or fixed"),
     ("dplus 4 period 1 anterior 3", "sw", "",
      r"Fix swimmer: anterior 3 is not an atom of group sw \(atoms 1 and 2\)"),
+    # the bed info's swimmer_anterior equal to its swimmer_posterior (issue 19, class 6):
+    # the deck gives both; EDMD refuses the same (anterior and posterior must differ)
+    ("dplus 4 period 1 anterior 2 posterior 2", "sw", "",
+     r"Fix swimmer: anterior and posterior must be different atoms, both are 2"),
+    ("dplus 4 period 1 posterior 3", "sw", "",
+     r"Fix swimmer: posterior 3 is not an atom of group sw \(atoms 1 and 2\)"),
+    ("dplus 4 period 1 posterior 0", "sw", "", r"Fix swimmer: posterior 0 must be a positive atom ID"),
     ("dplus 4 period 1 lminus 6 lplus 5", "sw", "",
      r"Fix swimmer: lplus 5(\.0)? must not be smaller than lminus 6(\.0)?"),
     ("dplus 4 period 1 K abc", "sw", "", r"Expected floating point parameter instead of 'abc'"),

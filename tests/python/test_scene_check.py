@@ -10,7 +10,7 @@ import subprocess
 
 import pytest
 
-from conftest import EDMD_CLI, SOURCE, env_with_python
+from conftest import EDMD_CLI, LAUNCHER, SOURCE, env_with_python
 
 
 @pytest.fixture
@@ -140,3 +140,17 @@ def test_what_the_edmd_engine_refuses_at_load_check_refuses(bulk, file, old, new
     run = subprocess.run([str(EDMD_CLI), "bulk.edmd", "--run-time", "0"], cwd=bulk,
                          capture_output=True, text=True, timeout=120)
     assert run.returncode != 0 and message in run.stderr, run.stderr
+
+
+def test_an_anterior_equal_to_the_posterior_is_refused_by_the_deck_too(bulk):
+    # LAMMPS ran the mirrored swimmer; the deck gives fix swimmer both IDs, and it
+    # refuses them with EDMD's words (and check's)
+    edit(bulk, "swimmer_anterior equal 1109.0", "swimmer_anterior equal 1110",
+         scene="data.bulk.lmp")
+    shutil.copy(SOURCE / "examples" / "bulk" / "in.bulk", bulk / "in.bulk")
+    proc = subprocess.run([str(LAUNCHER), "-in", "in.bulk", "-log", "none", "-var", "potentials",
+                           str(SOURCE / "potentials"), "-var", "image", "no"], cwd=bulk,
+                          capture_output=True, text=True, env=env_with_python(), timeout=120)
+    assert proc.returncode != 0
+    assert ("ERROR: Fix swimmer: anterior and posterior must be different atoms, both are 1110"
+            in proc.stdout + proc.stderr), (proc.stdout + proc.stderr)[-2000:]

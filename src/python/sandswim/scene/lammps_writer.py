@@ -355,7 +355,8 @@ class Deck:
             lines += [
                 "fix             sw swimmer swimmer dplus ${dplus} period ${period} "
                 f"kn {s.get('kn', '${kn_swimmer}')} &",
-                f"                anterior {self.anterior} deflate ${{deflate}} " +
+                f"                anterior {self.anterior} posterior {self.posterior} "
+                "deflate ${deflate} " +
                 " ".join(extra)]
         gravity = s.get("gravity") if _number(s.get("gravity", "0")) > 0.0 else None
         lines += [
