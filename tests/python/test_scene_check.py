@@ -131,6 +131,9 @@ def test_what_the_edmd_engine_refuses_at_load_check_refuses(bulk, file, old, new
     assert "Traceback" not in proc.stderr
     assert "the EDMD engine refuses it at load" in proc.stderr and message in proc.stderr, \
         proc.stderr
+    if "atom 1 at y" in message:    # and what LAMMPS says of it
+        assert "LAMMPS stops on it with its generic 'Did not assign all atoms correctly'" in \
+            proc.stderr, proc.stderr
     # the engine itself, on the scene check read, says the same
     scene = subprocess.run(["/usr/bin/python3", "-m", "sandswim.scene", "edmd", "bulk.scene"],
                            cwd=bulk, capture_output=True, text=True, env=env_with_python(),

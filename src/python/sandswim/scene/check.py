@@ -60,7 +60,12 @@ def _check_edmd_load(s):
     try:
         _edmd.check_scene(s.edmd_keys(), str(s.base))
     except _edmd.InputError as e:
-        raise SceneError(f"{s.source}: the EDMD engine refuses it at load: {e}") from None
+        lammps = ""
+        if str(e).startswith("atom ") and "the data file's box" in str(e):
+            # LAMMPS' read_data drops the atom and stops with its generic words
+            lammps = ("; LAMMPS stops on it with its generic 'Did not assign all atoms "
+                      "correctly'")
+        raise SceneError(f"{s.source}: the EDMD engine refuses it at load: {e}{lammps}") from None
 
 
 def _check_data(s):
