@@ -99,12 +99,12 @@ class Missing:
                 and (dplus is None or p.dplus == dplus)
                 and (frequency is None or p.frequency == frequency)]
 
-    def text(self, pts):
-        """'not tested: ...' for the missing points ``pts``."""
+    def text(self, pts, lead="not tested"):
+        """'not tested: ...' (or ``lead``: ...) for the missing points ``pts``."""
         hours = sum(point_cost(self.profile, p) for p in pts) / 3600.0
         names = ", ".join(sorted({f"D+ = {p.dplus:g}, F = {p.frequency:g}, {p.engine}"
                                   for p in pts}))
-        return (f"not tested: {len(pts)} run(s) not finished ({names}); about "
+        return (f"{lead}: {len(pts)} run(s) not finished ({names}); about "
                 f"{hours:.2g} core-hours to finish by the profile's cost model")
 
 
@@ -134,7 +134,7 @@ def slip_rows(curves, missing, fs=LOW_F, engine=PAPER_TC):
         else:
             verdict = f"differs: the slip does not shrink ({100 * slip[-1]:.0f} % at D+ = {ds[-1]:g})"
         if gone:
-            verdict += f" ({missing.text(gone)})"
+            verdict += f" ({missing.text(gone, 'so far')})"
         out.append((claim, text, verdict, _src(engine, ds, [f])))
     return out
 
@@ -175,7 +175,7 @@ def exponent_rows(curves, missing, fs=LOW_F, engine=PAPER_TC):
             a, ae = _claims.loglog_slope(np.array(ds, float), y, e)
             verdict = "agrees" if abs(a - want) <= max(2 * ae, 0.1 * want) else "differs"
             if gone:
-                verdict += f" ({missing.text(gone)})"
+                verdict += f" ({missing.text(gone, 'so far')})"
             out.append((name, f"{key} ~ D+^{_claims._fmt(a, ae)} (the paper's estimate: {want:g})",
                         verdict, _src(engine, ds, [f])))
     return out
