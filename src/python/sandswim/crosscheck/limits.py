@@ -203,10 +203,18 @@ def table(out, frequency):
 
 
 def plot(rs, path, frequency):
-    """W, W_drag, dx and the DEM's shortfall against the time scale; returns ``path``."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    """W, W_drag, dx and the DEM's shortfall against the time scale; returns ``path``
+    (PNG, and its PDF beside it: :mod:`sandswim.plotstyle`)."""
+    from .. import plotstyle
+    with plotstyle.style():
+        return _plot(rs, path, frequency, plotstyle)
+
+
+UNITS = {"W": "energy", "W_drag": "energy", "dx": "length"}
+
+
+def _plot(rs, path, frequency, plotstyle):
+    plt = plotstyle.pyplot()
     ref = next(r for r in rs if r["setting"] == rs[0]["reference"])
     edmd = sorted((r for r in rs if r["engine"] == "edmd"), key=lambda r: r["timescale"])
     dem = sorted((r for r in rs if r["engine"] == "dem"), key=lambda r: r["timescale"])
@@ -223,7 +231,8 @@ def plot(rs, path, frequency):
             ax.annotate(r["preset"], (r["timescale"], r[o]), textcoords="offset points",
                         xytext=(4, -12), fontsize=7, color="tab:red")
         ax.set_xscale("log")
-        ax.set_xlabel(AXIS)
+        ax.set_xlabel(plotstyle.axis_label(AXIS, "time"))
+        ax.set_ylabel(plotstyle.axis_label(o.replace("_", " "), UNITS[o]))
         ax.xaxis.set_tick_params(labelbottom=True)
         ax.set_title(LABELS[o], fontsize=9)
     ax = axes[1][1]
@@ -234,8 +243,8 @@ def plot(rs, path, frequency):
     ax.axhline(0.0, color="k", lw=0.8)
     ax.axhspan(-5.0, 5.0, color="0.9", zorder=0)
     ax.set_xscale("log")
-    ax.set_xlabel(AXIS)
-    ax.set_ylabel("%")
+    ax.set_xlabel(plotstyle.axis_label(AXIS, "time"))
+    ax.set_ylabel("(DEM − EDMD)/EDMD [%]")
     ax.set_title(f"DEM against EDMD at t_c = {ref['timescale']:g}: (DEM - EDMD)/EDMD",
                  fontsize=9)
     return save_figure(fig, path, f"Do the two limits meet? Rung 5's swimmer at F = "
