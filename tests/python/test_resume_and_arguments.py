@@ -94,40 +94,30 @@ def test_scene_run_takes_its_own_options_after_the_scene_file(tmp_path):
     assert proc.returncode == 2 and "ERROR: --np 0 must be at least 1" in proc.stderr
 
 
-LAMMPS_BED = """units lj
+HEAD = """units lj
 dimension 2
 atom_style sphere
 atom_modify map array
-boundary p f p
+"""
+# the swimmer's lines after the bed or its restart, one text for both decks
+SWIMMER = """pair_style granular/disk
+pair_coeff * * hooke 1e4 0.0 damping velocity tangential linear_nohistory 0 0
+comm_modify vel yes
+timestep 1e-3
+fix s sw swimmer dplus 4 period {period}
+fix n all nve/disk
+run 10
+"""
+LAMMPS_BED = HEAD + """boundary p f p
 region box block 0 40 0 40 -0.5 0.5 units box
 create_box 2 box
 create_atoms 2 single 22.5 20 0 units box
 create_atoms 2 single 17.5 20 0 units box
 set type 2 diameter 2.0 density 1.02
 group sw type 2
-pair_style granular/disk
-pair_coeff * * hooke 1e4 0.0 damping velocity tangential linear_nohistory 0 0
-comm_modify vel yes
-timestep 1e-3
-fix s sw swimmer dplus 4 period {period}
-fix n all nve/disk
-run 10
-write_restart restart.sw
-"""
+""" + SWIMMER + "write_restart restart.sw\n"
 
-RESUMED = """units lj
-dimension 2
-atom_style sphere
-atom_modify map array
-read_restart restart.sw
-pair_style granular/disk
-pair_coeff * * hooke 1e4 0.0 damping velocity tangential linear_nohistory 0 0
-comm_modify vel yes
-timestep 1e-3
-fix s sw swimmer dplus 4 period {period}
-fix n all nve/disk
-run 10
-"""
+RESUMED = HEAD + "read_restart restart.sw\n" + SWIMMER
 
 
 def test_a_restart_of_another_stroke_is_refused_by_name(tmp_path):
