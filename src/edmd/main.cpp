@@ -92,6 +92,13 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "ERROR: --set needs key=value, got '%s'\n", kv.c_str());
         return 1;
       }
+      for (const auto &kv_old : sets) {
+        if (kv_old.first == kv.substr(0, eq)) {   // the last would win without a word
+          std::fprintf(stderr, "ERROR: --set %s given twice ('%s', then '%s'): give it once\n",
+                       kv_old.first.c_str(), kv_old.second.c_str(), kv.substr(eq + 1).c_str());
+          return 1;
+        }
+      }
       sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
     } else if (arg == "--resume") {
       resume = need("a checkpoint file");

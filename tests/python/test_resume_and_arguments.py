@@ -76,6 +76,16 @@ def scene_cli(*args, cwd):
                           capture_output=True, text=True, env=env_with_python(), timeout=60)
 
 
+@cli
+def test_a_key_set_twice_is_refused(tmp_path):
+    """--set k=a --set k=b: the last would win without a word (the adversarial check)."""
+    shutil.copy(SOURCE / "examples/bulk/bulk.edmd", tmp_path)
+    proc = edmd("bulk.edmd", "--set", "tc=1e-3", "--set", "tc=1e-4", "--run-time", "0.1",
+                cwd=tmp_path)
+    assert proc.returncode == 1 and \
+        "--set tc given twice ('1e-3', then '1e-4'): give it once" in proc.stderr, proc.stderr
+
+
 def test_scene_run_takes_its_own_options_after_the_scene_file(tmp_path):
     for name in ("bulk.scene", "data.bulk", "data.bulk.lmp"):
         shutil.copy(SOURCE / "examples" / "bulk" / name, tmp_path / name)
