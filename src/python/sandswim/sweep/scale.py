@@ -62,7 +62,8 @@ def noslip_step(dplus):
 
 
 def _area(dplus):
-    return math.pi * dplus * dplus / 4.0
+    """S, the swimmer's largest area (the model's, ``StrokeParams::max_area``)."""
+    return _model.StrokeParams.derive(float(dplus), 1.0).max_area()
 
 
 def _ratio(a, ae, b, be):
@@ -300,10 +301,6 @@ def tc_bias_rows(curves, small_curves, missing, fs=TC_F, small=4.0, large=10.0):
 ANCHORS = ((1, "vP_x", "vA_x", "posterior, A"), (3, "vA_x", "vP_x", "anterior, C"))
 
 
-def _trace_setting(path):
-    return pathlib.Path(path).stem
-
-
 def anchor_rows(traces):
     """The large disk is anchored in A and C: its displacement over the phase,
     from the trace's window velocities, as a fraction of Delta L0."""
@@ -393,13 +390,13 @@ def dem_rows(curves, missing, engine="lammps_hard", reference=PAPER_TC):
                 out.append(("(our check) The DEM's hard preset at the paper's scale", "no EDMD point",
                             "not tested", src))
                 continue
-            parts, known = [], True
-            for key in ("dx", "W"):
-                rel, rel_e = _ratio(r[key], r[key + "_sem"], q[key], q[key + "_sem"])
-                parts.append(f"{key} {100 * (rel - 1):+.1f} ± {100 * rel_e:.1f} %")
-                known &= _claims._sem_known(rel_e)
+            rels = {key: _ratio(r[key], r[key + "_sem"], q[key], q[key + "_sem"])
+                    for key in ("dx", "W")}
+            parts = [f"{key} {100 * (v - 1):+.1f} ± {100 * e:.1f} %"
+                     for key, (v, e) in rels.items()]
+            known = _claims._sem_known([e for _, e in rels.values()])
+            ok = all(abs(v - 1) <= 2 * e for v, e in rels.values())
             cost = r["cpu_seconds"] / r["seeds"] / (q["cpu_seconds"] / q["seeds"])
-            ok = all(abs(float(t.split()[1])) <= 2 * float(t.split()[3]) for t in parts)
             out.append(("(our check) The DEM's hard preset at the paper's scale",
                         f"against EDMD at t_c = 1e-3: {'; '.join(parts)}; CPU a run "
                         f"{r['cpu_seconds'] / r['seeds']:.0f} s ({int(r['seeds'])} seed, "
@@ -434,7 +431,8 @@ def scale_claims(profile, folder, tables, traces):
     curves = _claims.curves(read_csv(tables["bulk"])) if "bulk" in tables else {}
     small = {}
     sources = [(f"{profile['name']} (this profile's beds)", curves)]
-    for name, found in compared(profile, folder):
+    others = compared(profile, folder)
+    for name, found in others:
         if "bulk" in found:
             c = _claims.curves(read_csv(found["bulk"]))
             sources.append((f"{name} (its beds)", c))
@@ -448,7 +446,7 @@ def scale_claims(profile, folder, tables, traces):
     dtraces = {}
     for label, path in traces.items():
         dtraces[label] = (trace_point(profile, label).dplus, path)
-    for name, found in compared(profile, folder):
+    for name, found in others:
         for f in sorted((pathlib.Path(folder).parent / name / "traces").glob(f"*{PAPER_TC}_*.csv")):
             dplus = float(f.stem.split("_D")[1].split("_")[0])
             dtraces[f"{name}: {f.stem}"] = (dplus, f)
