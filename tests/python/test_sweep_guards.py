@@ -388,3 +388,22 @@ def test_cores_must_be_at_least_one(tmp_path, cores):
                     "--cores", cores, "--dry-run"])
     assert proc.returncode == 2 and f"--cores {cores} must be a whole number >= 1" in \
         proc.stderr, proc.stderr
+
+
+def test_a_run_scene_is_checked_before_its_folder_exists(tmp_path, monkeypatch):
+    """The sweep checks each run's scene before the run makes its folder, and from
+    any working directory: the bed's ``../`` path resolves in the scene's folder
+    lexically (the paper_subset sweep started from the checkout with an absolute
+    ``--out`` refused its own pending runs: 'bed_info ... not found')."""
+    out = tmp_path / "out"
+    (out / "beds").mkdir(parents=True)
+    bed = out / POINTS[0].bed(sweep.load_profile(small_profile(tmp_path)))
+    shutil.copy(SOURCE / "examples" / "bulk" / "data.bulk", bed)
+    shutil.copy(SOURCE / "examples" / "bulk" / "data.bulk.lmp", str(bed) + ".lmp")
+    monkeypatch.chdir(tmp_path)
+    from sandswim.sweep.run import run_scene
+    scene = run_scene(sweep.load_profile(small_profile(tmp_path)), POINTS[0], POINTS[0].dir,
+                      5, out=out)
+    assert not scene.base.exists() and scene.bed_info["swimmer_anterior"], scene.bed_info
+    from sandswim.sweep.preflight import check_outputs
+    check_outputs(sweep.load_profile(small_profile(tmp_path)), out=out)

@@ -248,8 +248,14 @@ class SceneModel:
 
     def path(self, key):
         """A file key resolved in the scene's folder."""
-        p = pathlib.Path(os.path.expanduser(self.get(key)))
-        return p if p.is_absolute() else self.base / p
+        return self._resolve(self.get(key))
+
+    def _resolve(self, name):
+        """A file name resolved in the scene's folder, lexically: a sweep checks a
+        run's scene before its folder exists, and ``../`` through a folder not yet
+        made would not resolve in the file system."""
+        p = pathlib.Path(os.path.expanduser(name))
+        return p if p.is_absolute() else pathlib.Path(os.path.normpath(self.base / p))
 
     @property
     def bed_info_file(self):
@@ -266,7 +272,7 @@ class SceneModel:
             if f is None:
                 self._bed_info = {}
             else:
-                p = pathlib.Path(f) if pathlib.Path(f).is_absolute() else self.base / f
+                p = self._resolve(f)
                 if not p.exists():
                     raise SceneError(f"{self.where('bed_info')}: bed_info '{f}' not found "
                                      f"(looked for {p})")

@@ -121,7 +121,7 @@ def check_outputs(profile, case=None, engines=None, out="."):
             continue
         seen.add(key)
         try:
-            scene = run_scene(profile, p, pathlib.Path(out) / p.dir, int(profile["strokes"]))
+            scene = run_scene(profile, p, p.dir, int(profile["strokes"]), out=out)
             problems = output_problems(scene, parse_setting(p.engine)[0])
         except SceneError as e:
             problems = [str(e)]

@@ -15,14 +15,16 @@ from .profile import NAME, SweepError, _case_scene, engine_ranks, parse_setting
 from .results import _completed, _stroke_file, write_result
 
 
-def run_scene(profile, point, run_dir, strokes):
-    """The run's scene: the case's example scene on the run's bed and stroke."""
+def run_scene(profile, point, run_dir, strokes, out="."):
+    """The run's scene: the case's example scene on the run's bed and stroke.
+    ``run_dir`` and the profile's bed paths are relative to the results folder
+    ``out`` (the working directory of a Snakemake run)."""
     from ..scene import Scene
-    run_dir = pathlib.Path(run_dir)
+    run_dir = pathlib.Path(out) / run_dir
     base = _case_scene(profile, point.case)
     scene = Scene.from_text(base.to_text(), name=NAME, base=run_dir,
                             source=f"{base.source} (sweep)")
-    bed = pathlib.Path(point.bed(profile)).resolve()
+    bed = (pathlib.Path(out) / point.bed(profile)).resolve()
     engine, setting = parse_setting(point.engine)
     scene.set("data", os.path.relpath(bed, run_dir.resolve()))
     scene.set("bed_info", os.path.relpath(str(bed) + ".lmp", run_dir.resolve()))

@@ -328,13 +328,9 @@ def run_trace(profile, engine_setting, out="."):
         return target
     folder = target.with_suffix("")
     folder.mkdir(parents=True, exist_ok=True)
-    cwd = os.getcwd()
-    os.chdir(out)
-    try:
-        scene = run_scene(profile, point, folder.relative_to(out), int(tr.get("warm", 1)) + 1)
-        scene.set("restart_every", 0)
-    finally:
-        os.chdir(cwd)
+    scene = run_scene(profile, point, folder.relative_to(out), int(tr.get("warm", 1)) + 1,
+                      out=out)
+    scene.set("restart_every", 0)
     scene.base = folder
     engine_file = scene.write_engine_file(engine)
     bed = out / point.bed(profile)
