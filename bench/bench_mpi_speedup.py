@@ -279,6 +279,49 @@ def project(b1, b2, serial_s, steps, lx, ly, cut, n_allreduce, latency, p=16):
             "imbalance": imb, "grid": grid}
 
 
+def step_excess(b1, b2, steps):
+    """Seconds a step by which a 2-rank run exceeds half its 1-rank run, by section
+    (Pair: its max over ranks, the one the step waits for; the others their mean),
+    and in total (Loop time); ``t2``: the 2-rank step.
+
+    Example:
+        >>> sec = lambda a, m: {"avg": a, "max": m}
+        >>> b1 = {"loop": 10.0, "sections": {"Pair": sec(6.0, 6.0), "Comm": sec(0.2, 0.2)}}
+        >>> b2 = {"loop": 6.0, "sections": {"Pair": sec(3.0, 3.2), "Comm": sec(1.1, 1.2)}}
+        >>> e = step_excess(b1, b2, 10)
+        >>> round(e["Pair"], 6), round(e["Comm"], 6), round(e["total"], 6), e["t2"]
+        (0.02, 0.1, 0.1, 0.6)
+        >>> round(e["imbalance"], 6)
+        0.02
+    """
+    pair2 = b2["sections"].get("Pair", {})
+    out = {"total": (b2["loop"] - b1["loop"] / 2) / steps, "t2": b2["loop"] / steps,
+           "imbalance": ((pair2.get("max") or 0.0) - (pair2.get("avg") or 0.0)) / steps}
+    for name in SECTIONS:
+        s1 = b1["sections"].get(name, {})
+        s2 = b2["sections"].get(name, {})
+        two = (s2.get("max") if name == "Pair" else s2.get("avg")) or 0.0
+        out[name] = (two - (s1.get("avg") or 0.0) / 2) / steps
+    return out
+
+
+def own_overhead(excess):
+    """Fix swimmer's own parallel cost a 2-rank step, from the two decks' excesses:
+    the Modify excess (its allreduces and the serial disk work of the rank that owns
+    the swimmer) and the Pair imbalance (max - mean over ranks: the grains around
+    its disks on one rank) beyond the bare deck's, floored at zero each.  Not the
+    Pair excess itself: how far each deck's Pair scales past 2x is a property of
+    its bed's state (the bare deck's collapsing cavity), not of the swimmer.
+
+    Example:
+        >>> own_overhead({"bare": {"Modify": 1e-6, "imbalance": 2e-6},
+        ...               "swimmer": {"Modify": 7e-6, "imbalance": 1e-6}})
+        6e-06
+    """
+    sw, bare = excess["swimmer"], excess["bare"]
+    return sum(max(sw[k] - bare[k], 0.0) for k in ("Modify", "imbalance"))
+
+
 def karp_flatt(s2, p=16):
     """Amdahl's speedup on p ranks with the serial fraction f = 2/S2 - 1 of a 2-rank speedup."""
     f = min(max(2.0 / s2 - 1.0, 0.0), 1.0)
@@ -409,6 +452,25 @@ def main(argv=None):
         rows.append(["amdahl_16", variant, 16, "", "", a.steps, "", "", "",
                      *[""] * len(SECTIONS), "", kf, "", "",
                      f"Karp-Flatt serial fraction f = 2/S2 - 1 = {f:.3f} (a floor)"])
+    # where the 2-rank step goes beyond half the 1-rank step, by section (median runs)
+    excess = {v: step_excess(sorted(pick(v, 1), key=lambda b: b["loop"])[len(pick(v, 1)) // 2],
+                             sorted(pick(v, 2), key=lambda b: b["loop"])[len(pick(v, 2)) // 2],
+                             a.steps) for v in ("bare", "swimmer")}
+    for variant in ("bare", "swimmer"):
+        e = excess[variant]
+        rows.append(["excess_2", variant, 2, "", "", a.steps, "", 1e3 * e["total"], "",
+                     *[1e6 * e[s] for s in SECTIONS], "", "", "", "",
+                     "us a step that the 2-rank step exceeds half the 1-rank step, by section "
+                     "(in the *_pct columns; Pair: its max over ranks); ms_per_step: the total"])
+    own = own_overhead(excess)
+    t2_sw = excess["swimmer"]["t2"]
+    rows.append(["swimmer_own_2", "swimmer", 2, "", "", a.steps, "", 1e3 * own, "",
+                 *[""] * len(SECTIONS), "", speed["swimmer"] * t2_sw / (t2_sw - own), "", "",
+                 "fix swimmer's own parallel cost a 2-rank step (ms_per_step): the swimmer "
+                 "deck's Modify excess and Pair imbalance (max - mean) beyond the bare deck's; "
+                 "speedup: the "
+                 "swimmer deck's with that cost taken out of its 2-rank step (a "
+                 "decomposition, not a side-by-side ratio)"])
     ratio = speed["swimmer"] / speed["bare"]
     ratio16 = summary["swimmer"][0]["speedup"] / summary["bare"][0]["speedup"]
     rows.append(["ratio", "swimmer/bare", 2, "", "", a.steps, "", "", "", *[""] * len(SECTIONS),
@@ -438,6 +500,15 @@ def main(argv=None):
               f"np2 {1e3 * t2:.3f} ms/step; np1 breakdown {pct})")
         print(f"   16 ranks: model {m['speedup']:.2f}x (grid {m['grid'][0]}x{m['grid'][1]}), "
               f"Amdahl from S2 {kf:.2f}x (f = {f:.3f})")
+    for variant in ("bare", "swimmer"):
+        e = excess[variant]
+        print(f"   {variant:8s} 2-rank excess over half the 1-rank step: "
+              f"{1e6 * e['total']:.1f} us a step (" +
+              ", ".join(f"{s} {1e6 * e[s]:+.1f}" for s in SECTIONS if s != "Output") +
+              f"; Pair max - mean {1e6 * e['imbalance']:.1f})")
+    print(f"fix swimmer's own 2-rank cost: {1e6 * own:.1f} us a step, {100 * own / t2_sw:.1f} % "
+          f"of the swimmer's 2-rank step (a decomposition: without it the swimmer's "
+          f"speedup would be {1 / (1 - own / t2_sw):.3f} x its measured one)")
     print(f"ratio swimmer/bare: {ratio:.3f} on 2 ranks (target >= 0.95: "
           f"{'met' if ratio >= 0.95 else 'NOT met'}), {ratio16:.3f} in the 16-rank model")
     print(f"wrote {out}")
