@@ -138,3 +138,72 @@ def test_the_dem_against_edmd_at_the_papers_scale():
     same = scale.dem_rows(both(101.0), none_missing())
     assert same[0][2] == "agrees within 2 error bars" and "20x" in same[0][1], same
     assert scale.dem_rows(both(120.0), none_missing())[0][2] == "differs"
+
+
+def test_the_fig3_at_every_size_puts_the_small_swimmer_first_in_reduced_units(tmp_path):
+    """The Fig. 3 figure of the paper's scale: the compared profile's trace (quick,
+    D+ = 4, committed) and this profile's, one row each, smallest first.  Its
+    units are checked on the size rule: a trace whose power and velocity are
+    the D+ = 4 trace's times the sizes' ratios of W/4T and Delta L0/T draws the
+    same curves (the figure's point: sizes share the axes)."""
+    import shutil
+    from sandswim.crosscheck import read_csv, write_csv
+    profile = load_profile("paper_subset")
+    root = tmp_path / "sweep"
+    quick = SOURCE / "results" / "sweep" / "quick" / "traces" / "bulk_edmd_tc0.001_D4_F0.125_seed1.csv"
+    (root / "quick" / "traces").mkdir(parents=True)
+    shutil.copy(quick, root / "quick" / "traces" / quick.name)
+    rows = read_csv(quick)
+    k_p, k_t = 40.0, 2.5
+    k_v = scale.noslip_step(20.0) / scale.noslip_step(4.0) / k_t     # Delta L0 / T
+    big = tmp_path / "big.csv"
+    write_csv(big, list(rows[0]), [[r["t0"] * k_t, r["t1"] * k_t, r["phase"], r["P_A"] * k_p,
+                                    r["P_P"] * k_p, r["vA_x"] * k_v, r["vP_x"] * k_v]
+                                   for r in rows],
+              ["sandswim sweep trace: profile paper_subset, edmd_tc0.001, case bulk, D+ 20, "
+               "F 0.125, seed 1"])
+    import matplotlib
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+    drawn = {}
+    real_save = scale._ps.save
+
+    def keep(fig, path, formats=scale._ps.FORMATS):
+        drawn["axes"] = fig.axes
+        drawn["lines"] = [[ln.get_ydata().copy() for ln in ax.lines[:2]] for ax in fig.axes[:4]]
+        return real_save(fig, path, formats)
+    scale._ps.save = keep
+    try:
+        files = scale.plot_traces(profile, root / "paper_subset", tmp_path,
+                                  {"edmd_tc0.001": big})
+    finally:
+        scale._ps.save = real_save
+    assert sorted(f.suffix for f in files) == [".pdf", ".png"]
+    small_p, small_v, big_p, big_v = drawn["lines"]
+    for a, b in zip(small_p + small_v, big_p + big_v):
+        assert max(abs(a - b)) < 1e-9 * max(abs(a)), "reduced units differ between sizes"
+    assert scale.plot_traces(profile, tmp_path / "none" / "paper_subset", tmp_path, {}) == []
+    plt.close("all")
+
+
+def test_the_figures_verb_draws_the_papers_scale_figures(tmp_path):
+    """``sweep figures --profile paper_subset`` draws the two paper's-scale
+    figures beside the profile's own; a trace whose run has not finished is
+    skipped with its name on stderr, not an error (the page says the point is
+    not finished)."""
+    import subprocess
+    import sys
+    from conftest import env_with_python
+    folder = SOURCE / "results" / "sweep" / "paper_subset"
+    proc = subprocess.run([sys.executable, "-m", "sandswim", "sweep", "figures", "--profile",
+                           "paper_subset", "--out", str(folder), "--to", str(tmp_path)],
+                          capture_output=True, text=True, env=env_with_python(), timeout=600)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    for name in ("scale_sizes", "scale_power_profile", "sweep_bulk_velocity"):
+        assert (tmp_path / f"{name}.png").stat().st_size > 10_000, name
+    trace = folder / "traces" / "bulk_edmd_tc0.001_D20_F0.125_seed1.csv"
+    if trace.exists():
+        assert (tmp_path / "sweep_power_profile.png").exists()
+    else:
+        assert f"figure 4 (edmd_tc0.001) skipped: its run has not finished, no trace" in \
+            proc.stderr, proc.stderr

@@ -194,15 +194,33 @@ def main(argv=None):
                 except figures.RunsMissing as e:
                     print(f"sandswim sweep figures: figure {name} skipped: {e}",
                           file=sys.stderr)
+            files = {}
             if "trace" in profile:
                 from . import setting_name, trace
-                files = {}
-                for e in a.engines or profile.get("engines_default") or profile["engines"]:
-                    f = folder / trace.trace_file(profile, setting_name(profile, e))
-                    if not f.exists():
+                keys = a.engines or profile.get("engines_default") or profile["engines"]
+                wanted = {setting_name(profile, e): folder / trace.trace_file(
+                    profile, setting_name(profile, e)) for e in keys}
+                if profile["trace"].get("from") == "run":
+                    # the trace is its run's: only settings whose grid holds that run
+                    made = set(trace.trace_files(profile, engines=keys))
+                    wanted = {k: f for k, f in wanted.items()
+                              if trace.trace_file(profile, k) in made}
+                files = {k: f for k, f in wanted.items() if f.exists()}
+                for k, f in wanted.items():
+                    if k not in files and profile["trace"].get("from") != "run":
                         raise SweepError(f"figure 4 needs the trace {f}: run the sweep first")
-                    files[setting_name(profile, e)] = f
-                for path in trace.plot(files, to):
+                    if k not in files:
+                        print(f"sandswim sweep figures: figure 4 ({k}) skipped: its run has "
+                              f"not finished, no trace {f}", file=sys.stderr)
+                if files:
+                    for path in trace.plot(files, to):
+                        print(path)
+            if profile.get("compare_with"):
+                # the paper's-scale figures: this profile beside the ones it compares with
+                from . import scale
+                for path in scale.plot(profile, folder, to):
+                    print(path)
+                for path in scale.plot_traces(profile, folder, to, files):
                     print(path)
             return 0
         if a.cmd == "point":

@@ -424,10 +424,24 @@ def compared(profile, folder):
     return out
 
 
+def size_traces(profile, folder, traces):
+    """The Fig. 3 traces of every size: {label: (D+, path)}, this profile's
+    ``traces`` ({setting: path}) and the compared profiles' traces at the
+    paper's t_c (their results folders beside ``folder``)."""
+    from .trace import trace_point
+    out = {}
+    for label, path in traces.items():
+        out[label] = (trace_point(profile, label).dplus, path)
+    for name, _ in compared(profile, folder):
+        for f in sorted((pathlib.Path(folder).parent / name / "traces").glob(f"*{PAPER_TC}_*.csv")):
+            dplus = float(f.stem.split("_D")[1].split("_")[0])
+            out[f"{name}: {f.stem}"] = (dplus, f)
+    return out
+
+
 def scale_claims(profile, folder, tables, traces):
     """Every row of the paper's-scale section, from this profile's tables and
     traces and the tables of the profiles it compares with."""
-    from .trace import trace_point
     curves = _claims.curves(read_csv(tables["bulk"])) if "bulk" in tables else {}
     small = {}
     sources = [(f"{profile['name']} (this profile's beds)", curves)]
@@ -443,13 +457,7 @@ def scale_claims(profile, folder, tables, traces):
     out += extrema_rows(sources)
     out += tc_bias_rows(curves, small, missing)
     # the paper's Fig. 3: this profile's trace (D+ = 20) beside the quick sweep's (D+ = 4)
-    dtraces = {}
-    for label, path in traces.items():
-        dtraces[label] = (trace_point(profile, label).dplus, path)
-    for name, found in others:
-        for f in sorted((pathlib.Path(folder).parent / name / "traces").glob(f"*{PAPER_TC}_*.csv")):
-            dplus = float(f.stem.split("_D")[1].split("_")[0])
-            dtraces[f"{name}: {f.stem}"] = (dplus, f)
+    dtraces = size_traces(profile, folder, traces)
     out += anchor_rows(dtraces)
     out += trace_claims({k: p for k, (_, p) in dtraces.items()})
     if "trace" in profile and not traces:
@@ -537,3 +545,56 @@ def plot(profile, folder, to, formats=_ps.FORMATS):
                  + ("\n(PARTIAL: runs missing)" if partial else ""))
     fig.tight_layout()
     return _ps.save(fig, pathlib.Path(to) / "scale_sizes", formats)
+
+
+@_ps.styled
+def plot_traces(profile, folder, to, traces, formats=_ps.FORMATS):
+    """The paper's Fig. 3 at every size: one row per trace of ``size_traces`` (the
+    small swimmer's first), the power of both disks over the stroke (left) in
+    units of the stroke's mean power W/4T, and their velocity along x (right)
+    in units of the no-slip speed Delta L0 / T, so that sizes whose work
+    differs 20-fold share the axes.  Returns the files written, or [] when no
+    trace exists."""
+    items = sorted(size_traces(profile, folder, traces).items(), key=lambda kv: kv[1][0])
+    if not items:
+        return []
+    plt = _ps.pyplot()
+    fig, axes = plt.subplots(len(items), 2, figsize=(9.0, 2.2 * len(items) + 1.0), sharex=True,
+                             sharey="col", squeeze=False)
+    for (label, (dplus, path)), (ax_p, ax_v) in zip(items, axes):
+        rows = read_csv(path)
+        t0 = rows[0]["t0"]
+        period = (rows[-1]["t1"] - t0) / 4.0
+        dt = np.array([r["t1"] - r["t0"] for r in rows])
+        tm = np.array([0.5 * (r["t0"] + r["t1"]) - t0 for r in rows]) / period
+        mean_power = float(np.sum(dt * np.array([r["P_A"] + r["P_P"] for r in rows]))) / (
+            4.0 * period)
+        speed = noslip_step(dplus) / period
+        for ax, keys, unit in ((ax_p, ("P_A", "P_P"), mean_power),
+                               (ax_v, ("vA_x", "vP_x"), speed)):
+            for key, color, disk in zip(keys, ("tab:red", "tab:orange"),
+                                        ("anterior disk", "posterior disk")):
+                y = np.array([r[key] for r in rows]) / unit
+                ax.plot(tm, y, color=color, lw=1.1, label=disk)
+                if f"{key}_sem" in rows[0]:
+                    e = np.array([r[f"{key}_sem"] for r in rows]) / abs(unit)
+                    ax.fill_between(tm, y - e, y + e, color=color, alpha=0.2, lw=0)
+            _ps.phase_marks(ax, letters=ax in axes[0])
+            ax.axhline(0.0, color="0.7", lw=0.5, zorder=0)
+        strokes = int(rows[0].get("strokes", 1) or 1)
+        source = label.split(":")[0] if ":" in label else profile["name"]
+        kept = "one stroke" if strokes == 1 else f"mean of {strokes} strokes"
+        ax_p.text(0.01, 0.97, f"$D^+ = {dplus:g}$, $T = {period:g}$ ({source} sweep, {kept})",
+                  transform=ax_p.transAxes, ha="left", va="top", fontsize=8,
+                  bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.8", alpha=0.9))
+        ax_p.set_ylabel(r"$P / (W/4T)$")
+        ax_v.set_ylabel(r"$v_x / (\Delta L_0/T)$")
+    for ax in axes[-1]:
+        ax.set_xlabel("time in the stroke / $T$")
+    sizes = " and ".join(f"{d:g}" for d in sorted({d for _, (d, _) in items}))
+    fig.suptitle(f"The paper's Fig. 3 at D+ = {sizes}: power and velocity of both disks over "
+                 "a stroke\nbulk, under the heavy lid, F = 0.125, EDMD $t_c = 10^{-3}$; bands: "
+                 "SEM over the kept strokes")
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    _ps.figure_legend(fig, [axes[0][0]], ncol=2)
+    return _ps.save(fig, pathlib.Path(to) / "scale_power_profile", formats)
