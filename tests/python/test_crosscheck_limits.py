@@ -32,7 +32,7 @@ def fake_run(folder, setting, seed, w, columns=32, frequency=0.5):
         rows.append([r[c] for c in swimmer.ROW_COLUMNS])
     meta = dict(setting=setting, engine=info["engine"], preset=info["preset"],
                 dt_factor=info["dt_factor"], frequency=frequency, seed=seed, lid="on",
-                dplus=4.0, columns=columns, layers=14, sim_time=48.0, dt=info["dt"])
+                dplus=4.0, columns=columns, layers=14, sim_time=48.0, dt=info["dt"], n_disks=421)
     path = pathlib.Path(folder) / (swimmer.run_name(setting, frequency, seed) + ".csv")
     write_csv(path, swimmer.ROW_COLUMNS, rows,
               [f"{k} {v!r}" if isinstance(v, float) else f"{k} {v}" for k, v in meta.items()])

@@ -1,7 +1,7 @@
 """``python -m sandswim.crosscheck RUNG --out results/crosscheck``.
 
 RUNG: binary, cooling, settled, drag, swimmer (and swimmer-run, one of its runs), costmap,
-limits (issue 21: both engines' limits at one F).
+limits (issue 21: both engines' limits at one F), precision (issue 21: dx to 5 % at one F).
 """
 
 import argparse
@@ -20,13 +20,14 @@ def main(argv=None):
         "place when whole); the rung's table OUT/binary.csv, OUT/cooling.csv or "
         "OUT/settled.csv (and OUT/settled_profile.csv) is gathered from them.")
     parser.add_argument("rung", choices=["binary", "cooling", "settled", "drag", "swimmer",
-                                         "costmap", "swimmer-run", "limits"],
+                                         "costmap", "swimmer-run", "limits", "precision"],
                         help="drag: rung 4 (a disk pulled through the bed); swimmer: rung 5 "
                         "(the swimmer, DEM against EDMD); costmap: the accuracy-cost figures "
                         "from OUT/swimmer.csv and OUT/cost.csv; swimmer-run: one run of rung 5 "
                         "(what the swimmer sweep starts); limits: DEM kn -> infinity against "
                         "EDMD t_c -> 0 at --frequency, from OUT/swimmer.csv and the run files "
-                        "of --runs")
+                        "of --runs; precision: dx to 5 %%, many seeds of EDMD t_c = 1e-5 and "
+                        "the hard DEM at --frequency, from the run files of --runs")
     parser.add_argument("--out", default="results/crosscheck", help="results folder")
     parser.add_argument("--presets", nargs="+", default=None, choices=presets.ORDER,
                         help="binary: presets (default all); cooling: DEM presets "
@@ -45,10 +46,11 @@ def main(argv=None):
                         help="swimmer: runs at once, each its own process (default 2)")
     parser.add_argument("--setting",
                         help="swimmer-run: dem_PRESET[_dtK], edmd_tcX, edmd_tau_PRESET")
-    parser.add_argument("--frequency", type=float, help="swimmer-run, limits: F")
+    parser.add_argument("--frequency", type=float, help="swimmer-run, limits, precision: F")
     parser.add_argument("--runs", nargs="+", default=(),
                         help="limits: folders of rung-5 run files to collect into "
-                        "OUT/runs/limits (settings not in OUT/swimmer.csv)")
+                        "OUT/runs/limits (settings not in OUT/swimmer.csv); precision: into "
+                        "OUT/runs/precision")
     parser.add_argument("--seed", type=int, help="swimmer-run: the bed's seed")
     parser.add_argument("--strokes", type=int, help="swimmer-run: strokes")
     parser.add_argument("--free", action="store_true", help="swimmer-run: the free surface")
@@ -67,6 +69,16 @@ def main(argv=None):
         if args.frequency is None:
             parser.error("limits needs --frequency")
         print(limits.main(args.out, args.frequency, args.runs, args.figure))
+        return 0
+    if args.rung == "precision":
+        from . import precision
+        if args.frequency is None:
+            parser.error("precision needs --frequency")
+        try:
+            print(precision.main(args.out, args.frequency, args.runs))
+        except ValueError as e:
+            print(f"sandswim {e}", file=sys.stderr)
+            return 2
         return 0
     if args.rung == "swimmer":
         from . import swimmer
