@@ -189,3 +189,48 @@ def test_a_bed_being_made_shows_its_progress(tmp_path):
     stop.set()
     watcher.join()
     assert said == ["sandswim sweep: bed bulk_D6_seed1.data: settling: t 5, CPU 1.0 s"]
+
+
+@pytest.mark.parametrize("how", ["SIGTERM", "Ctrl-C"])
+def test_a_stopped_cheapest_first_sweep_starts_no_further_run(tmp_path, how):
+    """``--cheapest-first`` asks Snakemake for one run at a time.  A SIGTERM to the
+    sweep (``kill``), or Ctrl-C (SIGINT to its process group, as a terminal sends
+    it), while a run works used to end that run only: the sweep said "failed ...
+    going on with the next" and started the next run (found stopping the
+    paper_subset sweep).  Now it stops, says so, names the unfinished run, and the
+    next run never starts."""
+    out = tmp_path / "out"
+    place_bed(out)
+    p = json.loads(profile_file(tmp_path, strokes=6).read_text())
+    p.update(frequencies=[2.0, 1.0])
+    prof = tmp_path / "two.json"
+    prof.write_text(json.dumps(p))
+    profile = sweep.load_profile(prof)
+    first, second = sorted(sweep.points(profile), key=lambda q: -q.frequency)  # F = 2 cheaper
+    strokes = out / first.dir / "strokes.edmd"
+    child = subprocess.Popen([sys.executable, "-m", "sandswim", "sweep", "--profile", str(prof),
+                              "--out", str(out), "--cores", "1", "--cheapest-first", "--",
+                              "--quiet"], env=env_with_python(), start_new_session=True,
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        wait_for(lambda: strokes.exists() and sweep._completed(strokes) >= 1, "the first stroke")
+        if how == "SIGTERM":
+            child.send_signal(signal.SIGTERM)
+        else:
+            os.killpg(child.pid, signal.SIGINT)
+        text = child.communicate(timeout=120)[0]
+    finally:
+        if child.poll() is None:
+            os.killpg(child.pid, signal.SIGKILL)
+    assert child.returncode != 0, text[-3000:]
+    assert f"stopped by {how}; no further run starts" in text, text[-3000:]
+    assert "going on with the next" not in text, text[-3000:]
+    assert not (out / second.dir).exists(), "the next run started after the stop"
+    # the run that was working either stopped (Ctrl-C reaches it too) and is named as
+    # unfinished, or finished while Snakemake wound down (a stroke takes a third of a
+    # second here); either way nothing is half-written
+    if not (out / first.result).exists():
+        assert str(first.dir) in text and "sweep again to resume" in text, text[-3000:]
+    else:
+        sweep.read_result(out / first.result)
+    wait_for(lambda: not sweep.lock.processes_in(out), "the run to end", 30)

@@ -155,14 +155,31 @@ def bed_progress(out, stop, say, every=BED_PROGRESS_SECONDS):
                 say(f"sandswim sweep: bed {name}: {line[:200]}")
 
 
+class Interrupted(Exception):
+    """The sweep was stopped (Ctrl-C or SIGTERM) while Snakemake ran: its jobs are
+    cancelled, and no further run starts (``--cheapest-first`` asks Snakemake for
+    one run at a time: before, a stop only ended the current run and the sweep
+    went on with the next)."""
+
+    def __init__(self, rc, how):
+        super().__init__(how)
+        self.rc, self.how = rc, how
+
+
 def _run(argv, env, out, tag, say):
     """Run Snakemake; on Ctrl-C or SIGTERM let it cancel its jobs, then cancel the
-    sweep's jobs it left (by tag).  Returns its exit status."""
+    sweep's jobs it left (by tag) and raise :class:`Interrupted`.  Returns its
+    exit status."""
     proc = subprocess.Popen(argv, env=env)
     lock.write_record(out, proc.pid, tag)
     stop = threading.Event()
     threading.Thread(target=bed_progress, args=(out, stop, say), daemon=True).start()
-    old = signal.signal(signal.SIGTERM, lambda *_: proc.send_signal(signal.SIGINT))
+    terminated = []
+
+    def on_term(*_):
+        terminated.append(True)
+        proc.send_signal(signal.SIGINT)
+    old = signal.signal(signal.SIGTERM, on_term)
     interrupted = False
     try:
         while True:
@@ -183,6 +200,8 @@ def _run(argv, env, out, tag, say):
             say(f"sandswim sweep: cancelling the sweep's {len(left)} SLURM jobs still queued "
                 f"or running: {' '.join(sorted(left))}")
             CL.cancel(sorted(left))
+    if interrupted or terminated:
+        raise Interrupted(rc if rc else 130, "SIGTERM" if terminated else "Ctrl-C")
     return rc
 
 
@@ -264,8 +283,11 @@ def sweep(profile="quick", case=None, engines=None, out=None, cores=None, cluste
                 cost = point_cost(profile, p)
                 print(f"sandswim sweep: {p.result} (about {cost:.0f} CPU s)"
                       if cost is not None else f"sandswim sweep: {p.result}", flush=True)
+                # the run's target first: after the options passed through, an option of
+                # Snakemake that takes values (--quiet [...], --set-resources ...) would take
+                # it for one of them (every run then "failed": found with -- --quiet)
                 argv = snakemake_command(profile, out, case, engines, cores, cluster, False,
-                                         [*extra, p.result], slurm)
+                                         [p.result, *extra], slurm)
                 if _run(argv, env, out, tag, say) != 0:
                     failed.append(p.result)
                     say(f"sandswim sweep: {p.result} failed (its log is in its run folder); "
@@ -274,6 +296,13 @@ def sweep(profile="quick", case=None, engines=None, out=None, cores=None, cluste
                                  [*extra, *dry], slurm)
         rc = _run(argv, env, out, tag, say) if not dry_run else \
             subprocess.run(argv, env=env).returncode
+    except Interrupted as e:
+        lines = unfinished(profile, out, case, engines)
+        say(f"sandswim sweep: stopped by {e.how}; no further run starts"
+            + (f"; {len(lines)} run{'s' if len(lines) != 1 else ''} did not finish (sweep "
+               "again to resume each from its last restart):\n" + "\n".join(lines)
+               if lines else ""))
+        return e.rc if e.rc > 0 else 130
     finally:
         if dry_run and made:
             shutil.rmtree(made[0], ignore_errors=True)
