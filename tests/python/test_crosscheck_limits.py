@@ -107,3 +107,22 @@ def test_figure(out, tmp_path):
     path = limits.plot(rows, tmp_path / "f.png", 0.5)
     assert path.stat().st_size > 10000
     assert np.isfinite([r["W_drag"] for r in rows]).all()
+
+
+def test_the_figure_of_every_frequency_has_a_row_per_table(out, tmp_path):
+    """With --figure a folder, main also draws every F with a table in OUT on one
+    figure (a row of four panels per F)."""
+    pytest.importorskip("matplotlib")
+    o, src = out
+    fake_run(src, "dem_kn1e7", 1, 15000.0, frequency=2.0)
+    figs = tmp_path / "figs"
+    figs.mkdir()
+    limits.main(o, 0.5, [src])
+    text = limits.main(o, 2.0, [src], figs)
+    assert (figs / "accuracy_cost_limits.png").stat().st_size > 10000, text
+    assert (figs / "accuracy_cost_limits.pdf").exists()
+    from matplotlib import pyplot as plt
+    tables = {f: limits.rows(o, f) for f in (0.5, 2.0)}
+    before = set(plt.get_fignums())
+    limits.plot_frequencies(tables, tmp_path / "again.png")
+    assert set(plt.get_fignums()) == before          # closed after saving

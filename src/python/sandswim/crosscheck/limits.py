@@ -252,6 +252,53 @@ def _plot(rs, path, frequency, plotstyle):
                        "left", list(axes.flat))
 
 
+def plot_frequencies(tables, path):
+    """The two limits at every F on one figure: a row per F ({F: rows of
+    :func:`rows`}), columns W, W_drag and dx against the time scale (both
+    engines, error bars) and the DEM's difference from the EDMD reference in
+    per cent; returns ``path`` (PNG, and its PDF beside it)."""
+    from .. import plotstyle
+    with plotstyle.style():
+        plt = plotstyle.pyplot()
+        fs = sorted(tables)
+        fig, axes = plt.subplots(len(fs), 4, figsize=(15, 3.3 * len(fs) + 0.8), sharex=True,
+                                 squeeze=False)
+        for f, row in zip(fs, axes):
+            rs = tables[f]
+            ref = next(r for r in rs if r["setting"] == rs[0]["reference"])
+            edmd = sorted((r for r in rs if r["engine"] == "edmd"), key=lambda r: r["timescale"])
+            dem = sorted((r for r in rs if r["engine"] == "dem"), key=lambda r: r["timescale"])
+            for ax, o in zip(row, ("W", "W_drag", "dx")):
+                for sel, style, colour, label in ((edmd, "-o", "tab:blue", "EDMD, t_c"),
+                                                  (dem, "--s", "tab:red", "DEM, contact time τ")):
+                    ax.errorbar([r["timescale"] for r in sel], [r[o] for r in sel],
+                                yerr=[r[o + "_err"] for r in sel], fmt=style, color=colour,
+                                ms=4, capsize=2, mfc=colour if sel is edmd else "none",
+                                label=label)
+                ax.axhspan(ref[o] - ref[o + "_err"], ref[o] + ref[o + "_err"],
+                           color="tab:blue", alpha=0.12,
+                           label=f"EDMD reference (t_c = {ref['timescale']:g})")
+                ax.set_xscale("log")
+                ax.set_ylabel(plotstyle.axis_label(o.replace("_", " "), UNITS[o]))
+                ax.set_title(f"F = {f:g}: {LABELS[o]}", fontsize=9)
+            ax = row[3]
+            for o, colour in (("W", "tab:red"), ("W_drag", "tab:orange"), ("dx", "0.5")):
+                ax.errorbar([r["timescale"] for r in dem], [100.0 * r[o + "_rel"] for r in dem],
+                            yerr=[100.0 * r[o + "_rel_err"] for r in dem], fmt="--s",
+                            color=colour, mfc="none", ms=4, capsize=2, label=o)
+            ax.axhline(0.0, color="k", lw=0.8)
+            ax.axhspan(-5.0, 5.0, color="0.9", zorder=0)
+            ax.set_xscale("log")
+            ax.set_ylabel("(DEM − EDMD)/EDMD [%]")
+            ax.set_title(f"F = {f:g}: DEM against EDMD at t_c = {ref['timescale']:g}",
+                         fontsize=9)
+        for ax in axes[-1]:
+            ax.set_xlabel(plotstyle.axis_label(AXIS, "time"))
+        return save_figure(fig, path, "Do the two limits meet? Rung 5's swimmer: DEM kn -> "
+                           "infinity and EDMD t_c -> 0 (both to the left), at each stroke "
+                           "frequency", [axes[0][0], axes[0][3]])
+
+
 def markdown(rs):
     """The doc's table of W, W_drag and dx against the time scale."""
     def pm(r, o, digits=0):
@@ -281,7 +328,9 @@ def markdown(rs):
 
 
 def main(out, frequency, sources=(), figure=None):
-    """collect, table, figure; returns the text to print."""
+    """collect, table, figure; returns the text to print.  With ``figure`` a folder,
+    also the figure of every F that has a table in OUT (``limits_F*.csv``, the
+    others gathered again from their run files): ``accuracy_cost_limits.png``."""
     copied = collect(out, sources, frequency)
     path, rs = table(out, frequency)
     text = [f"copied: {p}" for p in copied] + [markdown(rs), str(path)]
@@ -290,6 +339,13 @@ def main(out, frequency, sources=(), figure=None):
         target = (folder / f"accuracy_cost_limits_F{frequency:g}.png" if folder.is_dir()
                   else folder)
         text.append(str(plot(rs, target, frequency)))
+        if folder.is_dir():
+            tables = {frequency: rs}
+            for other in sorted(pathlib.Path(out).glob("limits_F*.csv")):
+                f = float(other.stem.split("_F")[1])
+                if f not in tables:
+                    tables[f] = rows(out, f)
+            text.append(str(plot_frequencies(tables, folder / "accuracy_cost_limits.png")))
     return "\n".join(text)
 
 
