@@ -225,3 +225,24 @@ def test_costmap_reference_errors_and_recommendation(tmp_path):
     assert errs[("dem_medium", 2.0, "W")]["rel_err"] == pytest.approx(-0.2)
     best, info = costmap.recommend(list(errs.values()))
     assert best == "dem_stiff" and info["ratio"] == pytest.approx(9.0)
+    # a setting must have been run at every F asked for: here only at 0.5 and 2
+    assert costmap.recommend(list(errs.values()), frequencies=(0.125, 0.5, 2.0))[0] is None
+    assert not info["kernel"]                     # no cost with the decks' kernel: stock costs
+    # the decks' kernel's costs, where cost_granular_disk.csv has the setting at every F
+    write_csv(tmp_path / costmap.NEW_COSTS, ["setting", "frequency", "cpu_per_time",
+                                             "ref_cpu_per_time", "source"],
+              [["dem_stiff", f, 0.3, 0.1, "x"] for f in (0.5, 2.0)]
+              + [["dem_hard", 0.5, 0.05, 0.1, "x"]])
+    kernel = costmap.errors(tmp_path)
+    best, info = costmap.recommend(kernel)
+    assert best == "dem_stiff" and info["kernel"] and info["ratio"] == pytest.approx(3.0)
+    # and a setting run only beside the sweep (runs/limits) joins the map with its run's cost
+    from sandswim.crosscheck import limits
+    from test_crosscheck_limits import fake_run
+    limits.runs_folder(tmp_path).mkdir(parents=True)
+    for s in (1, 2, 3):
+        fake_run(limits.runs_folder(tmp_path), "dem_kn1e7", s, 99.0 + 0.01 * s)
+    got = {(e["setting"], e["observable"]): e for e in costmap.errors(tmp_path)
+           if e["frequency"] == 0.5}
+    assert got[("dem_kn1e7", "W")]["rel_err"] == pytest.approx((99.0 + 0.02 + 3) / 100 - 1)
+    assert got[("dem_kn1e7", "W")]["cpu_kernel"] == pytest.approx(6.0 / 48.0)

@@ -58,13 +58,13 @@ F_LABEL = r"scaled frequency $F = D^+/4T$ [$\sqrt{g d}$]"
 CASE_LABELS = {"bulk": "bulk, under the heavy lid", "free_surface": "free surface",
                "free_surface_deflate": "free surface, fast deflation"}
 
-PRESETS = ("soft", "medium", "stiff", "hard")
+from .presets import ORDER as PRESETS  # noqa: E402  (one home of the presets' names)
 
 # one colour per setting the docs show, the same in every figure; others cycle
 _COLOURS = {"edmd_tc0.001": "tab:blue", "edmd_tc3e-05": "tab:green",
             "lammps_medium": "tab:purple", "lammps_hard": "tab:red",
             "dem_soft": "tab:green", "dem_medium": "tab:blue", "dem_stiff": "tab:orange",
-            "dem_hard": "tab:red"}
+            "dem_hard": "tab:red", "dem_kn1e7": "tab:brown", "dem_kn1e8": "tab:pink"}
 PRESET_COLOURS = {p: _COLOURS[f"dem_{p}"] for p in PRESETS}
 
 ONE_SIDED = "lower error bar reaches ≤ 0 (one-sided)"
@@ -104,7 +104,7 @@ def setting_label(name):
     m = re.fullmatch(r"edmd_tau_(\w+)", name)
     if m and m.group(1) in PRESETS:
         return f"EDMD, $t_c$ = the {m.group(1)} preset's contact time"
-    m = re.fullmatch(r"(?:lammps|dem)_([a-z]+)(?:_dt(\d+))?", name)
+    m = re.fullmatch(r"(?:lammps|dem)_([a-z0-9]+?)(?:_dt(\d+))?", name)
     if m and m.group(1) in PRESETS:
         k = int(m.group(2) or 1)
         return f"DEM, {m.group(1)} preset" + (f", {k} Δt" if k != 1 else "")
@@ -121,7 +121,7 @@ def setting_order(name):
     m = re.fullmatch(r"edmd_tc([0-9.eE+-]+)", name)
     if m:
         return (0, -float(m.group(1)), name)
-    m = re.fullmatch(r"(?:lammps|dem)_([a-z]+).*", name)
+    m = re.fullmatch(r"(?:lammps|dem)_([a-z0-9]+?)(?:_dt\d+)?", name)
     if m and m.group(1) in PRESETS:
         return (1, PRESETS.index(m.group(1)), name)
     return (2, 0, name)

@@ -35,6 +35,8 @@ from .swimmer import setting_info
 
 PAPER_TC = "edmd_tc0.001"
 TOLERANCE = 0.05
+# the F at which rung 5 asks the hard-disk question: a recommended setting was run at each
+FREQUENCIES = (0.125, 0.5, 2.0)
 FLOOR = 1e-3                # |relative error| below this is drawn at it (figure 1)
 OBSERVABLES = ("dx", "W")
 
@@ -48,8 +50,23 @@ def _err(row, o):
 
 
 def _rows(out):
+    """Rung 5's rows under the lid: ``OUT/swimmer.csv``'s, then those of the settings
+    issue 21 ran beside it (``OUT/runs/limits/``: kn1e7, kn1e8, EDMD below t_c =
+    1e-5), summarized the same way (their ``cost_source`` "run": their costs were
+    measured with the decks' kernel)."""
     out = pathlib.Path(out)
-    return [r for r in read_csv(out / "swimmer.csv") if r["lid"] == "on"]
+    rows = [r for r in read_csv(out / "swimmer.csv") if r["lid"] == "on"]
+    return rows + _limit_rows(out, rows)
+
+
+def _limit_rows(out, rows):
+    from .limits import _of_the_scene, runs_folder
+    from .swimmer import read_run, summarize
+    known = {(r["setting"], r["frequency"]) for r in rows}
+    runs = [read_run(p) for p in sorted(runs_folder(out).glob("*.csv"))]
+    runs = [(m, c) for m, c in runs if _of_the_scene(m)
+            and (m["setting"], float(m["frequency"])) not in known]
+    return [dict(r, cost_source="run") for r in summarize(runs)] if runs else []
 
 
 def _cost(out):
@@ -71,6 +88,7 @@ def errors(out, reference=None, pairing=False):
     rows = _rows(out)
     by = {(r["setting"], r["frequency"]): r for r in rows}
     cost = _cost(out)
+    moved = new_costs(out)
     result = []
     for r in rows:
         if r["engine"] != "dem":
@@ -91,27 +109,58 @@ def errors(out, reference=None, pairing=False):
                                cpu_per_time=r["cpu_per_time"],
                                ref_cpu_per_time=ref["cpu_per_time"],
                                cost_all_f=cost.get((r["setting"], "on"), {}).get(
-                                   "cpu_per_time", math.nan)))
+                                   "cpu_per_time", math.nan),
+                               **_kernel_cost(r, ref, moved)))
     return result
 
 
-def recommend(errs, tolerance=TOLERANCE):
-    """The cheapest DEM setting within tolerance for dx and W at every F it shares
-    with the reference: (setting, cost ratio to the reference) or (None, reason)."""
+def _kernel_cost(row, ref, moved):
+    """The DEM row's CPU per time unit with the decks' kernel and fixes, and the
+    reference's beside it: ``cost_granular_disk.csv``'s side-by-side pair where it
+    has the setting, the run's own (and the reference row's) for a row whose runs
+    used the kernel (``cost_source`` "run"), else NaN (the row has only the stock
+    lines' cost, 3-3.6 times the kernel's)."""
+    m = moved.get((row["setting"], row["frequency"]))
+    if m is not None:
+        return dict(cpu_kernel=m["cpu_per_time"], ref_cpu_kernel=m["ref_cpu_per_time"])
+    if row.get("cost_source") == "run":
+        return dict(cpu_kernel=row["cpu_per_time"], ref_cpu_kernel=ref["cpu_per_time"])
+    return dict(cpu_kernel=math.nan, ref_cpu_kernel=math.nan)
+
+
+def _costs(es):
+    """A setting's CPU per time unit over its rows, and its reference's: the decks'
+    kernel's where every row has it (``kernel`` True), else the stock lines'."""
+    kernel = all(math.isfinite(e.get("cpu_kernel", math.nan)) for e in es)
+    cpu, ref = ("cpu_kernel", "ref_cpu_kernel") if kernel else ("cpu_per_time",
+                                                                "ref_cpu_per_time")
+    return float(np.mean([e[cpu] for e in es])), float(np.mean([e[ref] for e in es])), kernel
+
+
+def recommend(errs, tolerance=TOLERANCE, observables=OBSERVABLES, frequencies=None):
+    """The cheapest DEM setting within tolerance for ``observables`` (dx and W) at
+    every F it shares with the reference (``frequencies``: it must have been run at
+    each of them): (setting, dict(cpu_per_time, ratio to the reference's, frequencies,
+    kernel: the costs are the decks' kernel's)) or (None, {setting: worst |error|}).
+    Costs: the decks' kernel's where the setting has them at every F, else the stock
+    lines' (:func:`_costs`)."""
     by_setting = {}
     for e in errs:
-        by_setting.setdefault(e["setting"], []).append(e)
+        if e["observable"] in observables:
+            by_setting.setdefault(e["setting"], []).append(e)
     ok = []
     for s, es in by_setting.items():
+        fs = sorted({e["frequency"] for e in es})
+        if frequencies is not None and not set(frequencies) <= set(fs):
+            continue
         if all(abs(e["rel_err"]) <= tolerance for e in es):
-            cpu = np.mean([e["cpu_per_time"] for e in es])
-            ref = np.mean([e["ref_cpu_per_time"] for e in es])
-            ok.append((cpu, s, cpu / ref, sorted({e["frequency"] for e in es})))
+            cpu, ref, kernel = _costs(es)
+            ok.append((cpu, s, cpu / ref, fs, kernel))
     if not ok:
         worst = {s: max(abs(e["rel_err"]) for e in es) for s, es in by_setting.items()}
         return None, worst
-    cpu, s, ratio, freqs = min(ok)
-    return s, dict(cpu_per_time=cpu, ratio=ratio, frequencies=freqs)
+    cpu, s, ratio, freqs, kernel = min(ok)
+    return s, dict(cpu_per_time=cpu, ratio=ratio, frequencies=freqs, kernel=kernel)
 
 
 COLUMNS = ("setting", "preset", "dt_factor", "frequency", "observable", "value", "value_sem",
@@ -126,7 +175,7 @@ def write_table(out, reference=None):
     refs = {f: reference_setting(rows, f, reference) for f in sorted({r["frequency"]
                                                                        for r in rows})}
     errs = (errors(out, reference) + errors(out, PAPER_TC) + errors(out, pairing=True))
-    best, info = recommend(errors(out, reference))
+    best, info = recommend(errors(out, reference), frequencies=FREQUENCIES)
     write_csv(out / "cost_map.csv", COLUMNS, [[e[c] for c in COLUMNS] for e in errs], [
         "the accuracy-cost map: DEM dx and W against EDMD at the smallest t_c run at each F ("
         + ", ".join(f"F {f:g}: {r}" for f, r in refs.items()) + "), against EDMD at the "
@@ -134,8 +183,10 @@ def write_table(out, reference=None):
         "(edmd_tau_PRESET)",
         "rel_err = (DEM - EDMD)/EDMD; rel_err_sigma from the SEMs over seeds in quadrature; "
         "cpu_per_time: CPU s per simulated time unit at this F",
-        f"recommendation (|rel_err| <= {TOLERANCE} for dx and W at every F run): "
+        f"recommendation (|rel_err| <= {TOLERANCE} for dx and W at each F of "
+        f"{', '.join(f'{f:g}' for f in FREQUENCIES)}, every one run): "
         + (f"{best}, {info['ratio']:.3g} x the reference's CPU per time unit"
+           f" ({'the decks' + chr(39) + ' kernel' if info['kernel'] else 'stock lines'})"
            if best else "none: worst |rel_err| per setting " +
            ", ".join(f"{k} {v:.3g}" for k, v in sorted(info.items()))),
         "regenerate: python -m sandswim.crosscheck costmap --out results/crosscheck"])
@@ -234,7 +285,7 @@ def plot_map(out, path, reference=None, formats=plotstyle.FORMATS):
             ax.axhline(TOLERANCE, color="gray", ls="--", lw=0.8, label="5 %")
             ax.axhline(FLOOR, color="0.6", lw=0.6, label=FLOOR_LABEL)
             ax.set_ylim(FLOOR * 0.7, 1.5)
-            ax.set_xlim(4e-3, 6.0)
+            ax.set_xlim(4e-3, 20.0)          # kn1e8 costs ~8.5 CPU s a time unit
             sym = OBSERVABLE_SYMBOLS[o]
             ax.set_title(f"${sym}$, $F = {f:g}$ (reference: EDMD, "
                          f"$t_c = {plotstyle.power_of_ten(setting_info(ref)['tc'])}$)",
@@ -447,7 +498,7 @@ def markdown(out, reference=None):
         f"bias for 5 strokes is about -0.2), median var(seed means)/(within-run var/n) "
         f"{v['variance_ratio']:.2f} over {v['groups']} groups (1 for independent strokes)"
         for o, v in st.items())]
-    best, info = recommend(errs)
+    best, info = recommend(errs, frequencies=FREQUENCIES)
     text += ["", "recommendation: " + (f"{best}, {info['ratio']:.3g} x the reference's CPU "
                                        f"per time unit (F = {info['frequencies']})" if best else
                                        f"none within {TOLERANCE:.0%}: worst |error| " +
