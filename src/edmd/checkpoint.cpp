@@ -29,13 +29,16 @@ namespace edmd {
 
   namespace {
 
-    // v5 adds the driven disk (its state, tallies and member list); v4
+    // v6 adds the slow-impact rule (elastic_below) and its count; v5 adds
+    // the driven disk (its state, tallies and member list); v4
     // stores the stroke ledger (model: ledger.h) through its visit(); v3
     // adds the global watchdog's running average; v2, v3 and v4 files still
     // load (no driven disk; their ledger fields converted; v2's average
-    // restarts on resume, which changes no trajectory)
-    static constexpr int CHECKPOINT_VERSION = 5;
-    static constexpr const char *CHECKPOINT_MAGIC = "sandswim-edmd-checkpoint v5";
+    // restarts on resume, which changes no trajectory; v5 and older have no
+    // slow-impact rule: it is off)
+    static constexpr int CHECKPOINT_VERSION = 6;
+    static constexpr const char *CHECKPOINT_MAGIC = "sandswim-edmd-checkpoint v6";
+    static constexpr const char *CHECKPOINT_MAGIC_V5 = "sandswim-edmd-checkpoint v5";
     static constexpr const char *CHECKPOINT_MAGIC_V4 = "sandswim-edmd-checkpoint v4";
     static constexpr const char *CHECKPOINT_MAGIC_V3 = "sandswim-edmd-checkpoint v3";
     static constexpr const char *CHECKPOINT_MAGIC_V2 = "sandswim-edmd-checkpoint v2";
@@ -347,6 +350,11 @@ namespace edmd {
         s.drv = DrivenState();
         s.drvlist.init(s.n, NEAR_D);
       }
+      if (version >= 6) {
+        // the slow-impact rule (elastic_below) and its count
+        ar.pod(s.v_elastic);
+        ar.pod(s.n_slow);
+      }
     }
 
   }    // namespace
@@ -405,6 +413,7 @@ namespace edmd {
     std::string magic, scene_text, base;
     r.str(magic);
     const int version = magic == CHECKPOINT_MAGIC ? CHECKPOINT_VERSION
+        : magic == CHECKPOINT_MAGIC_V5            ? 5
         : magic == CHECKPOINT_MAGIC_V4            ? 4
         : magic == CHECKPOINT_MAGIC_V3            ? 3
         : magic == CHECKPOINT_MAGIC_V2            ? 2
@@ -412,7 +421,7 @@ namespace edmd {
     if (version == 0) {
       if (magic.rfind("sandswim-edmd-checkpoint ", 0) == 0)
         throw InputError("checkpoint '" + path + "' has format '" + magic +
-                         "'; this build reads '" + CHECKPOINT_MAGIC + "', v4, v3 and v2 only");
+                         "'; this build reads '" + CHECKPOINT_MAGIC + "', v5, v4, v3 and v2 only");
       throw InputError("'" + path + "' is not a sandswim-edmd checkpoint");
     }
     if (version >= 4) {

@@ -18,14 +18,21 @@ namespace sandswim {
 namespace edmd {
 
   /* ----------------------------------------------------------------------
-   restitution e0 of a collision, unless the TC model makes it elastic:
-   a partner collided less than tc ago (tlast: the latest partner's time)
+   restitution e0 of a collision, unless a cure of inelastic collapse makes
+   it elastic: the TC model (a partner collided less than tc ago; tlast: the
+   latest partner's time), or the slow-impact rule (the normal approach
+   speed below elastic_below: the restitution of viscoelastic contacts goes
+   to 1 as the impact speed goes to 0, here as a step; 0 = off)
 ------------------------------------------------------------------------- */
 
-  inline double tc_restitution(State &s, double e0, double tlast)
+  inline double tc_restitution(State &s, double e0, double tlast, double speed)
   {
     if (e0 < 1.0 && s.now - tlast < s.tc) {
       ++s.n_tc;
+      return 1.0;
+    }
+    if (e0 < 1.0 && speed < s.v_elastic) {
+      ++s.n_slow;
       return 1.0;
     }
     return e0;
@@ -79,7 +86,7 @@ namespace edmd {
     double e = 1.0;
     if (F::DISSIPATION)
       e = tc_restitution(s, swim ? (s.aux[j].kind != GRAIN ? 1.0 : s.e_sg) : s.e_gg,
-                         std::max(ca.tlast, cb.tlast));
+                         std::max(ca.tlast, cb.tlast), -u);
     const double mu = ca.m * cb.m / (ca.m + cb.m);
     const double J = -(1.0 + e) * mu * u;
     const double van = a.vx * nx + a.vy * ny;
@@ -138,7 +145,7 @@ namespace edmd {
       predict<F>(s, i);
       return;
     }
-    const double e = F::DISSIPATION ? tc_restitution(s, s.e_wall, ca.tlast) : 1.0;
+    const double e = F::DISSIPATION ? tc_restitution(s, s.e_wall, ca.tlast, -w) : 1.0;
     const double vy_new = rate - e * w;
     const double J = ca.m * (vy_new - a.vy);
     a.vy = vy_new;
@@ -175,7 +182,7 @@ namespace edmd {
       predict_lid<F>(s);
       return;
     }
-    const double e = F::DISSIPATION ? tc_restitution(s, s.e_lid, ca.tlast) : 1.0;
+    const double e = F::DISSIPATION ? tc_restitution(s, s.e_lid, ca.tlast, -w) : 1.0;
     const double mu = ca.m * s.lid_mass / (ca.m + s.lid_mass);
     const double J = -(1.0 + e) * mu * w;
     const double vl0 = s.lid_vy, va0 = a.vy;
@@ -236,7 +243,7 @@ namespace edmd {
       predict<F>(s, i);
       return;
     }
-    const double e = F::DISSIPATION ? tc_restitution(s, s.e_sg, ca.tlast) : 1.0;
+    const double e = F::DISSIPATION ? tc_restitution(s, s.e_sg, ca.tlast, -u) : 1.0;
     const double k = (1.0 + e) * u;    // the grain's velocity change along n
     const double Jx = ca.m * k * nx, Jy = ca.m * k * ny;
     a.vx += k * nx;

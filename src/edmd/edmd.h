@@ -63,6 +63,7 @@ namespace edmd {
     uint64_t clock = 0;                  // swimmer clock (rate changes and kicks)
     uint64_t kicks = 0;                  // bond kicks
     uint64_t tc_elastic = 0;             // collisions made elastic by the TC model
+    uint64_t slow_elastic = 0;           // ... by the slow-impact rule (elastic_below)
     uint64_t null = 0;                   // predicted contacts found separating (round-off)
     uint64_t swimmer = 0;                // collisions involving a swimmer disk
     uint64_t driven = 0;                 // grain collisions with the driven disk (not in collisions)

@@ -483,6 +483,7 @@ namespace edmd {
     c.clock = s.n_clock;
     c.kicks = s.n_kick;
     c.tc_elastic = s.n_tc;
+    c.slow_elastic = s.n_slow;
     c.null = s.n_null;
     c.swimmer = s.n_swimmer;
     c.max_contact_overlap = s.max_contact_overlap;

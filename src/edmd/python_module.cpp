@@ -168,6 +168,7 @@ py::dict counters_dict(const Engine &e)
   d["clock"] = c.clock;
   d["kicks"] = c.kicks;
   d["tc_elastic"] = c.tc_elastic;
+  d["slow_elastic"] = c.slow_elastic;
   d["null"] = c.null;
   d["swimmer"] = c.swimmer;
   d["driven"] = c.driven;

@@ -244,6 +244,7 @@ namespace edmd {
         restitution<&Scene::restitution_wall>("restitution_wall"),
         restitution<&Scene::lid_restitution>("lid_restitution", "restitution_lid"),
         nonnegative<&Scene::tc>("tc"),
+        nonnegative<&Scene::elastic_below>("elastic_below"),
         on_off<&Scene::lid>("lid"),
         positive<&Scene::lid_density>("lid_density"),
         number_if_set<&Scene::lid_height, &Scene::lid_height_set>("lid_height"),

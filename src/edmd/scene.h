@@ -65,6 +65,9 @@ namespace edmd {
     double restitution_wall = 1.0;
     double lid_restitution = 1.0;     // key lid_restitution (alias restitution_lid)
     double tc = PaperDefaults::TC;    // TC model window; 0 switches it off
+    // the slow-impact rule, another cure of inelastic collapse: a collision
+    // whose normal approach speed is below this is elastic (0: off)
+    double elastic_below = 0.0;
 
     // heavy lid
     bool lid = false;

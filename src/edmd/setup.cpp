@@ -287,6 +287,7 @@ namespace edmd {
       s.e_wall = sc.restitution_wall;
       s.e_lid = sc.lid_restitution;
       s.tc = sc.tc;
+      s.v_elastic = sc.elastic_below;
       s.wd_window = sc.watchdog_window;
       s.wd_max = static_cast<uint32_t>(sc.watchdog_events);
 

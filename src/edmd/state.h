@@ -242,6 +242,7 @@ namespace edmd {
     double ywall = 0.0;
     double g = 0.0;
     double e_gg = 1.0, e_sg = 1.0, e_wall = 1.0, e_lid = 1.0, tc = 0.0;
+    double v_elastic = 0.0;    // scene key elastic_below: slower impacts are elastic
     double zlo = -0.5, zhi = 0.5;
     bool force_general_kernel = false;    // benchmarks, tests: every effect's code in the loop
     bool force_gravity_kernel = false;    // benchmarks only: parabolic code with g = 0
@@ -290,6 +291,7 @@ namespace edmd {
     double max_contact_overlap = 0.0;    // max (sigma - |dr|)/sigma seen at a collision
     uint64_t n_events = 0, n_pair = 0, n_wall = 0, n_lidc = 0, n_rebuild = 0, n_invalid = 0;
     uint64_t n_clock = 0, n_kick = 0, n_tc = 0, n_null = 0, n_swimmer = 0;
+    uint64_t n_slow = 0;    // collisions made elastic by the slow-impact rule
 
     // watchdog
     double wd_window = 1e-6;

@@ -453,13 +453,14 @@ TEST(EdmdDriven, CheckpointResumesBitForBit)
   }
   // the driven fields: on, disk, vx vy bx by bR shell, impulse[2], work,
   // collisions, members (empty), slot (n entries), bit; the momentum sink's
-  // next index, momentum and energy
+  // next index, momentum and energy; then v6's slow-impact rule and count
   const std::size_t n = static_cast<std::size_t>(c.size());
-  const std::size_t tail = 1 + 4 + 6 * 8 + 2 * 8 + 8 + 8 + 8 + (8 + 4 * n) + 1 + 3 * 8;
+  const std::size_t tail6 = 8 + 8;
+  const std::size_t tail = 1 + 4 + 6 * 8 + 2 * 8 + 8 + 8 + 8 + (8 + 4 * n) + 1 + 3 * 8 + tail6;
   std::string v4 = bytes.substr(0, bytes.size() - 8 - tail);
-  const std::string m5 = "sandswim-edmd-checkpoint v5";
-  ASSERT_EQ(v4.find(m5), 8u);
-  v4[8 + m5.size() - 1] = '4';
+  const std::string m6 = "sandswim-edmd-checkpoint v6";
+  ASSERT_EQ(v4.find(m6), 8u);
+  v4[8 + m6.size() - 1] = '4';
   uint64_t h = 1469598103934665603ull;
   for (unsigned char ch : v4) {
     h ^= ch;
@@ -468,12 +469,27 @@ TEST(EdmdDriven, CheckpointResumesBitForBit)
   v4.append(reinterpret_cast<const char *>(&h), sizeof h);
   const std::string p4 = tmp_path("v4.bin");
   std::ofstream(p4, std::ios::binary) << v4;
+  // and a v5 one (the previous build's: no slow-impact rule)
+  std::string v5 = bytes.substr(0, bytes.size() - 8 - tail6);
+  v5[8 + m6.size() - 1] = '5';
+  uint64_t h5 = 1469598103934665603ull;
+  for (unsigned char ch : v5) {
+    h5 ^= ch;
+    h5 *= 1099511628211ull;
+  }
+  v5.append(reinterpret_cast<const char *>(&h5), sizeof h5);
+  const std::string p5old = tmp_path("v5old.bin");
+  std::ofstream(p5old, std::ios::binary) << v5;
   Engine r5 = Engine::load_checkpoint(p5), r4 = Engine::load_checkpoint(p4);
+  Engine r5old = Engine::load_checkpoint(p5old);
   EXPECT_FALSE(r4.driven().on);
   r5.run_until(1.5);
   r4.run_until(1.5);
+  r5old.run_until(1.5);
   EXPECT_EQ(r4.positions(), r5.positions());
   EXPECT_EQ(r4.counters().events, r5.counters().events);
+  EXPECT_EQ(r5old.positions(), r5.positions());
+  EXPECT_EQ(r5old.counters().slow_elastic, 0u);
 }
 
 /* ----------------------------------------------------------------------

@@ -126,3 +126,24 @@ def test_the_figure_of_every_frequency_has_a_row_per_table(out, tmp_path):
     before = set(plt.get_fignums())
     limits.plot_frequencies(tables, tmp_path / "again.png")
     assert set(plt.get_fignums()) == before          # closed after saving
+
+
+def test_the_slow_impact_cure_is_a_setting_of_its_own():
+    """edmd_vcX (issue 21, item 3): EDMD with the TC model off and impacts slower than X
+    elastic.  Its scene carries the EDMD key elastic_below and tc 0; it has no time
+    scale, so the t_c series (tc_rows) and EDMD's interpolation leave it out, and the
+    table names it."""
+    info = swimmer.setting_info("edmd_vc0.01")
+    assert info["elastic_below"] == 0.01 and info["tc"] == 0.0 and info["engine"] == "edmd"
+    with pytest.raises(ValueError, match="edmd_vcX"):
+        swimmer.setting_info("edmd_vc-1")
+    scene = swimmer.scene_for(source_dir() / "examples" / "bulk" / "data.bulk", "edmd_vc0.01",
+                              0.125, 2, source_dir() / "examples" / "bulk")
+    text = scene.to_text()
+    assert "elastic_below 0.01" in text and "\ntc 0" in "\n" + text
+    rows = [dict(setting="edmd_tc1e-05", engine="edmd", timescale=1e-5, W=2.0, W_err=0.1),
+            dict(setting="edmd_tc0.001", engine="edmd", timescale=1e-3, W=1.0, W_err=0.1),
+            dict(setting="edmd_vc0.01", engine="edmd", timescale=0.0, W=9.0, W_err=0.1)]
+    assert [r["setting"] for r in limits.tc_rows(rows)] == ["edmd_tc1e-05", "edmd_tc0.001"]
+    assert [r["setting"] for r in limits.cure_rows(rows)] == ["edmd_vc0.01"]
+    assert limits.edmd_at(rows, 1e-4)[0] == pytest.approx(1.5)

@@ -65,7 +65,8 @@ def _limit_rows(out, rows):
     known = {(r["setting"], r["frequency"]) for r in rows}
     runs = [read_run(p) for p in sorted(runs_folder(out).glob("*.csv"))]
     runs = [(m, c) for m, c in runs if _of_the_scene(m)
-            and (m["setting"], float(m["frequency"])) not in known]
+            and (m["setting"], float(m["frequency"])) not in known
+            and not setting_info(m["setting"]).get("elastic_below")]    # no t_c: not on the map
     return [dict(r, cost_source="run") for r in summarize(runs)] if runs else []
 
 

@@ -74,6 +74,8 @@ def is_limit_setting(setting):
         (True, False)
         >>> is_limit_setting("edmd_tau_hard"), is_limit_setting("edmd_tc1e-05")
         (True, True)
+        >>> is_limit_setting("edmd_vc0.01")      # the other cure of collapse (item 3)
+        True
     """
     try:
         info = swimmer.setting_info(setting)
@@ -135,7 +137,7 @@ def edmd_at(table_rows, timescale, o="W"):
         (1.5, 0.15000000000000002)
     """
     pts = sorted((r["timescale"], r[o], r[o + "_err"]) for r in table_rows
-                 if r["engine"] == "edmd")
+                 if r["engine"] == "edmd" and r["timescale"] > 0)
     for (t0, v0, e0), (t1, v1, e1) in zip(pts, pts[1:]):
         if t0 <= timescale <= t1:
             f = math.log(timescale / t0) / math.log(t1 / t0) if t1 > t0 else 0.0
@@ -211,15 +213,39 @@ def plot(rs, path, frequency):
 
 
 UNITS = {"W": "energy", "W_drag": "energy", "dx": "length"}
+CURE_STYLES = ("-.", ":", (0, (5, 2, 1, 2)))
+
+
+def cure_rows(rs):
+    """The rows of EDMD with the slow-impact cure (``edmd_vcX``: TC off, impacts slower
+    than X elastic), by rising X."""
+    return sorted((r for r in rs if swimmer.setting_info(r["setting"]).get("elastic_below")),
+                  key=lambda r: swimmer.setting_info(r["setting"])["elastic_below"])
+
+
+def tc_rows(rs):
+    """The rows of EDMD with the TC model (the t_c -> 0 series)."""
+    return [r for r in rs if r["engine"] == "edmd" and r["timescale"] > 0]
+
+
+def draw_cures(ax, rs, o):
+    """Each slow-impact cure's value of o as a horizontal line with its error band: it
+    has no t_c (TC off), so it is drawn across the time-scale axis."""
+    for r, ls in zip(cure_rows(rs), CURE_STYLES * 3):
+        vc = swimmer.setting_info(r["setting"])["elastic_below"]
+        ax.axhline(r[o], color="tab:green", ls=ls, lw=1.2,
+                   label=f"EDMD, TC off, impacts < {vc:g} elastic")
+        ax.axhspan(r[o] - r[o + "_err"], r[o] + r[o + "_err"], color="tab:green", alpha=0.08)
 
 
 def _plot(rs, path, frequency, plotstyle):
     plt = plotstyle.pyplot()
     ref = next(r for r in rs if r["setting"] == rs[0]["reference"])
-    edmd = sorted((r for r in rs if r["engine"] == "edmd"), key=lambda r: r["timescale"])
+    edmd = sorted(tc_rows(rs), key=lambda r: r["timescale"])
     dem = sorted((r for r in rs if r["engine"] == "dem"), key=lambda r: r["timescale"])
     fig, axes = plt.subplots(2, 2, figsize=(11, 8), sharex=True)
     for ax, o in zip(axes.flat, ("W", "W_drag", "dx")):
+        draw_cures(ax, rs, o)
         for sel, style, colour, label in ((edmd, "-o", "tab:blue", "EDMD, t_c"),
                                           (dem, "--s", "tab:red", "DEM, contact time τ")):
             ax.errorbar([r["timescale"] for r in sel], [r[o] for r in sel],
@@ -266,9 +292,10 @@ def plot_frequencies(tables, path):
         for f, row in zip(fs, axes):
             rs = tables[f]
             ref = next(r for r in rs if r["setting"] == rs[0]["reference"])
-            edmd = sorted((r for r in rs if r["engine"] == "edmd"), key=lambda r: r["timescale"])
+            edmd = sorted(tc_rows(rs), key=lambda r: r["timescale"])
             dem = sorted((r for r in rs if r["engine"] == "dem"), key=lambda r: r["timescale"])
             for ax, o in zip(row, ("W", "W_drag", "dx")):
+                draw_cures(ax, rs, o)
                 for sel, style, colour, label in ((edmd, "-o", "tab:blue", "EDMD, t_c"),
                                                   (dem, "--s", "tab:red", "DEM, contact time τ")):
                     ax.errorbar([r["timescale"] for r in sel], [r[o] for r in sel],
@@ -305,9 +332,10 @@ def markdown(rs):
         return f"{r[o]:.{digits}f} ± {r[o + '_err']:.{digits}f}"
 
     def pct(r, o):
-        if math.isnan(r[o + "_rel_err"]):
+        if r["setting"] == r["reference"]:
             return "ref"
         return f"{100 * r[o + '_rel']:+.1f} ± {100 * r[o + '_rel_err']:.1f} %"
+
     def paired(r):
         if not math.isfinite(r["W_vs_edmd_at_tau"]):
             return "–"
@@ -317,7 +345,9 @@ def markdown(rs):
              "| dx | dx vs ref | W vs EDMD at t_c = τ | CPU s / time unit |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rs:
+        vc = swimmer.setting_info(r["setting"]).get("elastic_below")
         name = (f"DEM {r['preset']}" if r["engine"] == "dem" else
+                f"EDMD, TC off, impacts < {vc:g} elastic" if vc else
                 f"EDMD t_c = {r['timescale']:.3g}")
         kn = f"{r['kn']:.0e}".replace("e+0", "e") if r["engine"] == "dem" else "∞"
         lines.append(f"| {name} | {kn} | {r['timescale']:.3g} | {pm(r, 'W')} | {pct(r, 'W')} "

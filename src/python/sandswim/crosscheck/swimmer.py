@@ -112,12 +112,24 @@ def setting_info(setting):
                              f"(edmd_tcX, e.g. edmd_tc0.001)")
         return dict(engine="edmd", preset="", dt_factor=0, tc=tc, timescale=tc,
                     kn=math.inf, dt=0.0)
+    if parts[0] == "edmd" and len(parts) == 2 and parts[1].startswith("vc"):
+        # issue 21's other cure of inelastic collapse: TC off, impacts slower than vc
+        # elastic (the EDMD scene key elastic_below); no time scale (0: TC off)
+        try:
+            vc = float(parts[1][2:])
+        except ValueError:
+            vc = -1.0
+        if not (vc > 0.0 and math.isfinite(vc)):
+            raise ValueError(f"swimmer: setting '{setting}': the speed must be a positive "
+                             f"number (edmd_vcX, e.g. edmd_vc0.01)")
+        return dict(engine="edmd", preset="", dt_factor=0, tc=0.0, timescale=0.0,
+                    kn=math.inf, dt=0.0, elastic_below=vc)
     if parts[0] == "edmd" and len(parts) == 3 and parts[1] == "tau" and parts[2] in presets.ORDER:
         tc = presets.read_preset(presets.preset_path(parts[2]))["tc_grain"]
         return dict(engine="edmd", preset=parts[2], dt_factor=0, tc=tc, timescale=tc,
                     kn=math.inf, dt=0.0)
-    raise ValueError(f"swimmer: setting '{setting}' is dem_PRESET, dem_PRESET_dtK, edmd_tcX "
-                     f"or edmd_tau_PRESET (PRESET: {', '.join(presets.ORDER)})")
+    raise ValueError(f"swimmer: setting '{setting}' is dem_PRESET, dem_PRESET_dtK, edmd_tcX, "
+                     f"edmd_vcX or edmd_tau_PRESET (PRESET: {', '.join(presets.ORDER)})")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -293,6 +305,8 @@ def scene_for(bed, setting, frequency, strokes, workdir, lid=True):
             keys.update(timestep=info["dt"])
     else:
         keys.update(tc=info["tc"], restitution_grain=PAPER["SAND_RESTITUTION"])
+        if info.get("elastic_below"):
+            keys.update(elastic_below=info["elastic_below"])
     if not lid:
         keys.pop("lid")
     return Scene(name="swim", base=workdir, **keys)

@@ -376,6 +376,10 @@ class Deck:
         if s.has("tc"):
             lines.append(f"# tc {s.get('tc')}: the TC model is the EDMD engine's; the DEM has "
                          "no counterpart")
+        if s.has("elastic_below"):
+            lines.append(f"# elastic_below {s.get('elastic_below')}: the slow-impact rule is the "
+                         "EDMD engine's (another cure of inelastic collapse); the DEM has no "
+                         "counterpart")
         return lines
 
     def free_surface(self):
