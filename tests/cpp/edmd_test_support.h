@@ -24,6 +24,19 @@ namespace edmd {
       return b.str();
     }
 
+    // an inelastic bed's scene with no cure of collapse: restitution 0.5 for
+    // grains and the floor, TC off, gravity, a temperature to start from
+    inline Scene inelastic_scene()
+    {
+      Scene sc;
+      sc.gravity = 1.0;
+      sc.restitution_grain = 0.5;
+      sc.restitution_wall = 0.5;
+      sc.tc = 0.0;
+      sc.temperature = 0.5;
+      return sc;
+    }
+
     // the message of the InputError that f throws ("" if none)
     template <class F> std::string error_of(F f)
     {

@@ -8,6 +8,7 @@
 
 #include "builders.h"
 #include "edmd.h"
+#include "edmd_test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -44,13 +45,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0)
 // 1 +- 0.15), restitution 0.5 for grains and the floor, TC off, gravity
 Scene collapse_scene()
 {
-  Scene sc;
-  sc.gravity = 1.0;
-  sc.restitution_grain = 0.5;
-  sc.restitution_wall = 0.5;
-  sc.tc = 0.0;
-  sc.temperature = 0.5;
-  return sc;
+  return sandswim::edmd::test::inelastic_scene();
 }
 
 DataFile collapse_bed()

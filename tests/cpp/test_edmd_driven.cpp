@@ -422,6 +422,19 @@ TEST(EdmdDriven, ConservesMomentumAndEnergyInAGas)
    disk's fields, its checksum redone) still loads, with no driven disk
 ------------------------------------------------------------------------- */
 
+namespace {
+  // a checkpoint's closing FNV-1a hash of every byte before it (checkpoint.cpp)
+  void append_checksum(std::string &bytes)
+  {
+    uint64_t h = 1469598103934665603ull;
+    for (unsigned char ch : bytes) {
+      h ^= ch;
+      h *= 1099511628211ull;
+    }
+    bytes.append(reinterpret_cast<const char *>(&h), sizeof h);
+  }
+}    // namespace
+
 TEST(EdmdDriven, CheckpointResumesBitForBit)
 {
   const DataFile d = bed_with_disk(12, 8, 2.5, 7.2, 4.5, 5);
@@ -461,23 +474,13 @@ TEST(EdmdDriven, CheckpointResumesBitForBit)
   const std::string m6 = "sandswim-edmd-checkpoint v6";
   ASSERT_EQ(v4.find(m6), 8u);
   v4[8 + m6.size() - 1] = '4';
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : v4) {
-    h ^= ch;
-    h *= 1099511628211ull;
-  }
-  v4.append(reinterpret_cast<const char *>(&h), sizeof h);
+  append_checksum(v4);
   const std::string p4 = tmp_path("v4.bin");
   std::ofstream(p4, std::ios::binary) << v4;
   // and a v5 one (the previous build's: no slow-impact rule)
   std::string v5 = bytes.substr(0, bytes.size() - 8 - tail6);
   v5[8 + m6.size() - 1] = '5';
-  uint64_t h5 = 1469598103934665603ull;
-  for (unsigned char ch : v5) {
-    h5 ^= ch;
-    h5 *= 1099511628211ull;
-  }
-  v5.append(reinterpret_cast<const char *>(&h5), sizeof h5);
+  append_checksum(v5);
   const std::string p5old = tmp_path("v5old.bin");
   std::ofstream(p5old, std::ios::binary) << v5;
   Engine r5 = Engine::load_checkpoint(p5), r4 = Engine::load_checkpoint(p4);

@@ -580,18 +580,27 @@ TEST(EdmdCheckpoint, LegacyV3AndV2Resume)
    engine stops with a message naming a particle and the time
 ------------------------------------------------------------------------- */
 
+namespace {
+  // an inelastic bed (restitution 0.5, grains and floor) with no cure of collapse
+  BedSpec collapsing_bed()
+  {
+    BedSpec b;
+    b.columns = 20;
+    b.layers = 10;
+    b.seed = 3;
+    return b;
+  }
+
+  Scene collapsing_scene()
+  {
+    return sandswim::edmd::test::inelastic_scene();
+  }
+}    // namespace
+
 TEST(EdmdWatchdog, InelasticCollapseWithoutTcStops)
 {
-  BedSpec b;
-  b.columns = 20;
-  b.layers = 10;
-  b.seed = 3;
-  Scene sc;
-  sc.gravity = 1.0;
-  sc.restitution_grain = 0.5;
-  sc.restitution_wall = 0.5;
-  sc.tc = 0.0;
-  sc.temperature = 0.5;
+  const BedSpec b = collapsing_bed();
+  Scene sc = collapsing_scene();
   Engine e(sc, lattice_bed(b));
   std::string msg;
   try {
@@ -778,18 +787,9 @@ TEST(EdmdSlowImpact, SlowCollisionsAreElasticFastOnesKeepTheRestitution)
 
 TEST(EdmdSlowImpact, TheRuleCuresTheCollapseOfTheWatchdogTest)
 {
-  BedSpec b;
-  b.columns = 20;
-  b.layers = 10;
-  b.seed = 3;
-  Scene sc;
-  sc.gravity = 1.0;
-  sc.restitution_grain = 0.5;
-  sc.restitution_wall = 0.5;
-  sc.tc = 0.0;
-  sc.temperature = 0.5;
+  Scene sc = collapsing_scene();
   sc.elastic_below = 0.05;
-  Engine e(sc, lattice_bed(b));
+  Engine e(sc, lattice_bed(collapsing_bed()));
   EXPECT_NO_THROW(e.run_until(5.0));    // without the rule: a watchdog stop (above)
   EXPECT_GT(e.counters().slow_elastic, 0u);
   EXPECT_EQ(e.counters().tc_elastic, 0u);

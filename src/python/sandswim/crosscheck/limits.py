@@ -96,18 +96,16 @@ def _committed(out, frequency):
             if r["lid"] == "on" and r["frequency"] == frequency]
 
 
-def collect(out, sources, frequency):
-    """Copy the run files at F of ``sources`` (folders) that are limit settings of the
-    rung-5 scene and not in OUT/swimmer.csv into OUT/runs/limits/ (an existing copy is
-    kept).  Returns the paths copied."""
-    known = {r["setting"] for r in _committed(out, frequency)}
-    dest = runs_folder(out)
+def copy_runs(sources, dest, frequency, keep):
+    """Copy the rung-5 run files at F of ``sources`` (folders) whose run is of the scene
+    and whose meta ``keep(meta)`` accepts into ``dest`` (an existing copy is kept), so a
+    committed table can be gathered again from the repository.  Returns the paths copied."""
+    dest = pathlib.Path(dest)
     copied = []
     for src in sources:
         for path in sorted(pathlib.Path(src).glob(f"*_F{frequency:g}_s*.csv")):
             meta, _ = swimmer.read_run(path)
-            if (meta["setting"] in known or not is_limit_setting(meta["setting"])
-                    or float(meta["frequency"]) != frequency or not _of_the_scene(meta)):
+            if float(meta["frequency"]) != frequency or not _of_the_scene(meta) or not keep(meta):
                 continue
             target = dest / path.name
             if not target.exists():
@@ -115,6 +113,20 @@ def collect(out, sources, frequency):
                 shutil.copyfile(path, target)
                 copied.append(target)
     return copied
+
+
+def write_rows(path, columns, rows_, comments):
+    """A table of dict rows (a missing column NaN) with its comment lines."""
+    write_csv(path, columns, [[r.get(c, math.nan) for c in columns] for r in rows_], comments)
+
+
+def collect(out, sources, frequency):
+    """Copy the run files at F of ``sources`` (folders) that are limit settings of the
+    rung-5 scene and not in OUT/swimmer.csv into OUT/runs/limits/ (:func:`copy_runs`).
+    Returns the paths copied."""
+    known = {r["setting"] for r in _committed(out, frequency)}
+    return copy_runs(sources, runs_folder(out), frequency,
+                     lambda m: m["setting"] not in known and is_limit_setting(m["setting"]))
 
 
 def _relative(v, sv, w, sw):
@@ -182,7 +194,7 @@ def table(out, frequency):
     """Write OUT/limits_F{F}.csv; returns (its path, the rows)."""
     rs = rows(out, frequency)
     path = table_path(out, frequency)
-    write_csv(path, COLUMNS, [[r.get(c, math.nan) for c in COLUMNS] for r in rs], [
+    write_rows(path, COLUMNS, rs, [
         f"issue 21: do the two limits meet?  rung 5's swimmer at F = {frequency:g}, every DEM "
         "preset at dt_preset and every EDMD t_c, against the time scale (timescale: the "
         "preset's contact time tc_grain of the lightest pair for the DEM, t_c for EDMD)",

@@ -30,11 +30,9 @@ Regenerate (``docs/accuracy_cost.md``, "dx to 5 %")::
 
 import math
 import pathlib
-import shutil
 
-from . import write_csv
 from . import swimmer
-from .limits import _of_the_scene, _relative
+from .limits import _of_the_scene, _relative, copy_runs, write_rows
 
 TARGET = 0.05                      # the issue's precision on dx: 5 % of dx
 SETTINGS = ("edmd_tc1e-05", "dem_hard")
@@ -57,22 +55,9 @@ def table_path(out, frequency):
 
 def collect(out, sources, frequency, settings=SETTINGS):
     """Copy the run files at F of ``settings`` in ``sources`` (rung 5's scene only) into
-    OUT/runs/precision/; returns the paths copied."""
-    dest = runs_folder(out)
-    copied = []
-    for src in sources:
-        for setting in settings:
-            for path in sorted(pathlib.Path(src).glob(f"{setting}_F{frequency:g}_s*.csv")):
-                meta, _ = swimmer.read_run(path)
-                if (meta["setting"] != setting or float(meta["frequency"]) != frequency
-                        or not _of_the_scene(meta)):
-                    continue
-                target = dest / path.name
-                if not target.exists():
-                    dest.mkdir(parents=True, exist_ok=True)
-                    shutil.copyfile(path, target)
-                    copied.append(target)
-    return copied
+    OUT/runs/precision/ (:func:`sandswim.crosscheck.limits.copy_runs`); returns the paths
+    copied."""
+    return copy_runs(sources, runs_folder(out), frequency, lambda m: m["setting"] in settings)
 
 
 def seeds_for(n_seeds, rel_err, target=TARGET):
@@ -118,7 +103,7 @@ def table(out, frequency):
     """Write OUT/precision_F{F}.csv; returns (its path, the rows)."""
     rs = rows(out, frequency)
     path = table_path(out, frequency)
-    write_csv(path, COLUMNS, [[r.get(c, math.nan) for c in COLUMNS] for r in rs], [
+    write_rows(path, COLUMNS, rs, [
         f"issue 21, item 2: dx to {100 * TARGET:g} %: rung 5's swimmer at F = {frequency:g}, "
         "many seeds (each its own EDMD-made bed), the run files of runs/precision",
         "rung 5's statistics (swimmer.summarize): strokes 2-6, mean over seeds; _err the larger "

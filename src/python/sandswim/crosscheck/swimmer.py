@@ -79,6 +79,18 @@ ROW_COLUMNS = ("stroke", "time", "dx", "dy", "W", "V", "E", "WA_A", "WA_B", "WA_
 # settings, profiles
 # ---------------------------------------------------------------------------
 
+def _positive(text, setting, what, form):
+    """A setting's number part, which must be positive and finite."""
+    try:
+        v = float(text)
+    except ValueError:
+        v = -1.0
+    if not (v > 0.0 and math.isfinite(v)):
+        raise ValueError(f"swimmer: setting '{setting}': {what} must be a positive number "
+                         f"({form})")
+    return v
+
+
 def setting_info(setting):
     """A setting's name -> dict(engine, preset, dt_factor, tc, timescale, kn).
 
@@ -103,25 +115,13 @@ def setting_info(setting):
                     timescale=values["tc_grain"], kn=values["kn_grain"],
                     dt=k * values["dt_preset"])
     if parts[0] == "edmd" and len(parts) == 2 and parts[1].startswith("tc"):
-        try:
-            tc = float(parts[1][2:])
-        except ValueError:
-            tc = -1.0
-        if not (tc > 0.0 and math.isfinite(tc)):
-            raise ValueError(f"swimmer: setting '{setting}': t_c must be a positive number "
-                             f"(edmd_tcX, e.g. edmd_tc0.001)")
+        tc = _positive(parts[1][2:], setting, "t_c", "edmd_tcX, e.g. edmd_tc0.001")
         return dict(engine="edmd", preset="", dt_factor=0, tc=tc, timescale=tc,
                     kn=math.inf, dt=0.0)
     if parts[0] == "edmd" and len(parts) == 2 and parts[1].startswith("vc"):
         # issue 21's other cure of inelastic collapse: TC off, impacts slower than vc
         # elastic (the EDMD scene key elastic_below); no time scale (0: TC off)
-        try:
-            vc = float(parts[1][2:])
-        except ValueError:
-            vc = -1.0
-        if not (vc > 0.0 and math.isfinite(vc)):
-            raise ValueError(f"swimmer: setting '{setting}': the speed must be a positive "
-                             f"number (edmd_vcX, e.g. edmd_vc0.01)")
+        vc = _positive(parts[1][2:], setting, "the speed", "edmd_vcX, e.g. edmd_vc0.01")
         return dict(engine="edmd", preset="", dt_factor=0, tc=0.0, timescale=0.0,
                     kn=math.inf, dt=0.0, elastic_below=vc)
     if parts[0] == "edmd" and len(parts) == 3 and parts[1] == "tau" and parts[2] in presets.ORDER:
