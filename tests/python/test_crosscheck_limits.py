@@ -147,3 +147,22 @@ def test_the_slow_impact_cure_is_a_setting_of_its_own():
     assert [r["setting"] for r in limits.tc_rows(rows)] == ["edmd_tc1e-05", "edmd_tc0.001"]
     assert [r["setting"] for r in limits.cure_rows(rows)] == ["edmd_vc0.01"]
     assert limits.edmd_at(rows, 1e-4)[0] == pytest.approx(1.5)
+
+
+def test_a_run_the_engine_stops_is_one_line_and_no_file(tmp_path):
+    """The slow-impact cure can fail (edmd_vc0.01 collapsed in one of three runs at
+    F = 2); with no cure to speak of (1e-12) the engine's collapse watchdog stops the run
+    within 0.01 time units.  swimmer-run says so in one line naming the run, writes no
+    run file, and exits 1 (it printed a traceback before)."""
+    import subprocess
+    import sys
+    from conftest import env_with_python
+    proc = subprocess.run([sys.executable, "-m", "sandswim.crosscheck", "swimmer-run",
+                           "--profile", "test", "--setting", "edmd_vc1e-12", "--frequency", "2",
+                           "--seed", "1", "--strokes", "2", "--out", str(tmp_path), "--quiet"],
+                          capture_output=True, text=True, env=env_with_python(), timeout=600)
+    assert proc.returncode == 1, proc.stderr[-2000:]
+    assert "Traceback" not in proc.stderr
+    assert ("swimmer-run: edmd_vc1e-12, F = 2, seed 1: the EDMD engine stopped the run, no "
+            "run file written: collapse watchdog" in proc.stderr), proc.stderr
+    assert not list(swimmer.folder(tmp_path).glob("edmd_vc1e-12_*.csv"))

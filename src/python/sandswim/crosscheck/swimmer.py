@@ -746,7 +746,16 @@ def sweep(out, profile, workers=2, progress=True):
 def child_main(args):
     """``swimmer-run``: one run, in this process."""
     profile = PROFILES[args.profile]
-    path, ran = run_one(args.out, args.setting, args.frequency, args.seed, args.strokes,
-                        profile, lid=not args.free)
+    from .. import _edmd
+    try:
+        path, ran = run_one(args.out, args.setting, args.frequency, args.seed, args.strokes,
+                            profile, lid=not args.free)
+    except _edmd.WatchdogError as e:
+        # the engine stopped the run (an inelastic collapse, a squeezed disk): one line
+        # naming the run, no file written (the sweep's retry sees the run as not done)
+        print(f"sandswim crosscheck swimmer-run: {args.setting}, F = {args.frequency:g}, seed "
+              f"{args.seed}: the EDMD engine stopped the run, no run file written: {e}",
+              file=sys.stderr)
+        return 1
     print(f"{path}: {'written' if ran else 'exists, skipped'}")
     return 0
