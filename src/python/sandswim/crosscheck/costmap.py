@@ -37,6 +37,9 @@ PAPER_TC = "edmd_tc0.001"
 TOLERANCE = 0.05
 # the F at which rung 5 asks the hard-disk question: a recommended setting was run at each
 FREQUENCIES = (0.125, 0.5, 2.0)
+# the fast strokes, where the two limits meet (issue 21: docs/accuracy_cost.md, "The two
+# limits at three frequencies"); at F = 0.125 the DEM's kn -> infinity limit is its own
+FAST_FREQUENCIES = (0.5, 2.0)
 FLOOR = 1e-3                # |relative error| below this is drawn at it (figure 1)
 OBSERVABLES = ("dx", "W")
 
@@ -147,7 +150,8 @@ def recommend(errs, tolerance=TOLERANCE, observables=OBSERVABLES, frequencies=No
     lines' (:func:`_costs`)."""
     by_setting = {}
     for e in errs:
-        if e["observable"] in observables:
+        if e["observable"] in observables and (frequencies is None
+                                               or e["frequency"] in frequencies):
             by_setting.setdefault(e["setting"], []).append(e)
     ok = []
     for s, es in by_setting.items():
@@ -176,7 +180,10 @@ def write_table(out, reference=None):
     refs = {f: reference_setting(rows, f, reference) for f in sorted({r["frequency"]
                                                                        for r in rows})}
     errs = (errors(out, reference) + errors(out, PAPER_TC) + errors(out, pairing=True))
-    best, info = recommend(errors(out, reference), frequencies=FREQUENCIES)
+    ref_errs = errors(out, reference)
+    best, info = recommend(ref_errs, frequencies=FREQUENCIES)
+    lines = [recommendation_text(ref_errs, fs, label) for fs, label in (
+        (FREQUENCIES, "every F"), (FAST_FREQUENCIES, "the fast strokes only"))]
     write_csv(out / "cost_map.csv", COLUMNS, [[e[c] for c in COLUMNS] for e in errs], [
         "the accuracy-cost map: DEM dx and W against EDMD at the smallest t_c run at each F ("
         + ", ".join(f"F {f:g}: {r}" for f, r in refs.items()) + "), against EDMD at the "
@@ -184,14 +191,26 @@ def write_table(out, reference=None):
         "(edmd_tau_PRESET)",
         "rel_err = (DEM - EDMD)/EDMD; rel_err_sigma from the SEMs over seeds in quadrature; "
         "cpu_per_time: CPU s per simulated time unit at this F",
-        f"recommendation (|rel_err| <= {TOLERANCE} for dx and W at each F of "
-        f"{', '.join(f'{f:g}' for f in FREQUENCIES)}, every one run): "
-        + (f"{best}, {info['ratio']:.3g} x the reference's CPU per time unit"
-           f" ({'the decks' + chr(39) + ' kernel' if info['kernel'] else 'stock lines'})"
-           if best else "none: worst |rel_err| per setting " +
-           ", ".join(f"{k} {v:.3g}" for k, v in sorted(info.items()))),
+        *lines,
         "regenerate: python -m sandswim.crosscheck costmap --out results/crosscheck"])
     return out / "cost_map.csv", best, info
+
+
+def recommendation_text(errs, frequencies, label):
+    """One line: the recommendation over ``frequencies``, with the chosen setting's
+    errors and their error bars (a point estimate within 5 % is not a resolved one)."""
+    best, info = recommend(errs, frequencies=frequencies)
+    head = (f"recommendation, {label} (|rel_err| <= {TOLERANCE} for dx and W at each F of "
+            f"{', '.join(f'{f:g}' for f in frequencies)}, every one run): ")
+    if not best:
+        return head + "none: worst |rel_err| per setting " + ", ".join(
+            f"{k} {v:.3g}" for k, v in sorted(info.items()))
+    mine = sorted((e for e in errs if e["setting"] == best and e["frequency"] in frequencies),
+                  key=lambda e: (e["frequency"], e["observable"]))
+    return head + (f"{best}, {info['ratio']:.3g} x the reference's CPU per time unit ("
+                   f"{'the decks' + chr(39) + ' kernel' if info['kernel'] else 'stock lines'}); "
+                   + "; ".join(f"F {e['frequency']:g} {e['observable']} {100 * e['rel_err']:+.1f}"
+                               f" +- {100 * e['rel_err_sigma']:.1f} %" for e in mine))
 
 
 PRESET_COLOURS = plotstyle.PRESET_COLOURS
