@@ -35,7 +35,7 @@ from . import swimmer
 from .limits import _of_the_scene, _relative, copy_runs, write_rows
 
 TARGET = 0.05                      # the issue's precision on dx: 5 % of dx
-SETTINGS = ("edmd_tc1e-05", "dem_hard")
+SETTINGS = ("edmd_tc1e-05", "dem_hard", "dem_hard_dt2")   # dt2: issue 18 (W at 2 dt_preset)
 OBSERVABLES = ("dx", "W")
 COLUMNS = (("setting", "engine", "preset", "timescale", "frequency", "seeds", "n_seeds",
             "strokes_used")
