@@ -43,9 +43,14 @@ namespace edmd {
       partner = "the lid";
     else
       partner = "no partner";
+    // which cure of inelastic collapse is on, in words (TC, the slow-impact rule, none)
+    const std::string cure = s.v_elastic > 0.0
+        ? "tc is 0: the TC model is off; only impacts slower than elastic_below " +
+            num(s.v_elastic) + " are elastic"
+        : "tc is 0: the TC model is off";
     std::string hint = s.tc > 0.0
         ? "a disk squeezed between growing disks, the floor or the lid"
-        : "inelastic collapse (tc is 0: the TC model is off) or a squeezed disk";
+        : "inelastic collapse (" + cure + ") or a squeezed disk";
     if (e.type == EV_WALL && s.g > 0.0) {
       // bounces on the floor come every 2 w / g: a vanishing rise w is a Zeno state
       const double w = s.disk[i].vy - s.rate_of(i);
@@ -53,7 +58,7 @@ namespace edmd {
           ", so it bounces every " + num(2.0 * std::fabs(w) / s.g) + " time units)" +
           (s.tc > 0.0 || s.e_wall >= 1.0
                ? std::string()
-               : ", from inelastic collapse (tc is 0: the TC model is off)");
+               : ", from inelastic collapse (" + cure + ")");
     }
     return "collapse watchdog: atom " + std::to_string(s.id[i]) + " (" + kind_name(s.aux[i].kind) +
         ") had " + std::to_string(s.wd_max) + " events within " + num(s.wd_window) +

@@ -156,7 +156,7 @@ def test_the_fig3_at_every_size_puts_the_small_swimmer_first_in_reduced_units(tm
     rows = read_csv(quick)
     k_p, k_t = 40.0, 2.5
     k_v = scale.noslip_step(20.0) / scale.noslip_step(4.0) / k_t     # Delta L0 / T
-    big = tmp_path / "big.csv"
+    big = tmp_path / "bulk_edmd_tc0.001_D20_F0.125_seed1.csv"     # a trace file's name
     write_csv(big, list(rows[0]), [[r["t0"] * k_t, r["t1"] * k_t, r["phase"], r["P_A"] * k_p,
                                     r["P_P"] * k_p, r["vA_x"] * k_v, r["vP_x"] * k_v]
                                    for r in rows],

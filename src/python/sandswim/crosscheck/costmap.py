@@ -126,7 +126,11 @@ def _kernel_cost(row, ref, moved):
     lines' cost, 3-3.6 times the kernel's)."""
     m = moved.get((row["setting"], row["frequency"]))
     if m is not None:
-        return dict(cpu_kernel=m["cpu_per_time"], ref_cpu_kernel=m["ref_cpu_per_time"])
+        # the bench ran EDMD at t_c = 1e-5 beside it: that pair when it is the reference,
+        # else the reference row's own cost (EDMD's code, and so its cost, did not change)
+        return dict(cpu_kernel=m["cpu_per_time"],
+                    ref_cpu_kernel=(m["ref_cpu_per_time"] if ref["setting"] == BENCH_REFERENCE
+                                    else ref["cpu_per_time"]))
     if row.get("cost_source") == "run":
         return dict(cpu_kernel=row["cpu_per_time"], ref_cpu_kernel=ref["cpu_per_time"])
     return dict(cpu_kernel=math.nan, ref_cpu_kernel=math.nan)
@@ -160,11 +164,13 @@ def recommend(errs, tolerance=TOLERANCE, observables=OBSERVABLES, frequencies=No
             continue
         if all(abs(e["rel_err"]) <= tolerance for e in es):
             cpu, ref, kernel = _costs(es)
-            ok.append((cpu, s, cpu / ref, fs, kernel))
+            ok.append((cpu / ref, cpu, s, fs, kernel))
     if not ok:
         worst = {s: max(abs(e["rel_err"]) for e in es) for s, es in by_setting.items()}
         return None, worst
-    cpu, s, ratio, freqs, kernel = min(ok)
+    # ranked by the ratio to the reference's cost, each measured the same way as its
+    # setting's (a stock-lines cost is 3-3.6 times a kernel cost: not comparable as is)
+    ratio, cpu, s, freqs, kernel = min(ok)
     return s, dict(cpu_per_time=cpu, ratio=ratio, frequencies=freqs, kernel=kernel)
 
 
@@ -219,6 +225,7 @@ OBSERVABLE_SYMBOLS = {"dx": r"\Delta x", "W": "W"}
 
 
 NEW_COSTS = "cost_granular_disk.csv"     # the DEM settings re-measured with the decks' kernel
+BENCH_REFERENCE = "edmd_tc1e-05"         # the EDMD run beside them there (ref_cpu_per_time)
 
 
 def new_costs(out):
@@ -518,9 +525,6 @@ def markdown(out, reference=None):
         f"bias for 5 strokes is about -0.2), median var(seed means)/(within-run var/n) "
         f"{v['variance_ratio']:.2f} over {v['groups']} groups (1 for independent strokes)"
         for o, v in st.items())]
-    best, info = recommend(errs, frequencies=FREQUENCIES)
-    text += ["", "recommendation: " + (f"{best}, {info['ratio']:.3g} x the reference's CPU "
-                                       f"per time unit (F = {info['frequencies']})" if best else
-                                       f"none within {TOLERANCE:.0%}: worst |error| " +
-                                       ", ".join(f"{k} {v:.3g}" for k, v in sorted(info.items())))]
+    text += [""] + [recommendation_text(errs, fs, label) for fs, label in (
+        (FREQUENCIES, "every F"), (FAST_FREQUENCIES, "the fast strokes only"))]
     return "\n".join(text) + "\n"

@@ -20,7 +20,7 @@ difference in dx is at that precision.
 
 Regenerate (``docs/accuracy_cost.md``, "dx to 5 %")::
 
-    for s in $(seq 1 36); do for set in edmd_tc1e-05 dem_hard; do
+    for s in $(seq 1 36); do for set in edmd_tc1e-05 dem_hard dem_hard_dt2; do
       PYTHONPATH=build/python /usr/bin/python3 -m sandswim.crosscheck swimmer-run \\
           --setting $set --frequency 0.5 --seed $s --strokes 6 --out /tmp/rung5 --quiet
     done; done
@@ -32,6 +32,7 @@ import math
 import pathlib
 
 from . import swimmer
+from .costmap import reference_setting
 from .limits import _of_the_scene, _relative, copy_runs, write_rows
 
 TARGET = 0.05                      # the issue's precision on dx: 5 % of dx
@@ -76,7 +77,7 @@ def seeds_for(n_seeds, rel_err, target=TARGET):
 def rows(out, frequency):
     """One row per setting of OUT/runs/precision/ at F (see the module doc)."""
     runs = [swimmer.read_run(p) for p in sorted(runs_folder(out).glob(f"*_F{frequency:g}_s*.csv"))]
-    runs = [(m, c) for m, c in runs if _of_the_scene(m)]
+    runs = [(m, c) for m, c in runs if _of_the_scene(m) and m["setting"] in SETTINGS]
     if not runs:
         raise ValueError(f"crosscheck precision: no run files at F = {frequency:g} in "
                          f"{runs_folder(out)} (give --runs FOLDER of swimmer-run files)")
@@ -88,8 +89,8 @@ def rows(out, frequency):
         mine = [(m, c) for m, c in runs if m["setting"] == r["setting"]]
         r["dx_lag1"] = swimmer.stroke_statistics(mine)["dx"]["lag1"]
         r["seeds_for_target"] = seeds_for(r["n_seeds"], r["dx_rel_err"])
-    edmd = [r for r in table if r["engine"] == "edmd"]
-    ref = min(edmd, key=lambda r: r["timescale"]) if edmd else None
+    name = reference_setting(table, frequency)
+    ref = next((r for r in table if r["setting"] == name), None)
     for r in table:
         r["reference"] = ref["setting"] if ref else "-"
         for o in OBSERVABLES:

@@ -519,7 +519,9 @@ def summarize(runs, discard=DISCARD):
             el = sum(float(np.sum(c["tc_elastic"])) for _, c in group)
             disks = float(meta["n_disks"])
             row["events_per_disk_time"] = ev / disks / sim
-            row["tc_elastic_fraction"] = el / col if col else math.nan
+            # the slow-impact cure's own count is not in the run files: no TC fraction
+            row["tc_elastic_fraction"] = (el / col if col and not info.get("elastic_below")
+                                          else math.nan)
         else:
             row["events_per_disk_time"] = math.nan
             row["tc_elastic_fraction"] = math.nan
@@ -746,11 +748,15 @@ def sweep(out, profile, workers=2, progress=True):
 def child_main(args):
     """``swimmer-run``: one run, in this process."""
     profile = PROFILES[args.profile]
-    from .. import _edmd
     try:
         path, ran = run_one(args.out, args.setting, args.frequency, args.seed, args.strokes,
                             profile, lid=not args.free)
-    except _edmd.WatchdogError as e:
+    except RuntimeError as e:
+        from ..edmd import WatchdogError
+        if not isinstance(e, WatchdogError):
+            raise
+        stem = run_path(args.out, args.setting, args.frequency, args.seed, not args.free).stem
+        shutil.rmtree(folder(args.out) / "work" / f"{stem}.{os.getpid()}", ignore_errors=True)
         # the engine stopped the run (an inelastic collapse, a squeezed disk): one line
         # naming the run, no file written (the sweep's retry sees the run as not done)
         print(f"sandswim crosscheck swimmer-run: {args.setting}, F = {args.frequency:g}, seed "

@@ -555,7 +555,12 @@ def plot_traces(profile, folder, to, traces, formats=_ps.FORMATS):
     in units of the no-slip speed Delta L0 / T, so that sizes whose work
     differs 20-fold share the axes.  Returns the files written, or [] when no
     trace exists."""
-    items = sorted(size_traces(profile, folder, traces).items(), key=lambda kv: kv[1][0])
+    # the paper's t_c and the profile's trace F only (the compared profiles' traces of
+    # other settings or F are not this figure's)
+    f_trace = float(profile.get("trace", {}).get("frequency", 0.125))
+    items = sorted(((k, v) for k, v in size_traces(profile, folder, traces).items()
+                    if PAPER_TC in str(v[1]) and f"_F{f_trace:g}_" in pathlib.Path(v[1]).name),
+                   key=lambda kv: kv[1][0])
     if not items:
         return []
     plt = _ps.pyplot()
@@ -592,8 +597,10 @@ def plot_traces(profile, folder, to, traces, formats=_ps.FORMATS):
     for ax in axes[-1]:
         ax.set_xlabel("time in the stroke / $T$")
     sizes = " and ".join(f"{d:g}" for d in sorted({d for _, (d, _) in items}))
+    tr = profile.get("trace", {})
     fig.suptitle(f"The paper's Fig. 3 at D+ = {sizes}: power and velocity of both disks over "
-                 "a stroke\nbulk, under the heavy lid, F = 0.125, EDMD $t_c = 10^{-3}$; bands: "
+                 f"a stroke\n{_ps.case_label(tr.get('case', 'bulk'))}, "
+                 f"F = {float(tr.get('frequency', 0.125)):g}, EDMD $t_c = 10^{{-3}}$; bands: "
                  "SEM over the kept strokes")
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     _ps.figure_legend(fig, [axes[0][0]], ncol=2)

@@ -279,19 +279,28 @@ def sweep(profile="quick", case=None, engines=None, out=None, cores=None, cluste
         dry = ["--forcerun", *forced] if forced else []
         failed = []
         if in_cost_order and not dry_run:
-            for p in cheapest_first(profile, case, engines, out):
-                cost = point_cost(profile, p)
-                print(f"sandswim sweep: {p.result} (about {cost:.0f} CPU s)"
-                      if cost is not None else f"sandswim sweep: {p.result}", flush=True)
-                # the run's target first: after the options passed through, an option of
-                # Snakemake that takes values (--quiet [...], --set-resources ...) would take
-                # it for one of them (every run then "failed": found with -- --quiet)
-                argv = snakemake_command(profile, out, case, engines, cores, cluster, False,
-                                         [p.result, *extra], slurm)
-                if _run(argv, env, out, tag, say) != 0:
-                    failed.append(p.result)
-                    say(f"sandswim sweep: {p.result} failed (its log is in its run folder); "
-                        "going on with the next")
+            # a stop between two runs (Ctrl-C, SIGTERM) stops the sweep as one during a run
+            def between(*_):
+                raise Interrupted(143, "SIGTERM")
+            before = signal.signal(signal.SIGTERM, between)
+            try:
+                for p in list(cheapest_first(profile, case, engines, out)):
+                    cost = point_cost(profile, p)
+                    print(f"sandswim sweep: {p.result} (about {cost:.0f} CPU s)"
+                          if cost is not None else f"sandswim sweep: {p.result}", flush=True)
+                    # the run's target first: after the options passed through, an option
+                    # of Snakemake that takes values (--quiet [...], --set-resources ...)
+                    # would take it for one of them (every run "failed" with -- --quiet)
+                    argv = snakemake_command(profile, out, case, engines, cores, cluster,
+                                             False, [p.result, *extra], slurm)
+                    if _run(argv, env, out, tag, say) != 0:
+                        failed.append(p.result)
+                        say(f"sandswim sweep: {p.result} failed (its log is in its run "
+                            "folder); going on with the next")
+            except KeyboardInterrupt:
+                raise Interrupted(130, "Ctrl-C") from None
+            finally:
+                signal.signal(signal.SIGTERM, before)
         argv = snakemake_command(profile, out, case, engines, cores, cluster, dry_run,
                                  [*extra, *dry], slurm)
         rc = _run(argv, env, out, tag, say) if not dry_run else \
