@@ -5,6 +5,7 @@
 #ifndef SANDSWIM_TESTS_EDMD_TEST_SUPPORT_H
 #define SANDSWIM_TESTS_EDMD_TEST_SUPPORT_H
 
+#include "builders.h"
 #include "scene.h"
 
 #include <fstream>
@@ -35,6 +36,16 @@ namespace edmd {
       sc.tc = 0.0;
       sc.temperature = 0.5;
       return sc;
+    }
+
+    // the bed of the collapse watchdog's tests: a 20 x 10 lattice, seed 3
+    inline BedSpec inelastic_bed()
+    {
+      BedSpec b;
+      b.columns = 20;
+      b.layers = 10;
+      b.seed = 3;
+      return b;
     }
 
     // the message of the InputError that f throws ("" if none)

@@ -18,6 +18,7 @@
 #include <string>
 
 using namespace sandswim::edmd;
+using sandswim::edmd::test::error_of;
 
 namespace {
 
@@ -160,4 +161,77 @@ TEST(EdmdCollapse, CheckpointOfTheCollapsedStateStopsAgain)
   EXPECT_LT(wall, WALL_LIMIT);
   // within a few time units of the stop: the collapse is still there
   EXPECT_LT(resumed.time(), e.time() + 1.0);
+}
+
+/* ----------------------------------------------------------------------
+   the slow-impact rule (scene key elastic_below), another cure of
+   inelastic collapse (issue 21): a collision whose normal approach speed
+   is below the key's value is elastic, a faster one has the grains'
+   restitution.  Reference: the impulse rule of two equal disks meeting
+   head-on, v' = -e v (exact to round-off); and the collapsing bed of the
+   watchdog test above, which the rule cures as the TC model does
+------------------------------------------------------------------------- */
+
+namespace {
+  // two equal grains on the x axis, closing at 2 v, no gravity, a periodic box
+  DataFile head_on(double v)
+  {
+    DataFile d;
+    d.xlo = 0.0;
+    d.xhi = 20.0;
+    d.ylo = 0.0;
+    d.yhi = 20.0;
+    d.id = {1, 2};
+    d.type = {1, 1};
+    d.diameter = {1.0, 1.0};
+    d.density = {1.0, 1.0};
+    d.x = {8.0, 12.0};
+    d.y = {10.0, 10.0};
+    d.vx = {v, -v};
+    d.vy = {0.0, 0.0};
+    d.ix = {0, 0};
+    d.iy = {0, 0};
+    d.has_velocities = true;
+    return d;
+  }
+}    // namespace
+
+TEST(EdmdSlowImpact, SlowCollisionsAreElasticFastOnesKeepTheRestitution)
+{
+  Scene sc;
+  sc.periodic_y = true;
+  sc.restitution_grain = 0.7;
+  sc.tc = 0.0;
+  sc.elastic_below = 0.5;    // the approach speed is 2 v
+  for (double v : {0.2, 0.3}) {
+    Engine e(sc, head_on(v));
+    e.run_until(10.0);
+    const double expect = 2.0 * v < sc.elastic_below ? 1.0 : 0.7;
+    EXPECT_NEAR(e.velocities()[0], -expect * v, 1e-12) << "v = " << v;    // vx of atom 1
+    EXPECT_NEAR(e.velocities()[2], expect * v, 1e-12) << "v = " << v;     // vx of atom 2
+    EXPECT_EQ(e.counters().slow_elastic, expect == 1.0 ? 1u : 0u) << "v = " << v;
+    EXPECT_EQ(e.counters().tc_elastic, 0u);
+  }
+  // off (0, the default): the restitution always
+  sc.elastic_below = 0.0;
+  Engine off(sc, head_on(0.01));
+  off.run_until(200.0);    // they meet at t = 150
+  EXPECT_NEAR(off.velocities()[0], -0.7 * 0.01, 1e-14);
+}
+
+TEST(EdmdSlowImpact, TheRuleCuresTheCollapseOfTheWatchdogTest)
+{
+  Scene sc = sandswim::edmd::test::inelastic_scene();
+  sc.elastic_below = 0.05;
+  Engine e(sc, lattice_bed(sandswim::edmd::test::inelastic_bed()));
+  EXPECT_NO_THROW(e.run_until(5.0));    // without the rule: a watchdog stop (above)
+  EXPECT_GT(e.counters().slow_elastic, 0u);
+  EXPECT_EQ(e.counters().tc_elastic, 0u);
+  // the key is a scene key like any other: parsed, written back, refused if negative
+  EXPECT_NE(Scene::from_text("elastic_below 0.05\n", "t").to_text().find("elastic_below 0.05"),
+            std::string::npos);
+  EXPECT_NE(error_of([] {
+              Scene::from_text("elastic_below -1\n", "t");
+            }).find("elastic_below"),
+            std::string::npos);
 }

@@ -31,7 +31,7 @@ import numpy as np
 
 from . import read_csv, write_csv
 from .. import plotstyle
-from .swimmer import setting_info
+from .swimmer import reference_setting, setting_info  # noqa: F401 (costmap.reference_setting)
 
 PAPER_TC = "edmd_tc0.001"
 TOLERANCE = 0.05
@@ -75,16 +75,6 @@ def _limit_rows(out, rows):
 
 def _cost(out):
     return {(r["setting"], r["lid"]): r for r in read_csv(pathlib.Path(out) / "cost.csv")}
-
-
-def reference_setting(rows, frequency, preferred=None):
-    """The EDMD reference at F: ``preferred`` if given and run there, else the smallest
-    t_c run at that F (W converges as t_c -> 0 where the sweep went far enough)."""
-    edmd = {r["setting"] for r in rows if r["engine"] == "edmd" and r["frequency"] == frequency
-            and r["setting"].startswith("edmd_tc")}
-    if preferred:
-        return preferred if preferred in edmd else None
-    return min(edmd, key=lambda s: setting_info(s)["tc"]) if edmd else None
 
 
 def errors(out, reference=None, pairing=False):

@@ -41,7 +41,6 @@ import numpy as np
 
 from . import read_csv, save_figure, write_csv
 from . import swimmer
-from .costmap import reference_setting
 
 PROFILE = swimmer.PROFILES["default"]
 OBSERVABLES = ("W", "W_drag", "WA_A", "WP_C", "dx")
@@ -174,7 +173,7 @@ def rows(out, frequency):
     new_runs = [(m, c) for m, c in new_runs if m["setting"] not in known and _of_the_scene(m)]
     new = [dict(r, source="runs/limits") for r in swimmer.summarize(new_runs)]
     table = [_with_drag(r) for r in committed + new]
-    ref_name = reference_setting(table, frequency)
+    ref_name = swimmer.reference_setting(table, frequency)
     ref = next(r for r in table if r["setting"] == ref_name)
     for r in table:
         r["reference"] = ref_name

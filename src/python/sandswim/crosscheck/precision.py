@@ -32,7 +32,6 @@ import math
 import pathlib
 
 from . import swimmer
-from .costmap import reference_setting
 from .limits import _of_the_scene, _relative, copy_runs, write_rows
 
 TARGET = 0.05                      # the precision on dx: 5 % of dx
@@ -89,7 +88,7 @@ def rows(out, frequency):
         mine = [(m, c) for m, c in runs if m["setting"] == r["setting"]]
         r["dx_lag1"] = swimmer.stroke_statistics(mine)["dx"]["lag1"]
         r["seeds_for_target"] = seeds_for(r["n_seeds"], r["dx_rel_err"])
-    name = reference_setting(table, frequency)
+    name = swimmer.reference_setting(table, frequency)
     ref = next((r for r in table if r["setting"] == name), None)
     for r in table:
         r["reference"] = ref["setting"] if ref else "-"

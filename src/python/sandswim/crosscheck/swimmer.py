@@ -79,6 +79,18 @@ ROW_COLUMNS = ("stroke", "time", "dx", "dy", "W", "V", "E", "WA_A", "WA_B", "WA_
 # settings, profiles
 # ---------------------------------------------------------------------------
 
+def reference_setting(rows, frequency, preferred=None):
+    """The EDMD reference at F among ``rows`` (dicts with setting, engine, frequency):
+    ``preferred`` if given and run there, else the smallest t_c run at that F (W
+    converges as t_c -> 0 where the sweep went far enough).  The rung's one rule, used
+    by the cost map, the two limits and the precision table."""
+    edmd = {r["setting"] for r in rows if r["engine"] == "edmd" and r["frequency"] == frequency
+            and r["setting"].startswith("edmd_tc")}
+    if preferred:
+        return preferred if preferred in edmd else None
+    return min(edmd, key=lambda s: setting_info(s)["tc"]) if edmd else None
+
+
 def _positive(text, setting, what, form):
     """A setting's number part, which must be positive and finite."""
     try:
