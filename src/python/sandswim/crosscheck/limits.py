@@ -156,6 +156,23 @@ def edmd_at(table_rows, timescale, o="W"):
     return math.nan, math.nan
 
 
+def against_reference(table, frequency, observables, suffix, at_ref=(math.nan, math.nan)):
+    """Each row's ``reference`` (the rung's EDMD reference at F,
+    :func:`sandswim.crosscheck.swimmer.reference_setting`) and, for each observable o,
+    o+suffix and o+suffix+"_err": (X - reference)/reference with both error bars in
+    quadrature (:func:`_relative`); ``at_ref`` on the reference's own row.  Returns the
+    reference row (None if there is none: every relative value NaN)."""
+    name = swimmer.reference_setting(table, frequency)
+    ref = next((r for r in table if r["setting"] == name), None)
+    for r in table:
+        r["reference"] = name or "-"
+        for o in observables:
+            r[o + suffix], r[o + suffix + "_err"] = (
+                at_ref if r is ref else (math.nan, math.nan) if ref is None else
+                _relative(r[o], r[o + "_err"], ref[o], ref[o + "_err"]))
+    return ref
+
+
 def _with_drag(row):
     row = dict(row, strokes_used=int(row["strokes_used"]))
     row["W_drag"] = row["WA_A"] + row["WP_C"]
@@ -173,13 +190,7 @@ def rows(out, frequency):
     new_runs = [(m, c) for m, c in new_runs if m["setting"] not in known and _of_the_scene(m)]
     new = [dict(r, source="runs/limits") for r in swimmer.summarize(new_runs)]
     table = [_with_drag(r) for r in committed + new]
-    ref_name = swimmer.reference_setting(table, frequency)
-    ref = next(r for r in table if r["setting"] == ref_name)
-    for r in table:
-        r["reference"] = ref_name
-        for o in OBSERVABLES:
-            r[o + "_rel"], r[o + "_rel_err"] = ((0.0, math.nan) if r is ref else _relative(
-                r[o], r[o + "_err"], ref[o], ref[o + "_err"]))
+    against_reference(table, frequency, OBSERVABLES, "_rel", at_ref=(0.0, math.nan))
     for r in table:
         w, e = edmd_at(table, r["timescale"]) if r["engine"] == "dem" else (math.nan, math.nan)
         r["W_edmd_at_tau"], r["W_edmd_at_tau_err"] = w, e

@@ -32,7 +32,7 @@ import math
 import pathlib
 
 from . import swimmer
-from .limits import _of_the_scene, _relative, copy_runs, write_rows
+from .limits import _of_the_scene, against_reference, copy_runs, write_rows
 
 TARGET = 0.05                      # the issue's precision on dx: 5 % of dx
 SETTINGS = ("edmd_tc1e-05", "dem_hard", "dem_hard_dt2")   # dt2: issue 18 (W at 2 dt_preset)
@@ -88,14 +88,7 @@ def rows(out, frequency):
         mine = [(m, c) for m, c in runs if m["setting"] == r["setting"]]
         r["dx_lag1"] = swimmer.stroke_statistics(mine)["dx"]["lag1"]
         r["seeds_for_target"] = seeds_for(r["n_seeds"], r["dx_rel_err"])
-    name = swimmer.reference_setting(table, frequency)
-    ref = next((r for r in table if r["setting"] == name), None)
-    for r in table:
-        r["reference"] = ref["setting"] if ref else "-"
-        for o in OBSERVABLES:
-            r[o + "_vs_ref"], r[o + "_vs_ref_err"] = (
-                _relative(r[o], r[o + "_err"], ref[o], ref[o + "_err"])
-                if ref is not None and r is not ref else (math.nan, math.nan))
+    against_reference(table, frequency, OBSERVABLES, "_vs_ref")
     return table
 
 
