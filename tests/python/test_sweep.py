@@ -338,19 +338,20 @@ def test_claims_on_a_table_with_known_answers(tmp_path):
         "not tested")
 
 
-def _table(path, fs, d, values, engine="edmd_tc0.001"):
-    """A sweep table with the observables from ``values(f)`` and a 1 % SEM."""
+def _table(path, fs, d, values, engine="edmd_tc0.001", sem=0.01, seeds=None):
+    """A sweep table with the observables from ``values(f)`` and a SEM of
+    ``sem`` of each value (1 %); ``seeds``: a seeds column."""
     from sandswim.crosscheck import write_csv
-    header = ["engine", "dplus", "F", "period"]
+    header = ["engine", "dplus", "F", "period"] + (["seeds"] if seeds else [])
     for o in sweep.OBSERVABLES:
         header += [o, f"{o}_sem"]
     rows = []
     for f in fs:
         vals = values(f)
-        row = [engine, d, f, d / (4 * f)]
+        row = [engine, d, f, d / (4 * f)] + ([seeds] if seeds else [])
         for o in sweep.OBSERVABLES:
             x = vals.get(o, 1.0)
-            row += [x, abs(x) * 0.01]
+            row += [x, abs(x) * sem]
         rows.append(row)
     write_csv(path, header, rows)
     return path
@@ -420,8 +421,23 @@ def test_free_surface_claim_and_page_block(tmp_path):
     down = _table(tmp_path / "free_surface_deflate.csv", fs, 4.0, lambda f: {"dy": -1.0})
     rows = claims.free_surface_claims({"free_surface": normal, "free_surface_deflate": down})
     assert [r[2] for r in rows] == ["agrees"] and "F = 0.125: -1 ± " in rows[0][1]
-    same = claims.free_surface_claims({"free_surface": normal, "free_surface_deflate": normal})
-    assert same[0][2] == "differs"
+    # no shift is "not resolved", not "differs"; a shift up is "differs"
+    # (the paper's claim is a downward shift, fast against normal)
+    rising = _table(tmp_path / "rising.csv", fs, 4.0, lambda f: {"dy": 0.5})
+    same = claims.free_surface_claims({"free_surface": rising, "free_surface_deflate": rising})
+    assert same[0][2].startswith("not resolved: within 2 error bars")
+    up = _table(tmp_path / "up.csv", fs, 4.0, lambda f: {"dy": 1.5})
+    assert claims.free_surface_claims({"free_surface": rising, "free_surface_deflate": up}
+                                      )[0][2] == "differs: steers up at F = 0.05, 0.125"
+    half = _table(tmp_path / "half.csv", fs, 4.0, lambda f: {"dy": 0.5 - (f > 0.1)})
+    assert claims.free_surface_claims({"free_surface": rising, "free_surface_deflate": half}
+                                      )[0][2].startswith("partly: down at F = 0.125")
+    # -0.5 +- 0.5 from 3 seeds: 2 error bars at 4 times the seeds, (2 * 0.5 / 0.5)^2 * 3
+    a = _table(tmp_path / "a.csv", fs, 4.0, lambda f: {"dy": 1.0}, sem=0.4, seeds=3)
+    b = _table(tmp_path / "b.csv", fs, 4.0, lambda f: {"dy": 0.5}, sem=0.6, seeds=3)
+    assert claims.free_surface_claims({"free_surface": a, "free_surface_deflate": b})[0][2] \
+        == "not resolved: within 2 error bars of no shift at every F (a downward shift of " \
+        "this size needs about 12 seeds; 3 ran)"
     page = tmp_path / "results.md"
     page.write_text("# head\n<!-- claims: quick -->\nold\n<!-- /claims -->\ntail\n")
     text = claims.markdown(rows, [], "cmd")

@@ -407,3 +407,25 @@ def test_a_run_scene_is_checked_before_its_folder_exists(tmp_path, monkeypatch):
     assert not scene.base.exists() and scene.bed_info["swimmer_anterior"], scene.bed_info
     from sandswim.sweep.preflight import check_outputs
     check_outputs(sweep.load_profile(small_profile(tmp_path)), out=out)
+
+
+def test_size_against_a_results_folder_says_what_is_done_and_left(tmp_path):
+    """`sweep size --out`: the finished runs' own CPU (their results' cpu_seconds)
+    beside the model's hours for them, and the model's hours for the rest; a
+    result the reader refuses is not done.  Reference: the committed result's
+    metadata and the profile's point_cost, summed by hand."""
+    from sandswim.sweep.results import progress
+    profile = sweep.load_profile(small_profile(tmp_path))
+    out = tmp_path / "out"
+    (f, g) = place_results(out)
+    g.write_text(g.read_text()[:-60])                     # seed 2 cut: not done
+    meta = sweep.read_result(f)[0]
+    model = [sweep.point_cost(profile, p) / 3600.0 for p in POINTS]
+    (row,) = progress(profile, out).values()
+    assert (row["runs"], row["done"]) == (2, 1) and not row["lower_bound"]
+    assert math.isclose(row["cpu_hours"], float(meta["cpu_seconds"]) / 3600.0)
+    assert math.isclose(row["model_done"], model[0]) and math.isclose(row["model_left"], model[1])
+    proc = run_cli(["size", "--profile", str(small_profile(tmp_path)), "--out", str(out)])
+    assert proc.returncode == 0, proc.stderr
+    assert "; 1 of 2 runs done, " in proc.stdout and f"{model[1]:.2f} core-hours left" in proc.stdout
+    assert f"under {out}: 1 of 2 runs done" in proc.stdout

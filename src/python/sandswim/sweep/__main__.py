@@ -32,6 +32,19 @@ def _run_parser(p):
                    help="results folder (default: results/sweep/PROFILE in the current folder)")
 
 
+def _progress_text(r):
+    """`sweep size`'s line for one (case, engine) under a results folder."""
+    text = f"; {r['done']} of {r['runs']} runs done"
+    if r["done"]:
+        ratio = r["cpu_hours"] / r["model_done"] if r["model_done"] > 0 else float("nan")
+        text += (f", {r['cpu_hours']:.2f} core-hours measured"
+                 f"{' (a lower bound: sessions lost)' if r['lower_bound'] else ''}, "
+                 f"{ratio:.2f} x the model's {r['model_done']:.2f}")
+    if r["runs"] > r["done"]:
+        text += f"; {r['model_left']:.2f} core-hours left by the model"
+    return text
+
+
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     whole_help = argv in (["-h"], ["--help"])
@@ -135,11 +148,21 @@ def main(argv=None):
         out = a.out or str(default_out(profile))
         if a.cmd == "size":
             from . import size
+            from .results import progress
+            import pathlib
             parts, total = size(profile, a.case, a.engines)
+            done = progress(profile, out, a.case, a.engines) if pathlib.Path(out).is_dir() \
+                else {}
             for (case, engine), hours in sorted(parts.items()):
-                print(f"{case:22s} {engine:16s} {hours:10.2f} core-hours")
+                print(f"{case:22s} {engine:16s} {hours:10.2f} core-hours"
+                      + (_progress_text(done[(case, engine)]) if done else ""))
             print(f"{'total':39s} {total:10.2f} core-hours "
                   f"({profile.get('cpu_per_time_source', '')})")
+            if done:
+                left = sum(r["model_left"] for r in done.values())
+                print(f"under {out}: {sum(r['done'] for r in done.values())} of "
+                      f"{sum(r['runs'] for r in done.values())} runs done; the rest is about "
+                      f"{left:.2f} core-hours by the model")
             if size_warning(total):
                 print(size_warning(total), file=sys.stderr)
             return 0

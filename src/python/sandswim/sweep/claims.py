@@ -24,7 +24,15 @@ from .trace import INFLATING, trace_claims  # noqa: F401
 
 
 def free_surface_claims(tables):
-    """The fast-deflation stroke steers the swimmer down: dy(deflate) - dy(normal) per F."""
+    """The fast-deflation stroke steers the swimmer down: dy(deflate) - dy(normal) per F.
+
+    The paper (its section on the free surface) reports a downward shift of the
+    fast-deflating swimmer against the normal stroke, so the test is the
+    difference fast minus normal, F by F, against 2 of its standard errors (the
+    two cases' SEMs in quadrature: the seeds' runs are independent once the
+    stroke starts, although the two cases share each seed's bed).  A difference
+    within 2 error bars of zero is "not resolved", not "differs", and says how
+    many seeds would resolve a shift of its size (the SEM falls as 1/sqrt(seeds))."""
     if "free_surface" not in tables or "free_surface_deflate" not in tables:
         return []
     normal = curves(read_csv(tables["free_surface"]))
@@ -35,13 +43,30 @@ def free_surface_claims(tables):
         fs = sorted(set(normal[key]) & set(fast[key]))
         diffs = [(f, fast[key][f]["dy"] - normal[key][f]["dy"],
                   math.hypot(fast[key][f]["dy_sem"], normal[key][f]["dy_sem"])) for f in fs]
-        down = sum(1 for _, d, e in diffs if d < -2 * e)
+        down = [f for f, d, e in diffs if d < -2 * e]
+        up = [f for f, d, e in diffs if d > 2 * e]
         text = "; ".join(f"F = {f:g}: {_fmt(d, e)}" for f, d, e in diffs)
+        if not _sem_known([e for _, _, e in diffs]):
+            verdict = NO_SEM
+        elif up:
+            verdict = "differs: steers up at F = " + ", ".join(f"{f:g}" for f in up)
+        elif len(down) == len(diffs):
+            verdict = "agrees"
+        elif down:
+            verdict = f"partly: down at F = {', '.join(f'{f:g}' for f in down)}, not resolved " \
+                      "at the others"
+        else:
+            ran = [normal[key][f].get("seeds") for f in fs] + [fast[key][f].get("seeds")
+                                                               for f in fs]
+            seeds = int(min(ran)) if all(n is not None and n > 1 for n in ran) else None
+            need = sorted(math.ceil(seeds * (2 * e / d) ** 2) for _, d, e in diffs
+                          if d < 0 and seeds)
+            verdict = ("not resolved: within 2 error bars of no shift at every F"
+                       + (f" (a downward shift of this size needs about "
+                          f"{need[0]}{'–%d' % need[-1] if need[-1] != need[0] else ''} "
+                          f"seeds; {seeds} ran)" if need else ""))
         out.append(("Fast deflation steers the swimmer downward (free surface)",
-                    f"dy per stroke, fast minus normal deflation: {text}",
-                    NO_SEM if not _sem_known([e for _, _, e in diffs]) else
-                    "agrees" if down == len(diffs) else
-                    (f"partly: {down} of {len(diffs)} F" if down else "differs"),
+                    f"dy per stroke, fast minus normal deflation: {text}", verdict,
                     f"free surface, {engine}, D+ = {dplus:g}"))
     return out
 

@@ -305,3 +305,38 @@ def set_aside(path):
 
 OBSERVABLES = ("dx", "W", "V", "E", "WA_A", "WA_B", "WA_C", "WA_D",
                "WP_A", "WP_B", "WP_C", "WP_D", "dy", "void", "top")
+
+
+def progress(profile, out, case=None, engines=None):
+    """How far a profile's sweep is under the results folder ``out``, beside
+    its cost model (`sweep size --out`): {(case, engine): {"runs", "done",
+    "cpu_hours", "lower_bound", "model_done", "model_left"}}.
+
+    ``cpu_hours`` is the finished runs' own CPU (each result's ``cpu_seconds``;
+    ``lower_bound`` when a session of one was killed before it recorded its
+    CPU), ``model_done`` the model's hours for the same runs, so that their
+    ratio says how far the model is off; ``model_left`` the model's hours for
+    the runs without a result.  A result that cannot be read counts as not done.
+    """
+    from .profile import guess_cost, point_cost
+    rows = {}
+    for p in points(profile, case, engines):
+        r = rows.setdefault((p.case, p.engine), {"runs": 0, "done": 0, "cpu_hours": 0.0,
+                                                 "lower_bound": False, "model_done": 0.0,
+                                                 "model_left": 0.0})
+        model = point_cost(profile, p)
+        model = (guess_cost(profile, p) if model is None else model) / 3600.0
+        r["runs"] += 1
+        path = pathlib.Path(out) / p.result
+        try:
+            meta = read_result(path, p)[0] if path.exists() else None
+        except BadResult:
+            meta = None
+        if meta is None:
+            r["model_left"] += model
+            continue
+        r["done"] += 1
+        r["model_done"] += model
+        r["cpu_hours"] += float(meta.get("cpu_seconds", "nan")) / 3600.0
+        r["lower_bound"] |= float(meta.get("cpu_lost_sessions", 0)) > 0
+    return rows
