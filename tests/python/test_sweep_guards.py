@@ -368,6 +368,12 @@ def test_figures_and_claims_refuse_a_table_that_outlived_its_results(tmp_path):
     prof = small_profile(tmp_path)
     assert run_cli(["gather", "--profile", str(prof), "--out", str(out)]).returncode == 0
     assert run_cli(["claims", "--profile", str(prof), "--out", str(out)]).returncode == 0
+    # a profile grown after the gather (a seed more) lost nothing: it is told apart
+    grown = small_profile(tmp_path, seeds=[1, 2, 3])
+    proc = run_cli(["claims", "--profile", str(grown), "--out", str(out)])
+    assert proc.returncode == 2 and "the table is older than the profile: the profile holds " \
+        "1 run(s) more than the table counted" in proc.stderr and "seed3" in proc.stderr, \
+        proc.stderr
     (out / POINTS[1].result).unlink()
     for verb in ("claims", "figures"):
         proc = run_cli([verb, "--profile", str(prof), "--out", str(out)])

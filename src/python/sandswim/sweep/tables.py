@@ -145,8 +145,32 @@ def _check_fresh(profile, folder, case, table):
             said = set(line.split(":", 2)[2].split())
     gone = [p.result for p in points(profile, case)
             if p.result not in said and not (folder / p.result).exists()]
+    if gone and not _lost_runs(profile, folder, case, table):
+        # every point still has the runs the table counted: the profile grew
+        # (more seeds or F) after the table was gathered, no result was lost
+        raise SweepError(f"{table}: the table is older than the profile: the profile holds "
+                         f"{len(gone)} run(s) more than the table counted, with no result "
+                         f"yet, e.g. {gone[0]}; run the sweep, or gather a partial table "
+                         "(`sandswim sweep gather --allow-missing`)")
     if gone:
         raise SweepError(f"{table}: the table outlived its results: {len(gone)} run(s) it "
                          f"was gathered from have no result now, e.g. {gone[0]} (removed or "
                          "set aside since); gather it again (`sandswim sweep gather "
                          "--allow-missing`) or run the sweep")
+
+
+def _lost_runs(profile, folder, case, table):
+    """The points of a table ((engine, D+, F)) for which fewer results are there
+    now than the seeds its row counted."""
+    from ..crosscheck import read_csv
+    present = {}
+    for p in points(profile, case):
+        if (folder / p.result).exists():
+            key = (p.engine, float(p.dplus), float(p.frequency))
+            present[key] = present.get(key, 0) + 1
+    lost = []
+    for r in read_csv(table):
+        key = (r["engine"], float(r["dplus"]), float(r["F"]))
+        if present.get(key, 0) < int(r["seeds"]):
+            lost.append(key)
+    return lost
