@@ -72,9 +72,9 @@ def test_committed_point_reruns_inside_its_error_bar(tmp_path, engine, dplus, fr
 def test_results_page_claims_are_the_committed_tables_claims(name):
     from sandswim.sweep import claims
     profile = sweep.load_profile(name)
-    text = claims.markdown(*claims.measure(profile, RESULTS.parent / name),
-                           f"python3 -m sandswim sweep claims --profile {name} "
-                           f"--out results/sweep/{name}")
+    text = claims.block(profile, RESULTS.parent / name,
+                        f"python3 -m sandswim sweep claims --profile {name} "
+                        f"--out results/sweep/{name}")
     block = claims.page_block(PAGE, name)
     assert block is not None, f"{PAGE} has no claims block for the {name} profile"
     assert block == text, ("docs/results.md's claims differ from the committed tables': "

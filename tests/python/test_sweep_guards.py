@@ -369,11 +369,22 @@ def test_figures_and_claims_refuse_a_table_that_outlived_its_results(tmp_path):
     assert run_cli(["gather", "--profile", str(prof), "--out", str(out)]).returncode == 0
     assert run_cli(["claims", "--profile", str(prof), "--out", str(out)]).returncode == 0
     # a profile grown after the gather (a seed more) lost nothing: it is told apart
-    grown = small_profile(tmp_path, seeds=[1, 2, 3])
+    (tmp_path / "grown").mkdir()
+    grown = small_profile(tmp_path / "grown", seeds=[1, 2, 3])
     proc = run_cli(["claims", "--profile", str(grown), "--out", str(out)])
     assert proc.returncode == 2 and "the table is older than the profile: the profile holds " \
         "1 run(s) more than the table counted" in proc.stderr and "seed3" in proc.stderr, \
         proc.stderr
+    # as the message says, a partial table gathered then is read (it replaces the
+    # complete one, which would be read first)
+    assert run_cli(["gather", "--profile", str(grown), "--out", str(out),
+                    "--allow-missing"]).returncode == 0
+    assert not (out / "tables" / "bulk.csv").exists() and (out / "tables/bulk.csv.stale").exists()
+    proc = run_cli(["claims", "--profile", str(grown), "--out", str(out)])
+    assert proc.returncode == 0 and "PARTIAL: the tables of bulk miss runs." in proc.stdout, \
+        proc.stderr
+    assert run_cli(["gather", "--profile", str(prof), "--out", str(out)]).returncode == 0
+    assert not (out / "tables" / "bulk.partial.csv").exists()
     (out / POINTS[1].result).unlink()
     for verb in ("claims", "figures"):
         proc = run_cli([verb, "--profile", str(prof), "--out", str(out)])
@@ -435,3 +446,25 @@ def test_size_against_a_results_folder_says_what_is_done_and_left(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert "; 1 of 2 runs done, " in proc.stdout and f"{model[1]:.2f} core-hours left" in proc.stdout
     assert f"under {out}: 1 of 2 runs done" in proc.stdout
+
+
+def test_the_cpu_table_gives_each_point_its_runs_cpu(tmp_path):
+    """The paper's-scale block's CPU table: a point's mean CPU a run over the
+    seeds its table counted, and for a point with a run left, how many are done
+    and the model's seconds.  Reference: the two committed results' metadata."""
+    from sandswim.sweep.scale import cpu_table
+    out = tmp_path / "out"
+    files = place_results(out)
+    prof = small_profile(tmp_path)
+    profile = sweep.load_profile(prof)
+    cpu = [float(sweep.read_result(f)[0]["cpu_seconds"]) for f in files]
+    assert run_cli(["gather", "--profile", str(prof), "--out", str(out)]).returncode == 0
+    table = {"bulk": out / "tables" / "bulk.csv"}
+    assert cpu_table(profile, out, table)[2] == f"| edmd_tc0.001 | 20 | {sum(cpu) / 2:,.0f} |"
+    files[1].unlink()
+    assert run_cli(["gather", "--profile", str(prof), "--out", str(out),
+                    "--allow-missing"]).returncode == 0
+    table = {"bulk": out / "tables" / "bulk.partial.csv"}
+    model = sweep.point_cost(profile, POINTS[1])
+    assert cpu_table(profile, out, table)[2] == (
+        f"| edmd_tc0.001 | 20 | {cpu[0]:,.0f} (1 of 2 done; ~{model:,.0f} a run by the model) |")

@@ -172,7 +172,7 @@ def main(argv=None):
             folder = pathlib.Path(a.out) if a.out else default_out(profile)
             # the line names the folder it read, so it regenerates the same table
             command = f"python3 -m sandswim sweep claims --profile {a.profile} --out {folder}"
-            text = claims.markdown(*claims.measure(profile, folder), command)
+            text = claims.block(profile, folder, command)
             if a.page:
                 claims.write_page(a.page, profile["name"], text)
                 print(a.page)

@@ -253,14 +253,29 @@ def measure(profile, folder):
     return rows, partial
 
 
-def markdown(rows, partial, command):
+def markdown(rows, partial, command, cpu=None):
+    """The claims block: the rows' table, what is partial, the CPU table
+    ``cpu`` (Markdown lines) where given, and the command that regenerates it."""
     lines = ["| claim of the paper | our number | verdict | engine, setting |",
              "|---|---|---|---|"]
     lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
     if partial:
         lines += ["", f"PARTIAL: the tables of {', '.join(partial)} miss runs."]
+    if cpu:
+        lines += ["", "CPU seconds a run (the engine's, over its ranks):", "", *cpu]
     lines += ["", f"Regenerate: `{command}`"]
     return "\n".join(lines)
+
+
+def block(profile, folder, command):
+    """The page's claims block of a profile's results folder (`sweep claims`):
+    the claims, and for the paper's scale (``compare_with``) the CPU each run took."""
+    rows, partial = measure(profile, folder)
+    cpu = None
+    if "compare_with" in profile:
+        from .scale import cpu_table
+        cpu = cpu_table(profile, folder, inputs(profile, folder)[0])
+    return markdown(rows, partial, command, cpu)
 
 
 def write_page(page, name, text):

@@ -473,6 +473,42 @@ def scale_claims(profile, folder, tables, traces):
     return out
 
 
+def cpu_table(profile, folder, tables):
+    """The CPU each run took (Markdown lines): per setting and D+, by F, the mean
+    CPU seconds of a finished run (the table's cpu_seconds over its seeds; "≥"
+    where a killed session did not record its CPU), and for a point with runs
+    still to do how many are done and, in parentheses, the cost model's seconds
+    of a run."""
+    rows = read_csv(tables["bulk"]) if "bulk" in tables else []
+    done = {(r["engine"], r["dplus"], r["F"]): r for r in rows}
+    missing = Missing(profile, folder)
+    pts = [p for p in points(profile) if p.case == "bulk"]
+    fs = sorted({p.frequency for p in pts})
+    lines = ["| setting | D+ | " + " | ".join(f"F = {f:g}" for f in fs) + " |",
+             "|---|---|" + "---|" * len(fs)]
+    for engine, dplus in sorted({(p.engine, p.dplus) for p in pts},
+                                key=lambda k: (k[0], k[1])):
+        cells = []
+        for f in fs:
+            want = [p for p in pts if (p.engine, p.dplus, p.frequency) == (engine, dplus, f)]
+            if not want:
+                cells.append("")
+                continue
+            r = done.get((engine, dplus, f))
+            text = ""
+            if r is not None:
+                lost = "≥ " if r.get("cpu_lost_sessions", 0) > 0 else ""
+                text = f"{lost}{r['cpu_seconds'] / r['seeds']:,.0f}"
+            left = missing.at(engine, dplus, f)
+            if left:
+                model = f"~{point_cost(profile, left[0]):,.0f} a run by the model"
+                text += (f" ({len(want) - len(left)} of {len(want)} done; {model})" if text
+                         else f"not finished ({model})")
+            cells.append(text.strip())
+        lines.append(f"| {engine} | {dplus:g} | " + " | ".join(cells) + " |")
+    return lines
+
+
 @_ps.styled
 def plot(profile, folder, to, formats=_ps.FORMATS):
     """The paper's-scale figure: (a) Delta x / Delta L0 and (b) W/S against D+

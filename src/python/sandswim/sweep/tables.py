@@ -102,9 +102,16 @@ def gather(profile, out=".", case=None, engines=None, allow_missing=False):
             comments.append(f"counted missing: {why}")
         target = out / "tables" / name
         write_csv(target, header, table, comments)
-        if not missing:
-            stale = out / "tables" / f"{c}.partial.csv"
-            if stale.exists():
+        # the other table of the case is stale.  A complete table, when runs are
+        # missing now (the profile grew, or results were lost), would be read
+        # before this partial one: it is set aside as CASE.csv.stale, as the
+        # sweep sets aside a table made from a refused result.  A partial table,
+        # once every run is in, is removed.
+        stale = out / "tables" / (f"{c}.csv" if missing else f"{c}.partial.csv")
+        if stale.exists():
+            if missing:
+                stale.replace(stale.with_name(stale.name + ".stale"))
+            else:
                 stale.unlink()
         paths[c] = target
     return paths
