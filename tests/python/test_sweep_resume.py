@@ -70,32 +70,46 @@ def wait_for(check, what, timeout=300):
 def test_a_killed_sweep_resumes_and_a_running_one_is_not_disturbed(tmp_path):
     out = tmp_path / "out"
     place_bed(out)
-    prof = profile_file(tmp_path, strokes=6)
+    prof = profile_file(tmp_path, strokes=12)      # 4 s: it must not end before the freeze
     point = sweep.points(sweep.load_profile(prof))[0]
     strokes = out / point.dir / "strokes.edmd"
     argv = [sys.executable, "-m", "sandswim", "sweep", "--profile", str(prof), "--out",
             str(out), "--cores", "1", "--", "--quiet"]
     first = subprocess.Popen(argv, env=env_with_python(), start_new_session=True,
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    groups = [first.pid]
     try:
         wait_for(lambda: strokes.exists() and sweep._completed(strokes) >= 1
                  and (out / point.dir / "restart.edmd").exists(), "the first stroke")
         # freeze the sweep, its Snakemake, the run and the engine where they are: the run
-        # must not finish while the test looks (a loaded machine's CLI calls take seconds)
-        os.killpg(first.pid, signal.SIGSTOP)
+        # must not finish while the test looks (a loaded machine's CLI calls take seconds).
+        # Snakemake and its runs have their own process group (workflow._run)
+        groups = [first.pid, json.loads((out / ".snakemake/sandswim-sweep.json").read_text()
+                                        )["snakemake"]]
+        for g in groups:
+            os.killpg(g, signal.SIGSTOP)
         # a second sweep in the same folder is refused while the first runs
         proc, text = cli(["--profile", str(prof), "--out", str(out), "--cores", "1"])
         assert proc.returncode == 2 and "that is still running (pid" in text, text[-2000:]
-        # kill -9 the sweep and its Snakemake: the run and its engine go on, orphaned
+        # kill -9 the sweep and its Snakemake: the run and its engine go on, orphaned.
+        # They work again first: a process group orphaned while a member is stopped
+        # gets SIGHUP from the kernel (POSIX), which no real kill -9 of a working
+        # sweep meets; frozen again at once (their run has seconds to go)
         record = json.loads((out / ".snakemake/sandswim-sweep.json").read_text())
+        os.killpg(groups[1], signal.SIGCONT)
         for pid in (record["pid"], record["snakemake"]):
             os.kill(pid, signal.SIGKILL)
+        os.killpg(groups[1], signal.SIGSTOP)
         first.wait()
         proc, text = cli(["--profile", str(prof), "--out", str(out), "--cores", "1"])
         assert proc.returncode == 2 and "processes are still working in it" in text \
             and "sandswim" in text, text[-2000:]
     finally:
-        os.killpg(first.pid, signal.SIGKILL)        # the orphaned run and engine
+        for g in groups:                            # the orphaned run and engine
+            try:
+                os.killpg(g, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
     wait_for(lambda: not sweep.lock.processes_in(out), "the orphans to end", 30)
     assert not (out / point.result).exists()
     assert sweep.lock.locks(out)                    # the dead sweep's lock is still there
@@ -105,7 +119,7 @@ def test_a_killed_sweep_resumes_and_a_running_one_is_not_disturbed(tmp_path):
     assert "is locked by a sweep that is no longer running" in text
     assert "LockException" not in text
     meta, rows = sweep.read_result(out / point.result)
-    assert [r["stroke"] for r in rows] == [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+    assert [r["stroke"] for r in rows] == [float(k) for k in range(1, 13)]
     assert "# restart after stroke" in strokes.read_text()
     assert not sweep.lock.locks(out)
 
@@ -198,10 +212,14 @@ def test_a_stopped_cheapest_first_sweep_starts_no_further_run(tmp_path, how):
     it), while a run works used to end that run only: the sweep said "failed ...
     going on with the next" and started the next run (found stopping the
     paper_subset sweep).  Now it stops, says so, names the unfinished run, and the
-    next run never starts."""
+    next run never starts.  The run that was working stops too, with its engine:
+    a SIGTERM used to reach Snakemake alone, whose local executor then waited
+    for the run to finish (found when a paused paper_subset run went on after
+    the sweep was told to stop).  The run is 40 strokes of a third of a second,
+    so that it cannot finish while the sweep stops."""
     out = tmp_path / "out"
     place_bed(out)
-    p = json.loads(profile_file(tmp_path, strokes=6).read_text())
+    p = json.loads(profile_file(tmp_path, strokes=40).read_text())
     p.update(frequencies=[2.0, 1.0])
     prof = tmp_path / "two.json"
     prof.write_text(json.dumps(p))
@@ -226,11 +244,9 @@ def test_a_stopped_cheapest_first_sweep_starts_no_further_run(tmp_path, how):
     assert f"stopped by {how}; no further run starts" in text, text[-3000:]
     assert "going on with the next" not in text, text[-3000:]
     assert not (out / second.dir).exists(), "the next run started after the stop"
-    # the run that was working either stopped (Ctrl-C reaches it too) and is named as
-    # unfinished, or finished while Snakemake wound down (a stroke takes a third of a
-    # second here); either way nothing is half-written
-    if not (out / first.result).exists():
-        assert str(first.dir) in text and "sweep again to resume" in text, text[-3000:]
-    else:
-        sweep.read_result(out / first.result)
-    wait_for(lambda: not sweep.lock.processes_in(out), "the run to end", 30)
+    # the run that was working stopped with the sweep, is named as unfinished, and
+    # no engine works in the folder once the sweep has returned
+    assert not (out / first.result).exists(), "the working run went on to its end"
+    assert str(first.dir) in text and "sweep again to resume" in text, text[-3000:]
+    assert sweep._completed(strokes) < 40
+    wait_for(lambda: not sweep.lock.processes_in(out), "the run's engine to end", 5)

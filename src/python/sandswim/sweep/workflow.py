@@ -167,18 +167,31 @@ class Interrupted(Exception):
 
 
 def _run(argv, env, out, tag, say):
-    """Run Snakemake; on Ctrl-C or SIGTERM let it cancel its jobs, then cancel the
-    sweep's jobs it left (by tag) and raise :class:`Interrupted`.  Returns its
-    exit status."""
-    proc = subprocess.Popen(argv, env=env)
+    """Run Snakemake; on Ctrl-C or SIGTERM stop it and the runs it works on, then
+    cancel the sweep's jobs it left (by tag) and raise :class:`Interrupted`.
+    Returns its exit status.
+
+    Snakemake runs in its own process group with its local jobs (the runs and
+    their engines).  A stop sends that group SIGINT, as a terminal's Ctrl-C
+    would: Snakemake cancels, and each running engine ends at once (a run
+    resumes from its last restart).  SIGINT to Snakemake alone is not enough:
+    its local executor then waits for the running jobs to finish, so a SIGTERM
+    to the sweep used to let the current run go on for as long as it took."""
+    proc = subprocess.Popen(argv, env=env, process_group=0)
     lock.write_record(out, proc.pid, tag)
     stop = threading.Event()
     threading.Thread(target=bed_progress, args=(out, stop, say), daemon=True).start()
     terminated = []
 
+    def stop_group():
+        try:
+            os.killpg(proc.pid, signal.SIGINT)
+        except ProcessLookupError:            # Snakemake and its jobs have ended
+            pass
+
     def on_term(*_):
         terminated.append(True)
-        proc.send_signal(signal.SIGINT)
+        stop_group()
     old = signal.signal(signal.SIGTERM, on_term)
     interrupted = False
     try:
@@ -186,10 +199,11 @@ def _run(argv, env, out, tag, say):
             try:
                 rc = proc.wait()
                 break
-            except KeyboardInterrupt:         # Snakemake has the SIGINT too: it cancels
+            except KeyboardInterrupt:         # the terminal's Ctrl-C reached the sweep only
                 interrupted = True
+                stop_group()
                 say("sandswim sweep: interrupted: Snakemake cancels the jobs it submitted "
-                    "(Ctrl-C again only repeats the request)")
+                    "and the runs working stop (Ctrl-C again only repeats the request)")
     finally:
         stop.set()
         signal.signal(signal.SIGTERM, old)
