@@ -436,8 +436,16 @@ def test_free_surface_claim_and_page_block(tmp_path):
     a = _table(tmp_path / "a.csv", fs, 4.0, lambda f: {"dy": 1.0}, sem=0.4, seeds=3)
     b = _table(tmp_path / "b.csv", fs, 4.0, lambda f: {"dy": 0.5}, sem=0.6, seeds=3)
     assert claims.free_surface_claims({"free_surface": a, "free_surface_deflate": b})[0][2] \
-        == "not resolved: within 2 error bars of no shift at every F (a downward shift of " \
-        "this size needs about 12 seeds; 3 ran)"
+        == "not resolved: within 2 error bars of no shift at every F (a shift of this size " \
+        "stands at 2 error bars with about 12 seeds a case; 3 ran)"
+    # one F down, one up: both named; no F in common: not tested
+    mixed = _table(tmp_path / "mixed.csv", fs, 4.0,
+                   lambda f: {"dy": 0.5 + (1 if f > 0.1 else -1)})
+    assert claims.free_surface_claims({"free_surface": rising, "free_surface_deflate": mixed}
+                                      )[0][2] == "differs: steers up at F = 0.125, down at F = 0.05"
+    other = _table(tmp_path / "other.csv", [0.5], 4.0, lambda f: {"dy": 0.5})
+    assert claims.free_surface_claims({"free_surface": rising, "free_surface_deflate": other}
+                                      )[0][1:3] == ("the two tables share no F", "not tested")
     page = tmp_path / "results.md"
     page.write_text("# head\n<!-- claims: quick -->\nold\n<!-- /claims -->\ntail\n")
     text = claims.markdown(rows, [], "cmd")

@@ -444,7 +444,8 @@ def test_size_against_a_results_folder_says_what_is_done_and_left(tmp_path):
     assert math.isclose(row["model_done"], model[0]) and math.isclose(row["model_left"], model[1])
     proc = run_cli(["size", "--profile", str(small_profile(tmp_path)), "--out", str(out)])
     assert proc.returncode == 0, proc.stderr
-    assert "; 1 of 2 runs done, " in proc.stdout and f"{model[1]:.2f} core-hours left" in proc.stdout
+    assert "; 1 of 2 runs done, " in proc.stdout
+    assert f"{model[1]:.2f} core-hours left" in proc.stdout
     assert f"under {out}: 1 of 2 runs done" in proc.stdout
 
 

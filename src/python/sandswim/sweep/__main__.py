@@ -36,10 +36,10 @@ def _progress_text(r):
     """`sweep size`'s line for one (case, engine) under a results folder."""
     text = f"; {r['done']} of {r['runs']} runs done"
     if r["done"]:
-        ratio = r["cpu_hours"] / r["model_done"] if r["model_done"] > 0 else float("nan")
         text += (f", {r['cpu_hours']:.2f} core-hours measured"
-                 f"{' (a lower bound: sessions lost)' if r['lower_bound'] else ''}, "
-                 f"{ratio:.2f} x the model's {r['model_done']:.2f}")
+                 f"{' (a lower bound: sessions lost)' if r['lower_bound'] else ''}")
+        if r["model_done"] > 0:
+            text += f", {r['cpu_hours'] / r['model_done']:.2f} x the model's {r['model_done']:.2f}"
     if r["runs"] > r["done"]:
         text += f"; {r['model_left']:.2f} core-hours left by the model"
     return text

@@ -29,10 +29,12 @@ def free_surface_claims(tables):
     The paper (its section on the free surface) reports a downward shift of the
     fast-deflating swimmer against the normal stroke, so the test is the
     difference fast minus normal, F by F, against 2 of its standard errors (the
-    two cases' SEMs in quadrature: the seeds' runs are independent once the
-    stroke starts, although the two cases share each seed's bed).  A difference
-    within 2 error bars of zero is "not resolved", not "differs", and says how
-    many seeds would resolve a shift of its size (the SEM falls as 1/sqrt(seeds))."""
+    two cases' SEMs in quadrature; the two cases share each seed's bed, so where
+    that makes their dy move together the quadrature overstates the error).  A
+    difference within 2 error bars of zero is "not resolved", not "differs",
+    and says at how many seeds a case a shift of its size would stand at 2
+    error bars (each SEM falls as 1/sqrt(seeds)): a shift at exactly 2 error
+    bars is resolved about half the time, so this is a floor, not a promise."""
     if "free_surface" not in tables or "free_surface_deflate" not in tables:
         return []
     normal = curves(read_csv(tables["free_surface"]))
@@ -41,34 +43,53 @@ def free_surface_claims(tables):
     for key in sorted(set(normal) & set(fast)):
         engine, dplus = key
         fs = sorted(set(normal[key]) & set(fast[key]))
-        diffs = [(f, fast[key][f]["dy"] - normal[key][f]["dy"],
-                  math.hypot(fast[key][f]["dy_sem"], normal[key][f]["dy_sem"])) for f in fs]
+        src = f"free surface, {engine}, D+ = {dplus:g}"
+        name = "Fast deflation steers the swimmer downward (free surface)"
+        if not fs:
+            out.append((name, "the two tables share no F", "not tested", src))
+            continue
+        pairs = [(normal[key][f], fast[key][f]) for f in fs]
+        diffs = [(f, b["dy"] - a["dy"], math.hypot(b["dy_sem"], a["dy_sem"]))
+                 for f, (a, b) in zip(fs, pairs)]
         down = [f for f, d, e in diffs if d < -2 * e]
         up = [f for f, d, e in diffs if d > 2 * e]
         text = "; ".join(f"F = {f:g}: {_fmt(d, e)}" for f, d, e in diffs)
+        listed = lambda fl: ", ".join(f"{f:g}" for f in fl)     # noqa: E731
         if not _sem_known([e for _, _, e in diffs]):
             verdict = NO_SEM
         elif up:
-            verdict = "differs: steers up at F = " + ", ".join(f"{f:g}" for f in up)
+            verdict = f"differs: steers up at F = {listed(up)}" + (
+                f", down at F = {listed(down)}" if down else "")
         elif len(down) == len(diffs):
             verdict = "agrees"
         elif down:
-            verdict = f"partly: down at F = {', '.join(f'{f:g}' for f in down)}, not resolved " \
-                      "at the others"
+            verdict = f"partly: down at F = {listed(down)}, not resolved at the others"
         else:
-            ran = [normal[key][f].get("seeds") for f in fs] + [fast[key][f].get("seeds")
-                                                               for f in fs]
-            seeds = int(min(ran)) if all(n is not None and n > 1 for n in ran) else None
-            need = sorted(math.ceil(seeds * (2 * e / d) ** 2) for _, d, e in diffs
-                          if d < 0 and seeds)
-            verdict = ("not resolved: within 2 error bars of no shift at every F"
-                       + (f" (a downward shift of this size needs about "
-                          f"{need[0]}{'–%d' % need[-1] if need[-1] != need[0] else ''} "
-                          f"seeds; {seeds} ran)" if need else ""))
-        out.append(("Fast deflation steers the swimmer downward (free surface)",
-                    f"dy per stroke, fast minus normal deflation: {text}", verdict,
-                    f"free surface, {engine}, D+ = {dplus:g}"))
+            verdict = "not resolved: within 2 error bars of no shift at every F" + \
+                _seeds_to_resolve(diffs, pairs)
+        out.append((name, f"dy per stroke, fast minus normal deflation: {text}", verdict, src))
     return out
+
+
+def _seeds_to_resolve(diffs, pairs):
+    """' (...)': the seeds a case at which each downward shift would stand at 2
+    error bars, N = 4 (e_n^2 s_n + e_f^2 s_f) / d^2 (SEM e from s seeds), or ''
+    where a table has no seeds column or one seed."""
+    need, ran = [], set()
+    for (_, d, _), (a, b) in zip(diffs, pairs):
+        s_n, s_f = a.get("seeds"), b.get("seeds")
+        if not (s_n and s_f and s_n > 1 and s_f > 1):
+            return ""
+        ran |= {int(s_n), int(s_f)}
+        if d < 0:
+            n = 4 * (a["dy_sem"] ** 2 * s_n + b["dy_sem"] ** 2 * s_f) / d ** 2
+            need.append(math.ceil(round(n, 6)))      # 12.000000000000002 is 12
+    if not need:
+        return ""
+    need.sort()
+    span = f"{need[0]}" if need[0] == need[-1] else f"{need[0]}–{need[-1]}"
+    return (f" (a shift of this size stands at 2 error bars with about {span} seeds a case; "
+            f"{'–'.join(str(n) for n in sorted(ran))} ran)")
 
 
 def claims(tables, low_f=0.1, traces=None):

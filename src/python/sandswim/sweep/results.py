@@ -316,7 +316,8 @@ def progress(profile, out, case=None, engines=None):
     ``lower_bound`` when a session of one was killed before it recorded its
     CPU), ``model_done`` the model's hours for the same runs, so that their
     ratio says how far the model is off; ``model_left`` the model's hours for
-    the runs without a result.  A result that cannot be read counts as not done.
+    the runs without a result.  A result that cannot be read, or of fewer
+    strokes than the profile's, counts as not done (as in ``gather``).
     """
     from .profile import guess_cost, point_cost
     rows = {}
@@ -332,6 +333,8 @@ def progress(profile, out, case=None, engines=None):
             meta = read_result(path, p)[0] if path.exists() else None
         except BadResult:
             meta = None
+        if meta is not None and int(float(meta["strokes"])) != int(profile["strokes"]):
+            meta = None                 # run to the profile's strokes again, as gather says
         if meta is None:
             r["model_left"] += model
             continue

@@ -476,12 +476,11 @@ def scale_claims(profile, folder, tables, traces):
 def cpu_table(profile, folder, tables):
     """The CPU each run took (Markdown lines): per setting and D+, by F, the mean
     CPU seconds of a finished run (the table's cpu_seconds over its seeds; "≥"
-    where a killed session did not record its CPU), and for a point with runs
-    still to do how many are done and, in parentheses, the cost model's seconds
-    of a run."""
+    where a killed session did not record its CPU), and for a point whose table
+    row counts fewer runs than the profile's seeds, how many it counts and, in
+    parentheses, the cost model's seconds of a run."""
     rows = read_csv(tables["bulk"]) if "bulk" in tables else []
     done = {(r["engine"], r["dplus"], r["F"]): r for r in rows}
-    missing = Missing(profile, folder)
     pts = [p for p in points(profile) if p.case == "bulk"]
     fs = sorted({p.frequency for p in pts})
     lines = ["| setting | D+ | " + " | ".join(f"F = {f:g}" for f in fs) + " |",
@@ -495,14 +494,14 @@ def cpu_table(profile, folder, tables):
                 cells.append("")
                 continue
             r = done.get((engine, dplus, f))
-            text = ""
-            if r is not None:
+            text, counted = "", 0
+            if r is not None:           # the runs the table counted, not the files now
+                counted = int(r["seeds"])
                 lost = "≥ " if r.get("cpu_lost_sessions", 0) > 0 else ""
-                text = f"{lost}{r['cpu_seconds'] / r['seeds']:,.0f}"
-            left = missing.at(engine, dplus, f)
-            if left:
-                model = f"~{point_cost(profile, left[0]):,.0f} a run by the model"
-                text += (f" ({len(want) - len(left)} of {len(want)} done; {model})" if text
+                text = f"{lost}{r['cpu_seconds'] / counted:,.0f}"
+            if counted < len(want):
+                model = f"~{point_cost(profile, want[0]):,.0f} a run by the model"
+                text += (f" ({counted} of {len(want)} done; {model})" if text
                          else f"not finished ({model})")
             cells.append(text.strip())
         lines.append(f"| {engine} | {dplus:g} | " + " | ".join(cells) + " |")

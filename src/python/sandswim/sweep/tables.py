@@ -171,7 +171,7 @@ def _lost_runs(profile, folder, case, table):
     now than the seeds its row counted."""
     from ..crosscheck import read_csv
     present = {}
-    for p in points(profile, case):
+    for p in points(profile, case, list(profile["engines"])):   # a table may hold any engine
         if (folder / p.result).exists():
             key = (p.engine, float(p.dplus), float(p.frequency))
             present[key] = present.get(key, 0) + 1
