@@ -22,6 +22,7 @@ is about a second of CPU).
 
 import json
 import os
+import pathlib
 import shutil
 import signal
 import subprocess
@@ -70,46 +71,32 @@ def wait_for(check, what, timeout=300):
 def test_a_killed_sweep_resumes_and_a_running_one_is_not_disturbed(tmp_path):
     out = tmp_path / "out"
     place_bed(out)
-    prof = profile_file(tmp_path, strokes=12)      # 4 s: it must not end before the freeze
+    prof = profile_file(tmp_path, strokes=6)
     point = sweep.points(sweep.load_profile(prof))[0]
     strokes = out / point.dir / "strokes.edmd"
     argv = [sys.executable, "-m", "sandswim", "sweep", "--profile", str(prof), "--out",
             str(out), "--cores", "1", "--", "--quiet"]
     first = subprocess.Popen(argv, env=env_with_python(), start_new_session=True,
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    groups = [first.pid]
     try:
         wait_for(lambda: strokes.exists() and sweep._completed(strokes) >= 1
                  and (out / point.dir / "restart.edmd").exists(), "the first stroke")
         # freeze the sweep, its Snakemake, the run and the engine where they are: the run
-        # must not finish while the test looks (a loaded machine's CLI calls take seconds).
-        # Snakemake and its runs have their own process group (workflow._run)
-        groups = [first.pid, json.loads((out / ".snakemake/sandswim-sweep.json").read_text()
-                                        )["snakemake"]]
-        for g in groups:
-            os.killpg(g, signal.SIGSTOP)
+        # must not finish while the test looks (a loaded machine's CLI calls take seconds)
+        os.killpg(first.pid, signal.SIGSTOP)
         # a second sweep in the same folder is refused while the first runs
         proc, text = cli(["--profile", str(prof), "--out", str(out), "--cores", "1"])
         assert proc.returncode == 2 and "that is still running (pid" in text, text[-2000:]
-        # kill -9 the sweep and its Snakemake: the run and its engine go on, orphaned.
-        # They work again first: a process group orphaned while a member is stopped
-        # gets SIGHUP from the kernel (POSIX), which no real kill -9 of a working
-        # sweep meets; frozen again at once (their run has seconds to go)
+        # kill -9 the sweep and its Snakemake: the run and its engine go on, orphaned
         record = json.loads((out / ".snakemake/sandswim-sweep.json").read_text())
-        os.killpg(groups[1], signal.SIGCONT)
         for pid in (record["pid"], record["snakemake"]):
             os.kill(pid, signal.SIGKILL)
-        os.killpg(groups[1], signal.SIGSTOP)
         first.wait()
         proc, text = cli(["--profile", str(prof), "--out", str(out), "--cores", "1"])
         assert proc.returncode == 2 and "processes are still working in it" in text \
             and "sandswim" in text, text[-2000:]
     finally:
-        for g in groups:                            # the orphaned run and engine
-            try:
-                os.killpg(g, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
+        os.killpg(first.pid, signal.SIGKILL)        # the orphaned run and engine
     wait_for(lambda: not sweep.lock.processes_in(out), "the orphans to end", 30)
     assert not (out / point.result).exists()
     assert sweep.lock.locks(out)                    # the dead sweep's lock is still there
@@ -119,7 +106,7 @@ def test_a_killed_sweep_resumes_and_a_running_one_is_not_disturbed(tmp_path):
     assert "is locked by a sweep that is no longer running" in text
     assert "LockException" not in text
     meta, rows = sweep.read_result(out / point.result)
-    assert [r["stroke"] for r in rows] == [float(k) for k in range(1, 13)]
+    assert [r["stroke"] for r in rows] == [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
     assert "# restart after stroke" in strokes.read_text()
     assert not sweep.lock.locks(out)
 
@@ -250,3 +237,18 @@ def test_a_stopped_cheapest_first_sweep_starts_no_further_run(tmp_path, how):
     assert str(first.dir) in text and "sweep again to resume" in text, text[-3000:]
     assert sweep._completed(strokes) < 40
     wait_for(lambda: not sweep.lock.processes_in(out), "the run's engine to end", 5)
+
+
+def test_descendants_are_the_whole_tree_below_a_process():
+    """A SIGTERM to the sweep stops Snakemake and everything below it (lock.descendants):
+    a shell's two children, one of them a grandchild through a second shell."""
+    proc = subprocess.Popen(["sh", "-c", "sleep 30 & sh -c 'sleep 31; true' & wait"])
+    try:
+        wait_for(lambda: len(sweep.lock.descendants(proc.pid)) == 3, "the tree", 10)
+        cmds = sorted(pathlib.Path(f"/proc/{p}/cmdline").read_bytes().replace(b"\0", b" ")
+                      .decode().strip() for p in sweep.lock.descendants(proc.pid))
+        assert cmds == ["sh -c sleep 31; true", "sleep 30", "sleep 31"], cmds
+    finally:
+        for p in [*sweep.lock.descendants(proc.pid), proc.pid]:
+            os.kill(p, signal.SIGKILL)
+        proc.wait()

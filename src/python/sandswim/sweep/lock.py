@@ -44,6 +44,25 @@ def alive(pid, start):
         start is None or _start_time(pid) == start)
 
 
+def descendants(pid):
+    """The live processes below ``pid`` (children, their children, ...), from /proc."""
+    children = {}
+    for entry in pathlib.Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            ppid = int((entry / "stat").read_text().rpartition(")")[2].split()[1])
+        except (OSError, ValueError, IndexError):
+            continue
+        children.setdefault(ppid, []).append(int(entry.name))
+    found, todo = [], list(children.get(pid, []))
+    while todo:
+        p = todo.pop()
+        found.append(p)
+        todo += children.get(p, [])
+    return found
+
+
 def _ancestors():
     pids, pid = set(), os.getpid()
     while pid > 1:

@@ -171,27 +171,27 @@ def _run(argv, env, out, tag, say):
     cancel the sweep's jobs it left (by tag) and raise :class:`Interrupted`.
     Returns its exit status.
 
-    Snakemake runs in its own process group with its local jobs (the runs and
-    their engines).  A stop sends that group SIGINT, as a terminal's Ctrl-C
-    would: Snakemake cancels, and each running engine ends at once (a run
-    resumes from its last restart).  SIGINT to Snakemake alone is not enough:
-    its local executor then waits for the running jobs to finish, so a SIGTERM
-    to the sweep used to let the current run go on for as long as it took."""
-    proc = subprocess.Popen(argv, env=env, process_group=0)
+    A SIGTERM sends Snakemake and every process below it (its local jobs: the
+    runs and their engines) SIGINT, as a terminal's Ctrl-C does to the whole
+    foreground group: Snakemake cancels, and each running engine ends at once
+    (a run resumes from its last restart).  SIGINT to Snakemake alone is not
+    enough: its local executor then waits for the running jobs to finish, so a
+    SIGTERM to the sweep used to let the current run go on for as long as it
+    took.  Snakemake stays in the sweep's process group, so that a terminal's
+    Ctrl-Z, Ctrl-C and hangup reach it and its runs as they reach the sweep."""
+    proc = subprocess.Popen(argv, env=env)
     lock.write_record(out, proc.pid, tag)
     stop = threading.Event()
     threading.Thread(target=bed_progress, args=(out, stop, say), daemon=True).start()
     terminated = []
 
-    def stop_group():
-        try:
-            os.killpg(proc.pid, signal.SIGINT)
-        except ProcessLookupError:            # Snakemake and its jobs have ended
-            pass
-
     def on_term(*_):
         terminated.append(True)
-        stop_group()
+        for pid in [proc.pid, *lock.descendants(proc.pid)]:
+            try:
+                os.kill(pid, signal.SIGINT)
+            except ProcessLookupError:        # ended meanwhile
+                pass
     old = signal.signal(signal.SIGTERM, on_term)
     interrupted = False
     try:
@@ -199,9 +199,8 @@ def _run(argv, env, out, tag, say):
             try:
                 rc = proc.wait()
                 break
-            except KeyboardInterrupt:         # the terminal's Ctrl-C reached the sweep only
+            except KeyboardInterrupt:         # Snakemake and its runs have the SIGINT too
                 interrupted = True
-                stop_group()
                 say("sandswim sweep: interrupted: Snakemake cancels the jobs it submitted "
                     "and the runs working stop (Ctrl-C again only repeats the request)")
     finally:
