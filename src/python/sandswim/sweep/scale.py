@@ -396,11 +396,19 @@ def dem_rows(curves, missing, engine="lammps_hard", reference=PAPER_TC):
                      for key, (v, e) in rels.items()]
             known = _claims._sem_known([e for _, e in rels.values()])
             ok = all(abs(v - 1) <= 2 * e for v, e in rels.values())
+            # a run with a session killed before it recorded its CPU: a lower bound
+            low_r, low_q = (x.get("cpu_lost_sessions", 0) > 0 for x in (r, q))
             cost = r["cpu_seconds"] / r["seeds"] / (q["cpu_seconds"] / q["seeds"])
+            ratio = (f"≥ {cost:.0f}x" if low_r and not low_q else
+                     f"about {cost:.0f}x (both lower bounds)" if low_r else
+                     f"≤ {cost:.0f}x" if low_q else f"{cost:.0f}x")
+            lost = (f", a lower bound: {int(r['cpu_lost_sessions'])} session(s) killed before "
+                    "they recorded their CPU" if low_r else "")
             out.append(("(our check) The DEM's hard preset at the paper's scale",
                         f"against EDMD at t_c = 1e-3: {'; '.join(parts)}; CPU a run "
-                        f"{r['cpu_seconds'] / r['seeds']:.0f} s ({int(r['seeds'])} seed, "
-                        f"{engine}) against {q['cpu_seconds'] / q['seeds']:.0f} s: {cost:.0f}x",
+                        f"{'≥ ' if low_r else ''}{r['cpu_seconds'] / r['seeds']:.0f} s "
+                        f"({int(r['seeds'])} seed, {engine}{lost}) against "
+                        f"{'≥ ' if low_q else ''}{q['cpu_seconds'] / q['seeds']:.0f} s: {ratio}",
                         (_claims.NO_SEM if not known else
                          "agrees within 2 error bars" if ok else "differs"), src))
     for p in missing.at(engine=engine):
