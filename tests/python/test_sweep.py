@@ -436,8 +436,9 @@ def test_free_surface_claim_and_page_block(tmp_path):
     a = _table(tmp_path / "a.csv", fs, 4.0, lambda f: {"dy": 1.0}, sem=0.4, seeds=3)
     b = _table(tmp_path / "b.csv", fs, 4.0, lambda f: {"dy": 0.5}, sem=0.6, seeds=3)
     assert claims.free_surface_claims({"free_surface": a, "free_surface_deflate": b})[0][2] \
-        == "not resolved: within 2 error bars of no shift at every F (a shift of this size " \
-        "stands at 2 error bars with about 12 seeds a case; 3 ran)"
+        == "not resolved: within 2 error bars of no shift at every F (2 error bars exclude " \
+        "a downward shift beyond 1.50 at F = 0.05; 1.50 at F = 0.125 a stroke; the largest would " \
+        "stand at 2 error bars with about 12 seeds a case, 3 ran)"
     # one F down, one up: both named; no F in common: not tested
     mixed = _table(tmp_path / "mixed.csv", fs, 4.0,
                    lambda f: {"dy": 0.5 + (1 if f > 0.1 else -1)})

@@ -32,9 +32,10 @@ def free_surface_claims(tables):
     two cases' SEMs in quadrature; the two cases share each seed's bed, so where
     that makes their dy move together the quadrature overstates the error).  A
     difference within 2 error bars of zero is "not resolved", not "differs",
-    and says at how many seeds a case a shift of its size would stand at 2
-    error bars (each SEM falls as 1/sqrt(seeds)): a shift at exactly 2 error
-    bars is resolved about half the time, so this is a floor, not a promise."""
+    and says what downward shift its 2 error bars exclude, and at how many
+    seeds a case the largest shift would stand at 2 error bars (each SEM falls
+    as 1/sqrt(seeds)): a shift at exactly 2 error bars is resolved about half
+    the time, so this is a floor, not a promise."""
     if "free_surface" not in tables or "free_surface_deflate" not in tables:
         return []
     normal = curves(read_csv(tables["free_surface"]))
@@ -72,24 +73,21 @@ def free_surface_claims(tables):
 
 
 def _seeds_to_resolve(diffs, pairs):
-    """' (...)': the seeds a case at which each downward shift would stand at 2
-    error bars, N = 4 (e_n^2 s_n + e_f^2 s_f) / d^2 (SEM e from s seeds), or ''
-    where a table has no seeds column or one seed."""
-    need, ran = [], set()
-    for (_, d, _), (a, b) in zip(diffs, pairs):
-        s_n, s_f = a.get("seeds"), b.get("seeds")
-        if not (s_n and s_f and s_n > 1 and s_f > 1):
-            return ""
-        ran |= {int(s_n), int(s_f)}
-        if d < 0:
-            n = 4 * (a["dy_sem"] ** 2 * s_n + b["dy_sem"] ** 2 * s_f) / d ** 2
-            need.append(math.ceil(round(n, 6)))      # 12.000000000000002 is 12
-    if not need:
-        return ""
-    need.sort()
-    span = f"{need[0]}" if need[0] == need[-1] else f"{need[0]}–{need[-1]}"
-    return (f" (a shift of this size stands at 2 error bars with about {span} seeds a case; "
-            f"{'–'.join(str(n) for n in sorted(ran))} ran)")
+    """' (...)': the downward shift each F's 2 error bars exclude (beyond
+    d - 2e), and the seeds a case at which the largest downward shift would
+    stand at 2 error bars, N = 4 (e_n^2 s_n + e_f^2 s_f) / d^2 (SEM e from s
+    seeds; left out where a table has no seeds column or one seed)."""
+    bound = "; ".join(f"{2 * e - d:.2f} at F = {f:g}" for f, d, e in diffs)
+    text = f" (2 error bars exclude a downward shift beyond {bound} a stroke"
+    down = [(d, e, a, b) for (_, d, e), (a, b) in zip(diffs, pairs) if d < 0]
+    seeds = [x.get("seeds") for pair in pairs for x in pair]
+    if down and all(n is not None and n > 1 for n in seeds):
+        d, e, a, b = min(down, key=lambda t: t[0] / t[1])       # the largest in error bars
+        n = 4 * (a["dy_sem"] ** 2 * a["seeds"] + b["dy_sem"] ** 2 * b["seeds"]) / d ** 2
+        ran = sorted({int(x) for x in seeds})
+        text += (f"; the largest would stand at 2 error bars with about "
+                 f"{math.ceil(round(n, 6))} seeds a case, {'–'.join(map(str, ran))} ran")
+    return text + ")"
 
 
 def claims(tables, low_f=0.1, traces=None):
