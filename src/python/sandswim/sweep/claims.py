@@ -67,14 +67,14 @@ def free_surface_claims(tables):
             verdict = f"partly: down at F = {listed(down)}, not resolved at the others"
         else:
             verdict = "not resolved: within 2 error bars of no shift at every F" + \
-                _seeds_to_resolve(diffs, pairs)
+                _unresolved(diffs, pairs)
         out.append((name, f"dy per stroke, fast minus normal deflation: {text}", verdict, src))
     return out
 
 
-def _seeds_to_resolve(diffs, pairs):
-    """' (...)': the downward shift each F's 2 error bars exclude (beyond
-    d - 2e), and the seeds a case at which the largest downward shift would
+def _unresolved(diffs, pairs):
+    """' (...)' after "not resolved": the downward shift each F's 2 error bars
+    exclude (a shift of d - 2e or more, given as its size 2e - d), and the seeds a case at which the largest downward shift would
     stand at 2 error bars, N = 4 (e_n^2 s_n + e_f^2 s_f) / d^2 (SEM e from s
     seeds; left out where a table has no seeds column or one seed)."""
     bound = "; ".join(f"{2 * e - d:.2f} at F = {f:g}" for f, d, e in diffs)
@@ -262,7 +262,11 @@ def measure(profile, folder):
     ``claims`` list keeps only the claims it was made for (the sizes profile:
     the two size claims); a profile that compares with others
     (``compare_with``: paper_subset) is measured by :mod:`.scale`."""
-    tables, traces, partial = inputs(profile, folder)
+    return _measured(profile, folder, *inputs(profile, folder))
+
+
+def _measured(profile, folder, tables, traces, partial):
+    """:func:`measure` on the folder's inputs, read once (:func:`inputs`)."""
     if "compare_with" in profile:       # the paper's scale: sizes across profiles
         from .scale import scale_claims
         return scale_claims(profile, folder, tables, traces), partial
@@ -289,11 +293,12 @@ def markdown(rows, partial, command, cpu=None):
 def block(profile, folder, command):
     """The page's claims block of a profile's results folder (`sweep claims`):
     the claims, and for the paper's scale (``compare_with``) the CPU each run took."""
-    rows, partial = measure(profile, folder)
+    found = inputs(profile, folder)
+    rows, partial = _measured(profile, folder, *found)
     cpu = None
     if "compare_with" in profile:
         from .scale import cpu_table
-        cpu = cpu_table(profile, folder, inputs(profile, folder)[0])
+        cpu = cpu_table(profile, folder, found[0])
     return markdown(rows, partial, command, cpu)
 
 

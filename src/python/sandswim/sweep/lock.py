@@ -29,14 +29,20 @@ from .profile import SweepError
 RECORD = pathlib.Path(".snakemake") / "sandswim-sweep.json"
 
 
+def _stat(pid):
+    """The fields of /proc/PID/stat after the command name (state, ppid, ...), or
+    None for a process that is gone."""
+    try:
+        return pathlib.Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()
+    except OSError:
+        return None
+
+
 def _start_time(pid):
     """A live process's start (clock ticks since boot), to tell it from a reused id;
     None for a process that is gone or a zombie (killed, not yet reaped)."""
-    try:
-        fields = pathlib.Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()
-    except OSError:
-        return None
-    return None if fields[0] in ("Z", "X") else int(fields[19])
+    fields = _stat(pid)
+    return None if fields is None or fields[0] in ("Z", "X") else int(fields[19])
 
 
 def alive(pid, start):
@@ -50,11 +56,9 @@ def descendants(pid):
     for entry in pathlib.Path("/proc").iterdir():
         if not entry.name.isdigit():
             continue
-        try:
-            ppid = int((entry / "stat").read_text().rpartition(")")[2].split()[1])
-        except (OSError, ValueError, IndexError):
-            continue
-        children.setdefault(ppid, []).append(int(entry.name))
+        fields = _stat(entry.name)
+        if fields:
+            children.setdefault(int(fields[1]), []).append(int(entry.name))
     found, todo = [], list(children.get(pid, []))
     while todo:
         p = todo.pop()
@@ -67,10 +71,10 @@ def _ancestors():
     pids, pid = set(), os.getpid()
     while pid > 1:
         pids.add(pid)
-        try:
-            pid = int(pathlib.Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()[1])
-        except (OSError, ValueError, IndexError):
+        fields = _stat(pid)
+        if not fields:
             break
+        pid = int(fields[1])
     return pids
 
 

@@ -440,11 +440,17 @@ def estimate_cost(profile, case=None, engines=None, out=None):
         if out is not None and (pathlib.Path(out) / p.result).exists():
             continue
         todo += 1
-        seconds = point_cost(profile, p)
-        if seconds is None:
-            seconds, guessed = guess_cost(profile, p), guessed + 1
+        seconds, guess = run_cost(profile, p)
+        guessed += guess
         hours += seconds / 3600.0
     return hours, guessed, todo
+
+
+def run_cost(profile, point):
+    """(CPU seconds, guessed): the point's cost by the profile's rates
+    (:func:`point_cost`), or where it has none the guess of :func:`guess_cost`."""
+    seconds = point_cost(profile, point)
+    return (seconds, False) if seconds is not None else (guess_cost(profile, point), True)
 
 
 def guess_cost(profile, point):

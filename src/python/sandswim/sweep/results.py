@@ -319,14 +319,13 @@ def progress(profile, out, case=None, engines=None):
     the runs without a result.  A result that cannot be read, or of fewer
     strokes than the profile's, counts as not done (as in ``gather``).
     """
-    from .profile import guess_cost, point_cost
+    from .profile import run_cost
     rows = {}
     for p in points(profile, case, engines):
         r = rows.setdefault((p.case, p.engine), {"runs": 0, "done": 0, "cpu_hours": 0.0,
                                                  "lower_bound": False, "model_done": 0.0,
                                                  "model_left": 0.0})
-        model = point_cost(profile, p)
-        model = (guess_cost(profile, p) if model is None else model) / 3600.0
+        model = run_cost(profile, p)[0] / 3600.0
         r["runs"] += 1
         path = pathlib.Path(out) / p.result
         try:

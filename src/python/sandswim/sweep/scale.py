@@ -373,6 +373,12 @@ def recipe_rows(curves, small_curves, fs=LOW_F, engine=PAPER_TC):
     return out
 
 
+def cpu_a_run(row):
+    """(mean CPU seconds a run, lower bound) of a table row: its cpu_seconds over
+    its seeds, a lower bound where a session was killed before it recorded its CPU."""
+    return row["cpu_seconds"] / row["seeds"], row.get("cpu_lost_sessions", 0) > 0
+
+
 def dem_rows(curves, missing, engine="lammps_hard", reference=PAPER_TC):
     """The DEM at the paper's scale: each (D+, F) the DEM ran against EDMD at
     the paper's t_c on the same beds: dx and W (the difference over its
@@ -396,9 +402,8 @@ def dem_rows(curves, missing, engine="lammps_hard", reference=PAPER_TC):
                      for key, (v, e) in rels.items()]
             known = _claims._sem_known([e for _, e in rels.values()])
             ok = all(abs(v - 1) <= 2 * e for v, e in rels.values())
-            # a run with a session killed before it recorded its CPU: a lower bound
-            low_r, low_q = (x.get("cpu_lost_sessions", 0) > 0 for x in (r, q))
-            cost = r["cpu_seconds"] / r["seeds"] / (q["cpu_seconds"] / q["seeds"])
+            (cpu_r, low_r), (cpu_q, low_q) = cpu_a_run(r), cpu_a_run(q)
+            cost = cpu_r / cpu_q
             ratio = (f"≥ {cost:.0f}x" if low_r and not low_q else
                      f"about {cost:.0f}x (both lower bounds)" if low_r else
                      f"≤ {cost:.0f}x" if low_q else f"{cost:.0f}x")
@@ -406,9 +411,9 @@ def dem_rows(curves, missing, engine="lammps_hard", reference=PAPER_TC):
                     "they recorded their CPU" if low_r else "")
             out.append(("(our check) The DEM's hard preset at the paper's scale",
                         f"against EDMD at t_c = 1e-3: {'; '.join(parts)}; CPU a run "
-                        f"{'≥ ' if low_r else ''}{r['cpu_seconds'] / r['seeds']:.0f} s "
+                        f"{'≥ ' if low_r else ''}{cpu_r:.0f} s "
                         f"({int(r['seeds'])} seed, {engine}{lost}) against "
-                        f"{'≥ ' if low_q else ''}{q['cpu_seconds'] / q['seeds']:.0f} s: {ratio}",
+                        f"{'≥ ' if low_q else ''}{cpu_q:.0f} s: {ratio}",
                         (_claims.NO_SEM if not known else
                          "agrees within 2 error bars" if ok else "differs"), src))
     for p in missing.at(engine=engine):
@@ -505,8 +510,8 @@ def cpu_table(profile, folder, tables):
             text, counted = "", 0
             if r is not None:           # the runs the table counted, not the files now
                 counted = int(r["seeds"])
-                lost = "≥ " if r.get("cpu_lost_sessions", 0) > 0 else ""
-                text = f"{lost}{r['cpu_seconds'] / counted:,.0f}"
+                cpu, low = cpu_a_run(r)
+                text = f"{'≥ ' if low else ''}{cpu:,.0f}"
             if counted < len(want):
                 model = f"~{point_cost(profile, want[0]):,.0f} a run by the model"
                 text += (f" ({counted} of {len(want)} done; {model})" if text
